@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.22)
+project(sloshsph VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SLOSHSPH_WERROR "Treat warnings in our code as errors" ON)
+
+find_package(OpenMP REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+
+# -fno-math-errno lets GCC vectorise sqrt; no -ffast-math: results must stay IEEE-reproducible.
+set(SLOSHSPH_FLAGS -Wall -Wextra -Wpedantic -fno-math-errno)
+if(SLOSHSPH_WERROR)
+  list(APPEND SLOSHSPH_FLAGS -Werror)
+endif()
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  list(APPEND SLOSHSPH_FLAGS -O3 -march=x86-64-v2)
+endif()
+
+# One static library per layer, so that io and tank build (and their tests run) on their own.
+function(sloshsph_library name)
+  cmake_parse_arguments(ARG "" "" "DIRS;DEPS" ${ARGN})
+  set(srcs "")
+  foreach(d ${ARG_DIRS})
+    file(GLOB s CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${d}/*.cpp)
+    list(APPEND srcs ${s})
+  endforeach()
+  add_library(${name} STATIC ${srcs})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(${name} PRIVATE ${SLOSHSPH_FLAGS})
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS})
+endfunction()
+
+sloshsph_library(sloshsph_io DIRS io DEPS fmt::fmt tomlplusplus::tomlplusplus ${HDF5_C_LIBRARIES})
+target_include_directories(sloshsph_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+sloshsph_library(sloshsph_tank DIRS tank DEPS fmt::fmt)
+sloshsph_library(sloshsph_core
+  DIRS core kernel particles neighbours physics boundary scheme time diagnostics
+  DEPS sloshsph_io sloshsph_tank Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX)
+target_compile_definitions(sloshsph_core PUBLIC EIGEN_DONT_PARALLELIZE)
+
+add_executable(sloshsph src/app/main.cpp)
+target_compile_options(sloshsph PRIVATE ${SLOSHSPH_FLAGS})
+target_link_libraries(sloshsph PRIVATE sloshsph_core CLI11::CLI11)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,103 @@
+#pragma once
+// The effective parameters of a run, as read from the TOML case file (io/case_file) and the
+// command line. SI units throughout; each field says its unit. Defaults are the paper's values.
+#include <string>
+#include <vector>
+
+namespace sloshsph {
+
+enum class WallType { FreeSlip, NoSlip };
+enum class MotionLawKind { Rest, Constant, Release, Table };
+enum class EnvelopeKind { Exponential, Linear };
+enum class TableColumn { Displacement, Acceleration };
+
+struct FluidConfig {
+  std::string preset = "oil";    // "water", "oil" or "custom"
+  double rho0 = 900.0;           // kg/m^3, reference density (p = 0 at the free surface)
+  double nu = 5e-5;              // m^2/s, kinematic viscosity
+  double surface_tension = 0.03; // N/m, only shapes the initial meniscus
+};
+
+struct TankConfig {
+  double length = 0.10; // m, x extent L
+  double width = 0.06;  // m, y extent W (3D only)
+  double height = 0.06; // m, z extent D
+};
+
+// The liquid at t = 0: a layer of depth `height`, or a block [block_min, block_max] (dam break).
+struct FillConfig {
+  double height = 0.03;          // m, H: depth of the layer, also the length scale of N = H/dr
+  double contact_angle = 45.0;   // deg, static meniscus at each lateral wall
+  bool meniscus = true;          // false: flat surface
+  bool block = false;            // true: fill the box [block_min, block_max] instead of a layer
+  std::vector<double> block_min; // m, Dim entries (x[, y], z)
+  std::vector<double> block_max; // m
+};
+
+struct MotionConfig {
+  MotionLawKind law = MotionLawKind::Release;
+  double acceleration = 0.0; // m/s^2, Constant law: a_tank
+  // Release law: at rest until t_release, then z = A_r - A(t) cos(2 pi f0 (t - t_release)).
+  double frequency = 6.51;        // Hz, f0
+  double t_release = 0.077;       // s
+  double amplitude = 0.0595;      // m, A_r = A(t_release)
+  EnvelopeKind envelope = EnvelopeKind::Exponential;
+  double decay_time = 0.877;      // s, tau: A = A_r exp(-(t-t_r)/tau) or A_r (1 - (t-t_r)/tau)
+  // Table law: CSV with a time column (s) and a displacement (m) or acceleration (m/s^2) column.
+  std::string table_file;         // path, relative to the case file
+  TableColumn table_column = TableColumn::Displacement;
+};
+
+struct SchemeConfig {
+  double c0 = 40.0;             // m/s, artificial speed of sound, eq. (3)
+  double kernel_radius = 0.0;   // l / dr; 0 = paper default (2.7 in 3D, 4 in 2D)
+  double C_S = 0.18;            // Smagorinsky constant, eq. (8)
+  double C_delta = 6.0;         // density-diffusion LES constant, eq. (6)
+  double mu_T_cap = 0.1;        // mu^T_ij <= mu_T_cap l c0 rho0 / K, after eq. (8)
+  double delta_cap = 0.1;       // delta_ij <= delta_cap l c0, after eq. (8)
+  double R_shift = 0.2;         // R of eq. (9)
+  double n_shift = 4.0;         // exponent n of eq. (9)
+  double U_max = 2.33;          // m/s, reference velocity of eq. (9)
+  bool shifting = true;         // particle shifting on/off
+  bool density_diffusion = true;
+  bool les = true;              // Smagorinsky sub-grid viscosity on/off
+  double cfl_viscous = 0.031;   // eq. (10)
+  double cfl_acceleration = 0.3;
+  double cfl_sound = 0.6;
+  double dt_max = 0.0;          // s, optional extra upper bound on dt (0 = none)
+  double gravity = 9.81;        // m/s^2
+  // Free-surface detection and shifting treatment (scheme.md section 3).
+  double fs_lambda_surface = 0.2;
+  double fs_lambda_interior = 0.75;
+  double fs_lambda_freeze = 0.55;
+  double fs_normal_angle = 15.0; // deg
+};
+
+struct OutputConfig {
+  std::string directory = "runs/default"; // relative to the working directory
+  double timeseries_interval = 0.0;  // s of simulated time; 0 = every step
+  double snapshot_interval = 0.0154; // s; 0 = no snapshots
+  double progress_interval = 2.0;    // s of wall time between progress lines
+};
+
+struct Config {
+  std::string case_file; // path it was read from ("" when built in code)
+  std::string name = "case";
+  int dim = 2;                 // 2 (x-z plane) or 3
+  int N = 22;                  // H / dr
+  double end_time = 0.462;     // s
+  int threads = 0;             // OpenMP threads, 0 = runtime default
+  FluidConfig fluid;
+  TankConfig tank;
+  FillConfig fill;
+  MotionConfig motion;
+  WallType walls = WallType::NoSlip;
+  SchemeConfig scheme;
+  OutputConfig output;
+
+  double dr() const { return fill.height / N; }
+  double l() const { return (scheme.kernel_radius > 0 ? scheme.kernel_radius : (dim == 3 ? 2.7 : 4.0)) * dr(); }
+  double mu() const { return fluid.rho0 * fluid.nu; }
+};
+
+} // namespace sloshsph

@@ -1,0 +1,1 @@
+namespace sloshsph { int io_placeholder = 0; }

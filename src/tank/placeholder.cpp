@@ -1,0 +1,1 @@
+namespace sloshsph { int tank_placeholder = 0; }

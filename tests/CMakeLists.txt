@@ -1,0 +1,22 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per test file; the folder names the ctest label (unit, physics, io, ...).
+file(GLOB_RECURSE SLOSHSPH_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
+foreach(test_src ${SLOSHSPH_TESTS})
+  get_filename_component(test_name ${test_src} NAME_WE)
+  get_filename_component(test_dir ${test_src} DIRECTORY)
+  get_filename_component(label ${test_dir} NAME)
+  add_executable(${test_name} ${test_src})
+  target_compile_options(${test_name} PRIVATE ${SLOSHSPH_FLAGS})
+  # io and tank tests link only their layer; the rest link the whole solver.
+  if(label STREQUAL "io" OR label STREQUAL "tank")
+    set(test_lib sloshsph_${label})
+  else()
+    set(test_lib sloshsph_core)
+  endif()
+  target_link_libraries(${test_name} PRIVATE ${test_lib} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${test_name} PRIVATE
+    SLOSHSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SLOSHSPH_BINARY="$<TARGET_FILE:sloshsph>")
+  gtest_discover_tests(${test_name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endforeach()
