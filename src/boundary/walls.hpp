@@ -1,0 +1,144 @@
+#pragma once
+// Wall treatment behind one interface (scheme.md section 5). The fluid scheme only sees neighbour
+// particles in the range [n_owned, size()) with the same fields as fluid particles; how a wall
+// method creates and fills them is its own business. A general-geometry method (fixed ghosts with
+// interpolation, dummy particles) implements the same three calls.
+#include "core/config.hpp"
+#include "core/types.hpp"
+#include "particles/particles.hpp"
+
+#include <array>
+#include <bit>
+#include <cmath>
+#include <memory>
+
+namespace sloshsph {
+
+template <int Dim> class WallModel {
+ public:
+  virtual ~WallModel() = default;
+  // Creates the ghost range from the owned positions (after every state update).
+  virtual void make_ghosts(Particles<Dim>& P) const = 0;
+  // Fills the ghosts' u, rho, p, V, m from their sources; g_eff is the effective gravity vector.
+  virtual void update_state(Particles<Dim>& P, const Vec<Dim>& g_eff) const = 0;
+  // Fills grad_rho, normD, lambda after the gradient pass (G is not needed on ghosts).
+  virtual void update_gradients(Particles<Dim>& P, const Vec<Dim>& g_eff) const = 0;
+  // Fills du, normal and free_surface after the surface pass.
+  virtual void update_shifting(Particles<Dim>& P) const = 0;
+  virtual bool no_slip() const = 0;
+};
+
+// Mirror ghosts across the six (four in 2D) walls of the box [0, size], with edge and corner
+// images: a particle within `reach` of k walls gets 2^k - 1 images.
+template <int Dim> class MirrorWalls final : public WallModel<Dim> {
+ public:
+  MirrorWalls(const Vec<Dim>& box, double reach, WallType type, double rho0, double c0)
+      : box_(box), reach_(reach), no_slip_(type == WallType::NoSlip), rho0_(rho0), c0_(c0) {}
+
+  void make_ghosts(Particles<Dim>& P) const override {
+    const std::size_t n = P.n_owned;
+    // Count first so the ghost range is allocated once, then fill in source order (deterministic).
+    std::size_t n_ghost = 0;
+    for (std::size_t i = 0; i < n; ++i) n_ghost += (std::size_t{1} << near_walls(P.r[i]).count) - 1;
+    P.resize(n + n_ghost);
+    std::size_t g = n;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Near nw = near_walls(P.r[i]);
+      const unsigned combos = 1u << nw.count;
+      for (unsigned c = 1; c < combos; ++c) {
+        unsigned mask = 0;
+        Vec<Dim> x = P.r[i];
+        for (int k = 0; k < nw.count; ++k) {
+          if (!(c & (1u << k))) continue;
+          const int a = nw.axis[k];
+          mask |= 1u << a;
+          x[a] = 2.0 * nw.wall[k] - x[a]; // mirror across the wall plane
+        }
+        P.id[g] = P.id[i];
+        P.r[g] = x;
+        P.source[g] = i;
+        P.flip[g] = mask;
+        ++g;
+      }
+    }
+  }
+
+  void update_state(Particles<Dim>& P, const Vec<Dim>& g_eff) const override {
+#pragma omp parallel for schedule(static)
+    for (std::size_t g = P.n_owned; g < P.size(); ++g) {
+      const std::size_t s = P.source[g];
+      const unsigned mask = P.flip[g];
+      // Free-slip reflects the normal components; no-slip reverses the whole velocity once per
+      // wall, so the mean of a fluid-ghost pair vanishes on every wall (also at edges/corners).
+      if (no_slip_) {
+        P.u[g] = (std::popcount(mask) % 2 ? -1.0 : 1.0) * P.u[s];
+      } else {
+        P.u[g] = reflect(P.u[s], mask);
+      }
+      // Hydrostatic correction with the effective gravity: p_g = p_s + rho0 g_eff . (r_g - r_s).
+      P.p[g] = P.p[s] + rho0_ * g_eff.dot(P.r[g] - P.r[s]);
+      P.rho[g] = rho0_ + P.p[g] / (c0_ * c0_);
+      P.m[g] = P.m[s];
+      P.V[g] = P.V[s];
+    }
+  }
+
+  void update_gradients(Particles<Dim>& P, const Vec<Dim>& g_eff) const override {
+    // The density is the mirrored perturbation plus the continued hydrostatic field, so its
+    // gradient is M (grad rho_s - grad rho_h) + grad rho_h with grad rho_h = rho0 g_eff / c0^2.
+    const Vec<Dim> grad_h = rho0_ * g_eff / (c0_ * c0_);
+#pragma omp parallel for schedule(static)
+    for (std::size_t g = P.n_owned; g < P.size(); ++g) {
+      const std::size_t s = P.source[g];
+      const unsigned mask = P.flip[g];
+      P.grad_rho[g] = reflect(P.grad_rho[s] - grad_h, mask) + grad_h;
+      P.normD[g] = P.normD[s];
+      P.lambda[g] = P.lambda[s];
+    }
+  }
+
+  void update_shifting(Particles<Dim>& P) const override {
+#pragma omp parallel for schedule(static)
+    for (std::size_t g = P.n_owned; g < P.size(); ++g) {
+      const std::size_t s = P.source[g];
+      P.du[g] = reflect(P.du[s], P.flip[g]);
+      P.normal[g] = reflect(P.normal[s], P.flip[g]);
+      P.free_surface[g] = P.free_surface[s];
+    }
+  }
+
+  bool no_slip() const override { return no_slip_; }
+
+  static Vec<Dim> reflect(Vec<Dim> v, unsigned mask) {
+    for (int a = 0; a < Dim; ++a)
+      if (mask & (1u << a)) v[a] = -v[a];
+    return v;
+  }
+
+ private:
+  struct Near {
+    int count = 0;
+    std::array<int, 3> axis{};
+    std::array<double, 3> wall{};
+  };
+  // At most one wall per axis: the nearer one (the box is wider than 2 l in every direction).
+  Near near_walls(const Vec<Dim>& x) const {
+    Near nw;
+    for (int a = 0; a < Dim; ++a) {
+      const double d_lo = x[a], d_hi = box_[a] - x[a];
+      if (d_lo < reach_ && d_lo <= d_hi) {
+        nw.axis[nw.count] = a; nw.wall[nw.count] = 0.0; ++nw.count;
+      } else if (d_hi < reach_) {
+        nw.axis[nw.count] = a; nw.wall[nw.count] = box_[a]; ++nw.count;
+      }
+    }
+    return nw;
+  }
+
+  Vec<Dim> box_;
+  double reach_;
+  bool no_slip_;
+  double rho0_, c0_;
+};
+
+} // namespace sloshsph

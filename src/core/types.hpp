@@ -1,0 +1,24 @@
+#pragma once
+// Basic types shared by every layer. Dim is 2 (x-z plane) or 3 (x-y-z); z is always the last axis
+// and points up, against gravity.
+#include <Eigen/Core>
+#include <cstdint>
+
+namespace sloshsph {
+
+template <int Dim> using Vec = Eigen::Matrix<double, Dim, 1>;
+template <int Dim> using Mat = Eigen::Matrix<double, Dim, Dim>;
+
+using Id = std::int64_t;
+
+// Index of the vertical axis.
+template <int Dim> constexpr int z_axis = Dim - 1;
+
+// The unit vertical vector e_z.
+template <int Dim> inline Vec<Dim> e_z() {
+  Vec<Dim> e = Vec<Dim>::Zero();
+  e[z_axis<Dim>] = 1.0;
+  return e;
+}
+
+} // namespace sloshsph

@@ -1,0 +1,115 @@
+#pragma once
+// Energy budget and tank loads (paper section V, eqs. 11-19; scheme.md section 6), built from
+// the state, the first-stage report and the RK4-integrated powers. No neighbour loop here.
+#include "core/config.hpp"
+#include "diagnostics/powers.hpp"
+#include "particles/particles.hpp"
+#include "scheme/delta_les_sph.hpp"
+#include "tank/motion.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sloshsph {
+
+struct BudgetRow {
+  double E_K = 0, E_P = 0, E_C = 0, E_total = 0; // J (per m of width in 2D), tank frame, eq. (12)
+  double volume = 0, volume_error = 0;           // m^3 (m^2 in 2D); relative to t = 0
+  double max_speed = 0, max_p = 0, min_p = 0;    // m/s, Pa
+  // Dissipated energies, positive, E_D = -integral P dt (eq. 15), J.
+  double E_D_viscous = 0, E_D_turbulent = 0, E_D_diffusion = 0, E_D_shifting = 0, E_D_total = 0;
+  double W_wall_pressure = 0;  // J, integral of P_wall_pressure
+  double W_non_inertial = 0;   // J, integral of P_NI
+  double closure = 0;          // J, (E - E(0)) - integral of all powers
+  double closure_rel = 0;      // closure / dE
+  double F_z = 0, F_z_momentum = 0, F_z_dyn = 0, F_z_no_weight = 0; // N, eq. (17)
+  double W_ext = 0, W_ext_dyn = 0, E_M_stat = 0;                   // J, eqs. (16), (18)
+  double wc_ratio = 0;         // c0 / max(U, sqrt(dp/rho0)): eq. (4) wants >= 10
+};
+
+template <int Dim> class EnergyBudget {
+ public:
+  EnergyBudget() = default;
+  EnergyBudget(const Config& cfg, double stroke)
+      : rho0_(cfg.fluid.rho0), c0_(cfg.scheme.c0), g_(cfg.scheme.gravity) {
+    const double W = Dim == 3 ? cfg.tank.width : 1.0;
+    // dE = rho0 g L W H 2A (paper, section VI); with no stroke, 2A is replaced by H.
+    dE_ = rho0_ * g_ * cfg.tank.length * W * cfg.fill.height * (stroke > 0 ? stroke : cfg.fill.height);
+  }
+
+  // Call once with the state at t = 0.
+  void start(const Particles<Dim>& P) {
+    integrals_.fill(0.0);
+    const BudgetRow r = measure(P);
+    E0_ = r.E_total;
+    V0_ = r.volume;
+    M_ = 0;
+    for (std::size_t i = 0; i < P.n_owned; ++i) M_ += P.m[i];
+  }
+
+  PowerArray& integrals() { return integrals_; }
+  const PowerArray& integrals() const { return integrals_; }
+  double dE() const { return dE_; }
+  double mass() const { return M_; }
+  double E0() const { return E0_; }
+  void restore(double E0, double V0, double M, const PowerArray& integrals) {
+    E0_ = E0; V0_ = V0; M_ = M; integrals_ = integrals;
+  }
+  double V0() const { return V0_; }
+
+  BudgetRow row(const Particles<Dim>& P, const StageReport& rep, const TankState& tank) const {
+    BudgetRow r = measure(P);
+    r.volume_error = V0_ > 0 ? r.volume / V0_ - 1.0 : 0.0;
+    const PowerArray& I = integrals_;
+    r.E_D_viscous = -I[P_viscous];
+    r.E_D_turbulent = -I[P_turbulent];
+    r.E_D_diffusion = -I[P_diffusion];
+    r.E_D_shifting = -I[P_shifting];
+    r.E_D_total = r.E_D_viscous + r.E_D_turbulent + r.E_D_diffusion + r.E_D_shifting;
+    r.W_wall_pressure = I[P_wall_pressure];
+    r.W_non_inertial = I[P_non_inertial];
+    double integrated = 0;
+    for (std::size_t k = 0; k < n_powers; ++k)
+      if (in_closure(k)) integrated += I[k];
+    r.closure = (r.E_total - E0_) - integrated;
+    r.closure_rel = r.closure / dE_;
+    r.F_z = rep.Fz_pairs;
+    r.F_z_momentum = rep.Fz_momentum;
+    r.F_z_dyn = rep.Fz_pairs + M_ * (g_ + tank.a);  // (17)
+    r.F_z_no_weight = rep.Fz_pairs + M_ * g_;
+    r.W_ext = -I[P_load_work];                       // (16)
+    r.W_ext_dyn = -I[P_load_work_dyn];               // (18)
+    r.E_M_stat = M_ * (0.5 * tank.v * tank.v + g_ * tank.z);
+    const double dp = std::max(r.max_p - r.min_p, 0.0);
+    const double scale = std::max(r.max_speed, std::sqrt(dp / rho0_));
+    r.wc_ratio = scale > 0 ? c0_ / scale : INFINITY;
+    return r;
+  }
+
+ private:
+  BudgetRow measure(const Particles<Dim>& P) const {
+    BudgetRow r;
+    r.max_p = -INFINITY;
+    r.min_p = INFINITY;
+    constexpr int z = z_axis<Dim>;
+    for (std::size_t i = 0; i < P.n_owned; ++i) {
+      const double m = P.m[i], rho = P.rho[i];
+      r.E_K += 0.5 * m * P.u[i].squaredNorm();
+      r.E_P += m * g_ * P.r[i][z];
+      r.E_C += m * c0_ * c0_ * (std::log(rho / rho0_) + rho0_ / rho - 1.0);  // (12), E_C(rho0) = 0
+      r.volume += m / rho;
+      r.max_speed = std::max(r.max_speed, P.u[i].norm());
+      const double p = c0_ * c0_ * (rho - rho0_);
+      r.max_p = std::max(r.max_p, p);
+      r.min_p = std::min(r.min_p, p);
+    }
+    r.E_total = r.E_K + r.E_P + r.E_C;
+    return r;
+  }
+
+  double rho0_ = 1, c0_ = 1, g_ = 9.81, dE_ = 1;
+  double E0_ = 0, V0_ = 0, M_ = 0;
+  PowerArray integrals_{};
+};
+
+} // namespace sloshsph

@@ -1,0 +1,37 @@
+#pragma once
+// The quantities the scheme evaluates at every RK stage from the same numbers as the rates
+// (scheme.md section 6), and which the integrator integrates with the RK4 weights of the state.
+// Sign convention: a power is the rate of change of E_K + E_P + E_C that the term causes (W);
+// dissipation powers are <= 0.
+#include <array>
+#include <cstddef>
+#include <string_view>
+
+namespace sloshsph {
+
+enum Power : std::size_t {
+  P_inviscid_fluid, // pressure work on E_K + compression of E_C, fluid-fluid pairs: round-off zero
+  P_wall_pressure,  // the same, fluid-ghost pairs: work of the wall pressure (P_ext part)
+  P_viscous,        // resolved viscous power, mu part of (13), fluid and wall pairs
+  P_turbulent,      // sub-grid power, mu^T_ij part of (13), fluid and wall pairs
+  P_viscous_wall,   // the fluid-ghost part of P_viscous + P_turbulent (wall friction; already in both)
+  P_diffusion,      // density diffusion (14): sum_i V_i (p_i / rho_i) D_i
+  P_shifting,       // P(du): ALE continuity + ALE momentum + potential energy moved by du
+  P_non_inertial,   // P_NI = sum_i m_i u_i . f_NI = -a_tank sum_i m_i w_i
+  P_load_work,      // F_z v_tank (W_ext = -integral of this)
+  P_load_work_dyn,  // F_z^dyn v_tank (W_ext^dyn = -integral of this)
+  n_powers
+};
+
+using PowerArray = std::array<double, n_powers>;
+
+// Integrated into the closure: everything but the wall-friction subset and the load works.
+inline bool in_closure(std::size_t k) {
+  return k != P_viscous_wall && k != P_load_work && k != P_load_work_dyn;
+}
+
+inline constexpr std::array<std::string_view, n_powers> power_names = {
+    "P_inviscid_fluid", "P_wall_pressure", "P_viscous",  "P_turbulent",  "P_viscous_wall",
+    "P_diffusion",      "P_shifting",      "P_non_inertial", "Fz_v_tank", "Fz_dyn_v_tank"};
+
+} // namespace sloshsph

@@ -1,0 +1,117 @@
+#pragma once
+// Cell-list neighbour search. For each query particle i in [0, n_query) it lists every j in
+// [0, positions.size()) with 0 < |r_j - r_i| < radius (j != i), in a deterministic order
+// (cells in lexicographic order, particles by index inside a cell), as a CSR structure.
+// The search is done twice (count, then fill) so that every thread writes only its own rows:
+// the result does not depend on the number of OpenMP threads.
+#include "core/types.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+namespace sloshsph {
+
+template <int Dim> class NeighbourList {
+ public:
+  void build(const std::vector<Vec<Dim>>& pos, std::size_t n_query, double radius) {
+    const std::size_t n = pos.size();
+    radius_ = radius;
+    // Bounding box of all points, one cell of margin.
+    Vec<Dim> lo = Vec<Dim>::Constant(1e300), hi = Vec<Dim>::Constant(-1e300);
+    for (std::size_t i = 0; i < n; ++i) {
+      lo = lo.cwiseMin(pos[i]);
+      hi = hi.cwiseMax(pos[i]);
+    }
+    if (n == 0) lo = hi = Vec<Dim>::Zero();
+    lo_ = lo;
+    std::size_t n_cells = 1;
+    for (int a = 0; a < Dim; ++a) {
+      dims_[a] = std::max(1, static_cast<int>(std::floor((hi[a] - lo[a]) / radius)) + 1);
+      n_cells *= static_cast<std::size_t>(dims_[a]);
+    }
+    // Counting sort of particles into cells (stable: by index inside a cell).
+    cell_of_.resize(n);
+    cell_start_.assign(n_cells + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      cell_of_[i] = cell_index(pos[i]);
+      ++cell_start_[cell_of_[i] + 1];
+    }
+    for (std::size_t c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
+    cell_particles_.resize(n);
+    std::vector<std::size_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) cell_particles_[fill[cell_of_[i]]++] = i;
+
+    // Pass 1: count; pass 2: fill.
+    offsets_.assign(n_query + 1, 0);
+    const double r2max = radius * radius;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n_query; ++i) {
+      std::size_t count = 0;
+      for_each_candidate(pos, i, [&](std::size_t j) {
+        const double d2 = (pos[j] - pos[i]).squaredNorm();
+        if (j != i && d2 < r2max) ++count;
+      });
+      offsets_[i + 1] = count;
+    }
+    for (std::size_t i = 0; i < n_query; ++i) offsets_[i + 1] += offsets_[i];
+    indices_.resize(offsets_[n_query]);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n_query; ++i) {
+      std::size_t k = offsets_[i];
+      for_each_candidate(pos, i, [&](std::size_t j) {
+        const double d2 = (pos[j] - pos[i]).squaredNorm();
+        if (j != i && d2 < r2max) indices_[k++] = static_cast<unsigned>(j);
+      });
+    }
+  }
+
+  std::size_t n_query() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
+  std::size_t begin(std::size_t i) const { return offsets_[i]; }
+  std::size_t end(std::size_t i) const { return offsets_[i + 1]; }
+  std::size_t count(std::size_t i) const { return offsets_[i + 1] - offsets_[i]; }
+  unsigned operator[](std::size_t k) const { return indices_[k]; }
+  std::size_t total() const { return indices_.size(); }
+  double radius() const { return radius_; }
+
+ private:
+  std::size_t cell_index(const Vec<Dim>& x) const {
+    std::size_t c = 0;
+    for (int a = 0; a < Dim; ++a) {
+      int k = static_cast<int>(std::floor((x[a] - lo_[a]) / radius_));
+      k = std::clamp(k, 0, dims_[a] - 1);
+      c = c * static_cast<std::size_t>(dims_[a]) + static_cast<std::size_t>(k);
+    }
+    return c;
+  }
+
+  template <class Fn>
+  void for_each_candidate(const std::vector<Vec<Dim>>& pos, std::size_t i, Fn&& fn) const {
+    int k[3] = {0, 0, 0};
+    for (int a = 0; a < Dim; ++a)
+      k[a] = std::clamp(static_cast<int>(std::floor((pos[i][a] - lo_[a]) / radius_)), 0, dims_[a] - 1);
+    const int d1 = Dim == 3 ? 1 : 0;
+    for (int a = k[0] - 1; a <= k[0] + 1; ++a) {
+      if (a < 0 || a >= dims_[0]) continue;
+      for (int b = k[1] - 1; b <= k[1] + 1; ++b) {
+        if (b < 0 || b >= dims_[1]) continue;
+        for (int c = k[2] - d1; c <= k[2] + d1; ++c) {
+          if (Dim == 3 && (c < 0 || c >= dims_[2])) continue;
+          std::size_t cell = static_cast<std::size_t>(a) * dims_[1] + static_cast<std::size_t>(b);
+          if constexpr (Dim == 3) cell = cell * dims_[2] + static_cast<std::size_t>(c);
+          for (std::size_t s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s) fn(cell_particles_[s]);
+        }
+      }
+    }
+  }
+
+  double radius_ = 0;
+  Vec<Dim> lo_ = Vec<Dim>::Zero();
+  int dims_[3] = {1, 1, 1};
+  std::vector<std::size_t> cell_of_, cell_start_, cell_particles_;
+  std::vector<std::size_t> offsets_;
+  std::vector<unsigned> indices_;
+};
+
+} // namespace sloshsph

@@ -1,0 +1,83 @@
+#include "particles/initial_state.hpp"
+
+#include "physics/terms.hpp"
+#include "tank/meniscus.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace sloshsph {
+
+template <int Dim> Vec<Dim> tank_box(const Config& cfg) {
+  Vec<Dim> b;
+  b[0] = cfg.tank.length;
+  if constexpr (Dim == 3) b[1] = cfg.tank.width;
+  b[z_axis<Dim>] = cfg.tank.height;
+  return b;
+}
+
+template <int Dim> double initial_surface(const Config& cfg, const Vec<Dim>& x) {
+  if (cfg.fill.block) return cfg.fill.block_max[Dim - 1];
+  double rise = 0.0;
+  if (cfg.fill.meniscus) {
+    // Near an edge the higher of the two walls' profiles (scheme.md section 7).
+    const Meniscus men{cfg.fluid.surface_tension, cfg.fluid.rho0, cfg.scheme.gravity, cfg.fill.contact_angle};
+    const Vec<Dim> box = tank_box<Dim>(cfg);
+    for (int a = 0; a < Dim - 1; ++a) rise = std::max({rise, men.rise(x[a]), men.rise(box[a] - x[a])});
+  }
+  return cfg.fill.height + rise;
+}
+
+template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank0) {
+  const double dr = cfg.dr();
+  const Vec<Dim> box = tank_box<Dim>(cfg);
+  Vec<Dim> lo = Vec<Dim>::Zero(), hi = box;
+  if (cfg.fill.block) {
+    for (int a = 0; a < Dim; ++a) {
+      lo[a] = cfg.fill.block_min[a];
+      hi[a] = cfg.fill.block_max[a];
+    }
+  }
+  int count[3] = {1, 1, 1};
+  for (int a = 0; a < Dim; ++a) count[a] = static_cast<int>(std::floor(box[a] / dr + 1e-9));
+  const double g = cfg.scheme.gravity + a_tank0;  // |g_eff| at t = 0
+  const double rho0 = cfg.fluid.rho0, c0 = cfg.scheme.c0;
+  Particles<Dim> P;
+  Vec<Dim> x;
+  int k[3] = {0, 0, 0};
+  for (k[0] = 0; k[0] < count[0]; ++k[0])
+    for (k[1] = 0; k[1] < count[1]; ++k[1])
+      for (k[2] = 0; k[2] < (Dim == 3 ? count[2] : 1); ++k[2]) {
+        for (int a = 0; a < Dim; ++a) x[a] = (k[a] + 0.5) * dr;
+        bool inside = true;
+        for (int a = 0; a < Dim; ++a) inside = inside && x[a] > lo[a] && x[a] < hi[a];
+        const double surface = initial_surface<Dim>(cfg, x);
+        if (!inside || x[z_axis<Dim>] >= surface) continue;
+        const double p = rho0 * g * (surface - x[z_axis<Dim>]);
+        const double rho = rho0 + p / (c0 * c0);  // inverse of (3)
+        P.id.push_back(static_cast<Id>(P.id.size()));
+        P.r.push_back(x);
+        P.u.push_back(Vec<Dim>::Zero());
+        P.rho.push_back(rho);
+        P.m.push_back(rho * std::pow(dr, Dim));
+      }
+  if (P.id.empty()) throw std::runtime_error("initial state: the fill holds no particle at this resolution");
+  P.n_owned = P.id.size();
+  P.resize(P.n_owned);
+  for (std::size_t i = 0; i < P.n_owned; ++i) {
+    P.p[i] = terms::pressure(P.rho[i], rho0, c0);
+    P.V[i] = P.m[i] / P.rho[i];
+    P.du[i].setZero();
+  }
+  return P;
+}
+
+template Vec<2> tank_box<2>(const Config&);
+template Vec<3> tank_box<3>(const Config&);
+template double initial_surface<2>(const Config&, const Vec<2>&);
+template double initial_surface<3>(const Config&, const Vec<3>&);
+template Particles<2> initial_state<2>(const Config&, double);
+template Particles<3> initial_state<3>(const Config&, double);
+
+} // namespace sloshsph

@@ -1,0 +1,21 @@
+#pragma once
+// The liquid at t = 0 (scheme.md section 7): particles on a Cartesian lattice of spacing dr whose
+// first layer is dr/2 from the walls, filling the layer below the free surface (flat at H, with
+// the static meniscus at every lateral wall) or a block. Hydrostatic pressure from the local
+// surface height with the effective gravity at t = 0, density from (3), mass = rho dr^n.
+#include "core/config.hpp"
+#include "particles/particles.hpp"
+
+namespace sloshsph {
+
+// The tank box in the solver's axes: (L, D) in 2D, (L, W, D) in 3D.
+template <int Dim> Vec<Dim> tank_box(const Config& cfg);
+
+// Height of the initial free surface above the tank bottom at lateral position x (m).
+template <int Dim> double initial_surface(const Config& cfg, const Vec<Dim>& x);
+
+// Fills P with the owned fluid particles (ids 0..n-1 in lattice order); a_tank0 is the tank
+// acceleration at t = 0 (m/s^2).
+template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank0);
+
+} // namespace sloshsph

@@ -1,0 +1,57 @@
+#pragma once
+// Particle storage: one array per field (structure of arrays).
+//
+// Index ranges: [0, n_owned) are the fluid particles this process integrates; [n_owned, size())
+// are copies that only act as neighbours: wall ghosts now, MPI halo copies later. Every array
+// that a pair loop reads for a neighbour j spans the whole range; arrays only the owner needs
+// (rates, RK4 registers) live in the scheme and the integrator.
+//
+// Who writes what in a stage (see ARCHITECTURE.md):
+//   integrator      -> r, u, rho (owned)             the state
+//   scheme (EOS)    -> p, V (owned)
+//   walls           -> every field of the ghost range, from its source particle
+//   gradient pass   -> grad_rho, G, normD, lambda, du_raw terms (owned)
+//   surface pass    -> normal, free_surface, du (owned)
+#include "core/types.hpp"
+
+#include <cstddef>
+#include <vector>
+
+namespace sloshsph {
+
+template <int Dim> struct Particles {
+  // ---- identity and state (integrated) ----
+  std::vector<Id> id;          // stable global id; ghosts carry their source's id
+  std::vector<Vec<Dim>> r;     // m, position in the tank frame
+  std::vector<Vec<Dim>> u;     // m/s, velocity in the tank frame
+  std::vector<double> rho;     // kg/m^3
+  std::vector<double> m;       // kg, constant
+  // ---- derived per stage ----
+  std::vector<double> p;       // Pa, state equation (3)
+  std::vector<double> V;       // m^3, m / rho
+  std::vector<Vec<Dim>> grad_rho; // kg/m^4, <grad rho>^L, eq. (7)
+  std::vector<Mat<Dim>> G;     // 1/s, <grad u>^L, G(a,b) = d u_a / d x_b
+  std::vector<double> normD;   // 1/s, ||D|| = sqrt(2 D:D)
+  std::vector<double> lambda;  // smallest eigenvalue of L, eq. (7)
+  std::vector<Vec<Dim>> normal; // outward free-surface normal (0 where undefined)
+  std::vector<char> free_surface; // 1 on the free surface (scheme.md section 3)
+  std::vector<Vec<Dim>> du;    // m/s, shifting velocity, eq. (9)
+  // ---- ghost bookkeeping (range [n_owned, size())) ----
+  std::vector<std::size_t> source; // owned particle a ghost images
+  std::vector<unsigned> flip;      // bit a set: mirrored across a wall normal to axis a
+
+  std::size_t n_owned = 0;
+
+  std::size_t size() const { return r.size(); }
+  std::size_t n_ghost() const { return size() - n_owned; }
+
+  // Resizes every per-particle array; keeps [0, min(old, n)).
+  void resize(std::size_t n) {
+    id.resize(n); r.resize(n); u.resize(n); rho.resize(n); m.resize(n);
+    p.resize(n); V.resize(n); grad_rho.resize(n); G.resize(n); normD.resize(n);
+    lambda.resize(n); normal.resize(n); free_surface.resize(n); du.resize(n);
+    source.resize(n); flip.resize(n);
+  }
+};
+
+} // namespace sloshsph

@@ -1,0 +1,231 @@
+#include "run/output.hpp"
+
+#include "io/case_file.hpp"
+
+#include <filesystem>
+#include <fmt/format.h>
+#include <fmt/os.h>
+#include <fstream>
+#include <stdexcept>
+
+namespace sloshsph {
+
+namespace fs = std::filesystem;
+
+std::vector<Column> timeseries_columns() {
+  return {
+      {"time", "s", "simulated time t"},
+      {"step", "", "completed time steps"},
+      {"dt", "s", "step size taken from t (eq. 10)"},
+      {"dt_bound", "", "active bound of dt: 0 viscous, 1 acceleration, 2 sound, 3 dt_max, 4 end time"},
+      {"dt_v", "s", "viscous bound 0.031 min l^2 rho/(mu + mu^T) (eq. 10)"},
+      {"dt_a", "s", "acceleration bound 0.3 min sqrt(dr/|a|) (eq. 10)"},
+      {"dt_c", "s", "acoustic bound 0.6 l/c0 (eq. 10)"},
+      {"z_tank", "m", "tank displacement from its initial position, up positive"},
+      {"v_tank", "m/s", "tank velocity"},
+      {"a_tank", "m/s^2", "tank acceleration; g_eff = -(g + a_tank) e_z"},
+      {"E_K", "J", "kinetic energy in the tank frame, sum m |u|^2 / 2 (per m of width in 2D)"},
+      {"E_P", "J", "potential energy sum m g z, z from the tank bottom"},
+      {"E_C", "J", "elastic energy (eq. 12), zero at rho = rho0"},
+      {"E_total", "J", "E_K + E_P + E_C"},
+      {"volume", "m^3", "total volume sum m/rho (m^2 in 2D)"},
+      {"volume_error", "", "volume / volume(t=0) - 1"},
+      {"max_speed", "m/s", "max |u|"},
+      {"max_p", "Pa", "max pressure"},
+      {"min_p", "Pa", "min pressure"},
+      {"n_free_surface", "", "particles flagged as free surface"},
+      {"n_ghosts", "", "wall ghost particles"},
+      {"P_inviscid_fluid", "W", "pressure/compression power of fluid-fluid pairs (round-off zero: a check)"},
+      {"P_wall_pressure", "W", "pressure/compression power of fluid-ghost pairs (work of the walls)"},
+      {"P_V", "W", "resolved viscous power, mu part of eq. (13), <= 0, wall friction included"},
+      {"P_V_turb", "W", "sub-grid power, mu^T part of eq. (13), <= 0, wall friction included"},
+      {"P_V_wall", "W", "fluid-ghost part of P_V + P_V_turb (no-slip wall friction)"},
+      {"P_delta", "W", "density diffusion power (eq. 14)"},
+      {"P_shift", "W", "P(du): ALE terms of (5) and potential energy moved by du"},
+      {"P_NI", "W", "power of the non-inertial force, -a_tank sum m w"},
+      {"E_D_V", "J", "dissipated by resolved viscosity, -integral P_V dt (eq. 15), >= 0"},
+      {"E_D_turb", "J", "dissipated by the sub-grid model, -integral P_V_turb dt"},
+      {"E_D_delta", "J", "dissipated by density diffusion, -integral P_delta dt"},
+      {"E_D_shift", "J", "dissipated by shifting, -integral P_shift dt"},
+      {"E_D", "J", "total dissipated energy E_diss (eq. 15), sum of the four above"},
+      {"E_D_norm", "", "E_D / dE with dE = rho0 g L W H 2A"},
+      {"W_wall_pressure", "J", "integral of P_wall_pressure"},
+      {"W_NI", "J", "integral of P_NI dt"},
+      {"closure", "J", "(E_total - E_total(0)) - integral of all powers: time-integration error"},
+      {"closure_rel", "", "closure / dE"},
+      {"F_z", "N", "vertical force of the liquid on the tank, from the fluid-ghost pairs"},
+      {"F_z_momentum", "N", "the same from the momentum balance -M (g + a_tank) - sum m dw/dt"},
+      {"F_z_dyn", "N", "F_z + M (g + a_tank) (eq. 17)"},
+      {"F_z_no_weight", "N", "F_z + M g: the force with the liquid weight removed"},
+      {"W_ext", "J", "-integral F_z v_tank dt (eq. 16)"},
+      {"W_ext_dyn", "J", "-integral F_z^dyn v_tank dt (eq. 18)"},
+      {"E_M_stat", "J", "M (v_tank^2/2 + g z_tank) (eq. 18)"},
+      {"wc_ratio", "", "c0 / max(max_speed, sqrt((max_p - min_p)/rho0)); eq. (4) wants >= 10"},
+  };
+}
+
+template <int Dim>
+RunOutput<Dim>::RunOutput(const Simulation<Dim>& sim, std::FILE* progress)
+    : sim_(sim), dir_(sim.config().output.directory),
+      series_((fs::create_directories(dir_), (fs::path(dir_) / "timeseries.csv").string()), timeseries_columns()),
+      snapshots_((fs::path(dir_) / "snapshots").string(), Dim), progress_(progress),
+      start_(std::chrono::steady_clock::now()), last_progress_(start_) {
+  const Config& cfg = sim.config();
+  {
+    std::ofstream f(fs::path(dir_) / "case.toml");
+    f << "# Effective case of this run (defaults and overrides applied); sloshsph run reads it as is.\n"
+      << to_toml(cfg);
+    if (!f) throw std::runtime_error("cannot write " + (fs::path(dir_) / "case.toml").string());
+  }
+  const StepSize st = sim.step_size();
+  std::ofstream d(fs::path(dir_) / "derived.toml");
+  d << "# Quantities derived from the case at t = 0 (SI units).\n"
+    << fmt::format("dim = {}\nN = {}\ndr = {:.17g}  # m\nl = {:.17g}  # m, kernel support radius\n", Dim, cfg.N,
+                   cfg.dr(), cfg.l())
+    << fmt::format("h = {:.17g}  # m, l/2\nn_fluid = {}\nn_ghost = {}\n", cfg.l() / 2, sim.particles().n_owned,
+                   sim.particles().n_ghost())
+    << fmt::format("liquid_mass = {:.17g}  # kg (kg/m in 2D)\ndE = {:.17g}  # J, rho0 g L W H 2A\n",
+                   sim.budget().mass(), sim.budget().dE())
+    << fmt::format("dt_c = {:.17g}  # s\ndt_v = {:.17g}  # s\ndt_a = {:.17g}  # s\n", st.dt_c, st.dt_v, st.dt_a)
+    << fmt::format("motion = \"{}\"\n", sim.motion().describe());
+  if (!d) throw std::runtime_error("cannot write " + (fs::path(dir_) / "derived.toml").string());
+}
+
+template <int Dim> void RunOutput<Dim>::snapshot(const Observation<Dim>& obs) {
+  if (obs.step == last_snapshot_step_) return;
+  last_snapshot_step_ = obs.step;
+  const Particles<Dim>& P = obs.particles;
+  const std::size_t n = P.n_owned;
+  const double mu = sim_.config().mu();
+  auto pad = [](const Vec<Dim>& v, double* out) {
+    out[0] = v[0];
+    out[1] = Dim == 3 ? v[1] : 0.0;
+    out[2] = v[Dim - 1];
+  };
+  std::vector<double> pos(3 * n), vel(3 * n), shift(3 * n), vort(3 * n), normal(3 * n);
+  std::vector<double> muT(n), Q(n);
+  std::vector<std::int64_t> ids(n), fsf(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    pad(P.r[i], &pos[3 * i]);
+    pad(P.u[i], &vel[3 * i]);
+    pad(P.du[i], &shift[3 * i]);
+    pad(P.normal[i], &normal[3 * i]);
+    const Mat<Dim>& G = P.G[i];  // G(a,b) = d u_a / d x_b
+    const Mat<Dim> D = 0.5 * (G + G.transpose()), Wsp = 0.5 * (G - G.transpose());
+    if constexpr (Dim == 3) {
+      vort[3 * i] = G(2, 1) - G(1, 2);
+      vort[3 * i + 1] = G(0, 2) - G(2, 0);
+      vort[3 * i + 2] = G(1, 0) - G(0, 1);
+    } else {  // x-z plane: the only component is along y, omega_y = du/dz - dw/dx
+      vort[3 * i] = 0;
+      vort[3 * i + 1] = G(0, 1) - G(1, 0);
+      vort[3 * i + 2] = 0;
+    }
+    Q[i] = 0.5 * (Wsp.squaredNorm() - D.squaredNorm());  // eq. (20)
+    muT[i] = sim_.scheme().mu_T(P.normD[i]) / mu;
+    ids[i] = P.id[i];
+    fsf[i] = P.free_surface[i];
+  }
+  snapshots_.write(snapshot_index_++, obs.t, obs.step, n, pos.data(),
+                   {{"pressure", 1, P.p.data()},
+                    {"density", 1, P.rho.data()},
+                    {"velocity", 3, vel.data()},
+                    {"shifting_velocity", 3, shift.data()},
+                    {"lambda", 1, P.lambda.data()},
+                    {"normal", 3, normal.data()},
+                    {"strain_rate_norm", 1, P.normD.data()},
+                    {"muT_over_mu", 1, muT.data()},
+                    {"vorticity", 3, vort.data()},
+                    {"Q", 1, Q.data()},
+                    {"mass", 1, P.m.data()}},
+                   {{"id", ids.data()}, {"free_surface", fsf.data()}});
+}
+
+template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
+  const Config& cfg = sim_.config();
+  const BudgetRow& b = obs.budget;
+  const bool last = obs.t >= cfg.end_time * (1 - 1e-12);
+  worst_closure_ = std::max(worst_closure_, std::abs(b.closure_rel));
+  worst_volume_ = std::max(worst_volume_, std::abs(b.volume_error));
+  min_wc_ratio_ = std::min(min_wc_ratio_, b.wc_ratio);
+  if (b.wc_ratio < 10 && !wc_warned_) {
+    wc_warned_ = true;
+    fmt::print(progress_, "\nwarning: t = {:.5f} s: c0 = {} m/s is less than 10 max(U, sqrt(dp/rho0)) "
+                          "(ratio {:.2f}): the weak-compressibility condition (4) is violated\n",
+               obs.t, cfg.scheme.c0, b.wc_ratio);
+  }
+  if (obs.t >= next_series_ || last) {
+    const StepSize& st = obs.step_size;
+    const PowerArray& pw = obs.report.powers;
+    series_.write_row({obs.t, double(obs.step), st.dt, double(static_cast<int>(st.bound)), st.dt_v, st.dt_a, st.dt_c,
+                       obs.tank.z, obs.tank.v, obs.tank.a, b.E_K, b.E_P, b.E_C, b.E_total, b.volume, b.volume_error,
+                       b.max_speed, b.max_p, b.min_p, double(obs.report.n_free_surface),
+                       double(obs.particles.n_ghost()), pw[P_inviscid_fluid], pw[P_wall_pressure], pw[P_viscous],
+                       pw[P_turbulent], pw[P_viscous_wall], pw[P_diffusion], pw[P_shifting], pw[P_non_inertial],
+                       b.E_D_viscous, b.E_D_turbulent, b.E_D_diffusion, b.E_D_shifting, b.E_D_total,
+                       b.E_D_total / sim_.budget().dE(), b.W_wall_pressure, b.W_non_inertial, b.closure, b.closure_rel,
+                       b.F_z, b.F_z_momentum, b.F_z_dyn, b.F_z_no_weight, b.W_ext, b.W_ext_dyn, b.E_M_stat,
+                       b.wc_ratio});
+    if (cfg.output.timeseries_interval > 0)
+      while (next_series_ <= obs.t) next_series_ += cfg.output.timeseries_interval;
+  }
+  if (cfg.output.snapshot_interval > 0 && (obs.t >= next_snapshot_ || last)) {
+    snapshot(obs);
+    while (next_snapshot_ <= obs.t) next_snapshot_ += cfg.output.snapshot_interval;
+  }
+  const auto now = std::chrono::steady_clock::now();
+  if (std::chrono::duration<double>(now - last_progress_).count() >= cfg.output.progress_interval || last) {
+    series_.flush();
+    progress_line(obs, last);
+    last_progress_ = now;
+  }
+}
+
+template <int Dim> void RunOutput<Dim>::progress_line(const Observation<Dim>& obs, bool final) {
+  if (!progress_) return;
+  const Config& cfg = sim_.config();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double frac = cfg.end_time > 0 ? obs.t / cfg.end_time : 1.0;
+  const double eta = frac > 0 ? wall * (1 - frac) / frac : 0.0;
+  fmt::print(progress_, "{}t = {:.5f} / {:.5f} s ({:5.1f}%)  step {}  dt = {:.3e} s ({})  particles {} + {} ghosts  "
+                        "wall {:.1f} s  ETA {:.0f} s   {}",
+             final ? "\r" : "\r", obs.t, cfg.end_time, 100 * frac, obs.step, obs.step_size.dt,
+             dt_bound_name(obs.step_size.bound), obs.particles.n_owned, obs.particles.n_ghost(), wall, eta,
+             final ? "\n" : "");
+  std::fflush(progress_);
+}
+
+template <int Dim> void RunOutput<Dim>::finish(const Observation<Dim>& last, const std::string& status) {
+  series_.flush();
+  const Config& cfg = sim_.config();
+  const BudgetRow& b = last.budget;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double dE = sim_.budget().dE();
+  const double rate = wall > 0 ? double(last.particles.n_owned) * double(last.step) / wall : 0.0;
+  const fs::path path = fs::path(dir_) / "summary.md";
+  std::ofstream f(path);
+  f << fmt::format("# Summary of run `{}`\n\nstatus: {}\n\n", cfg.name, status)
+    << fmt::format("| quantity | value | unit |\n|---|---|---|\n")
+    << fmt::format("| simulated time | {:.6g} | s |\n| steps | {} | |\n| fluid particles | {} | |\n", last.t, last.step,
+                   last.particles.n_owned)
+    << fmt::format("| wall time | {:.1f} | s |\n| particle-steps per second | {:.4g} | 1/s |\n", wall, rate)
+    << fmt::format("| dE = rho0 g L W H 2A | {:.6g} | J |\n", dE)
+    << fmt::format("| E_D resolved viscous | {:.6g} | J ({:.4f} dE) |\n", b.E_D_viscous, b.E_D_viscous / dE)
+    << fmt::format("| E_D sub-grid | {:.6g} | J ({:.4f} dE) |\n", b.E_D_turbulent, b.E_D_turbulent / dE)
+    << fmt::format("| E_D density diffusion | {:.6g} | J ({:.4f} dE) |\n", b.E_D_diffusion, b.E_D_diffusion / dE)
+    << fmt::format("| E_D shifting | {:.6g} | J ({:.4f} dE) |\n", b.E_D_shifting, b.E_D_shifting / dE)
+    << fmt::format("| E_D total | {:.6g} | J ({:.4f} dE) |\n", b.E_D_total, b.E_D_total / dE)
+    << fmt::format("| -W_ext^dyn | {:.6g} | J ({:.4f} dE) |\n", -b.W_ext_dyn, -b.W_ext_dyn / dE)
+    << fmt::format("| eq. (19) gap E_D + W_ext^dyn | {:.6g} | J ({:.4f} dE) |\n", b.E_D_total + b.W_ext_dyn,
+                   (b.E_D_total + b.W_ext_dyn) / dE)
+    << fmt::format("| largest closure residual | {:.3e} | dE |\n", worst_closure_)
+    << fmt::format("| largest volume error | {:.3e} | |\n", worst_volume_)
+    << fmt::format("| smallest c0 / max(U, sqrt(dp/rho0)) | {:.3g} | (eq. 4 wants >= 10{}) |\n", min_wc_ratio_,
+                   min_wc_ratio_ < 10 ? ": VIOLATED" : "");
+  if (!f) throw std::runtime_error("cannot write " + path.string());
+}
+
+template class RunOutput<2>;
+template class RunOutput<3>;
+
+} // namespace sloshsph

@@ -1,0 +1,117 @@
+#include "run/simulation.hpp"
+
+#include "particles/initial_state.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sloshsph {
+
+const char* dt_bound_name(DtBound b) {
+  switch (b) {
+    case DtBound::Viscous: return "viscous";
+    case DtBound::Acceleration: return "acceleration";
+    case DtBound::Sound: return "sound";
+    case DtBound::Limit: return "dt_max";
+    case DtBound::EndTime: return "end_time";
+  }
+  return "?";
+}
+
+namespace {
+// Peak-to-peak tank displacement over the run: the 2A of dE = rho0 g L W H 2A.
+double stroke(const MotionLaw& law, double end_time) {
+  double lo = 0, hi = 0;
+  const int samples = 20000;
+  for (int s = 0; s <= samples; ++s) {
+    const double z = law.at(end_time * s / samples).z;
+    lo = std::min(lo, z);
+    hi = std::max(hi, z);
+  }
+  return hi - lo;
+}
+} // namespace
+
+template <int Dim>
+Simulation<Dim>::Simulation(const Config& cfg)
+    : cfg_(cfg), motion_(make_motion_law(cfg.motion)),
+      walls_(std::make_unique<MirrorWalls<Dim>>(tank_box<Dim>(cfg), cfg.l(), cfg.walls, cfg.fluid.rho0,
+                                                cfg.scheme.c0)),
+      scheme_(cfg), P_(initial_state<Dim>(cfg, motion_->at(0.0).a)),
+      budget_(cfg, stroke(*motion_, cfg.end_time)) {
+  budget_.start(P_);
+}
+
+template <int Dim> void Simulation<Dim>::evaluate(double t, Rates<Dim>& rates, StageReport& report) {
+  const TankState tank = motion_->at(t);
+  scheme_.evaluate(P_, *walls_, tank.a, rates, report);
+  // The power of the liquid's force on the moving tank, for W_ext (16) and W_ext^dyn (18).
+  report.powers[P_load_work] = report.Fz_pairs * tank.v;
+  report.powers[P_load_work_dyn] = (report.Fz_pairs + budget_.mass() * (cfg_.scheme.gravity + tank.a)) * tank.v;
+}
+
+template <int Dim> void Simulation<Dim>::evaluate_first_stage() {
+  if (k1_valid_) return;
+  evaluate(t_, k1_, rep1_);
+  k1_valid_ = true;
+}
+
+// Eq. (10), from the first-stage rates of the step.
+template <int Dim> StepSize Simulation<Dim>::step_size() const {
+  const SchemeConfig& s = cfg_.scheme;
+  const double l = cfg_.l();
+  StepSize st;
+  double rho_min = INFINITY;
+  for (std::size_t i = 0; i < P_.n_owned; ++i) rho_min = std::min(rho_min, P_.rho[i]);
+  st.dt_v = s.cfl_viscous * l * l * rho_min / rep1_.max_visc;
+  st.dt_a = rep1_.max_acc > 0 ? s.cfl_acceleration * std::sqrt(cfg_.dr() / rep1_.max_acc) : INFINITY;
+  st.dt_c = s.cfl_sound * l / s.c0;
+  st.dt = st.dt_c;
+  st.bound = DtBound::Sound;
+  if (st.dt_v < st.dt) { st.dt = st.dt_v; st.bound = DtBound::Viscous; }
+  if (st.dt_a < st.dt) { st.dt = st.dt_a; st.bound = DtBound::Acceleration; }
+  if (s.dt_max > 0 && s.dt_max < st.dt) { st.dt = s.dt_max; st.bound = DtBound::Limit; }
+  // Land exactly on the end time rather than overshoot it (and avoid a sliver of a last step).
+  const double left = cfg_.end_time - t_;
+  if (left < 1.5 * st.dt && left > 0) {
+    if (left <= st.dt) { st.dt = left; st.bound = DtBound::EndTime; }
+    else { st.dt = 0.5 * left; }
+  }
+  return st;
+}
+
+template <int Dim> StepSize Simulation<Dim>::advance() {
+  evaluate_first_stage();
+  const StepSize st = step_size();
+  rk4_.step(P_, t_, st.dt, k1_, rep1_, budget_.integrals(),
+            [this](double ts, Rates<Dim>& r, StageReport& rep) { evaluate(ts, r, rep); });
+  t_ += st.dt;
+  ++step_;
+  k1_valid_ = false;
+  for (std::size_t i = 0; i < P_.n_owned; ++i) {
+    if (!std::isfinite(P_.rho[i]) || !P_.r[i].allFinite() || !P_.u[i].allFinite())
+      throw NonFiniteError("non-finite state after step " + std::to_string(step_) + " for particle id " +
+                               std::to_string(P_.id[i]),
+                           P_.id[i], "state");
+  }
+  return st;
+}
+
+template <int Dim>
+void Simulation<Dim>::run(const std::function<void(const Observation<Dim>&)>& observer, long max_steps) {
+  const double eps = 1e-12 * std::max(1.0, cfg_.end_time);
+  for (;;) {
+    evaluate_first_stage();
+    const TankState tank = motion_->at(t_);
+    const StepSize st = step_size();
+    const BudgetRow row = budget_.row(P_, rep1_, tank);
+    if (observer) observer(Observation<Dim>{t_, step_, P_, rep1_, tank, st, row});
+    if (t_ >= cfg_.end_time - eps || (max_steps > 0 && step_ >= max_steps)) break;
+    advance();
+  }
+}
+
+template class Simulation<2>;
+template class Simulation<3>;
+
+} // namespace sloshsph

@@ -1,0 +1,83 @@
+#pragma once
+// A run of one case: owns the particles, the walls, the scheme, the integrator and the
+// observers, and advances the time loop (ARCHITECTURE.md describes the step).
+#include "boundary/walls.hpp"
+#include "core/config.hpp"
+#include "diagnostics/budget.hpp"
+#include "particles/particles.hpp"
+#include "scheme/delta_les_sph.hpp"
+#include "tank/motion.hpp"
+#include "time/rk4.hpp"
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <optional>
+
+namespace sloshsph {
+
+enum class DtBound { Viscous = 0, Acceleration = 1, Sound = 2, Limit = 3, EndTime = 4 };
+const char* dt_bound_name(DtBound b);
+
+// The three bounds of (10) at the current state and the step they give.
+struct StepSize {
+  double dt_v = 0, dt_a = 0, dt_c = 0, dt = 0;
+  DtBound bound = DtBound::Sound;
+};
+
+// What observers see after the first-stage evaluation of each step (state at time t).
+template <int Dim> struct Observation {
+  double t;
+  long step;
+  const Particles<Dim>& particles;
+  const StageReport& report;
+  const TankState& tank;
+  const StepSize& step_size;
+  const BudgetRow& budget;
+};
+
+template <int Dim> class Simulation {
+ public:
+  explicit Simulation(const Config& cfg);
+
+  // Advances to cfg.end_time (or until `max_steps` steps, when > 0). Calls `observer` at every
+  // step, after the first-stage evaluation, and once at the end.
+  void run(const std::function<void(const Observation<Dim>&)>& observer, long max_steps = 0);
+
+  // One full step: evaluates the first stage if not done yet, then RK4. Returns the step taken.
+  StepSize advance();
+
+  double time() const { return t_; }
+  long steps() const { return step_; }
+  const Particles<Dim>& particles() const { return P_; }
+  Particles<Dim>& particles() { return P_; }
+  const Config& config() const { return cfg_; }
+  const DeltaLesSph<Dim>& scheme() const { return scheme_; }
+  const MotionLaw& motion() const { return *motion_; }
+  const EnergyBudget<Dim>& budget() const { return budget_; }
+  const StageReport& report() const { return rep1_; }
+  // Evaluates the first stage at the current state (idempotent until the state changes).
+  void evaluate_first_stage();
+  StepSize step_size() const;
+
+ private:
+  void evaluate(double t, Rates<Dim>& rates, StageReport& report);
+
+  Config cfg_;
+  std::unique_ptr<MotionLaw> motion_;
+  std::unique_ptr<WallModel<Dim>> walls_;
+  DeltaLesSph<Dim> scheme_;
+  RK4<Dim> rk4_;
+  Particles<Dim> P_;
+  EnergyBudget<Dim> budget_;
+  Rates<Dim> k1_;
+  StageReport rep1_;
+  bool k1_valid_ = false;
+  double t_ = 0;
+  long step_ = 0;
+};
+
+extern template class Simulation<2>;
+extern template class Simulation<3>;
+
+} // namespace sloshsph

@@ -1,0 +1,310 @@
+#include "scheme/delta_les_sph.hpp"
+
+#include "physics/terms.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <numbers>
+
+namespace sloshsph {
+
+namespace {
+
+// Below this smallest eigenvalue of L_i the renormalisation is ill-conditioned (drops, jets,
+// isolated particles): the particle falls back to the plain SPH gradient (scheme.md section 1).
+constexpr double lambda_renormalise_min = 0.05;
+
+// Pairs closer than this (relative to dr^2) are skipped: coincident particles have no direction.
+constexpr double r2_min_rel = 1e-18;
+
+template <int Dim> double smallest_eigenvalue(const Mat<Dim>& L) {
+  if constexpr (Dim == 2) {
+    const double tr = 0.5 * (L(0, 0) + L(1, 1));
+    const double d = 0.5 * (L(0, 0) - L(1, 1));
+    return tr - std::sqrt(d * d + L(0, 1) * L(0, 1));
+  } else {
+    Eigen::SelfAdjointEigenSolver<Mat<Dim>> es;
+    es.computeDirect(L, Eigen::EigenvaluesOnly);
+    return es.eigenvalues()[0];
+  }
+}
+
+} // namespace
+
+template <int Dim>
+DeltaLesSph<Dim>::DeltaLesSph(const Config& cfg)
+    : dr_(cfg.dr()), l_(cfg.l()), rho0_(cfg.fluid.rho0), c0_(cfg.scheme.c0), mu_(cfg.mu()),
+      g_(cfg.scheme.gravity), K_(2.0 * (Dim + 2)),
+      CS_l2_(std::pow(cfg.scheme.C_S * cfg.l(), 2)), Cd_l2_(std::pow(cfg.scheme.C_delta * cfg.l(), 2)),
+      mu_T_max_(cfg.scheme.mu_T_cap * cfg.l() * cfg.scheme.c0 * cfg.fluid.rho0 / (2.0 * (Dim + 2))),
+      delta_max_(cfg.scheme.delta_cap * cfg.l() * cfg.scheme.c0), U_max_(cfg.scheme.U_max),
+      R_(cfg.scheme.R_shift), n_shift_(cfg.scheme.n_shift), W_dr_(0),
+      shifting_(cfg.scheme.shifting), diffusion_(cfg.scheme.density_diffusion), les_(cfg.scheme.les),
+      lam_surface_(cfg.scheme.fs_lambda_surface), lam_interior_(cfg.scheme.fs_lambda_interior),
+      lam_freeze_(cfg.scheme.fs_lambda_freeze),
+      cos_normal_(std::cos(cfg.scheme.fs_normal_angle * std::numbers::pi / 180.0)), kernel_(cfg.l()) {
+  W_dr_ = kernel_.W(dr_);
+}
+
+template <int Dim> double DeltaLesSph<Dim>::mu_T(double normD) const {
+  return les_ ? std::min(rho0_ * CS_l2_ * normD, mu_T_max_) : 0.0;
+}
+
+template <int Dim>
+void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const WallModel<Dim>& walls, double a_tank,
+                                Rates<Dim>& rates, StageReport& report) {
+  const Vec<Dim> g = g_eff(a_tank);
+  equation_of_state(P);           // p, V of the owned particles, eq. (3)
+  walls.make_ghosts(P);           // ghost positions from the owned ones
+  walls.update_state(P, g);       // ghost u, p, rho, V, m
+  nl_.build(P.r, P.n_owned, l_);  // neighbours of the owned particles among all
+  gradient_pass(P);               // L, lambda, <grad rho>^L, <grad u>^L, ||D||, shifting sums
+  walls.update_gradients(P, g);
+  surface_pass(P, walls);         // normals, free surface, du (eq. 9 + section 3 of scheme.md)
+  walls.update_shifting(P);
+  rates_pass(P, a_tank, rates, report); // eq. (5) with (6) and (8); powers; loads
+}
+
+template <int Dim> void DeltaLesSph<Dim>::equation_of_state(Particles<Dim>& P) const {
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < P.n_owned; ++i) {
+    P.p[i] = terms::pressure(P.rho[i], rho0_, c0_);
+    P.V[i] = P.m[i] / P.rho[i];
+  }
+}
+
+// Renormalisation matrix and renormalised gradients (7); ||D|| for (6) and (8); the shifting
+// sum and max_j |u_ij| of (9).
+template <int Dim> void DeltaLesSph<Dim>::gradient_pass(Particles<Dim>& P) {
+  const std::size_t n = P.n_owned;
+  L_inv_.resize(n);
+  shift_sum_.resize(n);
+  max_u_ij_.resize(n);
+  const double r2_min = r2_min_rel * dr_ * dr_;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    Mat<Dim> L = Mat<Dim>::Zero();      // sum_j r_ji (x) gradW V_j (symmetric for a radial kernel)
+    Mat<Dim> S = Mat<Dim>::Zero();      // sum_j u_ji (x) gradW V_j
+    Vec<Dim> s_rho = Vec<Dim>::Zero();  // sum_j (rho_j - rho_i) gradW V_j
+    Vec<Dim> shift = Vec<Dim>::Zero();
+    double max_u = 0.0;
+    for (std::size_t k = nl_.begin(i); k < nl_.end(i); ++k) {
+      const std::size_t j = nl_[k];
+      const Vec<Dim> r_ji = P.r[j] - P.r[i];
+      const double r2 = r_ji.squaredNorm();
+      if (r2 < r2_min) continue;
+      const double r = std::sqrt(r2);
+      const double FV = kernel_.F(r) * P.V[j];
+      const Vec<Dim> gradW = kernel_.F(r) * r_ji;
+      L.noalias() += FV * (r_ji * r_ji.transpose());
+      const Vec<Dim> u_ji = P.u[j] - P.u[i];
+      S.noalias() += (u_ji * gradW.transpose()) * P.V[j];
+      s_rho += (P.rho[j] - P.rho[i]) * P.V[j] * gradW;
+      shift += terms::shifting_sum<Dim>(kernel_.W(r), W_dr_, R_, n_shift_, gradW, P.V[j]);
+      max_u = std::max(max_u, u_ji.norm());
+    }
+    const double lam = nl_.count(i) > static_cast<std::size_t>(Dim) ? smallest_eigenvalue<Dim>(L) : 0.0;
+    Mat<Dim> L_inv = Mat<Dim>::Identity();
+    if (lam > lambda_renormalise_min) L_inv = L.inverse();
+    L_inv_[i] = L_inv;
+    P.lambda[i] = std::max(lam, 0.0);
+    P.grad_rho[i] = L_inv * s_rho;
+    P.G[i] = S * L_inv;  // G(a,b) = d u_a / d x_b, exact for linear u
+    const Mat<Dim> D = 0.5 * (P.G[i] + P.G[i].transpose());
+    P.normD[i] = std::sqrt(2.0 * D.squaredNorm());
+    shift_sum_[i] = shift;
+    max_u_ij_[i] = max_u;
+  }
+}
+
+// Free-surface detection (scheme.md section 3, after Marrone et al. 2010 and Sun et al. 2019)
+// and the shifting velocity (9) with its free-surface treatment.
+template <int Dim> void DeltaLesSph<Dim>::surface_pass(Particles<Dim>& P, const WallModel<Dim>& walls) {
+  const std::size_t n = P.n_owned;
+  const double h = kernel_.h();
+  const double r2_min = r2_min_rel * dr_ * dr_;
+  // (a) normals n_i = -<grad lambda>^L_i / |.|, dropped where lambda is flat.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec<Dim> s = Vec<Dim>::Zero();
+    for (std::size_t k = nl_.begin(i); k < nl_.end(i); ++k) {
+      const std::size_t j = nl_[k];
+      const Vec<Dim> r_ji = P.r[j] - P.r[i];
+      const double r2 = r_ji.squaredNorm();
+      if (r2 < r2_min) continue;
+      s += (P.lambda[j] - P.lambda[i]) * P.V[j] * kernel_.grad(r_ji, std::sqrt(r2));
+    }
+    const Vec<Dim> grad_lambda = L_inv_[i] * s;
+    const double norm = grad_lambda.norm();
+    P.normal[i] = norm * l_ > 0.05 ? Vec<Dim>(-grad_lambda / norm) : Vec<Dim>::Zero();
+  }
+  // (b) free-surface flag: lambda below the surface threshold, or in the middle band with an
+  // empty scan region (cone of half-angle 45 degrees, then the disc around r_i + h n_i).
+  const double cos45 = std::sqrt(0.5);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double lam = P.lambda[i];
+    bool fs = lam < lam_surface_;
+    if (!fs && lam < lam_interior_ && P.normal[i].squaredNorm() > 0) {
+      fs = true;
+      const Vec<Dim> T = P.r[i] + h * P.normal[i];
+      for (std::size_t k = nl_.begin(i); k < nl_.end(i) && fs; ++k) {
+        const std::size_t j = nl_[k];
+        const Vec<Dim> r_ji = P.r[j] - P.r[i];
+        const double r = r_ji.norm();
+        if (r < r2_min) continue;
+        if (r >= std::sqrt(2.0) * h) {
+          if ((P.r[j] - T).norm() < h) fs = false;
+        } else if (P.normal[i].dot(r_ji) / r > cos45) {
+          fs = false;
+        }
+      }
+    }
+    P.free_surface[i] = fs ? 1 : 0;
+  }
+  // The ghosts need the flags and normals before the region test below.
+  walls.update_shifting(P);
+  // (c) shifting velocity (9), limited, then treated in the free-surface region.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec<Dim> du = Vec<Dim>::Zero();
+    if (shifting_) {
+      const Vec<Dim> du_star = -U_max_ * l_ * shift_sum_[i];
+      const double mag = du_star.norm();
+      if (mag > 0) du = std::min({mag, 0.5 * max_u_ij_[i], 0.5 * U_max_}) / mag * du_star;
+      bool region = P.free_surface[i] != 0;
+      bool aligned = true;  // kappa = 1: no neighbouring surface normal deviates by > 15 degrees
+      const Vec<Dim>& n_i = P.normal[i];
+      for (std::size_t k = nl_.begin(i); k < nl_.end(i); ++k) {
+        const std::size_t j = nl_[k];
+        if (!P.free_surface[j]) continue;
+        region = true;
+        if (P.normal[j].squaredNorm() > 0 && n_i.squaredNorm() > 0 && n_i.dot(P.normal[j]) < cos_normal_)
+          aligned = false;
+      }
+      if (region) {
+        if (P.lambda[i] < lam_freeze_) {
+          du.setZero();
+        } else if (n_i.dot(du) >= 0) {
+          du = aligned ? Vec<Dim>(du - n_i * n_i.dot(du)) : Vec<Dim>::Zero();
+        }
+      }
+    }
+    P.du[i] = du;
+  }
+}
+
+// Continuity and momentum (5) with density diffusion (6) and viscosity (8); the powers of
+// scheme.md section 6 and the wall loads from the same numbers.
+template <int Dim>
+void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<Dim>& rates,
+                                  StageReport& report) const {
+  const std::size_t n = P.n_owned;
+  rates.resize(n);
+  const Vec<Dim> g = g_eff(a_tank);
+  const double r2_min = r2_min_rel * dr_ * dr_;
+  constexpr int z = z_axis<Dim>;
+  std::vector<PowerArray> pw(n);
+  std::vector<double> fz_wall(n), acc(n), visc(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double rho_i = P.rho[i], p_i = P.p[i], V_i = P.V[i];
+    const Vec<Dim>& u_i = P.u[i];
+    const Vec<Dim>& du_i = P.du[i];
+    const double mu_T_i = mu_T(P.normD[i]);
+    const double nu_d_i = Cd_l2_ * P.normD[i];
+    double drho_conv = 0, drho_ale = 0, drho_diff = 0;
+    Vec<Dim> f_p = Vec<Dim>::Zero(), f_ale = Vec<Dim>::Zero(), f_v = Vec<Dim>::Zero(), f_t = Vec<Dim>::Zero();
+    PowerArray w{};
+    Vec<Dim> f_wall = Vec<Dim>::Zero();
+    for (std::size_t k = nl_.begin(i); k < nl_.end(i); ++k) {
+      const std::size_t j = nl_[k];
+      const Vec<Dim> r_ji = P.r[j] - P.r[i];
+      const double r2 = r_ji.squaredNorm();
+      if (r2 < r2_min) continue;
+      const double r = std::sqrt(r2);
+      const Vec<Dim> gradW = kernel_.grad(r_ji, r);
+      const double V_j = P.V[j];
+      const Vec<Dim> u_ji = P.u[j] - u_i;
+      // (5) continuity, Lagrangian and ALE parts.
+      const auto c = terms::continuity<Dim>(rho_i, P.rho[j], u_ji, du_i, P.du[j], gradW, V_j);
+      // (6) density diffusion with the LES coefficient delta_ij (capped).
+      double d = 0;
+      if (diffusion_) {
+        const double delta_ij = std::min(terms::harmonic_mean(nu_d_i, Cd_l2_ * P.normD[j]), delta_max_);
+        d = terms::density_diffusion<Dim>(delta_ij, rho_i, P.rho[j], P.grad_rho[i], P.grad_rho[j], r_ji, r2,
+                                          gradW, V_j);
+      }
+      // (5) momentum: pressure and ALE parts; (8) viscous force, mu and mu^T_ij (capped) parts.
+      const Vec<Dim> fp = terms::pressure_force<Dim>(p_i, P.p[j], gradW, V_j);
+      const Vec<Dim> fa = shifting_ ? terms::ale_momentum<Dim>(rho0_, u_i, P.u[j], du_i, P.du[j], gradW, V_j)
+                                    : Vec<Dim>::Zero();
+      const Vec<Dim> fv = terms::viscous_force<Dim>(K_, mu_, u_ji, r_ji, r2, gradW, V_j);
+      const double mu_T_ij = std::min(terms::harmonic_mean(mu_T_i, mu_T(P.normD[j])), mu_T_max_);
+      const Vec<Dim> ft = terms::viscous_force<Dim>(K_, mu_T_ij, u_ji, r_ji, r2, gradW, V_j);
+      drho_conv += c.convective;
+      drho_ale += c.ale;
+      drho_diff += d;
+      f_p += fp;
+      f_ale += fa;
+      f_v += fv;
+      f_t += ft;
+      // Powers (per V_i): d(E_K)/dt = m u . du/dt = V_i u . f, d(E_C)/dt = V_i (p/rho) drho/dt.
+      const double inviscid = u_i.dot(fp) + p_i / rho_i * c.convective;
+      if (fluid(j, n)) {
+        w[P_inviscid_fluid] += inviscid;
+      } else {
+        w[P_wall_pressure] += inviscid;
+        w[P_viscous_wall] += u_i.dot(fv + ft);
+        f_wall += fp + fa + fv + ft;
+      }
+      w[P_viscous] += u_i.dot(fv);
+      w[P_turbulent] += u_i.dot(ft);
+      w[P_diffusion] += p_i / rho_i * d;
+      w[P_shifting] += u_i.dot(fa) + p_i / rho_i * c.ale;
+    }
+    const Vec<Dim> f = f_p + f_ale + f_v + f_t;
+    rates.drho[i] = drho_conv + drho_ale + drho_diff;
+    rates.du[i] = f / rho_i + g;
+    rates.dr[i] = u_i + du_i;
+    const double m_i = P.m[i];
+    for (auto& x : w) x *= V_i;
+    // Particles moving with u + du change E_P = sum m g z by m g dw as well (part of P(du)).
+    w[P_shifting] += m_i * g_ * du_i[z];
+    w[P_non_inertial] = -m_i * a_tank * u_i[z];
+    pw[i] = w;
+    fz_wall[i] = V_i * f_wall[z];
+    acc[i] = rates.du[i].norm();
+    visc[i] = mu_ + mu_T_i;
+  }
+  // Serial sums in index order: deterministic whatever the thread count.
+  StageReport rep;
+  double M = 0, sum_m_dw = 0, f_ghost_z = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t k = 0; k < n_powers; ++k) rep.powers[k] += pw[i][k];
+    f_ghost_z += fz_wall[i];
+    M += P.m[i];
+    sum_m_dw += P.m[i] * rates.du[i][z];
+    rep.max_acc = std::max(rep.max_acc, acc[i]);
+    rep.max_visc = std::max(rep.max_visc, visc[i]);
+    rep.n_free_surface += P.free_surface[i] ? 1 : 0;
+    if (!std::isfinite(rates.drho[i]) || !rates.du[i].allFinite() || !rates.dr[i].allFinite()) {
+      const char* field = !std::isfinite(rates.drho[i]) ? "drho/dt" : (!rates.du[i].allFinite() ? "du/dt" : "dr/dt");
+      throw NonFiniteError(fmt::format("non-finite {} of particle id {} (index {}) at r = ({})", field, P.id[i], i,
+                                       fmt::join(P.r[i].data(), P.r[i].data() + Dim, ", ")),
+                           P.id[i], field);
+    }
+  }
+  // The liquid pushes the tank with minus the force the ghosts exert on it.
+  rep.Fz_pairs = -f_ghost_z;
+  rep.Fz_momentum = -M * (g_ + a_tank) - sum_m_dw;
+  report = rep;
+}
+
+template class DeltaLesSph<2>;
+template class DeltaLesSph<3>;
+
+} // namespace sloshsph

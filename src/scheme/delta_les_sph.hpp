@@ -1,0 +1,91 @@
+#pragma once
+// The δ-LES-SPH right-hand side (paper section IV, eqs. 5-9) at one Runge-Kutta stage.
+// evaluate() reads top to bottom as the data flows:
+//   state equation -> wall ghosts -> neighbours -> gradient pass -> surface pass (detection,
+//   shifting) -> rates pass (continuity, momentum, powers, wall loads).
+// Every loop over particles writes only to its own particle i: results do not depend on the
+// number of threads, and every sum over particles is done serially in index order.
+#include "boundary/walls.hpp"
+#include "core/config.hpp"
+#include "core/types.hpp"
+#include "diagnostics/powers.hpp"
+#include "kernel/wendland.hpp"
+#include "neighbours/neighbour_list.hpp"
+#include "particles/particles.hpp"
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace sloshsph {
+
+// Raised when a non-finite value appears; names the field and the particle.
+struct NonFiniteError : std::runtime_error {
+  NonFiniteError(const std::string& what, Id id_, std::string field_)
+      : std::runtime_error(what), id(id_), field(std::move(field_)) {}
+  Id id;
+  std::string field;
+};
+
+// Rates of the owned particles.
+template <int Dim> struct Rates {
+  std::vector<Vec<Dim>> dr;  // m/s, u + du
+  std::vector<Vec<Dim>> du;  // m/s^2, du/dt
+  std::vector<double> drho;  // kg/m^3/s
+  void resize(std::size_t n) { dr.resize(n); du.resize(n); drho.resize(n); }
+};
+
+// What one stage evaluation reports besides the rates.
+struct StageReport {
+  PowerArray powers{};       // W, see diagnostics/powers.hpp
+  double Fz_pairs = 0;       // N, force of the liquid on the tank from the fluid-ghost pairs
+  double Fz_momentum = 0;    // N, the same from the momentum balance -M (g + a) - sum m dw/dt
+  double max_acc = 0;        // m/s^2, max |du/dt| (for dt_a)
+  double max_visc = 0;       // Pa s, max (mu + mu^T_i) (for dt_v)
+  std::size_t n_free_surface = 0;
+};
+
+template <int Dim> class DeltaLesSph {
+ public:
+  explicit DeltaLesSph(const Config& cfg);
+
+  // Computes the rates of P's owned particles at the state stored in P, for a tank whose
+  // acceleration is a_tank (m/s^2). Rebuilds ghosts and neighbours.
+  void evaluate(Particles<Dim>& P, const WallModel<Dim>& walls, double a_tank, Rates<Dim>& rates,
+                StageReport& report);
+
+  // Effective gravity in the tank frame: g_eff = -(g + a_tank) e_z.
+  Vec<Dim> g_eff(double a_tank) const { return -(g_ + a_tank) * e_z<Dim>(); }
+
+  const NeighbourList<Dim>& neighbours() const { return nl_; }
+  const WendlandC2<Dim>& kernel() const { return kernel_; }
+  // Per-particle mu^T_i (Pa s), capped, as used in dt_v and written to snapshots.
+  double mu_T(double normD) const;
+
+  // The passes, public so that tests can exercise them one by one.
+  void equation_of_state(Particles<Dim>& P) const;
+  void gradient_pass(Particles<Dim>& P);
+  void surface_pass(Particles<Dim>& P, const WallModel<Dim>& walls);
+  void rates_pass(const Particles<Dim>& P, double a_tank, Rates<Dim>& rates, StageReport& report) const;
+
+ private:
+  bool fluid(std::size_t j, std::size_t n_owned) const { return j < n_owned; }
+
+  // Constants of the run (SI).
+  double dr_, l_, rho0_, c0_, mu_, g_, K_;
+  double CS_l2_, Cd_l2_, mu_T_max_, delta_max_;
+  double U_max_, R_, n_shift_, W_dr_;
+  bool shifting_, diffusion_, les_;
+  double lam_surface_, lam_interior_, lam_freeze_, cos_normal_;
+  WendlandC2<Dim> kernel_;
+  NeighbourList<Dim> nl_;
+  // Scratch of the owned particles, kept between calls to avoid reallocation.
+  std::vector<Mat<Dim>> L_inv_;
+  std::vector<Vec<Dim>> shift_sum_;
+  std::vector<double> max_u_ij_;
+};
+
+extern template class DeltaLesSph<2>;
+extern template class DeltaLesSph<3>;
+
+} // namespace sloshsph

@@ -1,0 +1,101 @@
+#pragma once
+// Prescribed vertical motion of the tank: z_tank(t), v_tank(t), a_tank(t) (scheme.md sections 2
+// and 7, docs/motion_laws.md). The solver works in the tank frame, where every particle feels
+// g_eff = -(g + a_tank) e_z; the energy budget needs v_tank for W_ext (eq. 16, 18).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/config.hpp"
+
+namespace sloshsph {
+
+// Displacement of the tank bottom from its initial position (m), its velocity (m/s) and its
+// acceleration (m/s^2); up is positive. v and a are always the exact derivatives of the z that
+// the law represents (between its documented discontinuities).
+struct TankState {
+  double z = 0, v = 0, a = 0;
+};
+
+class MotionLaw {
+ public:
+  virtual ~MotionLaw() = default;
+  virtual TankState at(double t) const = 0; // t in s
+  virtual std::string describe() const = 0; // one line for the log, with units
+};
+
+// Builds the law that cfg.law names. Throws std::runtime_error with a clear message for invalid
+// parameters and unreadable or malformed tables. cfg.table_file is opened as given: the caller
+// (io/case_file) resolves it relative to the case file.
+std::unique_ptr<MotionLaw> make_motion_law(const MotionConfig& cfg);
+
+// ---- The laws themselves (make_motion_law is the usual entry point) ----------------------------
+
+// The tank never moves.
+class RestLaw final : public MotionLaw {
+ public:
+  TankState at(double t) const override;
+  std::string describe() const override;
+};
+
+// a = a0 from t = 0: v = a0 t, z = a0 t^2 / 2 (before t = 0: at rest).
+class ConstantLaw final : public MotionLaw {
+ public:
+  explicit ConstantLaw(double acceleration);
+  TankState at(double t) const override;
+  std::string describe() const override;
+
+ private:
+  double a0_;
+};
+
+// At rest until t_r, then z = A_r - A(t) cos(w (t - t_r)), w = 2 pi f0, with the envelope
+//   Exponential: A = A_r exp(-(t - t_r) / tau)
+//   Linear:      A = A_r max(0, 1 - (t - t_r) / tau)   (for t - t_r >= tau: z = A_r, at rest)
+// v and a are the exact derivatives, envelope terms included.
+class ReleaseLaw final : public MotionLaw {
+ public:
+  ReleaseLaw(double frequency, double t_release, double amplitude, EnvelopeKind envelope,
+             double decay_time);
+  TankState at(double t) const override;
+  std::string describe() const override;
+
+ private:
+  double f0_, t_r_, A_r_, tau_, w_;
+  EnvelopeKind envelope_;
+};
+
+// A sampled law (times t_0 < ... < t_n-1, s; values z in m or a in m/s^2).
+//   Displacement: natural cubic spline through (t_k, z_k); v = z', a = z''.
+//   Acceleration: a linear between samples, integrated exactly (trapezoidal rule for v, the
+//     matching cubic for z) from rest at z = 0 at t_0, then the least-squares linear trend of v
+//     over [t_0, t_n-1] is removed (see motion.cpp and docs/motion_laws.md).
+// Before t_0: z = z(t_0), at rest. After t_n-1: z = z(t_n-1), at rest (describe() says so).
+class TableLaw final : public MotionLaw {
+ public:
+  // `source` names the data in messages (the file path). Throws std::runtime_error if there are
+  // fewer than 4 samples, sizes differ, a value is not finite or times do not strictly increase.
+  TableLaw(std::vector<double> times, std::vector<double> values, TableColumn column,
+           std::string source);
+  // Reads the CSV file (see docs/motion_laws.md for the format).
+  static TableLaw from_file(const std::string& path, TableColumn column);
+
+  TankState at(double t) const override;
+  std::string describe() const override;
+
+  // Drift removed from an acceleration table: v was corrected by -(c0 + c1 (t - t_0)) (m/s and
+  // m/s^2). Both zero for a displacement table.
+  double drift_c0() const { return c0_; }
+  double drift_c1() const { return c1_; }
+
+ private:
+  std::vector<double> t_;  // s
+  std::vector<double> z_;  // m, at the samples
+  std::vector<double> v_;  // m/s, at the samples (acceleration tables)
+  std::vector<double> a_;  // m/s^2: z'' at the samples (spline) or the sampled a (corrected)
+  TableColumn column_;
+  std::string source_;
+  double c0_ = 0, c1_ = 0;
+};
+
+} // namespace sloshsph

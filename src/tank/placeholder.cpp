@@ -1,1 +1,0 @@
-namespace sloshsph { int tank_placeholder = 0; }

@@ -1,0 +1,77 @@
+#pragma once
+// Classical four-stage Runge-Kutta on (r, u, rho) of the owned particles, with the stage powers
+// integrated by the same weights, so running energies are consistent with the state to the
+// order of the scheme (scheme.md sections 4 and 6). The first stage is evaluated by the caller
+// (its rates also fix dt, eq. 10, and feed the observers); step() does stages 2 to 4.
+#include "diagnostics/powers.hpp"
+#include "particles/particles.hpp"
+#include "scheme/delta_les_sph.hpp"
+
+#include <array>
+
+namespace sloshsph {
+
+template <int Dim> class RK4 {
+ public:
+  // eval(t_stage, rates, report) evaluates the right-hand side at the state stored in P.
+  template <class Eval>
+  void step(Particles<Dim>& P, double t, double dt, const Rates<Dim>& k1, const StageReport& rep1,
+            PowerArray& integrals, Eval&& eval) {
+    const std::size_t n = P.n_owned;
+    r0_.assign(P.r.begin(), P.r.begin() + n);
+    u0_.assign(P.u.begin(), P.u.begin() + n);
+    rho0_.assign(P.rho.begin(), P.rho.begin() + n);
+    acc_.resize(n);
+    PowerArray acc_pw{};
+    constexpr std::array<double, 4> weight = {1.0 / 6, 2.0 / 6, 2.0 / 6, 1.0 / 6};
+    constexpr std::array<double, 3> advance = {0.5, 0.5, 1.0};  // y_{s+1} = y0 + advance[s] dt k_s
+    const Rates<Dim>* k = &k1;
+    const StageReport* rep = &rep1;
+    for (int s = 0; s < 4; ++s) {
+      for (std::size_t q = 0; q < n_powers; ++q) acc_pw[q] += weight[s] * rep->powers[q];
+      const double w = weight[s];
+      const bool first = s == 0;
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        if (first) {
+          acc_.dr[i] = w * k->dr[i];
+          acc_.du[i] = w * k->du[i];
+          acc_.drho[i] = w * k->drho[i];
+        } else {
+          acc_.dr[i] += w * k->dr[i];
+          acc_.du[i] += w * k->du[i];
+          acc_.drho[i] += w * k->drho[i];
+        }
+      }
+      if (s == 3) break;
+      const double a = advance[s] * dt;
+      P.resize(n);  // drop the ghosts of the previous stage
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        P.r[i] = r0_[i] + a * k->dr[i];
+        P.u[i] = u0_[i] + a * k->du[i];
+        P.rho[i] = rho0_[i] + a * k->drho[i];
+      }
+      eval(t + a, stage_rates_[s], stage_report_[s]);
+      k = &stage_rates_[s];
+      rep = &stage_report_[s];
+    }
+    P.resize(n);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      P.r[i] = r0_[i] + dt * acc_.dr[i];
+      P.u[i] = u0_[i] + dt * acc_.du[i];
+      P.rho[i] = rho0_[i] + dt * acc_.drho[i];
+    }
+    for (std::size_t q = 0; q < n_powers; ++q) integrals[q] += dt * acc_pw[q];
+  }
+
+ private:
+  std::vector<Vec<Dim>> r0_, u0_;
+  std::vector<double> rho0_;
+  Rates<Dim> acc_;
+  std::array<Rates<Dim>, 3> stage_rates_;
+  std::array<StageReport, 3> stage_report_;
+};
+
+} // namespace sloshsph
