@@ -28,6 +28,16 @@ template <int Dim> class WallModel {
   virtual bool no_slip() const = 0;
 };
 
+// No walls at all: an unbounded patch of fluid (conservation tests, free drops).
+template <int Dim> class NoWalls final : public WallModel<Dim> {
+ public:
+  void make_ghosts(Particles<Dim>& P) const override { P.resize(P.n_owned); }
+  void update_state(Particles<Dim>&, const Vec<Dim>&) const override {}
+  void update_gradients(Particles<Dim>&, const Vec<Dim>&) const override {}
+  void update_shifting(Particles<Dim>&) const override {}
+  bool no_slip() const override { return false; }
+};
+
 // Mirror ghosts across the six (four in 2D) walls of the box [0, size], with edge and corner
 // images: a particle within `reach` of k walls gets 2^k - 1 images.
 template <int Dim> class MirrorWalls final : public WallModel<Dim> {

@@ -20,6 +20,7 @@ struct BudgetRow {
   double E_D_viscous = 0, E_D_turbulent = 0, E_D_diffusion = 0, E_D_shifting = 0, E_D_total = 0;
   double W_wall_pressure = 0;  // J, integral of P_wall_pressure
   double W_non_inertial = 0;   // J, integral of P_NI
+  double E_wall_clip = 0;      // J, energy change of particles put back inside the tank
   double closure = 0;          // J, (E - E(0)) - integral of all powers
   double closure_rel = 0;      // closure / dE
   double F_z = 0, F_z_momentum = 0, F_z_dyn = 0, F_z_no_weight = 0; // N, eq. (17)
@@ -68,6 +69,7 @@ template <int Dim> class EnergyBudget {
     r.E_D_total = r.E_D_viscous + r.E_D_turbulent + r.E_D_diffusion + r.E_D_shifting;
     r.W_wall_pressure = I[P_wall_pressure];
     r.W_non_inertial = I[P_non_inertial];
+    r.E_wall_clip = I[P_wall_clip];
     double integrated = 0;
     for (std::size_t k = 0; k < n_powers; ++k)
       if (in_closure(k)) integrated += I[k];

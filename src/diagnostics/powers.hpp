@@ -18,6 +18,8 @@ enum Power : std::size_t {
   P_diffusion,      // density diffusion (14): sum_i V_i (p_i / rho_i) D_i
   P_shifting,       // P(du): ALE continuity + ALE momentum + potential energy moved by du
   P_non_inertial,   // P_NI = sum_i m_i u_i . f_NI = -a_tank sum_i m_i w_i
+  P_wall_clip,      // energy change (J, booked directly, not a rate) of particles put back inside
+                    // the tank after crossing a wall: the safety net of scheme.md section 5
   P_load_work,      // F_z v_tank (W_ext = -integral of this)
   P_load_work_dyn,  // F_z^dyn v_tank (W_ext^dyn = -integral of this)
   n_powers
@@ -32,6 +34,6 @@ inline bool in_closure(std::size_t k) {
 
 inline constexpr std::array<std::string_view, n_powers> power_names = {
     "P_inviscid_fluid", "P_wall_pressure", "P_viscous",  "P_turbulent",  "P_viscous_wall",
-    "P_diffusion",      "P_shifting",      "P_non_inertial", "Fz_v_tank", "Fz_dyn_v_tank"};
+    "P_diffusion",      "P_shifting",      "P_non_inertial", "E_wall_clip", "Fz_v_tank", "Fz_dyn_v_tank"};
 
 } // namespace sloshsph

@@ -173,15 +173,23 @@ template <class E, std::size_t K> std::string choices(const Named<E> (&names)[K]
   return out;
 }
 
-// Case-insensitive edit distance, for "did you mean".
-std::size_t distance(std::string_view a, std::string_view b) {
+// Lower case, without '_' and '-': "C_S" and "cs" are the same key to a reader.
+std::string loose(std::string_view s) {
+  std::string out;
+  for (const char ch : s)
+    if (ch != '_' && ch != '-') out += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return out;
+}
+
+// Edit distance between the loose forms, for "did you mean".
+std::size_t distance(std::string_view a_, std::string_view b_) {
+  const std::string a = loose(a_), b = loose(b_);
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
   for (std::size_t i = 1; i <= a.size(); ++i) {
     cur[0] = i;
     for (std::size_t j = 1; j <= b.size(); ++j) {
-      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
-                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      const bool same = a[i - 1] == b[j - 1];
       cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (same ? 0 : 1)});
     }
     std::swap(prev, cur);
@@ -279,8 +287,10 @@ class Reader {
     fail(it, "expected " + std::string(expected) + ", got " + got);
   }
   // A required key is absent: name the table's line, or line 1 when there is no such table.
-  [[noreturn]] void fail_missing(std::string_view section, std::string_view key, const std::string& why) const {
-    const std::string dotted = section.empty() ? std::string(key) : std::string(section) + "." + std::string(key);
+  [[noreturn]] void fail_missing(std::string_view section, std::string_view key,
+                                 const std::string& why) const {
+    const std::string dotted =
+        section.empty() ? std::string(key) : std::string(section) + "." + std::string(key);
     toml::source_position p{1, 1};
     std::string note = why;
     if (!section.empty()) {
@@ -339,8 +349,7 @@ class Reader {
           n->visit([&](auto& x) { t->insert_or_assign(last, std::move(x)); });
           inserted = true;
         }
-      } catch (const toml::parse_error&) {
-      }
+      } catch (const toml::parse_error&) {}
     }
     if (!inserted) t->insert_or_assign(last, value);
 
@@ -386,7 +395,9 @@ class Reader {
 
     for (auto&& [k, v] : root_) {
       const std::string name(k.str());
-      const toml::source_position kp = k.source().begin.line ? k.source().begin : v.source().begin;
+      toml::source_position kp = k.source().begin.line ? k.source().begin : v.source().begin;
+      // A table header: point at its '['.
+      if (v.is_table() && v.source().begin.line == kp.line) kp = v.source().begin;
       if (const Section* s = find_section(name)) {
         const toml::table* t = v.as_table();
         if (!t) {
@@ -398,21 +409,24 @@ class Reader {
           if (contains(s->keys, sub)) continue;
           const std::string dotted = name + "." + sub;
           const toml::source_position sp = sk.source().begin.line ? sk.source().begin : sv.source().begin;
+          const std::string hint = contains(top_level_keys(), sub)
+                                       ? "; top-level keys go before the first [table] header"
+                                       : suggestion(sub, s->keys);
           bad.push_back({sp, where(dotted, sp) + "unknown key '" + dotted + "' (known keys in [" + name +
-                                 "]: " + join(s->keys, ", ") + suggestion(sub, s->keys) + ")"});
+                                 "]: " + join(s->keys, ", ") + hint + ")"});
         }
       } else if (!contains(top_level_keys(), name)) {
         std::string tlist;
-        for (const Section& sec : sections()) tlist += (tlist.empty() ? "[" : ", [") + std::string(sec.name) + "]";
-        bad.push_back({kp, where(name, kp) + "unknown key '" + name + "' (known top-level keys: " +
-                               join(top_level_keys(), ", ") + "; tables: " + tlist + suggestion(name, all_top) +
-                               ")"});
+        for (const Section& sec : sections())
+          tlist += (tlist.empty() ? "[" : ", [") + std::string(sec.name) + "]";
+        bad.push_back({kp, where(name, kp) + "unknown key '" + name +
+                               "' (known top-level keys: " + join(top_level_keys(), ", ") +
+                               "; tables: " + tlist + suggestion(name, all_top) + ")"});
       }
     }
     if (bad.empty()) return;
-    const auto first = std::min_element(bad.begin(), bad.end(), [&](const Bad& a, const Bad& b) {
-      return order(a.pos) < order(b.pos);
-    });
+    const auto first = std::min_element(
+        bad.begin(), bad.end(), [&](const Bad& a, const Bad& b) { return order(a.pos) < order(b.pos); });
     throw CaseError(first->message);
   }
 
@@ -456,8 +470,8 @@ class Reader {
       return true;
     }
     // name=123 on the command line: a string key takes the text as given.
-    if (auto r = override_raw_.find(it.key); r != override_raw_.end() && !it.node->is_table() &&
-                                             !it.node->is_array()) {
+    if (auto r = override_raw_.find(it.key);
+        r != override_raw_.end() && !it.node->is_table() && !it.node->is_array()) {
       out = r->second;
       return true;
     }
@@ -597,8 +611,8 @@ Config Reader::read() {
     const std::string note = " (required when fill.block = true)";
     if (!bmin) fail_missing("fill", "block_min", note);
     if (!bmax) fail_missing("fill", "block_max", note);
-    const std::vector<double> extent =
-        c.dim == 3 ? std::vector{c.tank.length, c.tank.width, c.tank.height} : std::vector{c.tank.length, c.tank.height};
+    const std::vector<double> extent = c.dim == 3 ? std::vector{c.tank.length, c.tank.width, c.tank.height}
+                                                  : std::vector{c.tank.length, c.tank.height};
     const std::vector<std::string_view> axis =
         c.dim == 3 ? std::vector<std::string_view>{"x", "y", "z"} : std::vector<std::string_view>{"x", "z"};
     const std::vector<std::string_view> extent_key =
@@ -616,7 +630,8 @@ Config Reader::read() {
       const double lo = c.fill.block_min[k], hi = c.fill.block_max[k];
       check(element(bmin, k), lo, lo >= 0, "must be >= 0" + inside);
       check(element(bmax, k), hi, hi <= extent[k], "must be <= " + num(extent[k]) + inside);
-      check(element(bmax, k), hi, hi > lo, "must be > fill.block_min[" + std::to_string(k) + "] = " + num(lo));
+      check(element(bmax, k), hi, hi > lo,
+            "must be > fill.block_min[" + std::to_string(k) + "] = " + num(lo));
     }
   }
 
@@ -652,7 +667,8 @@ Config Reader::read() {
     if (m.table_file.empty()) fail_missing("motion", "file", " (required when motion.law = \"table\")");
     std::error_code ec;
     if (!fs::is_regular_file(m.table_file, ec))
-      fail_value(file, quote(file_text), "no such file '" + m.table_file + "' (relative paths are read from the case file's folder)");
+      fail_value(file, quote(file_text),
+                 "no such file '" + m.table_file + "' (relative paths are read from the case file's folder)");
   }
 
   // ---- end time ----
@@ -697,13 +713,15 @@ Config Reader::read() {
   if (s.fs_lambda_surface > s.fs_lambda_interior) {
     const Item li = item("scheme", "fs_lambda_interior");
     if (li)
-      check(li, s.fs_lambda_interior, false, "must be >= scheme.fs_lambda_surface = " + num(s.fs_lambda_surface));
+      check(li, s.fs_lambda_interior, false,
+            "must be >= scheme.fs_lambda_surface = " + num(s.fs_lambda_surface));
     check(item("scheme", "fs_lambda_surface"), s.fs_lambda_surface, false,
           "must be <= scheme.fs_lambda_interior = " + num(s.fs_lambda_interior));
   }
   const Item angle_n = item("scheme", "fs_normal_angle");
   if (get(angle_n, s.fs_normal_angle))
-    check(angle_n, s.fs_normal_angle, s.fs_normal_angle > 0 && s.fs_normal_angle <= 180, "must be in (0, 180] degrees");
+    check(angle_n, s.fs_normal_angle, s.fs_normal_angle > 0 && s.fs_normal_angle <= 180,
+          "must be in (0, 180] degrees");
 
   // ---- output ----
   OutputConfig& o = c.output;
@@ -736,7 +754,9 @@ class Writer {
   }
   void kv(std::string_view key, double v, std::string_view note = {}) { kv(key, toml_float(v), note); }
   void kv(std::string_view key, int v, std::string_view note = {}) { kv(key, std::to_string(v), note); }
-  void kv(std::string_view key, bool v, std::string_view note = {}) { kv(key, std::string(v ? "true" : "false"), note); }
+  void kv(std::string_view key, bool v, std::string_view note = {}) {
+    kv(key, std::string(v ? "true" : "false"), note);
+  }
   void kv(std::string_view key, const std::vector<double>& v, std::string_view note = {}) {
     std::string s = "[";
     for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + toml_float(v[i]);
@@ -756,6 +776,8 @@ Config parse_case(std::string_view toml_text, const std::string& source_name,
 }
 
 Config load_case(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code dir_ec;
+  if (fs::is_directory(path, dir_ec)) throw CaseError(path + ": is a folder, not a case file");
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     std::error_code ec;

@@ -125,22 +125,24 @@ std::string h5_error_stack() {
   std::string text;
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, collect_h5_error, &text);
   H5Eclear2(H5E_DEFAULT);
+  std::replace(text.begin(), text.end(), '\n', ' '); // HDF5 embeds ctime() strings
   return text.empty() ? std::string("no HDF5 error message") : text;
 }
 
-// Checks the return values of the HDF5 calls on one file.
+// Checks the return values of the HDF5 calls on one file. `object` names what the call was about
+// ("dataset '/velocity'", "attribute 'time'"); empty for the file itself.
 struct H5Check {
   std::string file;
-  [[noreturn]] void fail(std::string_view what, std::string_view dataset) const {
-    throw std::runtime_error(
-        fmt::format("HDF5 error in '{}', {} '{}': {}", file, what, dataset, h5_error_stack()));
+  [[noreturn]] void fail(std::string_view what, std::string_view object) const {
+    throw std::runtime_error(fmt::format("HDF5 error in '{}'{}{}: {} failed: {}", file, object.empty() ? "" : ", ",
+                                         object, what, h5_error_stack()));
   }
-  hid_t id(hid_t v, std::string_view what, std::string_view dataset) const {
-    if (v < 0) fail(what, dataset);
+  hid_t id(hid_t v, std::string_view what, std::string_view object) const {
+    if (v < 0) fail(what, object);
     return v;
   }
-  void ok(herr_t r, std::string_view what, std::string_view dataset) const {
-    if (r < 0) fail(what, dataset);
+  void ok(herr_t r, std::string_view what, std::string_view object) const {
+    if (r < 0) fail(what, object);
   }
 };
 
@@ -158,35 +160,36 @@ bool deflate_encoder_available() {
 void write_dataset(const H5Check& c, hid_t file, const std::string& name, hid_t file_type, hid_t mem_type,
                    const void* data, std::size_t n, int components, int gzip_level) {
   const std::string path = "/" + name;
+  const std::string object = fmt::format("dataset '{}'", path);
   const int rank = components == 1 ? 1 : 2;
   const hsize_t dims[2] = {static_cast<hsize_t>(n), static_cast<hsize_t>(components)};
-  H5Id space(c.id(H5Screate_simple(rank, dims, nullptr), "creating the dataspace of", path), H5Sclose);
-  H5Id dcpl(c.id(H5Pcreate(H5P_DATASET_CREATE), "creating the creation properties of", path), H5Pclose);
+  H5Id space(c.id(H5Screate_simple(rank, dims, nullptr), "creating the dataspace", object), H5Sclose);
+  H5Id dcpl(c.id(H5Pcreate(H5P_DATASET_CREATE), "creating the creation property list", object), H5Pclose);
   if (n > 0) { // a chunked layout needs a non-empty extent; an empty dataset stays contiguous
     const hsize_t rows = std::clamp<hsize_t>(kChunkBytes / (8u * static_cast<hsize_t>(components)), 1,
                                              static_cast<hsize_t>(n));
     const hsize_t chunk[2] = {rows, static_cast<hsize_t>(components)};
-    c.ok(H5Pset_chunk(dcpl.get(), rank, chunk), "setting the chunk size of", path);
+    c.ok(H5Pset_chunk(dcpl.get(), rank, chunk), "setting the chunk size", object);
     if (gzip_level > 0 && deflate_encoder_available()) {
-      c.ok(H5Pset_shuffle(dcpl.get()), "setting the shuffle filter of", path);
-      c.ok(H5Pset_deflate(dcpl.get(), static_cast<unsigned>(gzip_level)), "setting gzip compression of", path);
+      c.ok(H5Pset_shuffle(dcpl.get()), "setting the shuffle filter", object);
+      c.ok(H5Pset_deflate(dcpl.get(), static_cast<unsigned>(gzip_level)), "setting gzip compression", object);
     }
   }
   H5Id dset(c.id(H5Dcreate2(file, path.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
-                 "creating dataset", path),
+                 "creating", object),
             H5Dclose);
-  if (n > 0) c.ok(H5Dwrite(dset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "writing dataset", path);
-  c.ok(dset.close(), "closing dataset", path);
+  if (n > 0) c.ok(H5Dwrite(dset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "writing", object);
+  c.ok(dset.close(), "closing", object);
 }
 
 void write_scalar_attribute(const H5Check& c, hid_t loc, const char* name, hid_t file_type, hid_t mem_type,
                             const void* value) {
-  const std::string what = fmt::format("/ attribute {}", name);
-  H5Id space(c.id(H5Screate(H5S_SCALAR), "creating the dataspace of", what), H5Sclose);
-  H5Id attr(c.id(H5Acreate2(loc, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT), "creating", what),
+  const std::string object = fmt::format("attribute '{}' of '/'", name);
+  H5Id space(c.id(H5Screate(H5S_SCALAR), "creating the dataspace", object), H5Sclose);
+  H5Id attr(c.id(H5Acreate2(loc, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT), "creating", object),
             H5Aclose);
-  c.ok(H5Awrite(attr.get(), mem_type, value), "writing", what);
-  c.ok(attr.close(), "closing", what);
+  c.ok(H5Awrite(attr.get(), mem_type, value), "writing", object);
+  c.ok(attr.close(), "closing", object);
 }
 
 // ---------------------------------------------------------------------------------------------- XML
@@ -235,11 +238,14 @@ std::string xdmf_text(int dim, const std::vector<SnapshotRecord>& records) {
   x += "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (const SnapshotRecord& r : records) {
     x += fmt::format("      <Grid Name=\"snap_{:06d}\" GridType=\"Uniform\">\n", r.index);
-    x += fmt::format("        <Time Value=\"{:.17g}\"/>\n", r.time);
+    x += fmt::format("        <Time Value=\"{}\"/>\n", r.time); // shortest text that reads back exactly
     x += fmt::format("        <Information Name=\"index\" Value=\"{}\"/>\n", r.index);
     x += fmt::format("        <Information Name=\"step\" Value=\"{}\"/>\n", r.step);
-    x += fmt::format("        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" NodesPerElement=\"1\"/>\n",
-                     r.n);
+    // The explicit connectivity matters: without it the Xdmf3 readers of ParaView build no cells at all
+    // (points only, which the Surface and Points representations do not draw).
+    x += fmt::format("        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" NodesPerElement=\"1\">\n", r.n);
+    x += fmt::format("          {}\n", data_item(r.file, "connectivity", r.n, 1, true));
+    x += "        </Topology>\n";
     x += "        <Geometry GeometryType=\"XYZ\">\n";
     x += fmt::format("          {}\n", data_item(r.file, "position", r.n, 3, false));
     x += "        </Geometry>\n";
@@ -560,13 +566,14 @@ void SnapshotWriter::write(int index, double time, long step, std::size_t n, con
   if (index < 0) throw invalid(fmt::format("index {} is negative", index));
   if (n > 0 && position3 == nullptr) throw invalid("no position data");
 
-  std::set<std::string> names{"position"};
+  std::set<std::string> names{"position", "connectivity"};
   const auto check_name = [&](const std::string& field) {
     if (!is_identifier(field))
       throw invalid(fmt::format("field name '{}' is not of the form [A-Za-z_][A-Za-z0-9_]*", field));
     if (!names.insert(field).second)
-      throw invalid(field == "position" ? std::string("'position' is reserved for the particle positions")
-                                        : fmt::format("duplicate field '{}'", field));
+      throw invalid(field == "position" || field == "connectivity"
+                        ? fmt::format("'{}' is a reserved dataset name", field)
+                        : fmt::format("duplicate field '{}'", field));
   };
   for (const SnapshotField& f : fields) {
     check_name(f.name);
@@ -587,15 +594,21 @@ void SnapshotWriter::write(int index, double time, long step, std::size_t n, con
   try {
     H5Quiet quiet;
     const H5Check c{tmp};
-    H5Id file(c.id(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "creating the file", "/"),
+    H5Id file(c.id(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "creating the file", ""),
               H5Fclose);
     write_dataset(c, file.get(), "position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, position3, n, 3, gzip_level_);
+    {
+      std::vector<std::int64_t> vertices(n);
+      for (std::size_t i = 0; i < n; ++i) vertices[i] = static_cast<std::int64_t>(i);
+      write_dataset(c, file.get(), "connectivity", H5T_STD_I64LE, H5T_NATIVE_INT64, vertices.data(), n, 1,
+                    gzip_level_);
+    }
     for (const SnapshotField& f : fields)
       write_dataset(c, file.get(), f.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, f.data, n, f.components, gzip_level_);
     for (const SnapshotIntField& f : int_fields)
       write_dataset(c, file.get(), f.name, H5T_STD_I64LE, H5T_NATIVE_INT64, f.data, n, 1, gzip_level_);
     {
-      H5Id root(c.id(H5Gopen2(file.get(), "/", H5P_DEFAULT), "opening the root group", "/"), H5Gclose);
+      H5Id root(c.id(H5Gopen2(file.get(), "/", H5P_DEFAULT), "opening", "group '/'"), H5Gclose);
       const std::int64_t step64 = step;
       const std::int64_t index64 = index;
       const std::int32_t dim32 = dim_;
@@ -603,10 +616,10 @@ void SnapshotWriter::write(int index, double time, long step, std::size_t n, con
       write_scalar_attribute(c, root.get(), "step", H5T_STD_I64LE, H5T_NATIVE_INT64, &step64);
       write_scalar_attribute(c, root.get(), "index", H5T_STD_I64LE, H5T_NATIVE_INT64, &index64);
       write_scalar_attribute(c, root.get(), "dim", H5T_STD_I32LE, H5T_NATIVE_INT32, &dim32);
-      c.ok(root.close(), "closing the root group", "/");
+      c.ok(root.close(), "closing", "group '/'");
     }
-    c.ok(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flushing the file", "/");
-    c.ok(file.close(), "closing the file", "/");
+    c.ok(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flushing the file", "");
+    c.ok(file.close(), "closing the file", "");
   } catch (...) {
     std::error_code ignored;
     fs::remove(tmp, ignored);

@@ -1,6 +1,7 @@
 #pragma once
 // Particle snapshots: one HDF5 file per output time plus an XDMF index that ParaView opens as a time series.
 //   <directory>/snap_<index:06d>.h5   /position (n x 3), /<field> (n or n x components), /<int field> (n),
+//                                     /connectivity (n: 0..n-1, the vertex cells for the XDMF topology),
 //                                     root attributes time (s), step, index, dim
 //   <directory>/snapshots.xdmf        XDMF 3 Temporal Collection of all snapshots written so far
 // Layout and how to read it from Python: docs/output_formats.md.
@@ -14,7 +15,7 @@ namespace sloshsph {
 // n * components doubles, interleaved per particle (x0 y0 z0 x1 y1 z1 ...). components: 1 (Scalar),
 // 3 (Vector; 2D callers pad the y component with 0) or 9 (Tensor, row-major 3 x 3).
 struct SnapshotField {
-  std::string name; // [A-Za-z_][A-Za-z0-9_]*, not "position"; unique within a snapshot
+  std::string name; // [A-Za-z_][A-Za-z0-9_]*, not "position" or "connectivity"; unique within a snapshot
   int components;
   const double* data;
 };
@@ -39,7 +40,8 @@ struct SnapshotRecord {
   long step = 0;
   std::string file;   // the .h5 file name, relative to the directory of the .xdmf
   std::size_t n = 0;  // particles
-  std::vector<SnapshotArray> arrays; // the fields, then the int fields, in the order written (no position)
+  std::vector<SnapshotArray> arrays; // the fields, then the int fields, in the order written (not position
+                                     // nor connectivity)
 };
 
 // The contents of a snapshots.xdmf written by SnapshotWriter.

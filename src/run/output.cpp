@@ -51,6 +51,7 @@ std::vector<Column> timeseries_columns() {
       {"E_D_norm", "", "E_D / dE with dE = rho0 g L W H 2A"},
       {"W_wall_pressure", "J", "integral of P_wall_pressure"},
       {"W_NI", "J", "integral of P_NI dt"},
+      {"E_wall_clip", "J", "energy change of particles put back inside the tank after crossing a wall"},
       {"closure", "J", "(E_total - E_total(0)) - integral of all powers: time-integration error"},
       {"closure_rel", "", "closure / dE"},
       {"F_z", "N", "vertical force of the liquid on the tank, from the fluid-ghost pairs"},
@@ -163,7 +164,7 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
                        double(obs.particles.n_ghost()), pw[P_inviscid_fluid], pw[P_wall_pressure], pw[P_viscous],
                        pw[P_turbulent], pw[P_viscous_wall], pw[P_diffusion], pw[P_shifting], pw[P_non_inertial],
                        b.E_D_viscous, b.E_D_turbulent, b.E_D_diffusion, b.E_D_shifting, b.E_D_total,
-                       b.E_D_total / sim_.budget().dE(), b.W_wall_pressure, b.W_non_inertial, b.closure, b.closure_rel,
+                       b.E_D_total / sim_.budget().dE(), b.W_wall_pressure, b.W_non_inertial, b.E_wall_clip, b.closure, b.closure_rel,
                        b.F_z, b.F_z_momentum, b.F_z_dyn, b.F_z_no_weight, b.W_ext, b.W_ext_dyn, b.E_M_stat,
                        b.wc_ratio});
     if (cfg.output.timeseries_interval > 0)
@@ -219,6 +220,7 @@ template <int Dim> void RunOutput<Dim>::finish(const Observation<Dim>& last, con
     << fmt::format("| eq. (19) gap E_D + W_ext^dyn | {:.6g} | J ({:.4f} dE) |\n", b.E_D_total + b.W_ext_dyn,
                    (b.E_D_total + b.W_ext_dyn) / dE)
     << fmt::format("| largest closure residual | {:.3e} | dE |\n", worst_closure_)
+    << fmt::format("| particles put back inside the tank | {} | (energy {:.3e} J) |\n", sim_.clipped(), b.E_wall_clip)
     << fmt::format("| largest volume error | {:.3e} | |\n", worst_volume_)
     << fmt::format("| smallest c0 / max(U, sqrt(dp/rho0)) | {:.3g} | (eq. 4 wants >= 10{}) |\n", min_wc_ratio_,
                    min_wc_ratio_ < 10 ? ": VIOLATED" : "");

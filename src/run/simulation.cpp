@@ -66,6 +66,7 @@ template <int Dim> StepSize Simulation<Dim>::step_size() const {
   st.dt_v = s.cfl_viscous * l * l * rho_min / rep1_.max_visc;
   st.dt_a = rep1_.max_acc > 0 ? s.cfl_acceleration * std::sqrt(cfg_.dr() / rep1_.max_acc) : INFINITY;
   st.dt_c = s.cfl_sound * l / s.c0;
+  if (!(rho_min > 0)) throw NonFiniteError("non-positive density: the run has blown up", -1, "rho");
   st.dt = st.dt_c;
   st.bound = DtBound::Sound;
   if (st.dt_v < st.dt) { st.dt = st.dt_v; st.bound = DtBound::Viscous; }
@@ -88,6 +89,7 @@ template <int Dim> StepSize Simulation<Dim>::advance() {
   t_ += st.dt;
   ++step_;
   k1_valid_ = false;
+  keep_inside();
   for (std::size_t i = 0; i < P_.n_owned; ++i) {
     if (!std::isfinite(P_.rho[i]) || !P_.r[i].allFinite() || !P_.u[i].allFinite())
       throw NonFiniteError("non-finite state after step " + std::to_string(step_) + " for particle id " +
@@ -95,6 +97,37 @@ template <int Dim> StepSize Simulation<Dim>::advance() {
                            P_.id[i], "state");
   }
   return st;
+}
+
+// Mirror ghosts repel a particle that approaches a wall but do not forbid crossing it when a
+// jet hits a wall at a speed comparable to c0 / 10 at coarse resolution. A particle found outside
+// is reflected back inside and loses its normal velocity; the energy this removes is booked in
+// the budget (E_wall_clip), so the closure stays exact and the event is visible.
+template <int Dim> void Simulation<Dim>::keep_inside() {
+  const Vec<Dim> box = tank_box<Dim>(cfg_);
+  constexpr int z = z_axis<Dim>;
+  const double margin = 0.05 * cfg_.dr();
+  double dE = 0;
+  for (std::size_t i = 0; i < P_.n_owned; ++i) {
+    const double before = 0.5 * P_.m[i] * P_.u[i].squaredNorm() + P_.m[i] * cfg_.scheme.gravity * P_.r[i][z];
+    bool moved = false;
+    for (int a = 0; a < Dim; ++a) {
+      if (P_.r[i][a] < margin) {
+        P_.r[i][a] = std::min(2 * margin - P_.r[i][a], 0.5 * cfg_.dr());
+        P_.u[i][a] = std::max(P_.u[i][a], 0.0);
+        moved = true;
+      } else if (P_.r[i][a] > box[a] - margin) {
+        P_.r[i][a] = std::max(box[a] - (P_.r[i][a] - (box[a] - margin)) - margin, box[a] - 0.5 * cfg_.dr());
+        P_.u[i][a] = std::min(P_.u[i][a], 0.0);
+        moved = true;
+      }
+    }
+    if (moved) {
+      ++clipped_;
+      dE += 0.5 * P_.m[i] * P_.u[i].squaredNorm() + P_.m[i] * cfg_.scheme.gravity * P_.r[i][z] - before;
+    }
+  }
+  budget_.integrals()[P_wall_clip] += dE;
 }
 
 template <int Dim>

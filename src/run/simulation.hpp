@@ -59,9 +59,12 @@ template <int Dim> class Simulation {
   // Evaluates the first stage at the current state (idempotent until the state changes).
   void evaluate_first_stage();
   StepSize step_size() const;
+  // Particles put back inside the tank so far (see keep_inside()).
+  long clipped() const { return clipped_; }
 
  private:
   void evaluate(double t, Rates<Dim>& rates, StageReport& report);
+  void keep_inside();
 
   Config cfg_;
   std::unique_ptr<MotionLaw> motion_;
@@ -75,6 +78,7 @@ template <int Dim> class Simulation {
   bool k1_valid_ = false;
   double t_ = 0;
   long step_ = 0;
+  long clipped_ = 0;
 };
 
 extern template class Simulation<2>;

@@ -377,6 +377,9 @@ TEST_F(OutputTest, SnapshotHdf5Contents) {
     EXPECT_EQ(id.type_class, H5T_INTEGER);
     EXPECT_EQ(id.type_size, 8u);
     EXPECT_EQ(id.i, s.id);
+    const H5Array conn = read_h5(file, "/connectivity");
+    EXPECT_EQ(conn.shape, (std::vector<hsize_t>{5}));
+    EXPECT_EQ(conn.i, (std::vector<std::int64_t>{0, 1, 2, 3, 4}));
 
     EXPECT_EQ(read_attribute<double>(file, "time", H5T_NATIVE_DOUBLE), t);
     EXPECT_EQ(read_attribute<std::int64_t>(file, "step", H5T_NATIVE_INT64), index == 0 ? 0 : 120);
@@ -414,6 +417,8 @@ TEST_F(OutputTest, SnapshotXdmfListsTheSeries) {
   EXPECT_NE(x.find("CollectionType=\"Temporal\""), std::string::npos);
   EXPECT_NE(x.find("<Time Value=\"0.0154\"/>"), std::string::npos);
   EXPECT_NE(x.find("TopologyType=\"Polyvertex\" NumberOfElements=\"5\""), std::string::npos);
+  EXPECT_NE(x.find("Dimensions=\"5\" NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">snap_000001.h5:/connectivity<"),
+            std::string::npos);
   EXPECT_NE(x.find("GeometryType=\"XYZ\""), std::string::npos);
   EXPECT_NE(x.find("Dimensions=\"5 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">snap_000001.h5:/position<"),
             std::string::npos);
@@ -442,8 +447,8 @@ assert [float(g.find('Time').get('Value')) for g in grids] == [0.0, 0.0154]
 for g in grids:
     n = int(g.find('Topology').get('NumberOfElements'))
     assert n == 5
-    items = g.findall('Geometry/DataItem') + g.findall('Attribute/DataItem')
-    assert len(items) == 5
+    items = g.findall('Topology/DataItem') + g.findall('Geometry/DataItem') + g.findall('Attribute/DataItem')
+    assert len(items) == 6
     for item in items:
         fname, dset = item.text.strip().split(':')
         with h5py.File(os.path.join(os.path.dirname(path), fname), 'r') as f:
@@ -494,6 +499,7 @@ TEST_F(OutputTest, SnapshotRejectsBadArguments) {
   EXPECT_THROW(w.write(0, 0.0, 0, 5, s.pos.data(), {{"velocity", 2, v2.data()}}, {}), std::invalid_argument);
   EXPECT_THROW(w.write(0, 0.0, 0, 5, s.pos.data(), {{"sym", 6, v2.data()}}, {}), std::invalid_argument);
   EXPECT_THROW(w.write(0, 0.0, 0, 5, s.pos.data(), {{"position", 3, s.vel.data()}}, {}), std::invalid_argument);
+  EXPECT_THROW(w.write(0, 0.0, 0, 5, s.pos.data(), {}, {{"connectivity", s.id.data()}}), std::invalid_argument);
   EXPECT_THROW(w.write(0, 0.0, 0, 5, s.pos.data(), {{"p", 1, s.p.data()}}, {{"p", s.id.data()}}),
                std::invalid_argument);
   EXPECT_THROW(w.write(0, 0.0, 0, 5, s.pos.data(), {{"bad name", 1, s.p.data()}}, {}), std::invalid_argument);

@@ -1,1 +1,0 @@
-namespace sloshsph { int io_placeholder = 0; }
