@@ -50,6 +50,7 @@ struct SnapshotIndex {
   std::vector<SnapshotRecord> records; // in index order
 };
 
+// Not thread-safe, like the serial HDF5 library under it: call write() from one thread, outside OpenMP regions.
 class SnapshotWriter {
  public:
   // `directory` is created if missing. When it already holds a snapshots.xdmf (a restarted run), its records

@@ -216,9 +216,10 @@ template <int Dim> void RunOutput<Dim>::finish(const Observation<Dim>& last, con
     << fmt::format("| E_D density diffusion | {:.6g} | J ({:.4f} dE) |\n", b.E_D_diffusion, b.E_D_diffusion / dE)
     << fmt::format("| E_D shifting | {:.6g} | J ({:.4f} dE) |\n", b.E_D_shifting, b.E_D_shifting / dE)
     << fmt::format("| E_D total | {:.6g} | J ({:.4f} dE) |\n", b.E_D_total, b.E_D_total / dE)
-    << fmt::format("| -W_ext^dyn | {:.6g} | J ({:.4f} dE) |\n", -b.W_ext_dyn, -b.W_ext_dyn / dE)
-    << fmt::format("| eq. (19) gap E_D + W_ext^dyn | {:.6g} | J ({:.4f} dE) |\n", b.E_D_total + b.W_ext_dyn,
-                   (b.E_D_total + b.W_ext_dyn) / dE)
+    << fmt::format("| W_ext^dyn (work of the tank on the liquid, eq. 18) | {:.6g} | J ({:.4f} dE) |\n", b.W_ext_dyn,
+                   b.W_ext_dyn / dE)
+    << fmt::format("| eq. (19) gap E_D - W_ext^dyn | {:.6g} | J ({:.4f} dE) |\n", b.E_D_total - b.W_ext_dyn,
+                   (b.E_D_total - b.W_ext_dyn) / dE)
     << fmt::format("| largest closure residual | {:.3e} | dE |\n", worst_closure_)
     << fmt::format("| particles put back inside the tank | {} | (energy {:.3e} J) |\n", sim_.clipped(), b.E_wall_clip)
     << fmt::format("| largest volume error | {:.3e} | |\n", worst_volume_)

@@ -1,0 +1,291 @@
+// Cell-list neighbour search (src/neighbours/neighbour_list.hpp): the same neighbours as brute
+// force for every query particle, in the documented deterministic order, whatever the thread count.
+#include "neighbours/neighbour_list.hpp"
+#include "support/sph_fixtures.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <iomanip>
+#include <random>
+#include <vector>
+
+namespace sloshsph {
+namespace {
+
+template <class T> class NeighbourListTest : public ::testing::Test {
+ protected:
+  static constexpr int Dim = T::value;
+};
+TYPED_TEST_SUITE(NeighbourListTest, test::Dims);
+
+// Brute force with the list's own criterion: j != i and |r_j - r_i|^2 < radius^2.
+template <int Dim>
+std::vector<std::vector<unsigned>> brute_force(const std::vector<Vec<Dim>>& pos, std::size_t n_query, double radius) {
+  std::vector<std::vector<unsigned>> out(n_query);
+  for (std::size_t i = 0; i < n_query; ++i)
+    for (std::size_t j = 0; j < pos.size(); ++j)
+      if (j != i && (pos[j] - pos[i]).squaredNorm() < radius * radius) out[i].push_back(static_cast<unsigned>(j));
+  return out;
+}
+
+template <int Dim> std::vector<unsigned> row(const NeighbourList<Dim>& nl, std::size_t i) {
+  std::vector<unsigned> v;
+  for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) v.push_back(nl[k]);
+  return v;
+}
+
+// The documented order: cells in lexicographic order of their integer coordinates (the grid
+// starts at the bounding-box minimum, cell size = radius), then particle index inside a cell.
+template <int Dim>
+std::array<long, 4> order_key(const std::vector<Vec<Dim>>& pos, double radius, unsigned j) {
+  Vec<Dim> lo = pos[0], hi = pos[0];
+  for (const auto& x : pos) {
+    lo = lo.cwiseMin(x);
+    hi = hi.cwiseMax(x);
+  }
+  std::array<long, 4> key{0, 0, 0, static_cast<long>(j)};
+  for (int a = 0; a < Dim; ++a) {
+    const int dims = std::max(1, static_cast<int>(std::floor((hi[a] - lo[a]) / radius)) + 1);
+    key[a] = std::clamp(static_cast<int>(std::floor((pos[j][a] - lo[a]) / radius)), 0, dims - 1);
+  }
+  return key;
+}
+
+// Checks one build against brute force: same set per query, no duplicates, documented order.
+template <int Dim> void expect_matches_brute_force(const std::vector<Vec<Dim>>& pos, std::size_t n_query, double radius) {
+  NeighbourList<Dim> nl;
+  nl.build(pos, n_query, radius);
+  ASSERT_EQ(nl.n_query(), n_query);
+  EXPECT_DOUBLE_EQ(nl.radius(), radius);
+  const auto bf = brute_force<Dim>(pos, n_query, radius);
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < n_query; ++i) {
+    auto got = row(nl, i);
+    EXPECT_EQ(nl.count(i), got.size());
+    total += got.size();
+    // Order as documented (so in particular deterministic).
+    const bool ordered = std::is_sorted(got.begin(), got.end(), [&](unsigned a, unsigned b) {
+      return order_key<Dim>(pos, radius, a) < order_key<Dim>(pos, radius, b);
+    });
+    EXPECT_TRUE(ordered) << "query " << i;
+    std::sort(got.begin(), got.end());
+    EXPECT_TRUE(std::adjacent_find(got.begin(), got.end()) == got.end()) << "duplicate neighbour of " << i;
+    EXPECT_EQ(got, bf[i]) << "query " << i << " at distance-sorted set mismatch";
+  }
+  EXPECT_EQ(nl.total(), total);
+}
+
+template <int Dim> void expect_identical(const NeighbourList<Dim>& a, const NeighbourList<Dim>& b) {
+  ASSERT_EQ(a.n_query(), b.n_query());
+  ASSERT_EQ(a.total(), b.total());
+  for (std::size_t i = 0; i < a.n_query(); ++i) {
+    ASSERT_EQ(a.begin(i), b.begin(i));
+    ASSERT_EQ(a.end(i), b.end(i));
+  }
+  for (std::size_t k = 0; k < a.total(); ++k) ASSERT_EQ(a[k], b[k]) << "entry " << k;
+}
+
+template <int Dim> std::vector<Vec<Dim>> random_points(std::size_t n, const Vec<Dim>& lo, const Vec<Dim>& hi, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Vec<Dim>> pts(n);
+  for (auto& x : pts)
+    for (int a = 0; a < Dim; ++a) x[a] = lo[a] + (hi[a] - lo[a]) * u(gen);
+  return pts;
+}
+
+TYPED_TEST(NeighbourListTest, RandomPointsMatchBruteForce) {
+  constexpr int Dim = TestFixture::Dim;
+  const std::size_t n = Dim == 2 ? 1500 : 2500;
+  const auto pos = random_points<Dim>(n, Vec<Dim>::Zero(), Vec<Dim>::Ones(), 12345);
+  const double radius = Dim == 2 ? 0.06 : 0.13;
+  // Query range smaller than the set, as with ghosts after the owned range.
+  expect_matches_brute_force<Dim>(pos, n * 2 / 3, radius);
+  expect_matches_brute_force<Dim>(pos, n, radius);
+}
+
+TYPED_TEST(NeighbourListTest, OffsetAnisotropicBoxMatchesBruteForce) {
+  constexpr int Dim = TestFixture::Dim;
+  Vec<Dim> lo, hi;
+  for (int a = 0; a < Dim; ++a) {
+    lo[a] = -3.7 + 5.1 * a;
+    hi[a] = lo[a] + 0.05 + 0.4 * a;  // a thin slab along x, longer along the other axes
+  }
+  const auto pos = random_points<Dim>(1200, lo, hi, 99);
+  expect_matches_brute_force<Dim>(pos, 700, 0.031);
+}
+
+TYPED_TEST(NeighbourListTest, GhostRangeNeighboursAreListed) {
+  constexpr int Dim = TestFixture::Dim;
+  // Owned points in [0,1]^Dim, "ghosts" mirrored below z = 0: every owned point near z = 0
+  // must see its own image, which lives in the range [n_query, n).
+  auto pos = random_points<Dim>(600, Vec<Dim>::Zero(), Vec<Dim>::Ones(), 5);
+  const std::size_t n_owned = pos.size();
+  const double radius = 0.15;
+  for (std::size_t i = 0; i < n_owned; ++i) {
+    if (pos[i][Dim - 1] < radius / 2) {
+      Vec<Dim> g = pos[i];
+      g[Dim - 1] = -g[Dim - 1];
+      pos.push_back(g);
+    }
+  }
+  ASSERT_GT(pos.size(), n_owned);
+  expect_matches_brute_force<Dim>(pos, n_owned, radius);
+  NeighbourList<Dim> nl;
+  nl.build(pos, n_owned, radius);
+  std::size_t g = n_owned;
+  for (std::size_t i = 0; i < n_owned; ++i) {
+    if (pos[i][Dim - 1] >= radius / 2) continue;
+    const auto r = row(nl, i);
+    EXPECT_NE(std::find(r.begin(), r.end(), static_cast<unsigned>(g)), r.end()) << "image of " << i;
+    ++g;
+  }
+}
+
+TYPED_TEST(NeighbourListTest, LatticeWithPointsOnCellBoundaries) {
+  constexpr int Dim = TestFixture::Dim;
+  // Spacing radius / 4 (as l = 4 dr) and radius: many points sit exactly on cell faces, many
+  // pairs at exactly the radius (excluded: strict inequality) or at multiples of the spacing.
+  for (double radius : {0.5, 0.25, 0.1, 4e-3}) {
+    for (double spacing : {radius / 4, radius, radius / 3}) {
+      std::vector<Vec<Dim>> pos;
+      const int n = Dim == 2 ? 16 : 9;
+      std::array<int, 3> k{0, 0, 0};
+      for (k[0] = 0; k[0] < n; ++k[0])
+        for (k[1] = 0; k[1] < n; ++k[1])
+          for (k[2] = 0; k[2] < (Dim == 3 ? n : 1); ++k[2]) {
+            Vec<Dim> x;
+            for (int a = 0; a < Dim; ++a) x[a] = k[a] * spacing;
+            pos.push_back(x);
+          }
+      SCOPED_TRACE(::testing::Message() << "radius " << radius << " spacing " << spacing);
+      expect_matches_brute_force<Dim>(pos, pos.size() / 2, radius);
+    }
+  }
+}
+
+TYPED_TEST(NeighbourListTest, OnePoint) {
+  constexpr int Dim = TestFixture::Dim;
+  const std::vector<Vec<Dim>> pos = {Vec<Dim>::Constant(0.3)};
+  NeighbourList<Dim> nl;
+  nl.build(pos, 1, 0.1);
+  ASSERT_EQ(nl.n_query(), 1u);
+  EXPECT_EQ(nl.count(0), 0u);
+  EXPECT_EQ(nl.total(), 0u);
+}
+
+TYPED_TEST(NeighbourListTest, EmptySetAndEmptyQueryRange) {
+  constexpr int Dim = TestFixture::Dim;
+  NeighbourList<Dim> nl;
+  nl.build({}, 0, 0.1);
+  EXPECT_EQ(nl.n_query(), 0u);
+  EXPECT_EQ(nl.total(), 0u);
+  const auto pos = random_points<Dim>(50, Vec<Dim>::Zero(), Vec<Dim>::Ones(), 3);
+  nl.build(pos, 0, 0.3);
+  EXPECT_EQ(nl.n_query(), 0u);
+  EXPECT_EQ(nl.total(), 0u);
+}
+
+TYPED_TEST(NeighbourListTest, AllPointsInOneCell) {
+  constexpr int Dim = TestFixture::Dim;
+  const auto pos = random_points<Dim>(40, Vec<Dim>::Zero(), Vec<Dim>::Constant(0.1), 77);
+  const double radius = 1.0;  // larger than the box diagonal: one cell, every pair a neighbour
+  expect_matches_brute_force<Dim>(pos, pos.size(), radius);
+  NeighbourList<Dim> nl;
+  nl.build(pos, pos.size(), radius);
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    EXPECT_EQ(nl.count(i), pos.size() - 1);
+    // One cell: the order is the particle index.
+    const auto r = row(nl, i);
+    EXPECT_TRUE(std::is_sorted(r.begin(), r.end()));
+  }
+}
+
+TYPED_TEST(NeighbourListTest, IsSymmetricInsideTheQueryRange) {
+  constexpr int Dim = TestFixture::Dim;
+  auto pos = random_points<Dim>(800, Vec<Dim>::Zero(), Vec<Dim>::Ones(), 11);
+  // Add a few coincident points: whatever the list does with them, it must be symmetric.
+  for (int c = 0; c < 5; ++c) pos.push_back(pos[static_cast<std::size_t>(c * 17)]);
+  const double radius = Dim == 2 ? 0.08 : 0.17;
+  NeighbourList<Dim> nl;
+  nl.build(pos, pos.size(), radius);
+  for (std::size_t i = 0; i < pos.size(); ++i)
+    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
+      const auto r = row(nl, nl[k]);
+      EXPECT_NE(std::find(r.begin(), r.end(), static_cast<unsigned>(i)), r.end()) << i << " -> " << nl[k];
+    }
+}
+
+TYPED_TEST(NeighbourListTest, DeterministicAcrossBuildsAndThreadCounts) {
+  constexpr int Dim = TestFixture::Dim;
+  const auto pos = random_points<Dim>(3000, Vec<Dim>::Zero(), Vec<Dim>::Ones(), 2024);
+  const double radius = Dim == 2 ? 0.05 : 0.11;
+  const int threads = omp_get_max_threads();
+  NeighbourList<Dim> a, b, c;
+  a.build(pos, 2000, radius);
+  b.build(pos, 2000, radius);
+  expect_identical(a, b);
+  omp_set_num_threads(1);
+  c.build(pos, 2000, radius);
+  omp_set_num_threads(std::max(threads, 3));
+  NeighbourList<Dim> d;
+  d.build(pos, 2000, radius);
+  omp_set_num_threads(threads);
+  expect_identical(a, c);
+  expect_identical(a, d);
+  // Rebuilding an existing list (smaller, then larger) gives the same result as a fresh one.
+  a.build(pos, 10, radius);
+  a.build(pos, 2000, radius);
+  expect_identical(a, b);
+}
+
+TYPED_TEST(NeighbourListTest, StrayFarPointDoesNotHideNeighbours) {
+  constexpr int Dim = TestFixture::Dim;
+  auto pos = random_points<Dim>(300, Vec<Dim>::Zero(), Vec<Dim>::Ones(), 8);
+  pos.push_back(Vec<Dim>::Constant(-7.5));  // a particle far away stretches the grid
+  expect_matches_brute_force<Dim>(pos, pos.size(), 0.2);
+}
+
+// Pairs whose distance is a few ulps below the radius, straddling cell faces of a grid whose
+// origin is not 0: the rounding of (x - lo) / radius may put them two cells apart. The contract
+// ("every j with |r_j - r_i| < radius") still lists them.
+TYPED_TEST(NeighbourListTest, NearRadiusPairsAcrossCellFaces) {
+  constexpr int Dim = TestFixture::Dim;
+  const double lo = -0.3712345;
+  int mismatches = 0, pairs = 0;
+  ::testing::Message first;
+  for (double radius : {0.1, 0.3, 2.7e-3}) {
+    for (int k = 0; k < 60; ++k) {
+      double xi = lo + (k + 1) * radius;
+      for (int s = 0; s < 3; ++s) xi = std::nextafter(xi, -1e9);
+      double xj = xi + radius;
+      for (int t = 0; t < 3; ++t) {
+        xj = std::nextafter(xj, -1e9);
+        Vec<Dim> a = Vec<Dim>::Zero(), b = Vec<Dim>::Zero(), c = Vec<Dim>::Zero(), d = Vec<Dim>::Zero();
+        a[0] = lo;
+        b[0] = xi;
+        c[0] = xj;
+        d[0] = lo + 70 * radius;
+        const std::vector<Vec<Dim>> pos = {a, b, c, d};
+        const bool neighbours = (c - b).squaredNorm() < radius * radius;
+        if (!neighbours) continue;
+        ++pairs;
+        NeighbourList<Dim> nl;
+        nl.build(pos, pos.size(), radius);
+        const auto r = row(nl, 1);
+        if (std::find(r.begin(), r.end(), 2u) == r.end() && mismatches++ == 0)
+          first << std::setprecision(17) << "first missed pair: radius " << radius << ", x_i " << xi << ", x_j " << xj
+                << ", bounding-box minimum " << lo << ", |x_j - x_i| / radius - 1 = " << (xj - xi) / radius - 1;
+      }
+    }
+  }
+  ASSERT_GT(pairs, 0);
+  EXPECT_EQ(mismatches, 0) << "of " << pairs << " pairs closer than the radius; " << first;
+}
+
+}  // namespace
+}  // namespace sloshsph
