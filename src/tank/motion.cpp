@@ -36,12 +36,13 @@ ConstantLaw::ConstantLaw(double acceleration) : a0_(acceleration) {
 }
 
 TankState ConstantLaw::at(double t) const {
-  if (t <= 0) return {};
+  // The acceleration acts from t = 0 on, t = 0 included, so the initial state is built with it.
+  if (t <= 0) return {0.0, 0.0, a0_};
   return {0.5 * a0_ * t * t, a0_ * t, a0_};
 }
 
 std::string ConstantLaw::describe() const {
-  return fmt::format("constant: a = {:g} m/s^2 from t = 0 s, v = a t, z = a t^2/2 (at rest before)",
+  return fmt::format("constant: a = {:g} m/s^2 from t = 0 s (included), v = a t, z = a t^2/2",
                      a0_);
 }
 

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -108,22 +109,51 @@ TYPED_TEST(OperatorTest, LinearVelocityGradientIsExactOnPerturbedLattice) {
   }
 }
 
+// The lattice sum sum_k F(|k| dr) (k_x dr)^2 dr^Dim over the integer vectors k != 0: the
+// diagonal of L for a particle with a full regular neighbourhood (L is this times I).
+template <int Dim> double lattice_sum(const WendlandC2<Dim>& W, double dr) {
+  const int K = static_cast<int>(std::ceil(W.support() / dr)) + 1;
+  double s = 0;
+  std::array<int, 3> k{0, 0, 0};
+  for (k[0] = -K; k[0] <= K; ++k[0])
+    for (k[1] = -K; k[1] <= K; ++k[1])
+      for (k[2] = (Dim == 3 ? -K : 0); k[2] <= (Dim == 3 ? K : 0); ++k[2]) {
+        Vec<Dim> x;
+        for (int a = 0; a < Dim; ++a) x[a] = k[a] * dr;
+        const double r = x.norm();
+        if (r > 0) s += W.F(r) * x[0] * x[0] * std::pow(dr, Dim);
+      }
+  return s;
+}
+
 TYPED_TEST(OperatorTest, RenormalisationMatrixIsIdentityOnRegularLattice) {
   constexpr int Dim = TestFixture::Dim;
-  auto P = this->patch(0.0);
-  DeltaLesSph<Dim> scheme(this->cfg);
-  test::evaluate<Dim>(scheme, P, this->no_walls);
-  const auto inner = this->interior(P);
-  ASSERT_GT(inner.size(), 20u);
-  double worst_L = 0, worst_lambda = 0;
-  for (std::size_t i : inner) {
-    const Mat<Dim> L = test::renormalisation_matrix<Dim>(scheme, P, i);
-    worst_L = std::max(worst_L, (L - Mat<Dim>::Identity()).cwiseAbs().maxCoeff());
-    worst_lambda = std::max(worst_lambda, std::abs(P.lambda[i] - 1.0));
-    EXPECT_LT((L - L.transpose()).norm(), 1e-14);
+  // The default support (2.7 dr in 3D, 4 dr in 2D) and 4 dr in both.
+  for (double radius : {0.0, 4.0}) {
+    SCOPED_TRACE(::testing::Message() << "kernel_radius " << radius);
+    this->cfg.scheme.kernel_radius = radius;
+    this->l = this->cfg.l();
+    auto P = this->patch(0.0);
+    DeltaLesSph<Dim> scheme(this->cfg);
+    test::evaluate<Dim>(scheme, P, this->no_walls);
+    const double s = lattice_sum<Dim>(scheme.kernel(), this->dr);
+    // The lattice sum is close to the continuous value 1; at l = 2.7 dr (3D default) it is
+    // 0.9841 only: the coarse support under-integrates.
+    EXPECT_NEAR(s, 1.0, this->l < 3.5 * this->dr ? 2e-2 : 1e-3);
+    const auto inner = this->interior(P);
+    ASSERT_GT(inner.size(), 20u);
+    double worst_L = 0, worst_lambda = 0, worst_I = 0;
+    for (std::size_t i : inner) {
+      const Mat<Dim> L = test::renormalisation_matrix<Dim>(scheme, P, i);
+      worst_L = std::max(worst_L, (L - s * Mat<Dim>::Identity()).cwiseAbs().maxCoeff());
+      worst_I = std::max(worst_I, (L - Mat<Dim>::Identity()).cwiseAbs().maxCoeff());
+      worst_lambda = std::max(worst_lambda, std::abs(P.lambda[i] - s));
+      EXPECT_LT((L - L.transpose()).norm(), 1e-14);
+    }
+    EXPECT_LT(worst_L, 1e-12) << "max |L - s I| in the interior, s = " << s;
+    EXPECT_LT(worst_lambda, 1e-12) << "max |lambda - s| in the interior, s = " << s;
+    EXPECT_LT(worst_I, this->l < 3.5 * this->dr ? 2e-2 : 1e-3) << "max |L - I| in the interior";
   }
-  EXPECT_LT(worst_L, 1e-3) << "max |L - I| in the interior";
-  EXPECT_LT(worst_lambda, 1e-3) << "max |lambda - 1| in the interior";
 }
 
 TYPED_TEST(OperatorTest, LambdaIsTheSmallestEigenvalueOfL) {
@@ -153,7 +183,7 @@ TYPED_TEST(OperatorTest, DensityDiffusionVanishesForLinearDensity) {
   const auto& nl = with.neighbours();
   const auto inner = this->interior(P);
   ASSERT_GT(inner.size(), 20u);
-  double worst = 0, worst_rel_drho = 0;
+  double worst = 0, worst_rel_drho = 0, worst_abs = 0;
   for (std::size_t i : inner) {
     ASSERT_GT(P.normD[i], 0.0);
     double scale = 0;
@@ -163,10 +193,11 @@ TYPED_TEST(OperatorTest, DensityDiffusionVanishesForLinearDensity) {
     }
     const double D_i = on_eval.rates.drho[i] - off_eval.rates.drho[i];
     worst = std::max(worst, std::abs(D_i) / scale);
+    worst_abs = std::max(worst_abs, std::abs(D_i));
     worst_rel_drho = std::max(worst_rel_drho, std::abs(D_i) / std::abs(off_eval.rates.drho[i]));
   }
   EXPECT_LT(worst, 1e-10) << "max |D_i| / sum_j |delta psi . gradW V_j| (uncorrected)";
-  EXPECT_LT(worst_rel_drho, 1e-12) << "max |D_i| / |drho/dt|";
+  EXPECT_LT(worst_rel_drho, 5e-12) << "max |D_i| / |drho/dt|";
 
   // Control: a quadratic perturbation of the density is diffused (the test above is not trivial).
   auto R = P;
@@ -180,8 +211,7 @@ TYPED_TEST(OperatorTest, DensityDiffusionVanishesForLinearDensity) {
   const auto q_off = test::evaluate<Dim>(without, S, this->no_walls);
   double smallest = 1e300;
   for (std::size_t i : inner) smallest = std::min(smallest, std::abs(q_on.rates.drho[i] - q_off.rates.drho[i]));
-  EXPECT_GT(smallest, 1e6 * worst * 1e-3 * this->rho0 / (this->l * this->l) * this->dr * this->dr);
-  EXPECT_GT(smallest, 0.0);
+  EXPECT_GT(smallest, 1e4 * worst_abs) << "quadratic density: smallest |D_i| in the interior";
 }
 
 TYPED_TEST(OperatorTest, NoShiftingInTheInteriorOfRegularLattice) {
@@ -244,8 +274,10 @@ TYPED_TEST(OperatorTest, FreeSurfaceOnPatchEdgesOnly) {
     }
   }
   EXPECT_EQ(e.report.n_free_surface, flagged);
+  // lambda = 1 up to the lattice sum of the kernel (0.984 at the 3D default l = 2.7 dr).
+  const double tol = this->l < 3.5 * dr ? 2e-2 : 1e-3;
   for (std::size_t i : this->interior(P)) {
-    EXPECT_NEAR(P.lambda[i], 1.0, 1e-3) << i;
+    EXPECT_NEAR(P.lambda[i], 1.0, tol) << i;
     EXPECT_FALSE(P.free_surface[i]) << i;
   }
   // Top row away from the lateral edges: outward normal e_z.

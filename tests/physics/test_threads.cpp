@@ -1,0 +1,42 @@
+// Results must not depend on the number of OpenMP threads: bitwise, for the same build.
+#include "support/run_case.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cstring>
+
+using namespace sloshsph;
+
+namespace {
+
+template <int Dim> Particles<Dim> run_with(const Config& cfg, int threads, long steps) {
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  Simulation<Dim> sim(cfg);
+  sim.run(nullptr, steps);
+  omp_set_num_threads(before);
+  return sim.particles();
+}
+
+template <int Dim> void expect_bitwise_equal(const Particles<Dim>& a, const Particles<Dim>& b) {
+  ASSERT_EQ(a.n_owned, b.n_owned);
+  for (std::size_t i = 0; i < a.n_owned; ++i) {
+    ASSERT_EQ(std::memcmp(a.r[i].data(), b.r[i].data(), sizeof(double) * Dim), 0) << "r of particle " << i;
+    ASSERT_EQ(std::memcmp(a.u[i].data(), b.u[i].data(), sizeof(double) * Dim), 0) << "u of particle " << i;
+    ASSERT_EQ(std::memcmp(&a.rho[i], &b.rho[i], sizeof(double)), 0) << "rho of particle " << i;
+  }
+}
+
+} // namespace
+
+// The paper's 2D case through the release (violent enough to exercise shifting and the surface).
+TEST(Threads, BitwiseIdentical2D) {
+  const Config cfg = test_support::test_case("cases/test/paper_2d_lowres.toml", {"end_time=0.2"});
+  expect_bitwise_equal(run_with<2>(cfg, 1, 300), run_with<2>(cfg, 2, 300));
+}
+
+TEST(Threads, BitwiseIdentical3D) {
+  const Config cfg = test_support::test_case("cases/test/hydrostatic_3d.toml", {"motion.law=\"release\""});
+  expect_bitwise_equal(run_with<3>(cfg, 1, 20), run_with<3>(cfg, 2, 20));
+}
