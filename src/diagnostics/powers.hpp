@@ -17,6 +17,8 @@ enum Power : std::size_t {
   P_viscous_wall,   // the fluid-ghost part of P_viscous + P_turbulent (wall friction; already in both)
   P_diffusion,      // density diffusion (14): sum_i V_i (p_i / rho_i) D_i
   P_shifting,       // P(du): ALE continuity + ALE momentum + potential energy moved by du
+  P_shift_mass,     // the ALE-continuity part of P_shifting (already in it)
+  P_shift_potential, // the potential-energy part sum m g dw of P_shifting (already in it)
   P_non_inertial,   // P_NI = sum_i m_i u_i . f_NI = -a_tank sum_i m_i w_i
   P_wall_clip,      // energy change (J, booked directly, not a rate) of particles put back inside
                     // the tank after crossing a wall: the safety net of scheme.md section 5
@@ -29,11 +31,12 @@ using PowerArray = std::array<double, n_powers>;
 
 // Integrated into the closure: everything but the wall-friction subset and the load works.
 inline bool in_closure(std::size_t k) {
-  return k != P_viscous_wall && k != P_load_work && k != P_load_work_dyn;
+  return k != P_viscous_wall && k != P_shift_mass && k != P_shift_potential && k != P_load_work &&
+         k != P_load_work_dyn;
 }
 
 inline constexpr std::array<std::string_view, n_powers> power_names = {
     "P_inviscid_fluid", "P_wall_pressure", "P_viscous",  "P_turbulent",  "P_viscous_wall",
-    "P_diffusion",      "P_shifting",      "P_non_inertial", "E_wall_clip", "Fz_v_tank", "Fz_dyn_v_tank"};
+    "P_diffusion",      "P_shifting", "P_shift_mass", "P_shift_potential",      "P_non_inertial", "E_wall_clip", "Fz_v_tank", "Fz_dyn_v_tank"};
 
 } // namespace sloshsph

@@ -239,6 +239,7 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
                                           gradW, V_j);
       }
       // (5) momentum: pressure and ALE parts; (8) viscous force, mu and mu^T_ij (capped) parts.
+      const bool ghost = !fluid(j, n);
       const Vec<Dim> fp = terms::pressure_force<Dim>(p_i, P.p[j], gradW, V_j);
       const Vec<Dim> fa = shifting_ ? terms::ale_momentum<Dim>(rho0_, u_i, P.u[j], du_i, P.du[j], gradW, V_j)
                                     : Vec<Dim>::Zero();
@@ -254,7 +255,7 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
       f_t += ft;
       // Powers (per V_i): d(E_K)/dt = m u . du/dt = V_i u . f, d(E_C)/dt = V_i (p/rho) drho/dt.
       const double inviscid = u_i.dot(fp) + p_i / rho_i * c.convective;
-      if (fluid(j, n)) {
+      if (!ghost) {
         w[P_inviscid_fluid] += inviscid;
       } else {
         w[P_wall_pressure] += inviscid;
@@ -265,6 +266,7 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
       w[P_turbulent] += u_i.dot(ft);
       w[P_diffusion] += p_i / rho_i * d;
       w[P_shifting] += u_i.dot(fa) + p_i / rho_i * c.ale;
+      w[P_shift_mass] += p_i / rho_i * c.ale;
     }
     const Vec<Dim> f = f_p + f_ale + f_v + f_t;
     rates.drho[i] = drho_conv + drho_ale + drho_diff;
@@ -274,6 +276,7 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
     for (auto& x : w) x *= V_i;
     // Particles moving with u + du change E_P = sum m g z by m g dw as well (part of P(du)).
     w[P_shifting] += m_i * g_ * du_i[z];
+    w[P_shift_potential] = m_i * g_ * du_i[z];
     w[P_non_inertial] = -m_i * a_tank * u_i[z];
     pw[i] = w;
     fz_wall[i] = V_i * f_wall[z];
