@@ -64,6 +64,10 @@ struct SchemeConfig {
   double cfl_viscous = 0.031;   // eq. (10)
   double cfl_acceleration = 0.3;
   double cfl_sound = 0.6;
+  // Not in the paper: dt_d = cfl_diffusion / max_i sum_j F_ij V_j (2 delta_ij + K (mu + mu^T_ij)/rho_i)
+  // keeps the explicit diffusion of (6) and (8) inside the RK4 stability region (2.78 on the
+  // negative real axis) where particles cluster; on a regular lattice at the caps it stays idle.
+  double cfl_diffusion = 2.0;
   double dt_max = 0.0;          // s, optional extra upper bound on dt (0 = none)
   double gravity = 9.81;        // m/s^2
   // Free-surface detection and shifting treatment (scheme.md section 3).

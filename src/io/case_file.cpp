@@ -48,7 +48,7 @@ const std::vector<Section>& sections() {
       {"walls", {"type"}},
       {"scheme",
        {"c0", "kernel_radius", "C_S", "C_delta", "mu_T_cap", "delta_cap", "R_shift", "n_shift", "U_max",
-        "shifting", "density_diffusion", "les", "cfl_viscous", "cfl_acceleration", "cfl_sound", "dt_max",
+        "shifting", "density_diffusion", "les", "cfl_viscous", "cfl_acceleration", "cfl_sound", "cfl_diffusion", "dt_max",
         "gravity", "fs_lambda_surface", "fs_lambda_interior", "fs_lambda_freeze", "fs_normal_angle"}},
       {"output", {"directory", "timeseries_interval", "snapshot_interval", "progress_interval"}},
   };
@@ -705,6 +705,7 @@ Config Reader::read() {
   pos_key("scheme", "cfl_viscous", s.cfl_viscous);
   pos_key("scheme", "cfl_acceleration", s.cfl_acceleration);
   pos_key("scheme", "cfl_sound", s.cfl_sound);
+  pos_key("scheme", "cfl_diffusion", s.cfl_diffusion);
   nonneg_key("scheme", "dt_max", s.dt_max);
   nonneg_key("scheme", "gravity", s.gravity);
   nonneg_key("scheme", "fs_lambda_surface", s.fs_lambda_surface);
@@ -854,6 +855,7 @@ std::string to_toml(const Config& c) {
   w.kv("cfl_viscous", s.cfl_viscous);
   w.kv("cfl_acceleration", s.cfl_acceleration);
   w.kv("cfl_sound", s.cfl_sound);
+  w.kv("cfl_diffusion", s.cfl_diffusion);
   w.kv("dt_max", s.dt_max, "s, 0 = none");
   w.kv("gravity", s.gravity, "m/s^2");
   w.kv("fs_lambda_surface", s.fs_lambda_surface);

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <stdexcept>
 #include <vector>
 
 namespace sloshsph {
@@ -18,6 +19,9 @@ template <int Dim> class NeighbourList {
   void build(const std::vector<Vec<Dim>>& pos, std::size_t n_query, double radius) {
     const std::size_t n = pos.size();
     radius_ = radius;
+    // Cells a little larger than the radius: rounding in the cell index can then never put two
+    // points closer than the radius two cells apart.
+    cell_ = radius * (1.0 + 1e-10);
     // Bounding box of all points, one cell of margin.
     Vec<Dim> lo = Vec<Dim>::Constant(1e300), hi = Vec<Dim>::Constant(-1e300);
     for (std::size_t i = 0; i < n; ++i) {
@@ -28,9 +32,14 @@ template <int Dim> class NeighbourList {
     lo_ = lo;
     std::size_t n_cells = 1;
     for (int a = 0; a < Dim; ++a) {
-      dims_[a] = std::max(1, static_cast<int>(std::floor((hi[a] - lo[a]) / radius)) + 1);
+      const double cells = std::floor((hi[a] - lo[a]) / cell_) + 1;
+      if (!(cells < 1e8)) throw std::runtime_error("neighbour search: particles spread over too many cells "
+                                                   "(a particle far outside the domain?)");
+      dims_[a] = std::max(1, static_cast<int>(cells));
       n_cells *= static_cast<std::size_t>(dims_[a]);
     }
+    if (n_cells > std::size_t{200000000})
+      throw std::runtime_error("neighbour search: more than 2e8 cells (a particle far outside the domain?)");
     // Counting sort of particles into cells (stable: by index inside a cell).
     cell_of_.resize(n);
     cell_start_.assign(n_cells + 1, 0);
@@ -79,7 +88,7 @@ template <int Dim> class NeighbourList {
   std::size_t cell_index(const Vec<Dim>& x) const {
     std::size_t c = 0;
     for (int a = 0; a < Dim; ++a) {
-      int k = static_cast<int>(std::floor((x[a] - lo_[a]) / radius_));
+      int k = static_cast<int>(std::floor((x[a] - lo_[a]) / cell_));
       k = std::clamp(k, 0, dims_[a] - 1);
       c = c * static_cast<std::size_t>(dims_[a]) + static_cast<std::size_t>(k);
     }
@@ -90,7 +99,7 @@ template <int Dim> class NeighbourList {
   void for_each_candidate(const std::vector<Vec<Dim>>& pos, std::size_t i, Fn&& fn) const {
     int k[3] = {0, 0, 0};
     for (int a = 0; a < Dim; ++a)
-      k[a] = std::clamp(static_cast<int>(std::floor((pos[i][a] - lo_[a]) / radius_)), 0, dims_[a] - 1);
+      k[a] = std::clamp(static_cast<int>(std::floor((pos[i][a] - lo_[a]) / cell_)), 0, dims_[a] - 1);
     const int d1 = Dim == 3 ? 1 : 0;
     for (int a = k[0] - 1; a <= k[0] + 1; ++a) {
       if (a < 0 || a >= dims_[0]) continue;
@@ -106,7 +115,7 @@ template <int Dim> class NeighbourList {
     }
   }
 
-  double radius_ = 0;
+  double radius_ = 0, cell_ = 0;
   Vec<Dim> lo_ = Vec<Dim>::Zero();
   int dims_[3] = {1, 1, 1};
   std::vector<std::size_t> cell_of_, cell_start_, cell_particles_;

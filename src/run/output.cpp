@@ -17,10 +17,11 @@ std::vector<Column> timeseries_columns() {
       {"time", "s", "simulated time t"},
       {"step", "", "completed time steps"},
       {"dt", "s", "step size taken from t (eq. 10)"},
-      {"dt_bound", "", "active bound of dt: 0 viscous, 1 acceleration, 2 sound, 3 dt_max, 4 end time"},
+      {"dt_bound", "", "active bound of dt: 0 viscous, 1 acceleration, 2 sound, 3 dt_max, 4 end time, 5 diffusion"},
       {"dt_v", "s", "viscous bound 0.031 min l^2 rho/(mu + mu^T) (eq. 10)"},
       {"dt_a", "s", "acceleration bound 0.3 min sqrt(dr/|a|) (eq. 10)"},
       {"dt_c", "s", "acoustic bound 0.6 l/c0 (eq. 10)"},
+      {"dt_d", "s", "diffusion-stability bound cfl_diffusion / max sum F V (2 delta + K nu_eff) (not in the paper)"},
       {"z_tank", "m", "tank displacement from its initial position, up positive"},
       {"v_tank", "m/s", "tank velocity"},
       {"a_tank", "m/s^2", "tank acceleration; g_eff = -(g + a_tank) e_z"},
@@ -160,7 +161,7 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
   if (obs.t >= next_series_ || last) {
     const StepSize& st = obs.step_size;
     const PowerArray& pw = obs.report.powers;
-    series_.write_row({obs.t, double(obs.step), st.dt, double(static_cast<int>(st.bound)), st.dt_v, st.dt_a, st.dt_c,
+    series_.write_row({obs.t, double(obs.step), st.dt, double(static_cast<int>(st.bound)), st.dt_v, st.dt_a, st.dt_c, st.dt_d,
                        obs.tank.z, obs.tank.v, obs.tank.a, b.E_K, b.E_P, b.E_C, b.E_total, b.volume, b.volume_error,
                        b.max_speed, b.max_p, b.min_p, double(obs.report.n_free_surface),
                        double(obs.particles.n_ghost()), pw[P_inviscid_fluid], pw[P_wall_pressure], pw[P_viscous],

@@ -14,6 +14,7 @@ const char* dt_bound_name(DtBound b) {
     case DtBound::Sound: return "sound";
     case DtBound::Limit: return "dt_max";
     case DtBound::EndTime: return "end_time";
+    case DtBound::Diffusion: return "diffusion";
   }
   return "?";
 }
@@ -67,10 +68,12 @@ template <int Dim> StepSize Simulation<Dim>::step_size() const {
   st.dt_a = rep1_.max_acc > 0 ? s.cfl_acceleration * std::sqrt(cfg_.dr() / rep1_.max_acc) : INFINITY;
   st.dt_c = s.cfl_sound * l / s.c0;
   if (!(rho_min > 0)) throw NonFiniteError("non-positive density: the run has blown up", -1, "rho");
+  st.dt_d = rep1_.max_stiffness > 0 ? s.cfl_diffusion / rep1_.max_stiffness : INFINITY;
   st.dt = st.dt_c;
   st.bound = DtBound::Sound;
   if (st.dt_v < st.dt) { st.dt = st.dt_v; st.bound = DtBound::Viscous; }
   if (st.dt_a < st.dt) { st.dt = st.dt_a; st.bound = DtBound::Acceleration; }
+  if (st.dt_d < st.dt) { st.dt = st.dt_d; st.bound = DtBound::Diffusion; }
   if (s.dt_max > 0 && s.dt_max < st.dt) { st.dt = s.dt_max; st.bound = DtBound::Limit; }
   // Land exactly on the end time rather than overshoot it (and avoid a sliver of a last step).
   const double left = cfg_.end_time - t_;

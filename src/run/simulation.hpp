@@ -16,12 +16,12 @@
 
 namespace sloshsph {
 
-enum class DtBound { Viscous = 0, Acceleration = 1, Sound = 2, Limit = 3, EndTime = 4 };
+enum class DtBound { Viscous = 0, Acceleration = 1, Sound = 2, Limit = 3, EndTime = 4, Diffusion = 5 };
 const char* dt_bound_name(DtBound b);
 
-// The three bounds of (10) at the current state and the step they give.
+// The three bounds of (10), the diffusion bound dt_d, and the step they give.
 struct StepSize {
-  double dt_v = 0, dt_a = 0, dt_c = 0, dt = 0;
+  double dt_v = 0, dt_a = 0, dt_c = 0, dt_d = 0, dt = 0;
   DtBound bound = DtBound::Sound;
 };
 

@@ -46,6 +46,8 @@ DeltaLesSph<Dim>::DeltaLesSph(const Config& cfg)
       lam_surface_(cfg.scheme.fs_lambda_surface), lam_interior_(cfg.scheme.fs_lambda_interior),
       lam_freeze_(cfg.scheme.fs_lambda_freeze),
       cos_normal_(std::cos(cfg.scheme.fs_normal_angle * std::numbers::pi / 180.0)), kernel_(cfg.l()) {
+  if (cfg.dim != Dim)
+    throw std::invalid_argument(fmt::format("DeltaLesSph<{}> built for a case with dim = {}", Dim, cfg.dim));
   W_dr_ = kernel_.W(dr_);
 }
 
@@ -154,8 +156,9 @@ template <int Dim> void DeltaLesSph<Dim>::surface_pass(Particles<Dim>& P, const 
       for (std::size_t k = nl_.begin(i); k < nl_.end(i) && fs; ++k) {
         const std::size_t j = nl_[k];
         const Vec<Dim> r_ji = P.r[j] - P.r[i];
-        const double r = r_ji.norm();
-        if (r < r2_min) continue;
+        const double r2 = r_ji.squaredNorm();
+        if (r2 < r2_min) continue;
+        const double r = std::sqrt(r2);
         if (r >= std::sqrt(2.0) * h) {
           if ((P.r[j] - T).norm() < h) fs = false;
         } else if (P.normal[i].dot(r_ji) / r > cos45) {
@@ -208,7 +211,7 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
   const double r2_min = r2_min_rel * dr_ * dr_;
   constexpr int z = z_axis<Dim>;
   std::vector<PowerArray> pw(n);
-  std::vector<double> fz_wall(n), acc(n), visc(n);
+  std::vector<double> fz_wall(n), acc(n), visc(n), stiff(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const double rho_i = P.rho[i], p_i = P.p[i], V_i = P.V[i];
@@ -220,6 +223,7 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
     Vec<Dim> f_p = Vec<Dim>::Zero(), f_ale = Vec<Dim>::Zero(), f_v = Vec<Dim>::Zero(), f_t = Vec<Dim>::Zero();
     PowerArray w{};
     Vec<Dim> f_wall = Vec<Dim>::Zero();
+    double stiffness = 0;  // diagonal rate of the diffusive terms (6) and (8), 1/s
     for (std::size_t k = nl_.begin(i); k < nl_.end(i); ++k) {
       const std::size_t j = nl_[k];
       const Vec<Dim> r_ji = P.r[j] - P.r[i];
@@ -232,9 +236,9 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
       // (5) continuity, Lagrangian and ALE parts.
       const auto c = terms::continuity<Dim>(rho_i, P.rho[j], u_ji, du_i, P.du[j], gradW, V_j);
       // (6) density diffusion with the LES coefficient delta_ij (capped).
-      double d = 0;
+      double d = 0, delta_ij = 0;
       if (diffusion_) {
-        const double delta_ij = std::min(terms::harmonic_mean(nu_d_i, Cd_l2_ * P.normD[j]), delta_max_);
+        delta_ij = std::min(terms::harmonic_mean(nu_d_i, Cd_l2_ * P.normD[j]), delta_max_);
         d = terms::density_diffusion<Dim>(delta_ij, rho_i, P.rho[j], P.grad_rho[i], P.grad_rho[j], r_ji, r2,
                                           gradW, V_j);
       }
@@ -246,6 +250,7 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
       const Vec<Dim> fv = terms::viscous_force<Dim>(K_, mu_, u_ji, r_ji, r2, gradW, V_j);
       const double mu_T_ij = std::min(terms::harmonic_mean(mu_T_i, mu_T(P.normD[j])), mu_T_max_);
       const Vec<Dim> ft = terms::viscous_force<Dim>(K_, mu_T_ij, u_ji, r_ji, r2, gradW, V_j);
+      stiffness += kernel_.F(r) * V_j * (2.0 * delta_ij + K_ * (mu_ + mu_T_ij) / rho_i);
       drho_conv += c.convective;
       drho_ale += c.ale;
       drho_diff += d;
@@ -282,6 +287,7 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
     fz_wall[i] = V_i * f_wall[z];
     acc[i] = rates.du[i].norm();
     visc[i] = mu_ + mu_T_i;
+    stiff[i] = stiffness;
   }
   // Serial sums in index order: deterministic whatever the thread count.
   StageReport rep;
@@ -293,6 +299,7 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
     sum_m_dw += P.m[i] * rates.du[i][z];
     rep.max_acc = std::max(rep.max_acc, acc[i]);
     rep.max_visc = std::max(rep.max_visc, visc[i]);
+    rep.max_stiffness = std::max(rep.max_stiffness, stiff[i]);
     rep.n_free_surface += P.free_surface[i] ? 1 : 0;
     if (!std::isfinite(rates.drho[i]) || !rates.du[i].allFinite() || !rates.dr[i].allFinite()) {
       const char* field = !std::isfinite(rates.drho[i]) ? "drho/dt" : (!rates.du[i].allFinite() ? "du/dt" : "dr/dt");

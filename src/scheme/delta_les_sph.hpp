@@ -42,6 +42,9 @@ struct StageReport {
   double Fz_momentum = 0;    // N, the same from the momentum balance -M (g + a) - sum m dw/dt
   double max_acc = 0;        // m/s^2, max |du/dt| (for dt_a)
   double max_visc = 0;       // Pa s, max (mu + mu^T_i) (for dt_v)
+  // 1/s, max_i sum_j F_ij V_j (2 delta_ij + K (mu + mu^T_ij) / rho_i): the diagonal rate of the
+  // explicit diffusion operators (6) and (8) as the particles actually stand (for dt_d).
+  double max_stiffness = 0;
   std::size_t n_free_surface = 0;
 };
 
