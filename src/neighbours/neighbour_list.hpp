@@ -83,6 +83,7 @@ template <int Dim> class NeighbourList {
   unsigned operator[](std::size_t k) const { return indices_[k]; }
   std::size_t total() const { return indices_.size(); }
   double radius() const { return radius_; }
+  double cell_size() const { return cell_; }
 
  private:
   std::size_t cell_index(const Vec<Dim>& x) const {

@@ -37,7 +37,7 @@ ConstantLaw::ConstantLaw(double acceleration) : a0_(acceleration) {
 
 TankState ConstantLaw::at(double t) const {
   // The acceleration acts from t = 0 on, t = 0 included, so the initial state is built with it.
-  if (t <= 0) return {0.0, 0.0, a0_};
+  if (t < 0) return {};
   return {0.5 * a0_ * t * t, a0_ * t, a0_};
 }
 

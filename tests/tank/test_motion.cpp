@@ -94,7 +94,7 @@ TEST(MotionConstant, IsExact) {
     const TankState s = law->at(t);
     EXPECT_DOUBLE_EQ(s.z, 0.5 * -3.25 * t * t);
     EXPECT_DOUBLE_EQ(s.v, -3.25 * t);
-    EXPECT_DOUBLE_EQ(s.a, t > 0 ? -3.25 : 0.0);
+    EXPECT_DOUBLE_EQ(s.a, -3.25);  // from t = 0 on, t = 0 included (the initial state is built with it)
   }
   const TankState before = law->at(-0.1);
   EXPECT_EQ(before.z, 0.0);

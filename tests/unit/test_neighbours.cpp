@@ -39,9 +39,11 @@ template <int Dim> std::vector<unsigned> row(const NeighbourList<Dim>& nl, std::
 }
 
 // The documented order: cells in lexicographic order of their integer coordinates (the grid
-// starts at the bounding-box minimum, cell size = radius), then particle index inside a cell.
+// starts at the bounding-box minimum, cells of nl.cell_size(), a hair above the radius), then
+// particle index inside a cell.
 template <int Dim>
 std::array<long, 4> order_key(const std::vector<Vec<Dim>>& pos, double radius, unsigned j) {
+  // `radius` here is the cell size.
   Vec<Dim> lo = pos[0], hi = pos[0];
   for (const auto& x : pos) {
     lo = lo.cwiseMin(x);
@@ -69,7 +71,7 @@ template <int Dim> void expect_matches_brute_force(const std::vector<Vec<Dim>>& 
     total += got.size();
     // Order as documented (so in particular deterministic).
     const bool ordered = std::is_sorted(got.begin(), got.end(), [&](unsigned a, unsigned b) {
-      return order_key<Dim>(pos, radius, a) < order_key<Dim>(pos, radius, b);
+      return order_key<Dim>(pos, nl.cell_size(), a) < order_key<Dim>(pos, nl.cell_size(), b);
     });
     EXPECT_TRUE(ordered) << "query " << i;
     std::sort(got.begin(), got.end());
