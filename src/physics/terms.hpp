@@ -66,7 +66,9 @@ inline Vec<Dim> viscous_force(double K, double visc, const Vec<Dim>& u_ji, const
 // Shifting sum of (9): [1 + R (W_ij / W(dr))^n] gradW V_j.
 template <int Dim>
 inline Vec<Dim> shifting_sum(double W_ij, double W_dr, double R, double n, const Vec<Dim>& gradW, double V_j) {
-  return (1.0 + R * std::pow(W_ij / W_dr, n)) * V_j * gradW;
+  const double x = W_ij / W_dr;
+  const double xn = n == 4.0 ? (x * x) * (x * x) : std::pow(x, n);  // n = 4 (paper) without pow
+  return (1.0 + R * xn) * V_j * gradW;
 }
 
 } // namespace sloshsph::terms

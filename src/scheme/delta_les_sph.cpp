@@ -99,8 +99,9 @@ template <int Dim> void DeltaLesSph<Dim>::gradient_pass(Particles<Dim>& P) {
       const double r2 = r_ji.squaredNorm();
       if (r2 < r2_min) continue;
       const double r = std::sqrt(r2);
-      const double FV = kernel_.F(r) * P.V[j];
-      const Vec<Dim> gradW = kernel_.F(r) * r_ji;
+      const double F = kernel_.F(r);
+      const double FV = F * P.V[j];
+      const Vec<Dim> gradW = F * r_ji;
       L.noalias() += FV * (r_ji * r_ji.transpose());
       const Vec<Dim> u_ji = P.u[j] - P.u[i];
       S.noalias() += (u_ji * gradW.transpose()) * P.V[j];
@@ -210,8 +211,14 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
   const Vec<Dim> g = g_eff(a_tank);
   const double r2_min = r2_min_rel * dr_ * dr_;
   constexpr int z = z_axis<Dim>;
-  std::vector<PowerArray> pw(n);
-  std::vector<double> fz_wall(n), acc(n), visc(n), stiff(n);
+  // Per-particle results, summed serially below (scratch kept between calls: no allocation).
+  std::vector<PowerArray>& pw = scratch_.pw;
+  std::vector<double>&fz_wall = scratch_.fz_wall, &acc = scratch_.acc, &visc = scratch_.visc, &stiff = scratch_.stiff;
+  pw.resize(n);
+  fz_wall.resize(n);
+  acc.resize(n);
+  visc.resize(n);
+  stiff.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const double rho_i = P.rho[i], p_i = P.p[i], V_i = P.V[i];
@@ -230,7 +237,8 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
       const double r2 = r_ji.squaredNorm();
       if (r2 < r2_min) continue;
       const double r = std::sqrt(r2);
-      const Vec<Dim> gradW = kernel_.grad(r_ji, r);
+      const double F = kernel_.F(r);
+      const Vec<Dim> gradW = F * r_ji;
       const double V_j = P.V[j];
       const Vec<Dim> u_ji = P.u[j] - u_i;
       // (5) continuity, Lagrangian and ALE parts.
@@ -250,7 +258,7 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
       const Vec<Dim> fv = terms::viscous_force<Dim>(K_, mu_, u_ji, r_ji, r2, gradW, V_j);
       const double mu_T_ij = std::min(terms::harmonic_mean(mu_T_i, mu_T(P.normD[j])), mu_T_max_);
       const Vec<Dim> ft = terms::viscous_force<Dim>(K_, mu_T_ij, u_ji, r_ji, r2, gradW, V_j);
-      stiffness += kernel_.F(r) * V_j * (2.0 * delta_ij + K_ * (mu_ + mu_T_ij) / rho_i);
+      stiffness += F * V_j * (2.0 * delta_ij + K_ * (mu_ + mu_T_ij) / rho_i);
       drho_conv += c.convective;
       drho_ale += c.ale;
       drho_diff += d;

@@ -86,6 +86,11 @@ template <int Dim> class DeltaLesSph {
   std::vector<Mat<Dim>> L_inv_;
   std::vector<Vec<Dim>> shift_sum_;
   std::vector<double> max_u_ij_;
+  struct RatesScratch {
+    std::vector<PowerArray> pw;
+    std::vector<double> fz_wall, acc, visc, stiff;
+  };
+  mutable RatesScratch scratch_;
 };
 
 extern template class DeltaLesSph<2>;
