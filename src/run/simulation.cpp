@@ -41,6 +41,7 @@ Simulation<Dim>::Simulation(const Config& cfg)
       scheme_(cfg), P_(initial_state<Dim>(cfg, motion_->at(0.0).a)),
       budget_(cfg, stroke(*motion_, cfg.end_time)) {
   budget_.start(P_);
+  evaluate_first_stage();  // ghosts, rates and dt bounds of t = 0 are known from construction on
 }
 
 template <int Dim> void Simulation<Dim>::evaluate(double t, Rates<Dim>& rates, StageReport& report) {
