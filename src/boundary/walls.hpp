@@ -42,8 +42,10 @@ template <int Dim> class NoWalls final : public WallModel<Dim> {
 // images: a particle within `reach` of k walls gets 2^k - 1 images.
 template <int Dim> class MirrorWalls final : public WallModel<Dim> {
  public:
-  MirrorWalls(const Vec<Dim>& box, double reach, WallType type, double rho0, double c0)
-      : box_(box), reach_(reach), no_slip_(type == WallType::NoSlip), rho0_(rho0), c0_(c0) {}
+  MirrorWalls(const Vec<Dim>& box, double reach, WallType type, double rho0, double c0,
+              bool ghost_tension_at_surface = false)
+      : box_(box), reach_(reach), no_slip_(type == WallType::NoSlip), rho0_(rho0), c0_(c0),
+        surface_tension_(ghost_tension_at_surface) {}
 
   void make_ghosts(Particles<Dim>& P) const override {
     const std::size_t n = P.n_owned;
@@ -86,7 +88,13 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
         P.u[g] = reflect(P.u[s], mask);
       }
       // Hydrostatic correction with the effective gravity: p_g = p_s + rho0 g_eff . (r_g - r_s).
-      P.p[g] = P.p[s] + rho0_ * g_eff.dot(P.r[g] - P.r[s]);
+      // For a free-surface source (flag of the last surface pass) the correction is kept only
+      // where it raises the ghost pressure: liquid in contact with air holds on to no wall, and
+      // extrapolating its p ~ 0 into a hydrostatic tension behind the wall would pull splashes
+      // onto the walls (scheme.md section 5 leaves this open; see docs/verification.md).
+      double dp = rho0_ * g_eff.dot(P.r[g] - P.r[s]);
+      if (!surface_tension_ && P.free_surface[s] && dp < 0) dp = 0;
+      P.p[g] = P.p[s] + dp;
       P.rho[g] = rho0_ + P.p[g] / (c0_ * c0_);
       P.m[g] = P.m[s];
       P.V[g] = P.V[s];
@@ -149,6 +157,7 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
   double reach_;
   bool no_slip_;
   double rho0_, c0_;
+  bool surface_tension_;
 };
 
 } // namespace sloshsph

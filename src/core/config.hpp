@@ -68,6 +68,10 @@ struct SchemeConfig {
   // keeps the explicit diffusion of (6) and (8) inside the RK4 stability region (2.78 on the
   // negative real axis) where particles cluster; on a regular lattice at the caps it stays idle.
   double cfl_diffusion = 2.0;
+  // Not in the paper (scheme.md section 5 leaves it open): false = the hydrostatic correction of a
+  // wall ghost whose source is a free-surface particle is applied only where it raises the ghost
+  // pressure, so no wall pulls a splash onto itself; true = always applied.
+  bool ghost_tension_at_surface = false;
   double dt_max = 0.0;          // s, optional extra upper bound on dt (0 = none)
   double gravity = 9.81;        // m/s^2
   // Free-surface detection and shifting treatment (scheme.md section 3).

@@ -37,7 +37,7 @@ template <int Dim>
 Simulation<Dim>::Simulation(const Config& cfg)
     : cfg_(cfg), motion_(make_motion_law(cfg.motion)),
       walls_(std::make_unique<MirrorWalls<Dim>>(tank_box<Dim>(cfg), cfg.l(), cfg.walls, cfg.fluid.rho0,
-                                                cfg.scheme.c0)),
+                                                cfg.scheme.c0, cfg.scheme.ghost_tension_at_surface)),
       scheme_(cfg), P_(initial_state<Dim>(cfg, motion_->at(0.0).a)),
       budget_(cfg, stroke(*motion_, cfg.end_time)) {
   budget_.start(P_);
