@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace sloshsph {
 
@@ -42,6 +43,15 @@ Simulation<Dim>::Simulation(const Config& cfg)
       budget_(cfg, stroke(*motion_, cfg.end_time)) {
   budget_.start(P_);
   evaluate_first_stage();  // ghosts, rates and dt bounds of t = 0 are known from construction on
+}
+
+template <int Dim>
+void Simulation<Dim>::set_initial_velocity(const std::function<Vec<Dim>(const Vec<Dim>&)>& u_of_r) {
+  if (step_ != 0) throw std::logic_error("set_initial_velocity: the run has already started");
+  for (std::size_t i = 0; i < P_.n_owned; ++i) P_.u[i] = u_of_r(P_.r[i]);
+  budget_.start(P_);
+  k1_valid_ = false;
+  evaluate_first_stage();
 }
 
 template <int Dim> void Simulation<Dim>::evaluate(double t, Rates<Dim>& rates, StageReport& report) {

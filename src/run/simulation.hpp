@@ -56,6 +56,9 @@ template <int Dim> class Simulation {
   const MotionLaw& motion() const { return *motion_; }
   const EnergyBudget<Dim>& budget() const { return budget_; }
   const StageReport& report() const { return rep1_; }
+  // Sets the initial velocity field u(r) (m/s) of the owned particles and restarts the budget
+  // from that state. Only before the first step.
+  void set_initial_velocity(const std::function<Vec<Dim>(const Vec<Dim>&)>& u_of_r);
   // Evaluates the first stage at the current state (idempotent until the state changes).
   void evaluate_first_stage();
   StepSize step_size() const;
