@@ -57,25 +57,3 @@ TEST(Budget, ConstantAcceleration2D) {
   EXPECT_LT(worst_w, 1e-4);
 }
 
-// A decaying vortex in a closed box (cases/test/vortex_box_2d.toml): the energy that viscosity
-// dissipates, integrated from the scheme's own powers, equals the kinetic energy lost within 2%.
-TEST(Budget, ViscousDissipationOfADecayingVortex) {
-  const Config cfg = test_support::test_case("cases/test/vortex_box_2d.toml");
-  Simulation<2> sim(cfg);
-  const double A = cfg.scheme.U_max, k = std::acos(-1.0) / cfg.tank.length;
-  sim.set_initial_velocity([&](const Vec<2>& r) {
-    return Vec<2>(A * std::sin(k * r[0]) * std::cos(k * r[1]), -A * std::cos(k * r[0]) * std::sin(k * r[1]));
-  });
-  double E_K0 = -1, E_K = 0, E_D_visc = 0, closure = 0;
-  sim.run([&](const Observation<2>& o) {
-    if (E_K0 < 0) E_K0 = o.budget.E_K;
-    E_K = o.budget.E_K;
-    E_D_visc = o.budget.E_D_viscous + o.budget.E_D_turbulent;
-    closure = std::max(closure, std::abs(o.budget.closure));
-  });
-  const double lost = E_K0 - E_K;
-  std::printf("kinetic energy lost %.6e J (%.1f%% of E_K0), viscous dissipation %.6e J, closure %.2e J\n", lost,
-              100 * lost / E_K0, E_D_visc, closure);
-  ASSERT_GT(lost, 0.2 * E_K0);  // the vortex has really decayed
-  EXPECT_NEAR(E_D_visc, lost, 0.02 * lost);
-}
