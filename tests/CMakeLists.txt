@@ -18,5 +18,6 @@ foreach(test_src ${SLOSHSPH_TESTS})
   target_link_libraries(${test_name} PRIVATE ${test_lib} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${test_name} PRIVATE
     SLOSHSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SLOSHSPH_BINARY="$<TARGET_FILE:sloshsph>")
+  add_dependencies(${test_name} sloshsph)  # test_cli runs the binary
   gtest_discover_tests(${test_name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endforeach()

@@ -59,6 +59,7 @@ template <int Dim>
 void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const WallModel<Dim>& walls, double a_tank,
                                 Rates<Dim>& rates, StageReport& report) {
   const Vec<Dim> g = g_eff(a_tank);
+  check_state(P);                 // a non-finite input is named before it spreads to neighbours
   equation_of_state(P);           // p, V of the owned particles, eq. (3)
   walls.make_ghosts(P);           // ghost positions from the owned ones
   walls.update_state(P, g);       // ghost u, p, rho, V, m
@@ -68,6 +69,16 @@ void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const WallModel<Dim>& walls, 
   surface_pass(P, walls);         // normals, free surface, du (eq. 9 + section 3 of scheme.md)
   walls.update_shifting(P);
   rates_pass(P, a_tank, rates, report); // eq. (5) with (6) and (8); powers; loads
+}
+
+template <int Dim> void DeltaLesSph<Dim>::check_state(const Particles<Dim>& P) const {
+  for (std::size_t i = 0; i < P.n_owned; ++i) {
+    const char* field = !P.r[i].allFinite() ? "position" : !P.u[i].allFinite() ? "velocity"
+                        : !(std::isfinite(P.rho[i]) && P.rho[i] > 0) ? "density" : nullptr;
+    if (field)
+      throw NonFiniteError(fmt::format("non-finite or non-positive {} of particle id {} (index {})", field, P.id[i], i),
+                           P.id[i], field);
+  }
 }
 
 template <int Dim> void DeltaLesSph<Dim>::equation_of_state(Particles<Dim>& P) const {

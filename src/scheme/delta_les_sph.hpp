@@ -65,6 +65,8 @@ template <int Dim> class DeltaLesSph {
   // Per-particle mu^T_i (Pa s), capped, as used in dt_v and written to snapshots.
   double mu_T(double normD) const;
 
+  // Throws NonFiniteError naming the first owned particle whose r, u or rho is not finite (or rho <= 0).
+  void check_state(const Particles<Dim>& P) const;
   // The passes, public so that tests can exercise them one by one.
   void equation_of_state(Particles<Dim>& P) const;
   void gradient_pass(Particles<Dim>& P);
