@@ -7,7 +7,9 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <chrono>
 #include <exception>
+#include <sys/resource.h>
 
 namespace {
 
@@ -46,6 +48,40 @@ template <int Dim> int run_case(const Config& cfg, long max_steps) {
   return 0;
 }
 
+// Benchmark: `steps` full RK4 steps after `warmup` steps, no output files; one JSON line on stdout.
+template <int Dim> int bench_case(const Config& cfg, long warmup, long steps) {
+  Simulation<Dim> sim(cfg);
+  for (long s = 0; s < warmup; ++s) sim.advance();
+  const auto before = sim.stage_seconds();
+  const double pairs_before = sim.pair_count();
+  const auto start = std::chrono::steady_clock::now();
+  for (long s = 0; s < steps; ++s) {
+    sim.evaluate_first_stage();
+    sim.budget().row(sim.particles(), sim.report(), sim.motion().at(sim.time()));  // diagnostics as in a run
+    sim.advance();
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto after = sim.stage_seconds();
+  sim.evaluate_first_stage();  // untimed: so that the ghost count below is that of a stage
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  const double n = double(sim.particles().n_owned);
+  const int threads = omp_get_max_threads();
+  fmt::print("{{\"case\": \"{}\", \"dim\": {}, \"N\": {}, \"particles\": {}, \"ghosts\": {}, \"threads\": {}, "
+             "\"steps\": {}, \"wall_s\": {:.4f}, \"particle_steps_per_s\": {:.1f}, "
+             "\"particle_steps_per_core_s\": {:.1f}, \"pair_interactions_per_s\": {:.4g}, "
+             "\"peak_rss_bytes_per_particle\": {:.0f}, \"stage_share\": {{",
+             cfg.name, Dim, cfg.N, sim.particles().n_owned, sim.particles().n_ghost(), threads, steps, wall,
+             n * steps / wall, n * steps / wall / threads, (sim.pair_count() - pairs_before) / wall,
+             double(ru.ru_maxrss) * 1024.0 / n);
+  double total = 0;
+  for (std::size_t k = 0; k < n_stages; ++k) total += after[k] - before[k];
+  for (std::size_t k = 0; k < n_stages; ++k)
+    fmt::print("{}\"{}\": {:.4f}", k ? ", " : "", stage_names[k], total > 0 ? (after[k] - before[k]) / total : 0.0);
+  fmt::print("}}}}\n");
+  return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -62,6 +98,13 @@ int main(int argc, char** argv) {
   run->add_option("--threads,-t", threads, "OpenMP threads (default: case file, else all cores)");
   run->add_option("--max-steps", max_steps, "stop after this many steps (testing)");
   run->add_option("--output,-o", output, "output folder (default: output.directory of the case)");
+  long warmup = 3, bench_steps = 20;
+  auto* bench = app.add_subcommand("bench", "time full RK4 steps of a case (no output files); prints one JSON line");
+  bench->add_option("case", case_path, "TOML case file")->required()->check(CLI::ExistingFile);
+  bench->add_option("--set,-s", overrides, "override a case key (repeatable)");
+  bench->add_option("--threads,-t", threads, "OpenMP threads");
+  bench->add_option("--warmup", warmup, "steps before timing (default 3)");
+  bench->add_option("--steps", bench_steps, "timed steps (default 20)");
   CLI11_PARSE(app, argc, argv);
 
   Config cfg;
@@ -75,6 +118,8 @@ int main(int argc, char** argv) {
   if (threads > 0) cfg.threads = threads;
   if (cfg.threads > 0) omp_set_num_threads(cfg.threads);
   try {
+    if (bench->parsed())
+      return cfg.dim == 3 ? bench_case<3>(cfg, warmup, bench_steps) : bench_case<2>(cfg, warmup, bench_steps);
     return cfg.dim == 3 ? run_case<3>(cfg, max_steps) : run_case<2>(cfg, max_steps);
   } catch (const std::exception& e) {
     fmt::print(stderr, "\nerror: {}\n", e.what());

@@ -3,6 +3,7 @@
 #include "particles/initial_state.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -64,8 +65,10 @@ template <int Dim> void Simulation<Dim>::evaluate(double t, Rates<Dim>& rates, S
 
 template <int Dim> void Simulation<Dim>::evaluate_first_stage() {
   if (k1_valid_) return;
+  const auto start = std::chrono::steady_clock::now();
   evaluate(t_, k1_, rep1_);
   k1_valid_ = true;
+  advance_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 // Eq. (10), from the first-stage rates of the step.
@@ -97,6 +100,7 @@ template <int Dim> StepSize Simulation<Dim>::step_size() const {
 
 template <int Dim> StepSize Simulation<Dim>::advance() {
   evaluate_first_stage();
+  const auto start = std::chrono::steady_clock::now();
   const StepSize st = step_size();
   rk4_.step(P_, t_, st.dt, k1_, rep1_, budget_.integrals(),
             [this](double ts, Rates<Dim>& r, StageReport& rep) { evaluate(ts, r, rep); });
@@ -104,6 +108,7 @@ template <int Dim> StepSize Simulation<Dim>::advance() {
   ++step_;
   k1_valid_ = false;
   keep_inside();
+  advance_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (std::size_t i = 0; i < P_.n_owned; ++i) {
     if (!std::isfinite(P_.rho[i]) || !P_.r[i].allFinite() || !P_.u[i].allFinite())
       throw NonFiniteError("non-finite state after step " + std::to_string(step_) + " for particle id " +
@@ -149,10 +154,14 @@ void Simulation<Dim>::run(const std::function<void(const Observation<Dim>&)>& ob
   const double eps = 1e-12 * std::max(1.0, cfg_.end_time);
   for (;;) {
     evaluate_first_stage();
+    StageTimer& timer = scheme_.timer();
+    timer.mark(S_diagnostics);
     const TankState tank = motion_->at(t_);
     const StepSize st = step_size();
     const BudgetRow row = budget_.row(P_, rep1_, tank);
+    timer.mark(S_output);
     if (observer) observer(Observation<Dim>{t_, step_, P_, rep1_, tank, st, row});
+    timer.stop();
     if (t_ >= cfg_.end_time - eps || (max_steps > 0 && step_ >= max_steps)) break;
     advance();
   }

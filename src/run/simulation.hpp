@@ -62,6 +62,15 @@ template <int Dim> class Simulation {
   // Evaluates the first stage at the current state (idempotent until the state changes).
   void evaluate_first_stage();
   StepSize step_size() const;
+  // Wall time per stage; the RK4 stage update is the part of advance() outside the scheme.
+  std::array<double, n_stages> stage_seconds() const {
+    std::array<double, n_stages> s = scheme_.timer().seconds();
+    double in_scheme = 0;
+    for (std::size_t k = S_ghosts; k <= S_rates; ++k) in_scheme += s[k];
+    s[S_update] = std::max(0.0, advance_seconds_ - in_scheme);
+    return s;
+  }
+  double pair_count() const { return scheme_.pair_count(); }
   // Particles put back inside the tank so far (see keep_inside()).
   long clipped() const { return clipped_; }
 
@@ -82,6 +91,7 @@ template <int Dim> class Simulation {
   double t_ = 0;
   long step_ = 0;
   long clipped_ = 0;
+  double advance_seconds_ = 0;
 };
 
 extern template class Simulation<2>;

@@ -59,16 +59,23 @@ template <int Dim>
 void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const WallModel<Dim>& walls, double a_tank,
                                 Rates<Dim>& rates, StageReport& report) {
   const Vec<Dim> g = g_eff(a_tank);
+  timer_.mark(S_ghosts);
   check_state(P);                 // a non-finite input is named before it spreads to neighbours
   equation_of_state(P);           // p, V of the owned particles, eq. (3)
   walls.make_ghosts(P);           // ghost positions from the owned ones
   walls.update_state(P, g);       // ghost u, p, rho, V, m
+  timer_.mark(S_neighbours);
   nl_.build(P.r, P.n_owned, l_);  // neighbours of the owned particles among all
+  timer_.mark(S_gradient);
   gradient_pass(P);               // L, lambda, <grad rho>^L, <grad u>^L, ||D||, shifting sums
   walls.update_gradients(P, g);
+  timer_.mark(S_surface);
   surface_pass(P, walls);         // normals, free surface, du (eq. 9 + section 3 of scheme.md)
   walls.update_shifting(P);
+  timer_.mark(S_rates);
   rates_pass(P, a_tank, rates, report); // eq. (5) with (6) and (8); powers; loads
+  timer_.stop();
+  pair_count_ += nl_.total();
 }
 
 template <int Dim> void DeltaLesSph<Dim>::check_state(const Particles<Dim>& P) const {

@@ -7,6 +7,7 @@
 // number of threads, and every sum over particles is done serially in index order.
 #include "boundary/walls.hpp"
 #include "core/config.hpp"
+#include "core/stage_timer.hpp"
 #include "core/types.hpp"
 #include "diagnostics/powers.hpp"
 #include "kernel/wendland.hpp"
@@ -61,6 +62,10 @@ template <int Dim> class DeltaLesSph {
   Vec<Dim> g_eff(double a_tank) const { return -(g_ + a_tank) * e_z<Dim>(); }
 
   const NeighbourList<Dim>& neighbours() const { return nl_; }
+  // Time per stage of evaluate() (ghosts, neighbours, passes) and neighbour pairs visited, summed.
+  StageTimer& timer() { return timer_; }
+  const StageTimer& timer() const { return timer_; }
+  double pair_count() const { return pair_count_; }
   const WendlandC2<Dim>& kernel() const { return kernel_; }
   // Per-particle mu^T_i (Pa s), capped, as used in dt_v and written to snapshots.
   double mu_T(double normD) const;
@@ -88,6 +93,8 @@ template <int Dim> class DeltaLesSph {
   std::vector<Mat<Dim>> L_inv_;
   std::vector<Vec<Dim>> shift_sum_;
   std::vector<double> max_u_ij_;
+  StageTimer timer_;
+  double pair_count_ = 0;
   struct RatesScratch {
     std::vector<PowerArray> pw;
     std::vector<double> fz_wall, acc, visc, stiff;
