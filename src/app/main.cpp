@@ -1,5 +1,6 @@
 // sloshsph command line: run a case, or describe it without running.
 #include "io/case_file.hpp"
+#include "run/estimate.hpp"
 #include "run/output.hpp"
 #include "run/simulation.hpp"
 
@@ -98,6 +99,12 @@ int main(int argc, char** argv) {
   run->add_option("--threads,-t", threads, "OpenMP threads (default: case file, else all cores)");
   run->add_option("--max-steps", max_steps, "stop after this many steps (testing)");
   run->add_option("--output,-o", output, "output folder (default: output.directory of the case)");
+  bool force = false;
+  run->add_flag("--force", force, "run even if the memory estimate exceeds the available memory");
+  auto* info = app.add_subcommand("info", "describe what a case will cost, without running it");
+  info->add_option("case", case_path, "TOML case file")->required()->check(CLI::ExistingFile);
+  info->add_option("--set,-s", overrides, "override a case key (repeatable)");
+  info->add_option("--threads,-t", threads, "threads the run would use");
   long warmup = 3, bench_steps = 20;
   auto* bench = app.add_subcommand("bench", "time full RK4 steps of a case (no output files); prints one JSON line");
   bench->add_option("case", case_path, "TOML case file")->required()->check(CLI::ExistingFile);
@@ -118,6 +125,20 @@ int main(int argc, char** argv) {
   if (threads > 0) cfg.threads = threads;
   if (cfg.threads > 0) omp_set_num_threads(cfg.threads);
   try {
+    if (info->parsed() || run->parsed()) {
+      const int t = cfg.threads > 0 ? cfg.threads : omp_get_max_threads();
+      const RunEstimate e = cfg.dim == 3 ? estimate_run<3>(cfg, t) : estimate_run<2>(cfg, t);
+      if (info->parsed()) {
+        fmt::print("{}", describe(e, cfg));
+        return 0;
+      }
+      if (e.machine_memory > 0 && e.memory_bytes > e.machine_memory && !force) {
+        fmt::print(stderr, "error: the case needs about {:.1f} GiB and {:.1f} GiB are available; "
+                           "reduce resolution.N or pass --force\n",
+                   e.memory_bytes / 1073741824.0, e.machine_memory / 1073741824.0);
+        return 1;
+      }
+    }
     if (bench->parsed())
       return cfg.dim == 3 ? bench_case<3>(cfg, warmup, bench_steps) : bench_case<2>(cfg, warmup, bench_steps);
     return cfg.dim == 3 ? run_case<3>(cfg, max_steps) : run_case<2>(cfg, max_steps);

@@ -54,3 +54,18 @@ TEST(Cli, BadCaseIsRefusedBeforeRunning) {
   EXPECT_NE(msg.find("scheme.c0"), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(dir / "out")) << "a refused case must not create its output folder";
 }
+
+TEST(Cli, InfoDescribesTheCostAndTooBigIsRefused) {
+  const fs::path dir = fs::temp_directory_path() / "sloshsph_cli_info";
+  fs::create_directories(dir);
+  const std::string paper = std::string(SLOSHSPH_SOURCE_DIR) + "/cases/paper/oil_3d_N22.toml";
+  ASSERT_EQ(run("info " + paper, dir / "info.log"), 0);
+  const std::string msg = slurp(dir / "info.log");
+  EXPECT_NE(msg.find("70894 fluid"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("memory"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("wall time"), std::string::npos) << msg;
+  // N = 3000 in 3D needs terabytes: refused before anything is built or written.
+  EXPECT_EQ(run("run " + paper + " --set resolution.N=3000 --output " + (dir / "out").string(), dir / "big.log"), 1);
+  EXPECT_NE(slurp(dir / "big.log").find("--force"), std::string::npos) << slurp(dir / "big.log");
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}

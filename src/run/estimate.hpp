@@ -1,0 +1,29 @@
+#pragma once
+// What a run will cost, from the case alone (sloshsph info): particle counts, memory, the step
+// size at t = 0, steps and wall time at the benchmark's throughput, and the output volume.
+#include "core/config.hpp"
+
+#include <cstddef>
+#include <string>
+
+namespace sloshsph {
+
+struct RunEstimate {
+  std::size_t n_fluid = 0, n_ghost = 0;
+  double memory_bytes = 0;      // peak resident memory of the run, estimated
+  double machine_memory = 0;    // bytes available on this machine (MemAvailable), 0 if unknown
+  double dt0 = 0;               // s, step size at t = 0 (the liquid at rest: acoustic bound)
+  double steps_min = 0;         // end_time / dt0: a lower bound (impacts shrink dt)
+  double throughput = 0;        // particle-steps per second per core assumed
+  int threads = 1;
+  double wall_s_min = 0;        // s, at that throughput
+  long snapshots = 0;
+  double snapshot_bytes = 0, timeseries_bytes = 0;
+};
+
+template <int Dim> RunEstimate estimate_run(const Config& cfg, int threads);
+
+// A few lines for the terminal.
+std::string describe(const RunEstimate& e, const Config& cfg);
+
+} // namespace sloshsph
