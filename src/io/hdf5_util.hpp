@@ -1,0 +1,181 @@
+#pragma once
+// HDF5 and file helpers shared by the snapshot and checkpoint writers: RAII identifiers, checked
+// calls that name the file and object, quiet error stacks, datasets, attributes, atomic files.
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <system_error>
+
+#include <fmt/format.h>
+#include <hdf5.h>
+#include <unistd.h>
+
+namespace sloshsph::h5util {
+
+namespace fs = std::filesystem;
+
+inline constexpr hsize_t kChunkBytes = 1u << 20; // target chunk size of the datasets
+
+inline std::string os_error(int err) { return err != 0 ? std::string(std::strerror(err)) : std::string("I/O error"); }
+
+// ---------------------------------------------------------------------------------------------- files
+
+// Writes `content` to <path>.tmp, syncs it and renames it over `path`: readers see the old or the new file.
+inline void write_file_atomically(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp";
+  errno = 0;
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (f == nullptr) throw std::runtime_error(fmt::format("cannot open '{}' for writing: {}", tmp, os_error(errno)));
+  bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size();
+  ok = std::fflush(f) == 0 && ok;
+  int err = ok ? 0 : errno;
+  if (ok && ::fsync(::fileno(f)) != 0 && errno != EINVAL) {
+    ok = false;
+    err = errno;
+  }
+  if (std::fclose(f) != 0 && ok) {
+    ok = false;
+    err = errno;
+  }
+  std::error_code ec;
+  if (!ok) {
+    fs::remove(tmp, ec);
+    throw std::runtime_error(fmt::format("cannot write '{}': {}", tmp, os_error(err)));
+  }
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw std::runtime_error(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, ec.message()));
+  }
+}
+
+// ---------------------------------------------------------------------------------------------- HDF5
+
+// Owns one HDF5 identifier; closes it with the matching H5?close.
+class H5Id {
+ public:
+  using Closer = herr_t (*)(hid_t);
+  H5Id(hid_t id, Closer closer) : id_(id), closer_(closer) {}
+  H5Id(const H5Id&) = delete;
+  H5Id& operator=(const H5Id&) = delete;
+  ~H5Id() { (void)close(); }
+  hid_t get() const { return id_; }
+  // Closes now; the return value of the H5?close call (0 when already closed).
+  herr_t close() {
+    herr_t r = 0;
+    if (id_ >= 0) r = closer_(id_);
+    id_ = -1;
+    return r;
+  }
+
+ private:
+  hid_t id_;
+  Closer closer_;
+};
+
+// Turns HDF5's automatic error printing off for its lifetime: failures become exceptions that carry the
+// innermost messages of the error stack instead.
+class H5Quiet {
+ public:
+  H5Quiet() {
+    if (H5Eget_auto2(H5E_DEFAULT, &func_, &data_) < 0) func_ = nullptr;
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~H5Quiet() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+  H5Quiet(const H5Quiet&) = delete;
+  H5Quiet& operator=(const H5Quiet&) = delete;
+
+ private:
+  H5E_auto2_t func_ = nullptr;
+  void* data_ = nullptr;
+};
+
+inline herr_t collect_h5_error(unsigned n, const H5E_error2_t* err, void* client) {
+  auto* out = static_cast<std::string*>(client);
+  if (n < 3 && err != nullptr) {
+    if (!out->empty()) *out += "; ";
+    *out += fmt::format("{}(): {}", err->func_name != nullptr ? err->func_name : "?",
+                        err->desc != nullptr ? err->desc : "?");
+  }
+  return 0;
+}
+
+inline std::string h5_error_stack() {
+  std::string text;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, collect_h5_error, &text);
+  H5Eclear2(H5E_DEFAULT);
+  std::replace(text.begin(), text.end(), '\n', ' '); // HDF5 embeds ctime() strings
+  return text.empty() ? std::string("no HDF5 error message") : text;
+}
+
+// Checks the return values of the HDF5 calls on one file. `object` names what the call was about
+// ("dataset '/velocity'", "attribute 'time'"); empty for the file itself.
+struct H5Check {
+  std::string file;
+  [[noreturn]] void fail(std::string_view what, std::string_view object) const {
+    throw std::runtime_error(fmt::format("HDF5 error in '{}'{}{}: {} failed: {}", file, object.empty() ? "" : ", ",
+                                         object, what, h5_error_stack()));
+  }
+  hid_t id(hid_t v, std::string_view what, std::string_view object) const {
+    if (v < 0) fail(what, object);
+    return v;
+  }
+  void ok(herr_t r, std::string_view what, std::string_view object) const {
+    if (r < 0) fail(what, object);
+  }
+};
+
+inline bool deflate_encoder_available() {
+  static const bool available = [] {
+    H5Quiet quiet;
+    if (H5Zfilter_avail(H5Z_FILTER_DEFLATE) <= 0) return false;
+    unsigned config = 0;
+    if (H5Zget_filter_info(H5Z_FILTER_DEFLATE, &config) < 0) return false;
+    return (config & H5Z_FILTER_CONFIG_ENCODE_ENABLED) != 0;
+  }();
+  return available;
+}
+
+inline void write_dataset(const H5Check& c, hid_t file, const std::string& name, hid_t file_type, hid_t mem_type,
+                   const void* data, std::size_t n, int components, int gzip_level) {
+  const std::string path = "/" + name;
+  const std::string object = fmt::format("dataset '{}'", path);
+  const int rank = components == 1 ? 1 : 2;
+  const hsize_t dims[2] = {static_cast<hsize_t>(n), static_cast<hsize_t>(components)};
+  H5Id space(c.id(H5Screate_simple(rank, dims, nullptr), "creating the dataspace", object), H5Sclose);
+  H5Id dcpl(c.id(H5Pcreate(H5P_DATASET_CREATE), "creating the creation property list", object), H5Pclose);
+  if (n > 0) { // a chunked layout needs a non-empty extent; an empty dataset stays contiguous
+    const hsize_t rows = std::clamp<hsize_t>(kChunkBytes / (8u * static_cast<hsize_t>(components)), 1,
+                                             static_cast<hsize_t>(n));
+    const hsize_t chunk[2] = {rows, static_cast<hsize_t>(components)};
+    c.ok(H5Pset_chunk(dcpl.get(), rank, chunk), "setting the chunk size", object);
+    if (gzip_level > 0 && deflate_encoder_available()) {
+      c.ok(H5Pset_shuffle(dcpl.get()), "setting the shuffle filter", object);
+      c.ok(H5Pset_deflate(dcpl.get(), static_cast<unsigned>(gzip_level)), "setting gzip compression", object);
+    }
+  }
+  H5Id dset(c.id(H5Dcreate2(file, path.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+                 "creating", object),
+            H5Dclose);
+  if (n > 0) c.ok(H5Dwrite(dset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "writing", object);
+  c.ok(dset.close(), "closing", object);
+}
+
+inline void write_scalar_attribute(const H5Check& c, hid_t loc, const char* name, hid_t file_type, hid_t mem_type,
+                            const void* value) {
+  const std::string object = fmt::format("attribute '{}' of '/'", name);
+  H5Id space(c.id(H5Screate(H5S_SCALAR), "creating the dataspace", object), H5Sclose);
+  H5Id attr(c.id(H5Acreate2(loc, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT), "creating", object),
+            H5Aclose);
+  c.ok(H5Awrite(attr.get(), mem_type, value), "writing", object);
+  c.ok(attr.close(), "closing", object);
+}
+
+
+} // namespace sloshsph::h5util
