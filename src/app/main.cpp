@@ -9,26 +9,72 @@
 #include <omp.h>
 
 #include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <sys/resource.h>
 
 namespace {
 
 using namespace sloshsph;
 
-// Exit codes: 0 done, 1 bad input, 2 runtime failure, 3 non-finite value.
-template <int Dim> int run_case(const Config& cfg, long max_steps) {
+// Exit codes: 0 done, 1 bad input, 2 runtime failure, 3 non-finite value, 75 stopped by a signal
+// after writing a checkpoint (continue with `sloshsph restart DIR`).
+constexpr int exit_signal = 75;
+
+volatile std::sig_atomic_t g_stop = 0;
+// First SIGTERM/SIGINT/SIGUSR1: checkpoint at the end of the current step and exit; second: now.
+extern "C" void on_signal(int) {
+  if (g_stop) std::_Exit(130);
+  g_stop = 1;
+}
+
+template <int Dim> int run_case(const Config& cfg, long max_steps, const CheckpointData* restart) {
   Simulation<Dim> sim(cfg);
-  RunOutput<Dim> out(sim);
-  fmt::print(stderr, "sloshsph: {} ({}D, N = {}, {} fluid particles, {} threads) -> {}\n", cfg.name, Dim, cfg.N,
-             sim.particles().n_owned, omp_get_max_threads(), out.directory());
+  if (restart) sim.restore(*restart);
+  RunOutput<Dim> out(sim, stderr, restart);
+  CheckpointStore store((std::filesystem::path(out.directory()) / "checkpoints").string());
+  // The disk must hold the next checkpoint before the run starts.
+  const double ckpt_bytes = double(sim.particles().n_owned) * (2 * Dim + 4) * 8.0 + 1e6;
+  if (double(std::filesystem::space(store.directory()).available) < 2 * ckpt_bytes)
+    throw std::runtime_error(fmt::format("not enough free disk in {} for the checkpoints ({:.1f} MB each)",
+                                         store.directory(), ckpt_bytes / 1e6));
+  fmt::print(stderr, "sloshsph: {} ({}D, N = {}, {} fluid particles, {} threads) -> {}{}\n", cfg.name, Dim, cfg.N,
+             sim.particles().n_owned, omp_get_max_threads(), out.directory(),
+             restart ? fmt::format(" (restarted at t = {:.6g} s, step {})", sim.time(), sim.steps()) : "");
   fmt::print(stderr, "motion: {}\n", sim.motion().describe());
+  for (int s : {SIGTERM, SIGINT, SIGUSR1}) std::signal(s, on_signal);
+  const OutputConfig& oc = cfg.output;
+  auto next_multiple = [](double t, double every) { return every > 0 ? (std::floor(t / every + 1e-9) + 1) * every : INFINITY; };
+  double next_ckpt = next_multiple(sim.time(), oc.checkpoint_interval);
+  auto last_ckpt_wall = std::chrono::steady_clock::now();
+  std::string last_ckpt;
+  auto checkpoint = [&] {
+    CheckpointData d;
+    d.text = to_toml(cfg);
+    sim.save(d);
+    out.save(d);
+    out.flush();
+    last_ckpt = store.write(d);
+    last_ckpt_wall = std::chrono::steady_clock::now();
+  };
+  auto after_step = [&] {
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_ckpt_wall).count();
+    if (sim.time() >= next_ckpt - 1e-12 || (oc.checkpoint_wall_interval > 0 && wall >= oc.checkpoint_wall_interval) ||
+        g_stop) {
+      checkpoint();
+      next_ckpt = next_multiple(sim.time(), oc.checkpoint_interval);
+    }
+    return g_stop != 0;
+  };
   std::optional<BudgetRow> last_row;
   try {
     sim.run([&](const Observation<Dim>& obs) {
       out.observe(obs);
       last_row = obs.budget;
-    }, max_steps);
+    }, max_steps, after_step);
   } catch (const NonFiniteError& e) {
     fmt::print(stderr, "\nerror: at step {} (t = {:.6g} s): {}\n", sim.steps(), sim.time(), e.what());
     // Keep what is needed to inspect it: the offending state as a last snapshot, and the summary.
@@ -41,6 +87,12 @@ template <int Dim> int run_case(const Config& cfg, long max_steps) {
     out.finish(obs, fmt::format("failed at step {}: {}", sim.steps(), e.what()));
     fmt::print(stderr, "the state at failure is the last snapshot in {}/snapshots\n", out.directory());
     return 3;
+  }
+  if (g_stop) {
+    out.flush();
+    fmt::print(stderr, "\nstopped by a signal at t = {:.6g} s, step {}: checkpoint {}\ncontinue with: sloshsph restart {}\n",
+               sim.time(), sim.steps(), last_ckpt, out.directory());
+    return exit_signal;
   }
   const TankState tank = sim.motion().at(sim.time());
   const StepSize st = sim.step_size();
@@ -99,6 +151,11 @@ int main(int argc, char** argv) {
   run->add_option("--threads,-t", threads, "OpenMP threads (default: case file, else all cores)");
   run->add_option("--max-steps", max_steps, "stop after this many steps (testing)");
   run->add_option("--output,-o", output, "output folder (default: output.directory of the case)");
+  std::string restart_dir;
+  auto* restart = app.add_subcommand("restart", "continue an interrupted run from its latest valid checkpoint");
+  restart->add_option("directory", restart_dir, "the run's output folder")->required()->check(CLI::ExistingDirectory);
+  restart->add_option("--threads,-t", threads, "OpenMP threads");
+  restart->add_option("--max-steps", max_steps, "stop after this many steps in all (testing)");
   bool force = false;
   run->add_flag("--force", force, "run even if the memory estimate exceeds the available memory");
   auto* info = app.add_subcommand("info", "describe what a case will cost, without running it");
@@ -115,9 +172,21 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   Config cfg;
+  CheckpointData checkpoint;
   try {
-    if (!output.empty()) overrides.push_back("output.directory=\"" + output + "\"");
-    cfg = load_case(case_path, overrides);
+    if (restart->parsed()) {
+      std::vector<std::string> warnings;
+      const std::string dir = (std::filesystem::path(restart_dir) / "checkpoints").string();
+      const std::string file = CheckpointStore(dir).latest_valid(checkpoint, warnings);
+      for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
+      if (file.empty()) throw std::runtime_error("no usable checkpoint in " + dir);
+      fmt::print(stderr, "restarting from {}\n", file);
+      cfg = parse_case(checkpoint.text, (std::filesystem::path(restart_dir) / "case.toml").string(),
+                       {"output.directory=\"" + restart_dir + "\""});
+    } else {
+      if (!output.empty()) overrides.push_back("output.directory=\"" + output + "\"");
+      cfg = load_case(case_path, overrides);
+    }
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 1;
@@ -141,7 +210,8 @@ int main(int argc, char** argv) {
     }
     if (bench->parsed())
       return cfg.dim == 3 ? bench_case<3>(cfg, warmup, bench_steps) : bench_case<2>(cfg, warmup, bench_steps);
-    return cfg.dim == 3 ? run_case<3>(cfg, max_steps) : run_case<2>(cfg, max_steps);
+    const CheckpointData* from = restart->parsed() ? &checkpoint : nullptr;
+    return cfg.dim == 3 ? run_case<3>(cfg, max_steps, from) : run_case<2>(cfg, max_steps, from);
   } catch (const std::exception& e) {
     fmt::print(stderr, "\nerror: {}\n", e.what());
     return 2;

@@ -86,6 +86,8 @@ struct OutputConfig {
   double timeseries_interval = 0.0;  // s of simulated time; 0 = every step
   double snapshot_interval = 0.0154; // s; 0 = no snapshots
   double progress_interval = 2.0;    // s of wall time between progress lines
+  double checkpoint_interval = 0.0;  // s of simulated time between checkpoints; 0 = none
+  double checkpoint_wall_interval = 1800.0; // s of wall time between checkpoints; 0 = none
 };
 
 struct Config {

@@ -50,7 +50,8 @@ const std::vector<Section>& sections() {
        {"c0", "kernel_radius", "C_S", "C_delta", "mu_T_cap", "delta_cap", "R_shift", "n_shift", "U_max",
         "shifting", "density_diffusion", "les", "cfl_viscous", "cfl_acceleration", "cfl_sound", "cfl_diffusion", "ghost_tension_at_surface", "dt_max",
         "gravity", "fs_lambda_surface", "fs_lambda_interior", "fs_lambda_freeze", "fs_normal_angle"}},
-      {"output", {"directory", "timeseries_interval", "snapshot_interval", "progress_interval"}},
+      {"output", {"directory", "timeseries_interval", "snapshot_interval", "progress_interval", "checkpoint_interval",
+                  "checkpoint_wall_interval"}},
   };
   return s;
 }
@@ -736,6 +737,8 @@ Config Reader::read() {
   nonneg_key("output", "timeseries_interval", o.timeseries_interval);
   nonneg_key("output", "snapshot_interval", o.snapshot_interval);
   pos_key("output", "progress_interval", o.progress_interval);
+  nonneg_key("output", "checkpoint_interval", o.checkpoint_interval);
+  nonneg_key("output", "checkpoint_wall_interval", o.checkpoint_wall_interval);
   return c;
 }
 
@@ -871,6 +874,8 @@ std::string to_toml(const Config& c) {
   w.kv("timeseries_interval", o.timeseries_interval, "s, 0 = every step");
   w.kv("snapshot_interval", o.snapshot_interval, "s, 0 = no snapshots");
   w.kv("progress_interval", o.progress_interval, "s of wall time");
+  w.kv("checkpoint_interval", o.checkpoint_interval, "s of simulated time, 0 = none");
+  w.kv("checkpoint_wall_interval", o.checkpoint_wall_interval, "s of wall time, 0 = none");
   return w.str();
 }
 

@@ -68,13 +68,56 @@ std::vector<Column> timeseries_columns() {
   };
 }
 
+namespace {
+// Creates the folder (checking it is writable) and, for a restart, cuts the rows of the
+// interrupted run from the checkpoint's step on. Returns the series path.
+std::string prepare_series(const std::string& dir, const CheckpointData* restart) {
+  fs::create_directories(dir);
+  const fs::path probe = fs::path(dir) / ".write_test";
+  if (!std::ofstream(probe)) throw std::runtime_error("output folder '" + dir + "' is not writable");
+  fs::remove(probe);
+  const std::string path = (fs::path(dir) / "timeseries.csv").string();
+  if (restart && fs::exists(path)) {
+    const double step = restart->scalar("step");
+    std::ifstream in(path);
+    std::string kept, line;
+    bool header = true;
+    while (std::getline(in, line)) {
+      if (header || line.empty() || line[0] == '#') {
+        header = false;
+        kept += line + "\n";
+        continue;
+      }
+      const auto c1 = line.find(','), c2 = line.find(',', c1 + 1);
+      if (c1 == std::string::npos || c2 == std::string::npos) break;  // a partial last row
+      if (std::stod(line.substr(c1 + 1, c2 - c1 - 1)) >= step) break;
+      kept += line + "\n";
+    }
+    in.close();
+    std::ofstream(path, std::ios::trunc) << kept;
+  }
+  return path;
+}
+} // namespace
+
 template <int Dim>
-RunOutput<Dim>::RunOutput(const Simulation<Dim>& sim, std::FILE* progress)
+RunOutput<Dim>::RunOutput(const Simulation<Dim>& sim, std::FILE* progress, const CheckpointData* restart)
     : sim_(sim), dir_(sim.config().output.directory),
-      series_((fs::create_directories(dir_), (fs::path(dir_) / "timeseries.csv").string()), timeseries_columns()),
+      series_(prepare_series(dir_, restart), timeseries_columns(), restart != nullptr),
       snapshots_((fs::path(dir_) / "snapshots").string(), Dim), progress_(progress),
       start_(std::chrono::steady_clock::now()), last_progress_(start_) {
   const Config& cfg = sim.config();
+  if (restart) {
+    const CheckpointData& d = *restart;
+    next_series_ = d.scalar("out_next_series");
+    next_snapshot_ = d.scalar("out_next_snapshot");
+    snapshot_index_ = int(d.scalar("out_snapshot_index"));
+    last_snapshot_step_ = long(d.scalar("out_last_snapshot_step"));
+    worst_closure_ = d.scalar("out_worst_closure");
+    worst_volume_ = d.scalar("out_worst_volume");
+    min_wc_ratio_ = d.scalar("out_min_wc_ratio");
+    wc_warned_ = d.scalar("out_wc_warned") != 0;
+  }
   {
     std::ofstream f(fs::path(dir_) / "case.toml");
     f << "# Effective case of this run (defaults and overrides applied); sloshsph run reads it as is.\n"
@@ -93,6 +136,17 @@ RunOutput<Dim>::RunOutput(const Simulation<Dim>& sim, std::FILE* progress)
     << fmt::format("dt_c = {:.17g}  # s\ndt_v = {:.17g}  # s\ndt_a = {:.17g}  # s\n", st.dt_c, st.dt_v, st.dt_a)
     << fmt::format("motion = \"{}\"\n", sim.motion().describe());
   if (!d) throw std::runtime_error("cannot write " + (fs::path(dir_) / "derived.toml").string());
+}
+
+template <int Dim> void RunOutput<Dim>::save(CheckpointData& d) const {
+  d.scalars["out_next_series"] = next_series_;
+  d.scalars["out_next_snapshot"] = next_snapshot_;
+  d.scalars["out_snapshot_index"] = snapshot_index_;
+  d.scalars["out_last_snapshot_step"] = double(last_snapshot_step_);
+  d.scalars["out_worst_closure"] = worst_closure_;
+  d.scalars["out_worst_volume"] = worst_volume_;
+  d.scalars["out_min_wc_ratio"] = min_wc_ratio_;
+  d.scalars["out_wc_warned"] = wc_warned_ ? 1.0 : 0.0;
 }
 
 template <int Dim> void RunOutput<Dim>::snapshot(const Observation<Dim>& obs) {

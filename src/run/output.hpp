@@ -17,8 +17,14 @@ std::vector<Column> timeseries_columns();
 
 template <int Dim> class RunOutput {
  public:
-  // Creates the output folder (error if not writable), writes the parameters files.
-  RunOutput(const Simulation<Dim>& sim, std::FILE* progress = stderr);
+  // Creates the output folder (error if not writable), writes the parameters files. With
+  // `restart`, continues the files of the interrupted run: time-series rows from the checkpoint's
+  // step on are dropped (the restarted run writes them again), the snapshot series is extended.
+  RunOutput(const Simulation<Dim>& sim, std::FILE* progress = stderr, const CheckpointData* restart = nullptr);
+  // The output counters, for a checkpoint.
+  void save(CheckpointData& data) const;
+  // Makes every row written so far durable (before a checkpoint).
+  void flush() { series_.flush(); }
   void observe(const Observation<Dim>& obs);
   // Writes a snapshot of the current state now (used for the final state and on failure).
   void snapshot(const Observation<Dim>& obs);

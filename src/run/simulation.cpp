@@ -149,8 +149,61 @@ template <int Dim> void Simulation<Dim>::keep_inside() {
   budget_.integrals()[P_wall_clip] += dE;
 }
 
+template <int Dim> void Simulation<Dim>::save(CheckpointData& d) const {
+  const std::size_t n = P_.n_owned;
+  std::vector<double> r(n * Dim), u(n * Dim);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int a = 0; a < Dim; ++a) {
+      r[i * Dim + a] = P_.r[i][a];
+      u[i * Dim + a] = P_.u[i][a];
+    }
+  d.reals["r"] = std::move(r);
+  d.reals["u"] = std::move(u);
+  d.reals["rho"].assign(P_.rho.begin(), P_.rho.begin() + n);
+  d.reals["m"].assign(P_.m.begin(), P_.m.begin() + n);
+  d.ints["id"].assign(P_.id.begin(), P_.id.begin() + n);
+  // The ghosts of the next evaluation read the free-surface flags of the last surface pass.
+  d.ints["free_surface"].assign(P_.free_surface.begin(), P_.free_surface.begin() + n);
+  d.scalars["dim"] = Dim;
+  d.scalars["t"] = t_;
+  d.scalars["step"] = double(step_);
+  d.scalars["clipped"] = double(clipped_);
+  d.scalars["E0"] = budget_.E0();
+  d.scalars["V0"] = budget_.V0();
+  d.scalars["M"] = budget_.mass();
+  for (std::size_t k = 0; k < n_powers; ++k) d.scalars["I_" + std::string(power_names[k])] = budget_.integrals()[k];
+}
+
+template <int Dim> void Simulation<Dim>::restore(const CheckpointData& d) {
+  if (int(d.scalar("dim")) != Dim) throw std::runtime_error("checkpoint of a different dimension");
+  const auto& r = d.real("r");
+  const auto& u = d.real("u");
+  const std::size_t n = d.real("rho").size();
+  if (r.size() != n * Dim || u.size() != n * Dim) throw std::runtime_error("checkpoint arrays are inconsistent");
+  P_.n_owned = n;
+  P_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int a = 0; a < Dim; ++a) {
+      P_.r[i][a] = r[i * Dim + a];
+      P_.u[i][a] = u[i * Dim + a];
+    }
+  std::copy(d.real("rho").begin(), d.real("rho").end(), P_.rho.begin());
+  std::copy(d.real("m").begin(), d.real("m").end(), P_.m.begin());
+  std::copy(d.integer("id").begin(), d.integer("id").end(), P_.id.begin());
+  const auto& fs = d.integer("free_surface");
+  for (std::size_t i = 0; i < n; ++i) P_.free_surface[i] = static_cast<char>(fs[i]);
+  t_ = d.scalar("t");
+  step_ = long(d.scalar("step"));
+  clipped_ = long(d.scalar("clipped"));
+  PowerArray I{};
+  for (std::size_t k = 0; k < n_powers; ++k) I[k] = d.scalar("I_" + std::string(power_names[k]));
+  budget_.restore(d.scalar("E0"), d.scalar("V0"), d.scalar("M"), I);
+  k1_valid_ = false;
+}
+
 template <int Dim>
-void Simulation<Dim>::run(const std::function<void(const Observation<Dim>&)>& observer, long max_steps) {
+void Simulation<Dim>::run(const std::function<void(const Observation<Dim>&)>& observer, long max_steps,
+                          const std::function<bool()>& after_step) {
   const double eps = 1e-12 * std::max(1.0, cfg_.end_time);
   for (;;) {
     evaluate_first_stage();
@@ -164,6 +217,7 @@ void Simulation<Dim>::run(const std::function<void(const Observation<Dim>&)>& ob
     timer.stop();
     if (t_ >= cfg_.end_time - eps || (max_steps > 0 && step_ >= max_steps)) break;
     advance();
+    if (after_step && after_step()) break;
   }
 }
 

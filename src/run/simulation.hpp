@@ -4,6 +4,7 @@
 #include "boundary/walls.hpp"
 #include "core/config.hpp"
 #include "diagnostics/budget.hpp"
+#include "io/checkpoint.hpp"
 #include "particles/particles.hpp"
 #include "scheme/delta_les_sph.hpp"
 #include "tank/motion.hpp"
@@ -41,8 +42,15 @@ template <int Dim> class Simulation {
   explicit Simulation(const Config& cfg);
 
   // Advances to cfg.end_time (or until `max_steps` steps, when > 0). Calls `observer` at every
-  // step, after the first-stage evaluation, and once at the end.
-  void run(const std::function<void(const Observation<Dim>&)>& observer, long max_steps = 0);
+  // step, after the first-stage evaluation, and once at the end; `after_step` after every step
+  // (where a checkpoint belongs): when it returns true the run stops there.
+  void run(const std::function<void(const Observation<Dim>&)>& observer, long max_steps = 0,
+           const std::function<bool()>& after_step = nullptr);
+
+  // Everything the run needs to continue bitwise identically (after a step, before the next
+  // first-stage evaluation), and its inverse.
+  void save(CheckpointData& data) const;
+  void restore(const CheckpointData& data);
 
   // One full step: evaluates the first stage if not done yet, then RK4. Returns the step taken.
   StepSize advance();

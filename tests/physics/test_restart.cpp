@@ -1,0 +1,87 @@
+// A restart from a checkpoint continues bitwise identically to the uninterrupted run (same build,
+// same threads), through the violent phase in 2D and in 3D; SIGTERM checkpoints and exits with 75.
+#include "support/run_case.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace sloshsph;
+
+namespace {
+template <int Dim> void expect_same_state(const Simulation<Dim>& a, const Simulation<Dim>& b) {
+  ASSERT_EQ(a.steps(), b.steps());
+  const double ta = a.time(), tb = b.time();
+  ASSERT_EQ(std::memcmp(&ta, &tb, sizeof(double)), 0);
+  const auto &P = a.particles(), &Q = b.particles();
+  ASSERT_EQ(P.n_owned, Q.n_owned);
+  for (std::size_t i = 0; i < P.n_owned; ++i) {
+    ASSERT_EQ(std::memcmp(P.r[i].data(), Q.r[i].data(), sizeof(double) * Dim), 0) << "r " << i;
+    ASSERT_EQ(std::memcmp(P.u[i].data(), Q.u[i].data(), sizeof(double) * Dim), 0) << "u " << i;
+    ASSERT_EQ(std::memcmp(&P.rho[i], &Q.rho[i], sizeof(double)), 0) << "rho " << i;
+  }
+  for (std::size_t k = 0; k < n_powers; ++k)
+    ASSERT_EQ(std::memcmp(&a.budget().integrals()[k], &b.budget().integrals()[k], sizeof(double)), 0) << power_names[k];
+}
+
+template <int Dim> void check_restart(const Config& cfg, long at, long end) {
+  Simulation<Dim> whole(cfg);
+  whole.run(nullptr, end);
+  CheckpointData d;
+  {
+    Simulation<Dim> first(cfg);
+    first.run(nullptr, 0, [&] {
+      if (first.steps() < at) return false;
+      first.save(d);
+      return true;
+    });
+  }
+  write_checkpoint((std::filesystem::temp_directory_path() / "sloshsph_restart.h5").string(), d);
+  Simulation<Dim> second(cfg);
+  second.restore(read_checkpoint((std::filesystem::temp_directory_path() / "sloshsph_restart.h5").string()));
+  second.run(nullptr, end);
+  expect_same_state(whole, second);
+}
+} // namespace
+
+// Steps 2000 -> 2300 of the paper's 2D case are past the first impacts (t = 0.30 .. 0.35 s).
+TEST(Restart, Bitwise2DThroughImpacts) {
+  check_restart<2>(test_support::test_case("cases/test/paper_2d_lowres.toml"), 2000, 2300);
+}
+
+TEST(Restart, Bitwise3D) {
+  check_restart<3>(test_support::test_case("cases/test/hydrostatic_3d.toml", {"motion.law=\"release\""}), 15, 30);
+}
+
+// The command line: SIGTERM mid-run writes a checkpoint and exits with 75; `restart` finishes
+// the run, and its time series is byte for byte that of an uninterrupted run.
+TEST(Restart, SignalThenRestartFromTheCommandLine) {
+  namespace fs = std::filesystem;
+  const fs::path base = fs::temp_directory_path() / "sloshsph_signal";
+  fs::remove_all(base);
+  fs::create_directories(base);
+  const std::string bin = SLOSHSPH_BINARY, cs = std::string(SLOSHSPH_SOURCE_DIR) + "/cases/test/paper_2d_lowres.toml";
+  const std::string common = " --threads 1 --max-steps 1500 --set output.snapshot_interval=0 ";
+  ASSERT_EQ(std::system((bin + " run " + cs + common + "-o " + (base / "whole").string() + " 2>/dev/null").c_str()), 0);
+  const std::string script = bin + " run " + cs + common + "-o " + (base / "cut").string() +
+                             " 2>/dev/null & pid=$!; sleep 2; kill -TERM $pid; wait $pid; echo $? > " +
+                             (base / "rc").string();
+  ASSERT_EQ(std::system(("bash -c '" + script + "'").c_str()), 0);
+  std::ifstream rc(base / "rc");
+  int code = -1;
+  rc >> code;
+  ASSERT_EQ(code, 75) << "the run should have been stopped by the signal (is it too fast?)";
+  ASSERT_FALSE(CheckpointStore((base / "cut" / "checkpoints").string()).files().empty());
+  ASSERT_EQ(std::system((bin + " restart " + (base / "cut").string() + " --threads 1 --max-steps 1500 2>/dev/null").c_str()), 0);
+  auto slurp = [](const fs::path& p) {
+    std::ifstream f(p);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+  };
+  EXPECT_EQ(slurp(base / "whole" / "timeseries.csv"), slurp(base / "cut" / "timeseries.csv"));
+}
