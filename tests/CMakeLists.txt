@@ -21,3 +21,8 @@ foreach(test_src ${SLOSHSPH_TESTS})
   add_dependencies(${test_name} sloshsph)  # test_cli runs the binary
   gtest_discover_tests(${test_name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# The post-processing (Python with Debian's numpy, matplotlib and h5py).
+add_test(NAME tools.plot COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_plot.py
+         $<TARGET_FILE:sloshsph> ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.plot PROPERTIES LABELS tools)
