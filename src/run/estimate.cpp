@@ -53,8 +53,9 @@ template <int Dim> RunEstimate estimate_run(const Config& cfg, int threads) {
   e.memory_bytes = bytes_base + n * per_particle;
   const SchemeConfig& s = cfg.scheme;
   e.dt0 = s.cfl_sound * cfg.l() / s.c0;
-  if (cfg.mu() > 0) e.dt0 = std::min(e.dt0, s.cfl_viscous * cfg.l() * cfg.l() * cfg.fluid.rho0 / cfg.mu());
-  if (s.dt_max > 0) e.dt0 = std::min(e.dt0, s.dt_max);
+  const double dt_v = cfg.mu() > 0 ? s.cfl_viscous * cfg.l() * cfg.l() * cfg.fluid.rho0 / cfg.mu() : INFINITY;
+  if (dt_v < e.dt0) { e.dt0 = dt_v; e.dt0_bound = "viscous"; }
+  if (s.dt_max > 0 && s.dt_max < e.dt0) { e.dt0 = s.dt_max; e.dt0_bound = "dt_max"; }
   e.steps_min = std::ceil(cfg.end_time / e.dt0);
   e.threads = std::max(1, threads);
   e.throughput = Dim == 3 ? throughput_3d : throughput_2d;
@@ -73,9 +74,9 @@ std::string describe(const RunEstimate& e, const Config& cfg) {
   s += fmt::format("particles: {} fluid, {} wall ghosts at t = 0\n", e.n_fluid, e.n_ghost);
   s += fmt::format("memory: about {:.2f} GiB (machine: {:.1f} GiB available)\n", gib(e.memory_bytes),
                    gib(e.machine_memory));
-  s += fmt::format("dt at t = 0: {:.3e} s; steps to t = {} s: at least {:.0f} (impacts shrink dt: the paper "
+  s += fmt::format("dt at t = 0: {:.3e} s ({} bound of eq. 10); steps to t = {} s: at least {:.0f} (impacts shrink dt: the paper "
                    "needed 1.4 times end_time/dt_c)\n",
-                   e.dt0, cfg.end_time, e.steps_min);
+                   e.dt0, e.dt0_bound, cfg.end_time, e.steps_min);
   s += fmt::format("wall time: at least {:.0f} s ({:.2f} h) on {} thread(s) at {:.0f} particle-steps per "
                    "core-second (docs/performance.md)\n",
                    e.wall_s_min, e.wall_s_min / 3600, e.threads, e.throughput);

@@ -13,6 +13,7 @@ struct RunEstimate {
   double memory_bytes = 0;      // peak resident memory of the run, estimated
   double machine_memory = 0;    // bytes available on this machine (MemAvailable), 0 if unknown
   double dt0 = 0;               // s, step size at t = 0 (the liquid at rest: acoustic bound)
+  std::string dt0_bound = "sound"; // which bound of (10) gives it
   double steps_min = 0;         // end_time / dt0: a lower bound (impacts shrink dt)
   double throughput = 0;        // particle-steps per second per core assumed
   int threads = 1;
