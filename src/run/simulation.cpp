@@ -3,6 +3,8 @@
 #include "particles/initial_state.hpp"
 
 #include <algorithm>
+#include <array>
+#include <utility>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -42,8 +44,37 @@ Simulation<Dim>::Simulation(const Config& cfg)
                                                 cfg.scheme.c0, cfg.scheme.ghost_tension_at_surface)),
       scheme_(cfg), P_(initial_state<Dim>(cfg, motion_->at(0.0).a)),
       budget_(cfg, stroke(*motion_, cfg.end_time)) {
+  sort_by_cell();
   budget_.start(P_);
   evaluate_first_stage();  // ghosts, rates and dt bounds of t = 0 are known from construction on
+}
+
+// Particles that are neighbours in space become neighbours in memory: owned particles are sorted
+// by the cell (of size l) they lie in, stably, so the order is deterministic. Only the state and
+// the free-surface flags carry over between steps; everything else is recomputed.
+template <int Dim> void Simulation<Dim>::sort_by_cell() {
+  const std::size_t n = P_.n_owned;
+  const double cell = cfg_.l();
+  const Vec<Dim> box = tank_box<Dim>(cfg_);
+  std::array<long, 3> dims{1, 1, 1};
+  for (int a = 0; a < Dim; ++a) dims[a] = long(std::ceil(box[a] / cell)) + 2;
+  std::vector<std::pair<long, std::size_t>> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    long k = 0;
+    for (int a = 0; a < Dim; ++a) k = k * dims[a] + std::clamp(long(std::floor(P_.r[i][a] / cell)) + 1, 0L, dims[a] - 1);
+    key[i] = {k, i};
+  }
+  std::sort(key.begin(), key.end());  // (cell, index): a total order, so deterministic
+  auto permute = [&](auto& v) {
+    auto old = v;
+    for (std::size_t i = 0; i < n; ++i) v[i] = old[key[i].second];
+  };
+  permute(P_.id);
+  permute(P_.r);
+  permute(P_.u);
+  permute(P_.rho);
+  permute(P_.m);
+  permute(P_.free_surface);
 }
 
 template <int Dim>
@@ -108,6 +139,7 @@ template <int Dim> StepSize Simulation<Dim>::advance() {
   ++step_;
   k1_valid_ = false;
   keep_inside();
+  if (step_ % reorder_every == 0) sort_by_cell();
   advance_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (std::size_t i = 0; i < P_.n_owned; ++i) {
     if (!std::isfinite(P_.rho[i]) || !P_.r[i].allFinite() || !P_.u[i].allFinite())

@@ -85,6 +85,8 @@ template <int Dim> class Simulation {
  private:
   void evaluate(double t, Rates<Dim>& rates, StageReport& report);
   void keep_inside();
+  void sort_by_cell();
+  static constexpr long reorder_every = 25;  // steps between memory reorderings
 
   Config cfg_;
   std::unique_ptr<MotionLaw> motion_;
