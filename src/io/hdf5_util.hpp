@@ -13,47 +13,17 @@
 
 #include <fmt/format.h>
 #include <hdf5.h>
+
+#include "io/atomic_file.hpp"
 #include <unistd.h>
 
 namespace sloshsph::h5util {
 
 namespace fs = std::filesystem;
+using fileutil::os_error;
+using fileutil::write_file_atomically;
 
 inline constexpr hsize_t kChunkBytes = 1u << 20; // target chunk size of the datasets
-
-inline std::string os_error(int err) { return err != 0 ? std::string(std::strerror(err)) : std::string("I/O error"); }
-
-// ---------------------------------------------------------------------------------------------- files
-
-// Writes `content` to <path>.tmp, syncs it and renames it over `path`: readers see the old or the new file.
-inline void write_file_atomically(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp";
-  errno = 0;
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) throw std::runtime_error(fmt::format("cannot open '{}' for writing: {}", tmp, os_error(errno)));
-  bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size();
-  ok = std::fflush(f) == 0 && ok;
-  int err = ok ? 0 : errno;
-  if (ok && ::fsync(::fileno(f)) != 0 && errno != EINVAL) {
-    ok = false;
-    err = errno;
-  }
-  if (std::fclose(f) != 0 && ok) {
-    ok = false;
-    err = errno;
-  }
-  std::error_code ec;
-  if (!ok) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error(fmt::format("cannot write '{}': {}", tmp, os_error(err)));
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw std::runtime_error(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, ec.message()));
-  }
-}
 
 // ---------------------------------------------------------------------------------------------- HDF5
 

@@ -1,5 +1,7 @@
 #include "io/timeseries.hpp"
 
+#include "io/atomic_file.hpp"
+
 #include <cerrno>
 #include <cstdio>
 #include <cstdint>
@@ -15,11 +17,13 @@
 
 namespace sloshsph {
 
+using fileutil::os_error;
+using fileutil::write_file_atomically;
+
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string os_error(int err) { return err != 0 ? std::string(std::strerror(err)) : std::string("I/O error"); }
 
 bool is_identifier(const std::string& s) {
   if (s.empty()) return false;
@@ -59,35 +63,6 @@ std::string markdown_cell(const std::string& s) {
   return out;
 }
 
-// Writes `content` to <path>.tmp, syncs it and renames it over `path`: readers see the old or the new file.
-void write_file_atomically(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp";
-  errno = 0;
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) throw std::runtime_error(fmt::format("cannot open '{}' for writing: {}", tmp, os_error(errno)));
-  bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size();
-  ok = std::fflush(f) == 0 && ok;
-  int err = ok ? 0 : errno;
-  if (ok && ::fsync(::fileno(f)) != 0 && errno != EINVAL) {
-    ok = false;
-    err = errno;
-  }
-  if (std::fclose(f) != 0 && ok) {
-    ok = false;
-    err = errno;
-  }
-  std::error_code ec;
-  if (!ok) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error(fmt::format("cannot write '{}': {}", tmp, os_error(err)));
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw std::runtime_error(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, ec.message()));
-  }
-}
 
 // Offset just past the last '\n' of the file (0 when there is none).
 std::uintmax_t end_of_last_line(const std::string& path, std::uintmax_t size) {
