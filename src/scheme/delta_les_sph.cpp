@@ -17,8 +17,6 @@ namespace {
 // isolated particles): the particle falls back to the plain SPH gradient (scheme.md section 1).
 constexpr double lambda_renormalise_min = 0.05;
 
-// Pairs closer than this (relative to dr^2) are skipped: coincident particles have no direction.
-constexpr double r2_min_rel = 1e-18;
 
 template <int Dim> double smallest_eigenvalue(const Mat<Dim>& L) {
   if constexpr (Dim == 2) {
@@ -103,7 +101,6 @@ template <int Dim> void DeltaLesSph<Dim>::gradient_pass(Particles<Dim>& P) {
   L_inv_.resize(n);
   shift_sum_.resize(n);
   max_u_ij_.resize(n);
-  const double r2_min = r2_min_rel * dr_ * dr_;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     Mat<Dim> L = Mat<Dim>::Zero();      // sum_j r_ji (x) gradW V_j (symmetric for a radial kernel)
@@ -111,22 +108,15 @@ template <int Dim> void DeltaLesSph<Dim>::gradient_pass(Particles<Dim>& P) {
     Vec<Dim> s_rho = Vec<Dim>::Zero();  // sum_j (rho_j - rho_i) gradW V_j
     Vec<Dim> shift = Vec<Dim>::Zero();
     double max_u = 0.0;
-    for (std::size_t k = nl_.begin(i); k < nl_.end(i); ++k) {
-      const std::size_t j = nl_[k];
-      const Vec<Dim> r_ji = P.r[j] - P.r[i];
-      const double r2 = r_ji.squaredNorm();
-      if (r2 < r2_min) continue;
-      const double r = std::sqrt(r2);
-      const double F = kernel_.F(r);
-      const double FV = F * P.V[j];
-      const Vec<Dim> gradW = F * r_ji;
-      L.noalias() += FV * (r_ji * r_ji.transpose());
+    for_each_pair(P, i, [&](const Pair& q) {
+      const std::size_t j = q.j;
+      L.noalias() += (q.F * P.V[j]) * (q.r_ji * q.r_ji.transpose());
       const Vec<Dim> u_ji = P.u[j] - P.u[i];
-      S.noalias() += (u_ji * gradW.transpose()) * P.V[j];
-      s_rho += (P.rho[j] - P.rho[i]) * P.V[j] * gradW;
-      shift += terms::shifting_sum<Dim>(kernel_.W(r), W_dr_, R_, n_shift_, gradW, P.V[j]);
+      S.noalias() += (u_ji * q.gradW.transpose()) * P.V[j];
+      s_rho += (P.rho[j] - P.rho[i]) * P.V[j] * q.gradW;
+      shift += terms::shifting_sum<Dim>(kernel_.W(q.r), W_dr_, R_, n_shift_, q.gradW, P.V[j]);
       max_u = std::max(max_u, u_ji.norm());
-    }
+    });
     const double lam = nl_.count(i) > static_cast<std::size_t>(Dim) ? smallest_eigenvalue<Dim>(L) : 0.0;
     Mat<Dim> L_inv = Mat<Dim>::Identity();
     if (lam > lambda_renormalise_min) L_inv = L.inverse();
@@ -146,18 +136,11 @@ template <int Dim> void DeltaLesSph<Dim>::gradient_pass(Particles<Dim>& P) {
 template <int Dim> void DeltaLesSph<Dim>::surface_pass(Particles<Dim>& P, const WallModel<Dim>& walls) {
   const std::size_t n = P.n_owned;
   const double h = kernel_.h();
-  const double r2_min = r2_min_rel * dr_ * dr_;
   // (a) normals n_i = -<grad lambda>^L_i / |.|, dropped where lambda is flat.
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     Vec<Dim> s = Vec<Dim>::Zero();
-    for (std::size_t k = nl_.begin(i); k < nl_.end(i); ++k) {
-      const std::size_t j = nl_[k];
-      const Vec<Dim> r_ji = P.r[j] - P.r[i];
-      const double r2 = r_ji.squaredNorm();
-      if (r2 < r2_min) continue;
-      s += (P.lambda[j] - P.lambda[i]) * P.V[j] * kernel_.grad(r_ji, std::sqrt(r2));
-    }
+    for_each_pair(P, i, [&](const Pair& q) { s += (P.lambda[q.j] - P.lambda[i]) * P.V[q.j] * q.gradW; });
     const Vec<Dim> grad_lambda = L_inv_[i] * s;
     const double norm = grad_lambda.norm();
     P.normal[i] = norm * l_ > 0.05 ? Vec<Dim>(-grad_lambda / norm) : Vec<Dim>::Zero();
@@ -172,18 +155,14 @@ template <int Dim> void DeltaLesSph<Dim>::surface_pass(Particles<Dim>& P, const 
     if (!fs && lam < lam_interior_ && P.normal[i].squaredNorm() > 0) {
       fs = true;
       const Vec<Dim> T = P.r[i] + h * P.normal[i];
-      for (std::size_t k = nl_.begin(i); k < nl_.end(i) && fs; ++k) {
-        const std::size_t j = nl_[k];
-        const Vec<Dim> r_ji = P.r[j] - P.r[i];
-        const double r2 = r_ji.squaredNorm();
-        if (r2 < r2_min) continue;
-        const double r = std::sqrt(r2);
-        if (r >= std::sqrt(2.0) * h) {
-          if ((P.r[j] - T).norm() < h) fs = false;
-        } else if (P.normal[i].dot(r_ji) / r > cos45) {
+      for_each_pair(P, i, [&](const Pair& q) {
+        if (!fs) return;
+        if (q.r >= std::sqrt(2.0) * h) {
+          if ((P.r[q.j] - T).norm() < h) fs = false;
+        } else if (P.normal[i].dot(q.r_ji) / q.r > cos45) {
           fs = false;
         }
-      }
+      });
     }
     P.free_surface[i] = fs ? 1 : 0;
   }
@@ -227,7 +206,6 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
   const std::size_t n = P.n_owned;
   rates.resize(n);
   const Vec<Dim> g = g_eff(a_tank);
-  const double r2_min = r2_min_rel * dr_ * dr_;
   constexpr int z = z_axis<Dim>;
   // Per-particle results, summed serially below (scratch kept between calls: no allocation).
   std::vector<PowerArray>& pw = scratch_.pw;
@@ -249,14 +227,11 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
     PowerArray w{};
     Vec<Dim> f_wall = Vec<Dim>::Zero();
     double stiffness = 0;  // diagonal rate of the diffusive terms (6) and (8), 1/s
-    for (std::size_t k = nl_.begin(i); k < nl_.end(i); ++k) {
-      const std::size_t j = nl_[k];
-      const Vec<Dim> r_ji = P.r[j] - P.r[i];
-      const double r2 = r_ji.squaredNorm();
-      if (r2 < r2_min) continue;
-      const double r = std::sqrt(r2);
-      const double F = kernel_.F(r);
-      const Vec<Dim> gradW = F * r_ji;
+    for_each_pair(P, i, [&](const Pair& q) {
+      const std::size_t j = q.j;
+      const Vec<Dim>& r_ji = q.r_ji;
+      const Vec<Dim>& gradW = q.gradW;
+      const double r2 = q.r2, F = q.F;
       const double V_j = P.V[j];
       const Vec<Dim> u_ji = P.u[j] - u_i;
       // (5) continuity, Lagrangian and ALE parts.
@@ -298,7 +273,7 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
       w[P_diffusion] += p_i / rho_i * d;
       w[P_shifting] += u_i.dot(fa) + p_i / rho_i * c.ale;
       w[P_shift_mass] += p_i / rho_i * c.ale;
-    }
+    });
     const Vec<Dim> f = f_p + f_ale + f_v + f_t;
     rates.drho[i] = drho_conv + drho_ale + drho_diff;
     rates.du[i] = f / rho_i + g;

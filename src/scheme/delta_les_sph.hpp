@@ -81,6 +81,28 @@ template <int Dim> class DeltaLesSph {
  private:
   bool fluid(std::size_t j, std::size_t n_owned) const { return j < n_owned; }
 
+  // The neighbour loop, written once: calls fn(pair) for every neighbour j of i with the pair's
+  // geometry. Pairs closer than ~1e-9 dr (coincident particles, no direction) are skipped.
+  struct Pair {
+    std::size_t j;
+    Vec<Dim> r_ji;  // m
+    double r2, r;   // m^2, m
+    double F;       // -W'(r)/r
+    Vec<Dim> gradW; // grad_i W_ij = F r_ji
+  };
+  template <class Fn> void for_each_pair(const Particles<Dim>& P, std::size_t i, Fn&& fn) const {
+    const double r2_min = 1e-18 * dr_ * dr_;
+    for (std::size_t k = nl_.begin(i); k < nl_.end(i); ++k) {
+      const std::size_t j = nl_[k];
+      const Vec<Dim> r_ji = P.r[j] - P.r[i];
+      const double r2 = r_ji.squaredNorm();
+      if (r2 < r2_min) continue;
+      const double r = std::sqrt(r2);
+      const double F = kernel_.F(r);
+      fn(Pair{j, r_ji, r2, r, F, F * r_ji});
+    }
+  }
+
   // Constants of the run (SI).
   double dr_, l_, rho0_, c0_, mu_, g_, K_;
   double CS_l2_, Cd_l2_, mu_T_max_, delta_max_;
