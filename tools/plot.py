@@ -108,34 +108,27 @@ def plot_convergence(runs, out):
     return save(fig, out, "convergence.png")
 
 
-def plot_force(runs, out):
+def plot_series(runs, out, name, ylabel, value):
+    """One time series per run on shared axes; value(run) gives the y values."""
     fig, ax = plt.subplots(figsize=(7, 4))
     for r in runs:
-        ax.plot(r.t(), r.ts["F_z_no_weight"] / (r.M * r.g), label=r.label)
+        ax.plot(r.t(), value(r), label=r.label)
     ax.set_xlabel(runs[0].t_unit)
-    ax.set_ylabel("(F_z + M g) / (M g)")
+    ax.set_ylabel(ylabel)
     ax.legend(fontsize=7)
-    return save(fig, out, "force.png")
+    return save(fig, out, name)
+
+
+def plot_force(runs, out):
+    return plot_series(runs, out, "force.png", "(F_z + M g) / (M g)", lambda r: r.ts["F_z_no_weight"] / (r.M * r.g))
 
 
 def plot_work(runs, out):
-    fig, ax = plt.subplots(figsize=(7, 4))
-    for r in runs:
-        ax.plot(r.t(), r.ts["W_ext_dyn"] / r.dE, label=r.label)
-    ax.set_xlabel(runs[0].t_unit)
-    ax.set_ylabel("W_ext^dyn / dE")
-    ax.legend(fontsize=7)
-    return save(fig, out, "work.png")
+    return plot_series(runs, out, "work.png", "W_ext^dyn / dE", lambda r: r.ts["W_ext_dyn"] / r.dE)
 
 
 def plot_closure(runs, out):
-    fig, ax = plt.subplots(figsize=(7, 4))
-    for r in runs:
-        ax.plot(r.t(), r.ts["closure_rel"], label=r.label)
-    ax.set_xlabel(runs[0].t_unit)
-    ax.set_ylabel("closure residual / dE")
-    ax.legend(fontsize=7)
-    return save(fig, out, "closure.png")
+    return plot_series(runs, out, "closure.png", "closure residual / dE", lambda r: r.ts["closure_rel"])
 
 
 def nearest_snapshot(run, t_over_T):
