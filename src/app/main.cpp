@@ -145,10 +145,15 @@ int main(int argc, char** argv) {
   int threads = 0;
   long max_steps = 0;
   std::string output;
-  auto* run = app.add_subcommand("run", "run a case");
-  run->add_option("case", case_path, "TOML case file")->required()->check(CLI::ExistingFile);
-  run->add_option("--set,-s", overrides, "override a case key, e.g. --set resolution.N=33 (repeatable)");
-  run->add_option("--threads,-t", threads, "OpenMP threads (default: case file, else all cores)");
+  // The options every subcommand that reads a case file has.
+  auto case_command = [&](const char* name, const char* help) {
+    auto* sub = app.add_subcommand(name, help);
+    sub->add_option("case", case_path, "TOML case file")->required()->check(CLI::ExistingFile);
+    sub->add_option("--set,-s", overrides, "override a case key, e.g. --set resolution.N=33 (repeatable)");
+    sub->add_option("--threads,-t", threads, "OpenMP threads (default: case file, else all cores)");
+    return sub;
+  };
+  auto* run = case_command("run", "run a case");
   run->add_option("--max-steps", max_steps, "stop after this many steps (testing)");
   run->add_option("--output,-o", output, "output folder (default: output.directory of the case)");
   std::string restart_dir;
@@ -158,15 +163,9 @@ int main(int argc, char** argv) {
   restart->add_option("--max-steps", max_steps, "stop after this many steps in all (testing)");
   bool force = false;
   run->add_flag("--force", force, "run even if the memory estimate exceeds the available memory");
-  auto* info = app.add_subcommand("info", "describe what a case will cost, without running it");
-  info->add_option("case", case_path, "TOML case file")->required()->check(CLI::ExistingFile);
-  info->add_option("--set,-s", overrides, "override a case key (repeatable)");
-  info->add_option("--threads,-t", threads, "threads the run would use");
+  auto* info = case_command("info", "describe what a case will cost, without running it");
   long warmup = 3, bench_steps = 20;
-  auto* bench = app.add_subcommand("bench", "time full RK4 steps of a case (no output files); prints one JSON line");
-  bench->add_option("case", case_path, "TOML case file")->required()->check(CLI::ExistingFile);
-  bench->add_option("--set,-s", overrides, "override a case key (repeatable)");
-  bench->add_option("--threads,-t", threads, "OpenMP threads");
+  auto* bench = case_command("bench", "time full RK4 steps of a case (no output files); prints one JSON line");
   bench->add_option("--warmup", warmup, "steps before timing (default 3)");
   bench->add_option("--steps", bench_steps, "timed steps (default 20)");
   CLI11_PARSE(app, argc, argv);

@@ -23,7 +23,9 @@ template <int Dim> class WallModel {
   virtual void update_state(Particles<Dim>& P, const Vec<Dim>& g_eff) const = 0;
   // Fills grad_rho, normD, lambda after the gradient pass (G is not needed on ghosts).
   virtual void update_gradients(Particles<Dim>& P, const Vec<Dim>& g_eff) const = 0;
-  // Fills du, normal and free_surface after the surface pass.
+  // Fills normal and free_surface after the free-surface detection.
+  virtual void update_surface(Particles<Dim>& P) const = 0;
+  // Fills du after the shifting velocity is known.
   virtual void update_shifting(Particles<Dim>& P) const = 0;
   virtual bool no_slip() const = 0;
 };
@@ -34,6 +36,7 @@ template <int Dim> class NoWalls final : public WallModel<Dim> {
   void make_ghosts(Particles<Dim>& P) const override { P.resize(P.n_owned); }
   void update_state(Particles<Dim>&, const Vec<Dim>&) const override {}
   void update_gradients(Particles<Dim>&, const Vec<Dim>&) const override {}
+  void update_surface(Particles<Dim>&) const override {}
   void update_shifting(Particles<Dim>&) const override {}
   bool no_slip() const override { return false; }
 };
@@ -115,14 +118,18 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
     }
   }
 
-  void update_shifting(Particles<Dim>& P) const override {
+  void update_surface(Particles<Dim>& P) const override {
 #pragma omp parallel for schedule(static)
     for (std::size_t g = P.n_owned; g < P.size(); ++g) {
       const std::size_t s = P.source[g];
-      P.du[g] = reflect(P.du[s], P.flip[g]);
       P.normal[g] = reflect(P.normal[s], P.flip[g]);
       P.free_surface[g] = P.free_surface[s];
     }
+  }
+
+  void update_shifting(Particles<Dim>& P) const override {
+#pragma omp parallel for schedule(static)
+    for (std::size_t g = P.n_owned; g < P.size(); ++g) P.du[g] = reflect(P.du[P.source[g]], P.flip[g]);
   }
 
   bool no_slip() const override { return no_slip_; }

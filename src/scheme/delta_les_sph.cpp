@@ -167,7 +167,7 @@ template <int Dim> void DeltaLesSph<Dim>::surface_pass(Particles<Dim>& P, const 
     P.free_surface[i] = fs ? 1 : 0;
   }
   // The ghosts need the flags and normals before the region test below.
-  walls.update_shifting(P);
+  walls.update_surface(P);
   // (c) shifting velocity (9), limited, then treated in the free-surface region.
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {

@@ -293,6 +293,7 @@ TYPED_TEST(WallTest, ShiftingAndNormalsAreMirrored) {
     P.normal[0][a] = a == 0 ? 0.6 : 0.8 / std::sqrt(double(Dim - 1));
   }
   P.free_surface[0] = 1;
+  W.update_surface(P);
   W.update_shifting(P);
   ASSERT_EQ(P.size(), (std::size_t{1} << Dim));
   for (std::size_t g = 1; g < P.size(); ++g) {
