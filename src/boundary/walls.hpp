@@ -42,13 +42,15 @@ template <int Dim> class NoWalls final : public WallModel<Dim> {
 };
 
 // Mirror ghosts across the six (four in 2D) walls of the box [0, size], with edge and corner
-// images: a particle within `reach` of k walls gets 2^k - 1 images.
+// images: a particle within `reach` of k boundaries gets 2^k - 1 images. An axis in `periodic`
+// has no walls: its images are copies shifted by the period, with the source's state unchanged
+// (flip keeps only the mirrored axes, so a pair with a purely periodic image is a fluid pair).
 template <int Dim> class MirrorWalls final : public WallModel<Dim> {
  public:
   MirrorWalls(const Vec<Dim>& box, double reach, WallType type, double rho0, double c0,
-              bool ghost_tension_at_surface = false)
+              bool ghost_tension_at_surface = false, unsigned periodic = 0)
       : box_(box), reach_(reach), no_slip_(type == WallType::NoSlip), rho0_(rho0), c0_(c0),
-        surface_tension_(ghost_tension_at_surface) {}
+        surface_tension_(ghost_tension_at_surface), periodic_(periodic) {}
 
   void make_ghosts(Particles<Dim>& P) const override {
     const std::size_t n = P.n_owned;
@@ -66,8 +68,12 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
         for (int k = 0; k < nw.count; ++k) {
           if (!(c & (1u << k))) continue;
           const int a = nw.axis[k];
-          mask |= 1u << a;
-          x[a] = 2.0 * nw.wall[k] - x[a]; // mirror across the wall plane
+          if (periodic_ & (1u << a)) {
+            x[a] += nw.wall[k] > 0 ? -box_[a] : box_[a];  // the copy one period away
+          } else {
+            mask |= 1u << a;
+            x[a] = 2.0 * nw.wall[k] - x[a];  // mirror across the wall plane
+          }
         }
         P.id[g] = P.id[i];
         P.r[g] = x;
@@ -95,10 +101,13 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
       // where it raises the ghost pressure: liquid in contact with air holds on to no wall, and
       // extrapolating its p ~ 0 into a hydrostatic tension behind the wall would pull splashes
       // onto the walls (scheme.md section 5 leaves this open; see docs/verification.md).
-      double dp = rho0_ * g_eff.dot(P.r[g] - P.r[s]);
+      // Only the mirrored axes count: a periodic shift carries the state unchanged.
+      double dp = 0;
+      for (int a = 0; a < Dim; ++a)
+        if (mask & (1u << a)) dp += rho0_ * g_eff[a] * (P.r[g][a] - P.r[s][a]);
       if (!surface_tension_ && P.free_surface[s] && dp < 0) dp = 0;
       P.p[g] = P.p[s] + dp;
-      P.rho[g] = rho0_ + P.p[g] / (c0_ * c0_);
+      P.rho[g] = mask ? rho0_ + P.p[g] / (c0_ * c0_) : P.rho[s];
       P.m[g] = P.m[s];
       P.V[g] = P.V[s];
     }
@@ -133,6 +142,7 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
   }
 
   bool no_slip() const override { return no_slip_; }
+  unsigned periodic() const { return periodic_; }
 
   static Vec<Dim> reflect(Vec<Dim> v, unsigned mask) {
     for (int a = 0; a < Dim; ++a)
@@ -146,7 +156,8 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
     std::array<int, 3> axis{};
     std::array<double, 3> wall{};
   };
-  // At most one wall per axis: the nearer one (the box is wider than 2 l in every direction).
+  // At most one boundary per axis: the nearer one (the box is wider than 2 l in every direction).
+  // A particle a little outside a periodic boundary (inside an RK stage) still finds its image.
   Near near_walls(const Vec<Dim>& x) const {
     Near nw;
     for (int a = 0; a < Dim; ++a) {
@@ -165,6 +176,7 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
   bool no_slip_;
   double rho0_, c0_;
   bool surface_tension_;
+  unsigned periodic_;
 };
 
 } // namespace sloshsph

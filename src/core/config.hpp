@@ -10,6 +10,7 @@ enum class WallType { FreeSlip, NoSlip };
 enum class MotionLawKind { Rest, Constant, Release, Table };
 enum class EnvelopeKind { Exponential, Linear };
 enum class TableColumn { Displacement, Acceleration };
+enum class InitialFlow { Rest, TaylorGreen, Shear, StandingWave };
 
 struct FluidConfig {
   std::string preset = "oil";    // "water", "oil" or "custom"
@@ -32,6 +33,14 @@ struct FillConfig {
   bool block = false;            // true: fill the box [block_min, block_max] instead of a layer
   std::vector<double> block_min; // m, Dim entries (x[, y], z)
   std::vector<double> block_max; // m
+};
+
+// Velocity field at t = 0 (docs/case_file.md has the formulas). Known-answer flows for the
+// verification cases: the Taylor-Green vortex and a sinusoidal shear in a periodic box, and the
+// first linear sloshing mode of the layer at the instant of zero elevation.
+struct InitialConfig {
+  InitialFlow flow = InitialFlow::Rest;
+  double amplitude = 0.0; // m/s (taylor_green, shear: U) or m (standing_wave: surface elevation a)
 };
 
 struct MotionConfig {
@@ -102,6 +111,9 @@ struct Config {
   FillConfig fill;
   MotionConfig motion;
   WallType walls = WallType::NoSlip;
+  // Bit a set: solver axis a (x, z in 2D; x, y, z in 3D) is periodic instead of walled.
+  unsigned periodic = 0;
+  InitialConfig initial;
   SchemeConfig scheme;
   OutputConfig output;
 

@@ -45,7 +45,8 @@ const std::vector<Section>& sections() {
       {"motion",
        {"law", "acceleration", "frequency", "t_release", "amplitude", "envelope", "decay_time", "file",
         "column"}},
-      {"walls", {"type"}},
+      {"walls", {"type", "periodic"}},
+      {"initial", {"flow", "amplitude"}},
       {"scheme",
        {"c0", "kernel_radius", "C_S", "C_delta", "mu_T_cap", "delta_cap", "R_shift", "n_shift", "U_max",
         "shifting", "density_diffusion", "les", "cfl_viscous", "cfl_acceleration", "cfl_sound", "cfl_diffusion", "ghost_tension_at_surface", "dt_max",
@@ -79,6 +80,10 @@ constexpr Named<EnvelopeKind> kEnvelopes[] = {{"exponential", EnvelopeKind::Expo
                                               {"linear", EnvelopeKind::Linear}};
 constexpr Named<TableColumn> kColumns[] = {{"displacement", TableColumn::Displacement},
                                            {"acceleration", TableColumn::Acceleration}};
+constexpr Named<InitialFlow> kFlows[] = {{"rest", InitialFlow::Rest},
+                                         {"taylor_green", InitialFlow::TaylorGreen},
+                                         {"shear", InitialFlow::Shear},
+                                         {"standing_wave", InitialFlow::StandingWave}};
 constexpr Named<WallType> kWalls[] = {{"free_slip", WallType::FreeSlip}, {"no_slip", WallType::NoSlip}};
 constexpr std::string_view kPresets[] = {"water", "oil", "custom"};
 
@@ -506,6 +511,19 @@ class Reader {
     return true;
   }
 
+  bool get(const Item& it, std::vector<std::string>& out) const {
+    if (!it) return false;
+    const auto* a = it.node->as_array();
+    if (!a) fail_type(it, "an array of strings");
+    out.clear();
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      std::string v;
+      get(element(it, i), v);
+      out.push_back(v);
+    }
+    return true;
+  }
+
   Item element(const Item& array, std::size_t i) const {
     const toml::node& e = *array.node->as_array()->get(i);
     Item ei{array.key + "[" + std::to_string(i) + "]", &e, e.source().begin};
@@ -641,6 +659,38 @@ Config Reader::read() {
   if (!get(N, c.N)) fail_missing("resolution", "N", "");
   check(N, c.N, c.N >= 4, "must be >= 4 (N = fill.height / dr)");
 
+  // ---- periodic axes: the liquid must fill the period with a whole number of lattice spacings ----
+  const Item periodic = item("walls", "periodic");
+  std::vector<std::string> axes;
+  if (get(periodic, axes)) {
+    const std::vector<std::string_view> names =
+        c.dim == 3 ? std::vector<std::string_view>{"x", "y", "z"} : std::vector<std::string_view>{"x", "z"};
+    const std::vector<double> extent = c.dim == 3 ? std::vector{c.tank.length, c.tank.width, c.tank.height}
+                                                  : std::vector{c.tank.length, c.tank.height};
+    c.periodic = 0;
+    for (std::size_t k = 0; k < axes.size(); ++k) {
+      const auto a = std::find(names.begin(), names.end(), axes[k]) - names.begin();
+      if (a == std::ptrdiff_t(names.size()))
+        fail_value(element(periodic, k), quote(axes[k]), "must be one of " + join(names, ", ") + " for dim = " +
+                                                             std::to_string(c.dim));
+      c.periodic |= 1u << a;
+      const double cells = extent[a] / c.dr();
+      if (std::abs(cells - std::round(cells)) > 1e-6 * cells)
+        fail_value(element(periodic, k), quote(axes[k]),
+                   "the period " + num(extent[a]) + " m is not a whole number of spacings dr = " + num(c.dr()) +
+                       " m (" + num(cells) + "); change resolution.N or the tank size");
+      const bool vertical = a == c.dim - 1;
+      const double lo = c.fill.block ? c.fill.block_min[a] : 0.0;
+      const double hi = c.fill.block ? c.fill.block_max[a] : (vertical ? c.fill.height : extent[a]);
+      if (lo > 1e-9 * extent[a] || hi < extent[a] * (1 - 1e-9))
+        fail_value(element(periodic, k), quote(axes[k]),
+                   "the liquid must fill the whole period along " + axes[k] + " (fill from 0 to " +
+                       num(extent[a]) + " m)");
+      if (vertical && c.fill.meniscus && !c.fill.block)
+        fail_value(element(periodic, k), quote(axes[k]), "needs fill.meniscus = false");
+    }
+  }
+
   // ---- motion ----
   MotionConfig& m = c.motion;
   const Item law = item("motion", "law");
@@ -725,6 +775,24 @@ Config Reader::read() {
   if (get(angle_n, s.fs_normal_angle))
     check(angle_n, s.fs_normal_angle, s.fs_normal_angle > 0 && s.fs_normal_angle <= 180,
           "must be in (0, 180] degrees");
+
+  if ((c.periodic >> (c.dim - 1)) & 1u) {
+    if (s.gravity != 0 || m.law != MotionLawKind::Rest)
+      fail_value(periodic, "[..., \"z\"]", "a periodic z axis needs scheme.gravity = 0 and motion.law = \"rest\"");
+  }
+
+  // ---- initial flow ----
+  get_enum(item("initial", "flow"), kFlows, c.initial.flow);
+  const Item amp = item("initial", "amplitude");
+  get(amp, c.initial.amplitude);
+  if (c.initial.flow == InitialFlow::TaylorGreen || c.initial.flow == InitialFlow::Shear) {
+    const unsigned need = 1u | (1u << (c.dim - 1));
+    if ((c.periodic & need) != need)
+      fail_value(item("initial", "flow"), quote(name_of(kFlows, c.initial.flow)),
+                 "needs walls.periodic = [\"x\", \"z\"] (the flow is periodic in x and z)");
+    if (c.initial.flow == InitialFlow::TaylorGreen && std::abs(c.tank.length - c.tank.height) > 1e-12 * c.tank.length)
+      fail_value(item("initial", "flow"), "\"taylor_green\"", "needs a square period: tank.length = tank.height");
+  }
 
   // ---- output ----
   OutputConfig& o = c.output;
@@ -841,6 +909,18 @@ std::string to_toml(const Config& c) {
 
   w.section("walls");
   w.kv("type", quote(name_of(kWalls, c.walls)), "\"free_slip\" or \"no_slip\"");
+  {
+    const std::vector<std::string_view> names =
+        c.dim == 3 ? std::vector<std::string_view>{"x", "y", "z"} : std::vector<std::string_view>{"x", "z"};
+    std::string list = "[";
+    for (int a = 0; a < c.dim; ++a)
+      if ((c.periodic >> a) & 1u) list += (list.size() > 1 ? ", " : "") + quote(names[a]);
+    w.kv("periodic", list + "]", "axes without walls");
+  }
+
+  w.section("initial");
+  w.kv("flow", quote(name_of(kFlows, c.initial.flow)), "\"rest\", \"taylor_green\", \"shear\" or \"standing_wave\"");
+  w.kv("amplitude", c.initial.amplitude, "m/s (taylor_green, shear) or m (standing_wave)");
 
   const SchemeConfig& s = c.scheme;
   w.section("scheme");

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace sloshsph {
@@ -27,6 +28,32 @@ template <int Dim> double initial_surface(const Config& cfg, const Vec<Dim>& x) 
     for (int a = 0; a < Dim - 1; ++a) rise = std::max({rise, men.rise(x[a]), men.rise(box[a] - x[a])});
   }
   return cfg.fill.height + rise;
+}
+
+template <int Dim> InitialFlowValue<Dim> initial_flow(const Config& cfg, const Vec<Dim>& x) {
+  constexpr int z = z_axis<Dim>;
+  const double pi = std::numbers::pi, U = cfg.initial.amplitude;
+  InitialFlowValue<Dim> v{Vec<Dim>::Zero(), 0.0};
+  switch (cfg.initial.flow) {
+    case InitialFlow::Rest: break;
+    case InitialFlow::TaylorGreen: {
+      const double k = 2 * pi / cfg.tank.length;
+      v.u[0] = U * std::sin(k * x[0]) * std::cos(k * x[z]);
+      v.u[z] = -U * std::cos(k * x[0]) * std::sin(k * x[z]);
+      v.p = 0.25 * cfg.fluid.rho0 * U * U * (std::cos(2 * k * x[0]) + std::cos(2 * k * x[z]));
+      break;
+    }
+    case InitialFlow::Shear: v.u[0] = U * std::sin(2 * pi / cfg.tank.height * x[z]); break;
+    case InitialFlow::StandingWave: {
+      const double k = pi / cfg.tank.length, H = cfg.fill.height;
+      const double omega = std::sqrt(cfg.scheme.gravity * k * std::tanh(k * H));
+      const double c = U * omega / std::sinh(k * H);  // a omega / sinh(kH)
+      v.u[0] = -c * std::sin(k * x[0]) * std::cosh(k * x[z]);
+      v.u[z] = c * std::cos(k * x[0]) * std::sinh(k * x[z]);
+      break;
+    }
+  }
+  return v;
 }
 
 template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank0) {
@@ -54,11 +81,12 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank
         for (int a = 0; a < Dim; ++a) inside = inside && x[a] > lo[a] && x[a] < hi[a];
         const double surface = initial_surface<Dim>(cfg, x);
         if (!inside || x[z_axis<Dim>] >= surface) continue;
-        const double p = rho0 * g * (surface - x[z_axis<Dim>]);
+        const InitialFlowValue<Dim> flow = initial_flow<Dim>(cfg, x);
+        const double p = rho0 * g * (surface - x[z_axis<Dim>]) + flow.p;
         const double rho = rho0 + p / (c0 * c0);  // inverse of (3)
         P.id.push_back(static_cast<Id>(P.id.size()));
         P.r.push_back(x);
-        P.u.push_back(Vec<Dim>::Zero());
+        P.u.push_back(flow.u);
         P.rho.push_back(rho);
         P.m.push_back(rho * std::pow(dr, Dim));
       }
@@ -77,6 +105,8 @@ template Vec<2> tank_box<2>(const Config&);
 template Vec<3> tank_box<3>(const Config&);
 template double initial_surface<2>(const Config&, const Vec<2>&);
 template double initial_surface<3>(const Config&, const Vec<3>&);
+template InitialFlowValue<2> initial_flow<2>(const Config&, const Vec<2>&);
+template InitialFlowValue<3> initial_flow<3>(const Config&, const Vec<3>&);
 template Particles<2> initial_state<2>(const Config&, double);
 template Particles<3> initial_state<3>(const Config&, double);
 

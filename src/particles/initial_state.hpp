@@ -2,7 +2,8 @@
 // The liquid at t = 0 (scheme.md section 7): particles on a Cartesian lattice of spacing dr whose
 // first layer is dr/2 from the walls, filling the layer below the free surface (flat at H, with
 // the static meniscus at every lateral wall) or a block. Hydrostatic pressure from the local
-// surface height with the effective gravity at t = 0, density from (3), mass = rho dr^n.
+// surface height with the effective gravity at t = 0, plus the initial flow's own pressure,
+// density from (3), mass = rho dr^n.
 #include "core/config.hpp"
 #include "particles/particles.hpp"
 
@@ -13,6 +14,20 @@ template <int Dim> Vec<Dim> tank_box(const Config& cfg);
 
 // Height of the initial free surface above the tank bottom at lateral position x (m).
 template <int Dim> double initial_surface(const Config& cfg, const Vec<Dim>& x);
+
+// The velocity (m/s) and the extra pressure (Pa, added to the hydrostatic one) of cfg.initial at
+// position x (docs/case_file.md, [initial]):
+//   taylor_green:  u = U (sin kx cos kz, -cos kx sin kz), p = rho0 U^2 / 4 (cos 2kx + cos 2kz),
+//                  k = 2 pi / L (an exact steady solution of Euler, decaying as exp(-2 nu k^2 t));
+//   shear:         u = U sin(k z) e_x, k = 2 pi / D (decays as exp(-nu k^2 t), E_K as twice that);
+//   standing_wave: u = grad phi, phi = a omega cos(kx) cosh(kz) / (k sinh kH), k = pi / L,
+//                  omega^2 = g k tanh(kH): the first linear sloshing mode as its elevation
+//                  a sin(omega t) cos(kx) passes through zero.
+template <int Dim> struct InitialFlowValue {
+  Vec<Dim> u;
+  double p;
+};
+template <int Dim> InitialFlowValue<Dim> initial_flow(const Config& cfg, const Vec<Dim>& x);
 
 // Fills P with the owned fluid particles (ids 0..n-1 in lattice order); a_tank0 is the tank
 // acceleration at t = 0 (m/s^2).

@@ -41,7 +41,8 @@ template <int Dim>
 Simulation<Dim>::Simulation(const Config& cfg)
     : cfg_(cfg), motion_(make_motion_law(cfg.motion)),
       walls_(std::make_unique<MirrorWalls<Dim>>(tank_box<Dim>(cfg), cfg.l(), cfg.walls, cfg.fluid.rho0,
-                                                cfg.scheme.c0, cfg.scheme.ghost_tension_at_surface)),
+                                                cfg.scheme.c0, cfg.scheme.ghost_tension_at_surface,
+                                                cfg.periodic)),
       scheme_(cfg), P_(initial_state<Dim>(cfg, motion_->at(0.0).a)),
       budget_(cfg, stroke(*motion_, cfg.end_time)) {
   sort_by_cell();
@@ -153,7 +154,8 @@ template <int Dim> StepSize Simulation<Dim>::advance() {
 // Mirror ghosts repel a particle that approaches a wall but do not forbid crossing it when a
 // jet hits a wall at a speed comparable to c0 / 10 at coarse resolution. A particle found outside
 // is reflected back inside and loses its normal velocity; the energy this removes is booked in
-// the budget (E_wall_clip), so the closure stays exact and the event is visible.
+// the budget (E_wall_clip), so the closure stays exact and the event is visible. Along a periodic
+// axis a particle that left the box re-enters on the other side, with nothing to book.
 template <int Dim> void Simulation<Dim>::keep_inside() {
   const Vec<Dim> box = tank_box<Dim>(cfg_);
   constexpr int z = z_axis<Dim>;
@@ -163,7 +165,10 @@ template <int Dim> void Simulation<Dim>::keep_inside() {
     const double before = 0.5 * P_.m[i] * P_.u[i].squaredNorm() + P_.m[i] * cfg_.scheme.gravity * P_.r[i][z];
     bool moved = false;
     for (int a = 0; a < Dim; ++a) {
-      if (P_.r[i][a] < margin) {
+      if (cfg_.periodic & (1u << a)) {  // no wall: back into [0, L) by whole periods
+        P_.r[i][a] -= box[a] * std::floor(P_.r[i][a] / box[a]);
+        if (P_.r[i][a] >= box[a]) P_.r[i][a] = 0.0;  // -tiny + L rounds to L
+      } else if (P_.r[i][a] < margin) {
         P_.r[i][a] = std::min(2 * margin - P_.r[i][a], 0.5 * cfg_.dr());
         P_.u[i][a] = std::max(P_.u[i][a], 0.0);
         moved = true;

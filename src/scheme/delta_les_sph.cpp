@@ -244,7 +244,7 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
                                           gradW, V_j);
       }
       // (5) momentum: pressure and ALE parts; (8) viscous force, mu and mu^T_ij (capped) parts.
-      const bool ghost = !fluid(j, n);
+      const bool ghost = !fluid(P, j);  // a wall pair: booked as wall power and load
       const Vec<Dim> fp = terms::pressure_force<Dim>(p_i, P.p[j], gradW, V_j);
       const Vec<Dim> fa = shifting_ ? terms::ale_momentum<Dim>(rho0_, u_i, P.u[j], du_i, P.du[j], gradW, V_j)
                                     : Vec<Dim>::Zero();

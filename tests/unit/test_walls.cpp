@@ -96,6 +96,51 @@ TYPED_TEST(WallTest, OneGhostNearEachWall) {
   }
 }
 
+// A periodic x axis: near x = 0 the image is the copy at x + L with the source's state
+// unchanged (flip 0: a fluid neighbour); combined with a wall below, the shifted copy is also
+// mirrored, and only that one has a hydrostatic correction.
+TYPED_TEST(WallTest, PeriodicAxisGivesShiftedCopies) {
+  constexpr int Dim = TestFixture::Dim;
+  constexpr int z = z_axis<Dim>;
+  const MirrorWalls<Dim> W(this->box, this->l, WallType::NoSlip, this->rho0, this->c0, false, 1u);
+  Vec<Dim> x = this->centre();
+  x[0] = 0.3 * this->l;
+  x[z] = 0.4 * this->l;  // near the bottom wall too
+  auto P = this->single(x);
+  W.make_ghosts(P);
+  ASSERT_EQ(P.size(), 4u);
+  Vec<Dim> g_eff = Vec<Dim>::Zero();
+  g_eff[z] = -9.81;
+  W.update_state(P, g_eff);
+  int seen = 0;
+  for (std::size_t g = 1; g < P.size(); ++g) {
+    Vec<Dim> expected = x;
+    if (P.flip[g] & (1u << z)) expected[z] = -x[z];
+    const bool shifted = std::abs(P.r[g][0] - x[0]) > 0.5 * this->box[0];
+    if (shifted) expected[0] = x[0] + this->box[0];
+    EXPECT_LT((P.r[g] - expected).norm(), 1e-15);
+    EXPECT_EQ(P.flip[g] & 1u, 0u) << "a periodic axis is never mirrored";
+    if (P.flip[g] == 0) {  // the pure copy: the same state, bit for bit
+      ++seen;
+      EXPECT_TRUE(shifted);
+      EXPECT_EQ(P.u[g], P.u[0]);
+      EXPECT_EQ(P.rho[g], P.rho[0]);
+      EXPECT_EQ(P.p[g], P.p[0]);
+    } else {  // mirrored in z: hydrostatic correction across the bottom only
+      EXPECT_NEAR(P.p[g], P.p[0] + this->rho0 * 9.81 * 2 * x[z], 1e-9 * this->rho0 * 9.81 * this->l);
+      EXPECT_EQ(P.u[g], Vec<Dim>(-P.u[0]));  // no-slip, one wall
+    }
+  }
+  EXPECT_EQ(seen, 1);
+  // Just outside the high end (inside an RK stage): the copy lands just inside the low end.
+  Vec<Dim> y = this->centre();
+  y[0] = this->box[0] + 0.1 * this->l;
+  auto Q = this->single(y);
+  W.make_ghosts(Q);
+  ASSERT_EQ(Q.size(), 2u);
+  EXPECT_NEAR(Q.r[1][0], 0.1 * this->l, 1e-15);
+}
+
 TYPED_TEST(WallTest, ThreeGhostsNearAnEdge) {
   constexpr int Dim = TestFixture::Dim;
   constexpr int z = z_axis<Dim>;
