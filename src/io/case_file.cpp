@@ -785,14 +785,11 @@ Config Reader::read() {
   get_enum(item("initial", "flow"), kFlows, c.initial.flow);
   const Item amp = item("initial", "amplitude");
   get(amp, c.initial.amplitude);
-  if (c.initial.flow == InitialFlow::TaylorGreen || c.initial.flow == InitialFlow::Shear) {
-    const unsigned need = 1u | (1u << (c.dim - 1));
-    if ((c.periodic & need) != need)
-      fail_value(item("initial", "flow"), quote(name_of(kFlows, c.initial.flow)),
-                 "needs walls.periodic = [\"x\", \"z\"] (the flow is periodic in x and z)");
-    if (c.initial.flow == InitialFlow::TaylorGreen && std::abs(c.tank.length - c.tank.height) > 1e-12 * c.tank.length)
-      fail_value(item("initial", "flow"), "\"taylor_green\"", "needs a square period: tank.length = tank.height");
-  }
+  // The Taylor-Green field is continued exactly by periodic copies and by free-slip mirrors alike.
+  if (c.initial.flow == InitialFlow::Shear && (c.periodic & (1u | (1u << (c.dim - 1)))) != (1u | (1u << (c.dim - 1))))
+    fail_value(item("initial", "flow"), "\"shear\"", "needs walls.periodic = [\"x\", \"z\"] (the flow is periodic in x and z)");
+  if (c.initial.flow == InitialFlow::TaylorGreen && std::abs(c.tank.length - c.tank.height) > 1e-12 * c.tank.length)
+    fail_value(item("initial", "flow"), "\"taylor_green\"", "needs a square box: tank.length = tank.height");
 
   // ---- output ----
   OutputConfig& o = c.output;
