@@ -778,7 +778,7 @@ Config Reader::read() {
 
   if ((c.periodic >> (c.dim - 1)) & 1u) {
     if (s.gravity != 0 || m.law != MotionLawKind::Rest)
-      fail_value(periodic, "[..., \"z\"]", "a periodic z axis needs scheme.gravity = 0 and motion.law = \"rest\"");
+      fail(periodic, "a periodic z axis needs scheme.gravity = 0 and motion.law = \"rest\" (no weight along a period)");
   }
 
   // ---- initial flow ----

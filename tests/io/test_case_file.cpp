@@ -121,6 +121,9 @@ std::string minimal_plus(std::string_view extra) { return std::string(kMinimal) 
 // Every field but case_file.
 void expect_same(const Config& a, const Config& b) {
   EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.periodic, b.periodic);
+  EXPECT_EQ(a.initial.flow, b.initial.flow);
+  EXPECT_EQ(a.initial.amplitude, b.initial.amplitude);
   EXPECT_EQ(a.dim, b.dim);
   EXPECT_EQ(a.N, b.N);
   EXPECT_EQ(a.end_time, b.end_time);
@@ -577,6 +580,38 @@ TEST(CaseFileErrors, BlockOutsideTank) {
   EXPECT_HAS(m, "cases/bad.toml:11:14: key 'fill.block_max[0]' = 0.2: must be <= 0.1");
   m = error_of(minimal_plus("block = true\nblock_min = [0.05, 0.0]\nblock_max = [0.02, 0.06]\n"));
   EXPECT_HAS(m, "key 'fill.block_max[0]' = 0.02: must be > fill.block_min[0] = 0.05");
+}
+
+// walls.periodic: axis names by dimension, a whole number of spacings per period, the liquid
+// filling the period, and no gravity along a periodic z; [initial] flows and their needs.
+TEST(CaseFile, PeriodicAxesAndInitialFlow) {
+  const std::string box = "dim = 2\nend_time = 1.0\n[tank]\nlength = 1.0\nheight = 1.0\n[fill]\nheight = 1.0\n"
+                          "meniscus = false\n[resolution]\nN = 20\n[motion]\nlaw = \"rest\"\n[scheme]\ngravity = 0.0\n";
+  Config c = parse_case(box + "[walls]\nperiodic = [\"z\", \"x\"]\n[initial]\nflow = \"shear\"\namplitude = 0.5\n",
+                        "cases/p.toml");
+  EXPECT_EQ(c.periodic, 3u);
+  EXPECT_EQ(c.initial.flow, InitialFlow::Shear);
+  EXPECT_EQ(c.initial.amplitude, 0.5);
+  expect_same(parse_case(to_toml(c), "cases/p.toml"), c);
+  c = parse_case(box + "[initial]\nflow = \"taylor_green\"\n", "cases/p.toml");  // free-slip box
+  EXPECT_EQ(c.periodic, 0u);
+
+  std::string m = error_of(box + "[walls]\nperiodic = [\"y\"]\n");
+  EXPECT_HAS(m, "key 'walls.periodic[0]' = \"y\": must be one of x, z for dim = 2");
+  m = error_of(box + "[walls]\nperiodic = [\"x\"]\n", {"resolution.N=30", "tank.length=0.99"});
+  EXPECT_HAS(m, "is not a whole number of spacings");
+  m = error_of(box + "[walls]\nperiodic = [\"z\"]\n", {"fill.height=0.5"});
+  EXPECT_HAS(m, "the liquid must fill the whole period along z");
+  m = error_of(box + "[walls]\nperiodic = [\"z\"]\n", {"scheme.gravity=9.81"});
+  EXPECT_HAS(m, "a periodic z axis needs scheme.gravity = 0");
+  m = error_of(box + "[walls]\nperiodic = \"x\"\n");
+  EXPECT_HAS(m, "key 'walls.periodic'");
+  m = error_of(box + "[initial]\nflow = \"shear\"\n");
+  EXPECT_HAS(m, "key 'initial.flow' = \"shear\": needs walls.periodic");
+  m = error_of(box + "[initial]\nflow = \"taylor_green\"\n", {"tank.length=0.5"});
+  EXPECT_HAS(m, "needs a square box");
+  m = error_of(box + "[initial]\nflow = \"vortex\"\n");
+  EXPECT_HAS(m, "must be one of \"rest\", \"taylor_green\", \"shear\", \"standing_wave\"");
 }
 
 TEST(CaseFileErrors, ThreeDNeedsTankWidth) {
