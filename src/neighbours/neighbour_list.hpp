@@ -41,19 +41,22 @@ template <int Dim> class NeighbourList {
     if (n_cells > std::size_t{200000000})
       throw std::runtime_error("neighbour search: more than 2e8 cells (a particle far outside the domain?)");
     // Counting sort of particles into cells (stable: by index inside a cell).
-    cell_of_.resize(n);
-    cell_start_.assign(n_cells + 1, 0);
+    resize_with_headroom(cell_of_, n);
+    resize_with_headroom(cell_start_, n_cells + 1);
+    std::fill(cell_start_.begin(), cell_start_.end(), std::size_t{0});
     for (std::size_t i = 0; i < n; ++i) {
       cell_of_[i] = cell_index(pos[i]);
       ++cell_start_[cell_of_[i] + 1];
     }
     for (std::size_t c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
-    cell_particles_.resize(n);
-    std::vector<std::size_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) cell_particles_[fill[cell_of_[i]]++] = i;
+    resize_with_headroom(cell_particles_, n);
+    resize_with_headroom(cell_fill_, n_cells);
+    std::copy(cell_start_.begin(), cell_start_.end() - 1, cell_fill_.begin());
+    for (std::size_t i = 0; i < n; ++i) cell_particles_[cell_fill_[cell_of_[i]]++] = i;
 
     // Pass 1: count; pass 2: fill.
-    offsets_.assign(n_query + 1, 0);
+    resize_with_headroom(offsets_, n_query + 1);
+    offsets_[0] = 0;
     const double r2max = radius * radius;
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n_query; ++i) {
@@ -65,7 +68,7 @@ template <int Dim> class NeighbourList {
       offsets_[i + 1] = count;
     }
     for (std::size_t i = 0; i < n_query; ++i) offsets_[i + 1] += offsets_[i];
-    indices_.resize(offsets_[n_query]);
+    resize_with_headroom(indices_, offsets_[n_query]);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n_query; ++i) {
       std::size_t k = offsets_[i];
@@ -119,7 +122,7 @@ template <int Dim> class NeighbourList {
   double radius_ = 0, cell_ = 0;
   Vec<Dim> lo_ = Vec<Dim>::Zero();
   int dims_[3] = {1, 1, 1};
-  std::vector<std::size_t> cell_of_, cell_start_, cell_particles_;
+  std::vector<std::size_t> cell_of_, cell_start_, cell_particles_, cell_fill_;
   std::vector<std::size_t> offsets_;
   std::vector<unsigned> indices_;
 };

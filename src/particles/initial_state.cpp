@@ -93,6 +93,7 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank
   if (P.id.empty()) throw std::runtime_error("initial state: the fill holds no particle at this resolution");
   P.n_owned = P.id.size();
   P.resize(P.n_owned);
+  P.shrink_to_fit();
   for (std::size_t i = 0; i < P.n_owned; ++i) {
     P.p[i] = terms::pressure(P.rho[i], rho0, c0);
     P.V[i] = P.m[i] / P.rho[i];

@@ -47,10 +47,17 @@ template <int Dim> struct Particles {
 
   // Resizes every per-particle array; keeps [0, min(old, n)).
   void resize(std::size_t n) {
-    id.resize(n); r.resize(n); u.resize(n); rho.resize(n); m.resize(n);
-    p.resize(n); V.resize(n); grad_rho.resize(n); G.resize(n); normD.resize(n);
-    lambda.resize(n); normal.resize(n); free_surface.resize(n); du.resize(n);
-    source.resize(n); flip.resize(n);
+    for_each_array([n](auto& v) { resize_with_headroom(v, n); });
+  }
+  // Gives back the room beyond size() (after the initial fill, which grows by appending).
+  void shrink_to_fit() {
+    for_each_array([](auto& v) { v.shrink_to_fit(); });
+  }
+
+ private:
+  template <class Fn> void for_each_array(Fn&& fn) {
+    fn(id); fn(r); fn(u); fn(rho); fn(m); fn(p); fn(V); fn(grad_rho); fn(G); fn(normD);
+    fn(lambda); fn(normal); fn(free_surface); fn(du); fn(source); fn(flip);
   }
 };
 

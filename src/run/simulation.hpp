@@ -95,7 +95,7 @@ template <int Dim> class Simulation {
   RK4<Dim> rk4_;
   Particles<Dim> P_;
   EnergyBudget<Dim> budget_;
-  Rates<Dim> k1_;
+  Rates<Dim> k1_;  // stage-1 rates while k1_valid_; RK4 reuses it for stages 2-4
   StageReport rep1_;
   bool k1_valid_ = false;
   double t_ = 0;

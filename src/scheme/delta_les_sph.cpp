@@ -207,102 +207,105 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
   rates.resize(n);
   const Vec<Dim> g = g_eff(a_tank);
   constexpr int z = z_axis<Dim>;
-  // Per-particle results, summed serially below (scratch kept between calls: no allocation).
-  std::vector<PowerArray>& pw = scratch_.pw;
-  std::vector<double>&fz_wall = scratch_.fz_wall, &acc = scratch_.acc, &visc = scratch_.visc, &stiff = scratch_.stiff;
-  pw.resize(n);
-  fz_wall.resize(n);
-  acc.resize(n);
-  visc.resize(n);
-  stiff.resize(n);
+  // Sums over fixed blocks of particles, then over the blocks in order: deterministic whatever
+  // the thread count, without a per-particle copy of every power.
+  const std::size_t n_blocks = (n + reduction_block - 1) / reduction_block;
+  std::vector<BlockSums>& blocks = scratch_.blocks;
+  blocks.assign(n_blocks, BlockSums{});
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double rho_i = P.rho[i], p_i = P.p[i], V_i = P.V[i];
-    const Vec<Dim>& u_i = P.u[i];
-    const Vec<Dim>& du_i = P.du[i];
-    const double mu_T_i = mu_T(P.normD[i]);
-    const double nu_d_i = Cd_l2_ * P.normD[i];
-    double drho_conv = 0, drho_ale = 0, drho_diff = 0;
-    Vec<Dim> f_p = Vec<Dim>::Zero(), f_ale = Vec<Dim>::Zero(), f_v = Vec<Dim>::Zero(), f_t = Vec<Dim>::Zero();
-    PowerArray w{};
-    Vec<Dim> f_wall = Vec<Dim>::Zero();
-    double stiffness = 0;  // diagonal rate of the diffusive terms (6) and (8), 1/s
-    for_each_pair(P, i, [&](const Pair& q) {
-      const std::size_t j = q.j;
-      const Vec<Dim>& r_ji = q.r_ji;
-      const Vec<Dim>& gradW = q.gradW;
-      const double r2 = q.r2, F = q.F;
-      const double V_j = P.V[j];
-      const Vec<Dim> u_ji = P.u[j] - u_i;
-      // (5) continuity, Lagrangian and ALE parts.
-      const auto c = terms::continuity<Dim>(rho_i, P.rho[j], u_ji, du_i, P.du[j], gradW, V_j);
-      // (6) density diffusion with the LES coefficient delta_ij (capped).
-      double d = 0, delta_ij = 0;
-      if (diffusion_) {
-        delta_ij = std::min(terms::harmonic_mean(nu_d_i, Cd_l2_ * P.normD[j]), delta_max_);
-        d = terms::density_diffusion<Dim>(delta_ij, rho_i, P.rho[j], P.grad_rho[i], P.grad_rho[j], r_ji, r2,
-                                          gradW, V_j);
-      }
-      // (5) momentum: pressure and ALE parts; (8) viscous force, mu and mu^T_ij (capped) parts.
-      const bool ghost = !fluid(P, j);  // a wall pair: booked as wall power and load
-      const Vec<Dim> fp = terms::pressure_force<Dim>(p_i, P.p[j], gradW, V_j);
-      const Vec<Dim> fa = shifting_ ? terms::ale_momentum<Dim>(rho0_, u_i, P.u[j], du_i, P.du[j], gradW, V_j)
-                                    : Vec<Dim>::Zero();
-      const Vec<Dim> fv = terms::viscous_force<Dim>(K_, mu_, u_ji, r_ji, r2, gradW, V_j);
-      const double mu_T_ij = std::min(terms::harmonic_mean(mu_T_i, mu_T(P.normD[j])), mu_T_max_);
-      const Vec<Dim> ft = terms::viscous_force<Dim>(K_, mu_T_ij, u_ji, r_ji, r2, gradW, V_j);
-      stiffness += F * V_j * (2.0 * delta_ij + K_ * (mu_ + mu_T_ij) / rho_i);
-      drho_conv += c.convective;
-      drho_ale += c.ale;
-      drho_diff += d;
-      f_p += fp;
-      f_ale += fa;
-      f_v += fv;
-      f_t += ft;
-      // Powers (per V_i): d(E_K)/dt = m u . du/dt = V_i u . f, d(E_C)/dt = V_i (p/rho) drho/dt.
-      const double inviscid = u_i.dot(fp) + p_i / rho_i * c.convective;
-      if (!ghost) {
-        w[P_inviscid_fluid] += inviscid;
-      } else {
-        w[P_wall_pressure] += inviscid;
-        w[P_viscous_wall] += u_i.dot(fv + ft);
-        f_wall += fp + fa + fv + ft;
-      }
-      w[P_viscous] += u_i.dot(fv);
-      w[P_turbulent] += u_i.dot(ft);
-      w[P_diffusion] += p_i / rho_i * d;
-      w[P_shifting] += u_i.dot(fa) + p_i / rho_i * c.ale;
-      w[P_shift_mass] += p_i / rho_i * c.ale;
-    });
-    const Vec<Dim> f = f_p + f_ale + f_v + f_t;
-    rates.drho[i] = drho_conv + drho_ale + drho_diff;
-    rates.du[i] = f / rho_i + g;
-    rates.dr[i] = u_i + du_i;
-    const double m_i = P.m[i];
-    for (auto& x : w) x *= V_i;
-    // Particles moving with u + du change E_P = sum m g z by m g dw as well (part of P(du)).
-    w[P_shifting] += m_i * g_ * du_i[z];
-    w[P_shift_potential] = m_i * g_ * du_i[z];
-    w[P_non_inertial] = -m_i * a_tank * u_i[z];
-    pw[i] = w;
-    fz_wall[i] = V_i * f_wall[z];
-    acc[i] = rates.du[i].norm();
-    visc[i] = mu_ + mu_T_i;
-    stiff[i] = stiffness;
+  for (std::size_t b = 0; b < n_blocks; ++b) {
+    BlockSums& sum = blocks[b];
+    for (std::size_t i = b * reduction_block; i < std::min(n, (b + 1) * reduction_block); ++i) {
+      const double rho_i = P.rho[i], p_i = P.p[i], V_i = P.V[i];
+      const Vec<Dim>& u_i = P.u[i];
+      const Vec<Dim>& du_i = P.du[i];
+      const double mu_T_i = mu_T(P.normD[i]);
+      const double nu_d_i = Cd_l2_ * P.normD[i];
+      double drho_conv = 0, drho_ale = 0, drho_diff = 0;
+      Vec<Dim> f_p = Vec<Dim>::Zero(), f_ale = Vec<Dim>::Zero(), f_v = Vec<Dim>::Zero(), f_t = Vec<Dim>::Zero();
+      PowerArray w{};
+      Vec<Dim> f_wall = Vec<Dim>::Zero();
+      double stiffness = 0;  // diagonal rate of the diffusive terms (6) and (8), 1/s
+      for_each_pair(P, i, [&](const Pair& q) {
+        const std::size_t j = q.j;
+        const Vec<Dim>& r_ji = q.r_ji;
+        const Vec<Dim>& gradW = q.gradW;
+        const double r2 = q.r2, F = q.F;
+        const double V_j = P.V[j];
+        const Vec<Dim> u_ji = P.u[j] - u_i;
+        // (5) continuity, Lagrangian and ALE parts.
+        const auto c = terms::continuity<Dim>(rho_i, P.rho[j], u_ji, du_i, P.du[j], gradW, V_j);
+        // (6) density diffusion with the LES coefficient delta_ij (capped).
+        double d = 0, delta_ij = 0;
+        if (diffusion_) {
+          delta_ij = std::min(terms::harmonic_mean(nu_d_i, Cd_l2_ * P.normD[j]), delta_max_);
+          d = terms::density_diffusion<Dim>(delta_ij, rho_i, P.rho[j], P.grad_rho[i], P.grad_rho[j], r_ji, r2,
+                                            gradW, V_j);
+        }
+        // (5) momentum: pressure and ALE parts; (8) viscous force, mu and mu^T_ij (capped) parts.
+        const bool ghost = !fluid(P, j);  // a wall pair: booked as wall power and load
+        const Vec<Dim> fp = terms::pressure_force<Dim>(p_i, P.p[j], gradW, V_j);
+        const Vec<Dim> fa = shifting_ ? terms::ale_momentum<Dim>(rho0_, u_i, P.u[j], du_i, P.du[j], gradW, V_j)
+                                      : Vec<Dim>::Zero();
+        const Vec<Dim> fv = terms::viscous_force<Dim>(K_, mu_, u_ji, r_ji, r2, gradW, V_j);
+        const double mu_T_ij = std::min(terms::harmonic_mean(mu_T_i, mu_T(P.normD[j])), mu_T_max_);
+        const Vec<Dim> ft = terms::viscous_force<Dim>(K_, mu_T_ij, u_ji, r_ji, r2, gradW, V_j);
+        stiffness += F * V_j * (2.0 * delta_ij + K_ * (mu_ + mu_T_ij) / rho_i);
+        drho_conv += c.convective;
+        drho_ale += c.ale;
+        drho_diff += d;
+        f_p += fp;
+        f_ale += fa;
+        f_v += fv;
+        f_t += ft;
+        // Powers (per V_i): d(E_K)/dt = m u . du/dt = V_i u . f, d(E_C)/dt = V_i (p/rho) drho/dt.
+        const double inviscid = u_i.dot(fp) + p_i / rho_i * c.convective;
+        if (!ghost) {
+          w[P_inviscid_fluid] += inviscid;
+        } else {
+          w[P_wall_pressure] += inviscid;
+          w[P_viscous_wall] += u_i.dot(fv + ft);
+          f_wall += fp + fa + fv + ft;
+        }
+        w[P_viscous] += u_i.dot(fv);
+        w[P_turbulent] += u_i.dot(ft);
+        w[P_diffusion] += p_i / rho_i * d;
+        w[P_shifting] += u_i.dot(fa) + p_i / rho_i * c.ale;
+        w[P_shift_mass] += p_i / rho_i * c.ale;
+      });
+      const Vec<Dim> f = f_p + f_ale + f_v + f_t;
+      rates.drho[i] = drho_conv + drho_ale + drho_diff;
+      rates.du[i] = f / rho_i + g;
+      rates.dr[i] = u_i + du_i;
+      const double m_i = P.m[i];
+      for (auto& x : w) x *= V_i;
+      // Particles moving with u + du change E_P = sum m g z by m g dw as well (part of P(du)).
+      w[P_shifting] += m_i * g_ * du_i[z];
+      w[P_shift_potential] = m_i * g_ * du_i[z];
+      w[P_non_inertial] = -m_i * a_tank * u_i[z];
+      for (std::size_t k = 0; k < n_powers; ++k) sum.powers[k] += w[k];
+      sum.f_ghost_z += V_i * f_wall[z];
+      sum.M += m_i;
+      sum.m_dw += m_i * rates.du[i][z];
+      sum.max_acc = std::max(sum.max_acc, rates.du[i].norm());
+      sum.max_visc = std::max(sum.max_visc, mu_ + mu_T_i);
+      sum.max_stiffness = std::max(sum.max_stiffness, stiffness);
+      sum.n_free_surface += P.free_surface[i] ? 1 : 0;
+      if (sum.bad == SIZE_MAX && !(std::isfinite(rates.drho[i]) && rates.du[i].allFinite() && rates.dr[i].allFinite())) sum.bad = i;
+    }
   }
-  // Serial sums in index order: deterministic whatever the thread count.
   StageReport rep;
   double M = 0, sum_m_dw = 0, f_ghost_z = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t k = 0; k < n_powers; ++k) rep.powers[k] += pw[i][k];
-    f_ghost_z += fz_wall[i];
-    M += P.m[i];
-    sum_m_dw += P.m[i] * rates.du[i][z];
-    rep.max_acc = std::max(rep.max_acc, acc[i]);
-    rep.max_visc = std::max(rep.max_visc, visc[i]);
-    rep.max_stiffness = std::max(rep.max_stiffness, stiff[i]);
-    rep.n_free_surface += P.free_surface[i] ? 1 : 0;
-    if (!std::isfinite(rates.drho[i]) || !rates.du[i].allFinite() || !rates.dr[i].allFinite()) {
+  for (const BlockSums& sum : blocks) {
+    for (std::size_t k = 0; k < n_powers; ++k) rep.powers[k] += sum.powers[k];
+    f_ghost_z += sum.f_ghost_z;
+    M += sum.M;
+    sum_m_dw += sum.m_dw;
+    rep.max_acc = std::max(rep.max_acc, sum.max_acc);
+    rep.max_visc = std::max(rep.max_visc, sum.max_visc);
+    rep.max_stiffness = std::max(rep.max_stiffness, sum.max_stiffness);
+    rep.n_free_surface += sum.n_free_surface;
+    if (const std::size_t i = sum.bad; i < n) {
       const char* field = !std::isfinite(rates.drho[i]) ? "drho/dt" : (!rates.du[i].allFinite() ? "du/dt" : "dr/dt");
       throw NonFiniteError(fmt::format("non-finite {} of particle id {} (index {}) at r = ({})", field, P.id[i], i,
                                        fmt::join(P.r[i].data(), P.r[i].data() + Dim, ", ")),

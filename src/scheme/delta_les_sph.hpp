@@ -14,6 +14,7 @@
 #include "neighbours/neighbour_list.hpp"
 #include "particles/particles.hpp"
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -118,9 +119,15 @@ template <int Dim> class DeltaLesSph {
   std::vector<double> max_u_ij_;
   StageTimer timer_;
   double pair_count_ = 0;
+  static constexpr std::size_t reduction_block = 256;  // particles per partial sum of the rates pass
+  struct BlockSums {
+    PowerArray powers{};
+    double f_ghost_z = 0, M = 0, m_dw = 0, max_acc = 0, max_visc = 0, max_stiffness = 0;
+    std::size_t n_free_surface = 0;
+    std::size_t bad = SIZE_MAX;  // first particle with a non-finite rate
+  };
   struct RatesScratch {
-    std::vector<PowerArray> pw;
-    std::vector<double> fz_wall, acc, visc, stiff;
+    std::vector<BlockSums> blocks;
   };
   mutable RatesScratch scratch_;
 };

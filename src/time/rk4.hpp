@@ -2,7 +2,9 @@
 // Classical four-stage Runge-Kutta on (r, u, rho) of the owned particles, with the stage powers
 // integrated by the same weights, so running energies are consistent with the state to the
 // order of the scheme (scheme.md sections 4 and 6). The first stage is evaluated by the caller
-// (its rates also fix dt, eq. 10, and feed the observers); step() does stages 2 to 4.
+// (its rates also fix dt, eq. 10, and feed the observers); step() does stages 2 to 4. Each
+// stage's rates are folded into the running sum as soon as they are known, so one rates buffer
+// serves all four stages: the caller's k1 is overwritten.
 #include "diagnostics/powers.hpp"
 #include "particles/particles.hpp"
 #include "scheme/delta_les_sph.hpp"
@@ -15,7 +17,7 @@ template <int Dim> class RK4 {
  public:
   // eval(t_stage, rates, report) evaluates the right-hand side at the state stored in P.
   template <class Eval>
-  void step(Particles<Dim>& P, double t, double dt, const Rates<Dim>& k1, const StageReport& rep1,
+  void step(Particles<Dim>& P, double t, double dt, Rates<Dim>& k, const StageReport& rep1,
             PowerArray& integrals, Eval&& eval) {
     const std::size_t n = P.n_owned;
     r0_.assign(P.r.begin(), P.r.begin() + n);
@@ -25,7 +27,6 @@ template <int Dim> class RK4 {
     PowerArray acc_pw{};
     constexpr std::array<double, 4> weight = {1.0 / 6, 2.0 / 6, 2.0 / 6, 1.0 / 6};
     constexpr std::array<double, 3> advance = {0.5, 0.5, 1.0};  // y_{s+1} = y0 + advance[s] dt k_s
-    const Rates<Dim>* k = &k1;
     const StageReport* rep = &rep1;
     for (int s = 0; s < 4; ++s) {
       for (std::size_t q = 0; q < n_powers; ++q) acc_pw[q] += weight[s] * rep->powers[q];
@@ -34,13 +35,13 @@ template <int Dim> class RK4 {
 #pragma omp parallel for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
         if (first) {
-          acc_.dr[i] = w * k->dr[i];
-          acc_.du[i] = w * k->du[i];
-          acc_.drho[i] = w * k->drho[i];
+          acc_.dr[i] = w * k.dr[i];
+          acc_.du[i] = w * k.du[i];
+          acc_.drho[i] = w * k.drho[i];
         } else {
-          acc_.dr[i] += w * k->dr[i];
-          acc_.du[i] += w * k->du[i];
-          acc_.drho[i] += w * k->drho[i];
+          acc_.dr[i] += w * k.dr[i];
+          acc_.du[i] += w * k.du[i];
+          acc_.drho[i] += w * k.drho[i];
         }
       }
       if (s == 3) break;
@@ -48,12 +49,11 @@ template <int Dim> class RK4 {
       P.resize(n);  // drop the ghosts of the previous stage
 #pragma omp parallel for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
-        P.r[i] = r0_[i] + a * k->dr[i];
-        P.u[i] = u0_[i] + a * k->du[i];
-        P.rho[i] = rho0_[i] + a * k->drho[i];
+        P.r[i] = r0_[i] + a * k.dr[i];
+        P.u[i] = u0_[i] + a * k.du[i];
+        P.rho[i] = rho0_[i] + a * k.drho[i];
       }
-      eval(t + a, stage_rates_[s], stage_report_[s]);
-      k = &stage_rates_[s];
+      eval(t + a, k, stage_report_[s]);
       rep = &stage_report_[s];
     }
     P.resize(n);
@@ -70,7 +70,6 @@ template <int Dim> class RK4 {
   std::vector<Vec<Dim>> r0_, u0_;
   std::vector<double> rho0_;
   Rates<Dim> acc_;
-  std::array<Rates<Dim>, 3> stage_rates_;
   std::array<StageReport, 3> stage_report_;
 };
 
