@@ -7,7 +7,7 @@
 namespace sloshsph {
 
 enum class WallType { FreeSlip, NoSlip };
-enum class MotionLawKind { Rest, Constant, Release, Table };
+enum class MotionLawKind { Rest, Constant, Release, Table, SpringMass };
 enum class EnvelopeKind { Exponential, Linear };
 enum class TableColumn { Displacement, Acceleration };
 
@@ -46,6 +46,14 @@ struct MotionConfig {
   // Table law: CSV with a time column (s) and a displacement (m) or acceleration (m/s^2) column.
   std::string table_file;         // path, relative to the case file
   TableColumn table_column = TableColumn::Displacement;
+  // Spring-mass law (coupled, tank/spring_mass.hpp): released at t_release from `amplitude` below
+  // the static equilibrium, natural frequency `frequency` with the liquid moving rigidly. The
+  // experiment's values are not public: docs/motion_laws.md gives the assumptions behind these.
+  double mass = 0.0;          // kg (kg/m in 2D), total moving mass M incl. the liquid; 0 = derived
+  double mass_ratio = 10.0;   // M / liquid mass, when neither mass nor stiffness is given
+  double stiffness = 0.0;     // N/m (per m of width in 2D), k; 0 = M (2 pi f0)^2
+  double damping_ratio = 0.0; // zeta_s: viscous structural damping c = 2 zeta_s M (2 pi f0)
+  double friction = 0.0;      // mu: Coulomb friction F_c = mu M g
 };
 
 struct SchemeConfig {

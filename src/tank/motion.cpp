@@ -329,6 +329,9 @@ std::unique_ptr<MotionLaw> make_motion_law(const MotionConfig& cfg) {
         fail("motion law table: motion.table_file is empty (give a CSV of time and displacement "
              "or acceleration)");
       return std::make_unique<TableLaw>(TableLaw::from_file(cfg.table_file, cfg.table_column));
+    case MotionLawKind::SpringMass:
+      fail("motion law spring_mass is coupled to the liquid, not prescribed: build a SpringMass "
+           "(tank/spring_mass.hpp)");
   }
   fail("motion law: unknown law kind");
 }
