@@ -44,7 +44,7 @@ template <int Dim> int run_case(const Config& cfg, long max_steps, const Checkpo
   fmt::print(stderr, "sloshsph: {} ({}D, N = {}, {} fluid particles, {} threads) -> {}{}\n", cfg.name, Dim, cfg.N,
              sim.particles().n_owned, omp_get_max_threads(), out.directory(),
              restart ? fmt::format(" (restarted at t = {:.6g} s, step {})", sim.time(), sim.steps()) : "");
-  fmt::print(stderr, "motion: {}\n", sim.motion().describe());
+  fmt::print(stderr, "motion: {}\n", sim.describe_motion());
   for (int s : {SIGTERM, SIGINT, SIGUSR1}) std::signal(s, on_signal);
   const OutputConfig& oc = cfg.output;
   auto next_multiple = [](double t, double every) { return every > 0 ? (std::floor(t / every + 1e-9) + 1) * every : INFINITY; };
@@ -79,7 +79,7 @@ template <int Dim> int run_case(const Config& cfg, long max_steps, const Checkpo
     fmt::print(stderr, "\nerror: at step {} (t = {:.6g} s): {}\n", sim.steps(), sim.time(), e.what());
     // Keep what is needed to inspect it: the offending state as a last snapshot, and the summary.
     const StageReport rep;
-    const TankState tank = sim.motion().at(sim.time());
+    const TankState tank = sim.tank();
     const StepSize st;
     const BudgetRow row = last_row.value_or(BudgetRow{});
     const Observation<Dim> obs{sim.time(), sim.steps(), sim.particles(), rep, tank, st, row};
@@ -94,7 +94,7 @@ template <int Dim> int run_case(const Config& cfg, long max_steps, const Checkpo
                sim.time(), sim.steps(), last_ckpt, out.directory());
     return exit_signal;
   }
-  const TankState tank = sim.motion().at(sim.time());
+  const TankState tank = sim.tank();
   const StepSize st = sim.step_size();
   out.finish(Observation<Dim>{sim.time(), sim.steps(), sim.particles(), sim.report(), tank, st, *last_row}, "completed");
   fmt::print(stderr, "results in {}\n", out.directory());
@@ -110,7 +110,7 @@ template <int Dim> int bench_case(const Config& cfg, long warmup, long steps) {
   const auto start = std::chrono::steady_clock::now();
   for (long s = 0; s < steps; ++s) {
     sim.evaluate_first_stage();
-    sim.budget().row(sim.particles(), sim.report(), sim.motion().at(sim.time()));  // diagnostics as in a run
+    sim.budget_row();  // diagnostics as in a run
     sim.advance();
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

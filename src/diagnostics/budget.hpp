@@ -26,6 +26,18 @@ struct BudgetRow {
   double F_z = 0, F_z_momentum = 0, F_z_dyn = 0, F_z_no_weight = 0; // N, eq. (17)
   double W_ext = 0, W_ext_dyn = 0, E_M_stat = 0;                   // J, eqs. (16), (18)
   double wc_ratio = 0;         // c0 / max(U, sqrt(dp/rho0)): eq. (4) wants >= 10
+  // The spring-mounted tank (zero for a prescribed motion), J: the structure's kinetic energy, the
+  // spring's (with gravity, about the equilibrium), the liquid's kinetic energy of the frame motion
+  // 1/2 sum m (|u + v e_z|^2 - |u|^2), the structural dissipation (positive), the system's energy
+  // and its closure residual (docs/outputs.md).
+  double E_K_tank = 0, E_spring = 0, E_K_frame = 0;
+  double E_D_struct_viscous = 0, E_D_struct_coulomb = 0, E_D_struct = 0;
+  double E_system = 0, closure_system = 0, closure_system_rel = 0;
+};
+
+// The energies of a spring-mounted tank (tank/spring_mass.hpp) at one instant, J.
+struct TankEnergy {
+  double E_K_tank = 0, E_spring = 0;
 };
 
 template <int Dim> class EnergyBudget {
@@ -38,14 +50,15 @@ template <int Dim> class EnergyBudget {
     dE_ = rho0_ * g_ * cfg.tank.length * W * cfg.fill.height * (stroke > 0 ? stroke : cfg.fill.height);
   }
 
-  // Call once with the state at t = 0.
-  void start(const Particles<Dim>& P) {
+  // Call once with the state at t = 0 (the tank at rest), and the tank's energies when it is on springs.
+  void start(const Particles<Dim>& P, const TankEnergy* tank = nullptr) {
     integrals_.fill(0.0);
     const BudgetRow r = measure(P);
     E0_ = r.E_total;
     V0_ = r.volume;
     M_ = 0;
     for (std::size_t i = 0; i < P.n_owned; ++i) M_ += P.m[i];
+    E_tank0_ = tank ? tank->E_K_tank + tank->E_spring : 0.0;
   }
 
   PowerArray& integrals() { return integrals_; }
@@ -53,12 +66,15 @@ template <int Dim> class EnergyBudget {
   double dE() const { return dE_; }
   double mass() const { return M_; }
   double E0() const { return E0_; }
-  void restore(double E0, double V0, double M, const PowerArray& integrals) {
-    E0_ = E0; V0_ = V0; M_ = M; integrals_ = integrals;
+  double E_tank0() const { return E_tank0_; }
+  void restore(double E0, double V0, double M, double E_tank0, const PowerArray& integrals) {
+    E0_ = E0; V0_ = V0; M_ = M; E_tank0_ = E_tank0; integrals_ = integrals;
   }
   double V0() const { return V0_; }
 
-  BudgetRow row(const Particles<Dim>& P, const StageReport& rep, const TankState& tank) const {
+  // `structure`: the energies of a spring-mounted tank, null for a prescribed motion.
+  BudgetRow row(const Particles<Dim>& P, const StageReport& rep, const TankState& tank,
+                const TankEnergy* structure = nullptr) const {
     BudgetRow r = measure(P);
     r.volume_error = V0_ > 0 ? r.volume / V0_ - 1.0 : 0.0;
     const PowerArray& I = integrals_;
@@ -85,6 +101,25 @@ template <int Dim> class EnergyBudget {
     const double dp = std::max(r.max_p - r.min_p, 0.0);
     const double scale = std::max(r.max_speed, std::sqrt(dp / rho0_));
     r.wc_ratio = scale > 0 ? c0_ / scale : INFINITY;
+    if (structure) {
+      // Tank + spring + liquid in the inertial frame (docs/motion_laws.md, eq. S2): E_total plus
+      // the frame's share of the liquid's kinetic energy, v sum m w + M v^2 / 2, plus the tank's.
+      constexpr int z = z_axis<Dim>;
+      double sum_m_w = 0;
+      for (std::size_t i = 0; i < P.n_owned; ++i) sum_m_w += P.m[i] * P.u[i][z];
+      r.E_K_tank = structure->E_K_tank;
+      r.E_spring = structure->E_spring;
+      r.E_K_frame = tank.v * sum_m_w + 0.5 * M_ * tank.v * tank.v;
+      r.E_D_struct_viscous = 0.0 - I[P_struct_viscous];  // 0 - x: no "-0" in the outputs
+      r.E_D_struct_coulomb = 0.0 - I[P_struct_coulomb];
+      r.E_D_struct = r.E_D_struct_viscous + r.E_D_struct_coulomb;
+      r.E_system = r.E_total + r.E_K_frame + r.E_K_tank + r.E_spring;
+      double sys = 0;
+      for (std::size_t k = 0; k < n_powers; ++k)
+        if (in_system_closure(k)) sys += I[k];
+      r.closure_system = (r.E_system - E0_ - E_tank0_) - sys;
+      r.closure_system_rel = r.closure_system / dE_;
+    }
     return r;
   }
 
@@ -111,6 +146,7 @@ template <int Dim> class EnergyBudget {
 
   double rho0_ = 1, c0_ = 1, g_ = 9.81, dE_ = 1;
   double E0_ = 0, V0_ = 0, M_ = 0;
+  double E_tank0_ = 0;  // J, E_K_tank + E_spring at t = 0 (the frame term is 0: the tank starts at rest)
   PowerArray integrals_{};
 };
 

@@ -24,19 +24,34 @@ enum Power : std::size_t {
                     // the tank after crossing a wall: the safety net of scheme.md section 5
   P_load_work,      // F_z v_tank (W_ext = -integral of this)
   P_load_work_dyn,  // F_z^dyn v_tank (W_ext^dyn = -integral of this)
+  // The spring-mounted tank (tank/spring_mass.hpp; zero for a prescribed motion): rates of change
+  // of the tank's energy, <= 0, and energies booked directly (J) like P_wall_clip.
+  P_struct_viscous, // -c w^2 of the structural viscous damping
+  P_struct_coulomb, // -F_c |w| of the Coulomb friction, plus the energy the stick rule removes
+  P_clip_frame,     // (J) change of w_tank sum m w (the liquid's kinetic energy of the frame
+                    // motion) by the particles put back inside the tank
   n_powers
 };
 
 using PowerArray = std::array<double, n_powers>;
 
-// Integrated into the closure: everything but the wall-friction subset and the load works.
+// Integrated into the liquid's closure: everything but the wall-friction subset, the load works and
+// the tank's own powers.
 inline bool in_closure(std::size_t k) {
   return k != P_viscous_wall && k != P_shift_mass && k != P_shift_potential && k != P_load_work &&
-         k != P_load_work_dyn;
+         k != P_load_work_dyn && k != P_struct_viscous && k != P_struct_coulomb && k != P_clip_frame;
+}
+
+// Integrated into the closure of the tank + spring + liquid system: the liquid's closure powers but
+// P_NI (in the inertial frame it cancels against the frame terms), and the tank's own.
+inline bool in_system_closure(std::size_t k) {
+  return (in_closure(k) && k != P_non_inertial) || k == P_struct_viscous || k == P_struct_coulomb ||
+         k == P_clip_frame;
 }
 
 inline constexpr std::array<std::string_view, n_powers> power_names = {
     "P_inviscid_fluid", "P_wall_pressure", "P_viscous",  "P_turbulent",  "P_viscous_wall",
-    "P_diffusion",      "P_shifting", "P_shift_mass", "P_shift_potential",      "P_non_inertial", "E_wall_clip", "Fz_v_tank", "Fz_dyn_v_tank"};
+    "P_diffusion",      "P_shifting", "P_shift_mass", "P_shift_potential",      "P_non_inertial", "E_wall_clip", "Fz_v_tank", "Fz_dyn_v_tank",
+    "P_struct_viscous", "P_struct_coulomb", "E_clip_frame"};
 
 } // namespace sloshsph

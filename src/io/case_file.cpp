@@ -44,7 +44,7 @@ const std::vector<Section>& sections() {
       {"resolution", {"N"}},
       {"motion",
        {"law", "acceleration", "frequency", "t_release", "amplitude", "envelope", "decay_time", "file",
-        "column"}},
+        "column", "mass", "mass_ratio", "stiffness", "damping_ratio", "friction"}},
       {"walls", {"type"}},
       {"scheme",
        {"c0", "kernel_radius", "C_S", "C_delta", "mu_T_cap", "delta_cap", "R_shift", "n_shift", "U_max",
@@ -74,7 +74,8 @@ template <class E> struct Named {
 constexpr Named<MotionLawKind> kLaws[] = {{"rest", MotionLawKind::Rest},
                                           {"constant", MotionLawKind::Constant},
                                           {"release", MotionLawKind::Release},
-                                          {"table", MotionLawKind::Table}};
+                                          {"table", MotionLawKind::Table},
+                                          {"spring_mass", MotionLawKind::SpringMass}};
 constexpr Named<EnvelopeKind> kEnvelopes[] = {{"exponential", EnvelopeKind::Exponential},
                                               {"linear", EnvelopeKind::Linear}};
 constexpr Named<TableColumn> kColumns[] = {{"displacement", TableColumn::Displacement},
@@ -649,10 +650,22 @@ Config Reader::read() {
   get(acc, m.acceleration);
   pos_key("motion", "frequency", m.frequency);
   nonneg_key("motion", "t_release", m.t_release);
+  // spring_mass: 2 A_r = 1.14 L is the first stroke of the undamped rig (docs/motion_laws.md).
+  if (m.law == MotionLawKind::SpringMass) m.amplitude = 0.057;
   nonneg_key("motion", "amplitude", m.amplitude);
   get_enum(item("motion", "envelope"), kEnvelopes, m.envelope);
   pos_key("motion", "decay_time", m.decay_time);
   get_enum(item("motion", "column"), kColumns, m.table_column);
+  const Item mass = item("motion", "mass"), stiffness = item("motion", "stiffness");
+  if (get(mass, m.mass)) non_negative(mass, m.mass);
+  if (get(stiffness, m.stiffness)) non_negative(stiffness, m.stiffness);
+  if (m.mass > 0 && m.stiffness > 0)
+    fail(stiffness, "give motion.mass or motion.stiffness, not both (the other follows from motion.frequency)");
+  const Item ratio = item("motion", "mass_ratio");
+  if (get(ratio, m.mass_ratio))
+    check(ratio, m.mass_ratio, m.mass_ratio > 1, "must be > 1 (total moving mass / liquid mass)");
+  nonneg_key("motion", "damping_ratio", m.damping_ratio);
+  nonneg_key("motion", "friction", m.friction);
   const Item file = item("motion", "file");
   std::string file_text;
   if (get(file, file_text) && !file_text.empty()) {
@@ -829,15 +842,20 @@ std::string to_toml(const Config& c) {
 
   const MotionConfig& m = c.motion;
   w.section("motion");
-  w.kv("law", quote(name_of(kLaws, m.law)), "\"rest\", \"constant\", \"release\" or \"table\"");
+  w.kv("law", quote(name_of(kLaws, m.law)), "\"rest\", \"constant\", \"release\", \"table\" or \"spring_mass\"");
   w.kv("acceleration", m.acceleration, "m/s^2 (constant law)");
-  w.kv("frequency", m.frequency, "Hz (release law)");
-  w.kv("t_release", m.t_release, "s (release law)");
-  w.kv("amplitude", m.amplitude, "m (release law)");
+  w.kv("frequency", m.frequency, "Hz (release, spring_mass)");
+  w.kv("t_release", m.t_release, "s (release, spring_mass)");
+  w.kv("amplitude", m.amplitude, "m (release, spring_mass)");
   w.kv("envelope", quote(name_of(kEnvelopes, m.envelope)), "\"exponential\" or \"linear\"");
   w.kv("decay_time", m.decay_time, "s (release law)");
   w.kv("file", quote(m.table_file), "table law");
   w.kv("column", quote(name_of(kColumns, m.table_column)), "\"displacement\" or \"acceleration\"");
+  w.kv("mass", m.mass, "kg (kg/m in 2D), spring_mass: total moving mass, 0 = derived");
+  w.kv("mass_ratio", m.mass_ratio, "spring_mass: total moving mass / liquid mass");
+  w.kv("stiffness", m.stiffness, "N/m (per m in 2D), spring_mass, 0 = M (2 pi f0)^2");
+  w.kv("damping_ratio", m.damping_ratio, "spring_mass: c = 2 zeta_s M 2 pi f0");
+  w.kv("friction", m.friction, "spring_mass: Coulomb force F_c = friction M g");
 
   w.section("walls");
   w.kv("type", quote(name_of(kWalls, c.walls)), "\"free_slip\" or \"no_slip\"");

@@ -17,7 +17,7 @@ std::vector<Column> timeseries_columns() {
       {"time", "s", "simulated time t"},
       {"step", "", "completed time steps"},
       {"dt", "s", "step size taken from t (eq. 10)"},
-      {"dt_bound", "", "active bound of dt: 0 viscous, 1 acceleration, 2 sound, 3 dt_max, 4 end time, 5 diffusion"},
+      {"dt_bound", "", "active bound of dt: 0 viscous, 1 acceleration, 2 sound, 3 dt_max, 4 end time, 5 diffusion, 6 release of a spring-mounted tank"},
       {"dt_v", "s", "viscous bound 0.031 min l^2 rho/(mu + mu^T) (eq. 10)"},
       {"dt_a", "s", "acceleration bound 0.3 min sqrt(dr/|a|) (eq. 10)"},
       {"dt_c", "s", "acoustic bound 0.6 l/c0 (eq. 10)"},
@@ -65,6 +65,16 @@ std::vector<Column> timeseries_columns() {
       {"W_ext_dyn", "J", "-integral F_z^dyn v_tank dt (eq. 18)"},
       {"E_M_stat", "J", "M (v_tank^2/2 + g z_tank) (eq. 18)"},
       {"wc_ratio", "", "c0 / max(max_speed, sqrt((max_p - min_p)/rho0)); eq. (4) wants >= 10"},
+      // The tank on springs (motion.law = "spring_mass"); zero for a prescribed motion.
+      {"E_K_tank", "J", "kinetic energy of the tank structure M_s v_tank^2 / 2 (spring_mass)"},
+      {"E_spring", "J", "spring and gravity energy of the moving mass about the equilibrium, k (z_tank - A_r)^2 / 2 (spring_mass)"},
+      {"E_K_frame", "J", "liquid kinetic energy of the frame motion, v_tank sum m w + M v_tank^2 / 2 (spring_mass)"},
+      {"E_D_struct_V", "J", "dissipated by the structural viscous damping, integral c v_tank^2 dt (spring_mass)"},
+      {"E_D_struct_C", "J", "dissipated by the Coulomb friction, integral F_c |v_tank| dt + stick losses (spring_mass)"},
+      {"E_D_struct", "J", "E_D_struct_V + E_D_struct_C (spring_mass)"},
+      {"E_system", "J", "tank + spring + liquid energy in the inertial frame, E_total + E_K_frame + E_K_tank + E_spring (spring_mass)"},
+      {"closure_system", "J", "(E_system - E_system(0)) + E_D_struct - integral of the liquid's powers but P_NI - clip terms: time-integration error (spring_mass)"},
+      {"closure_system_rel", "", "closure_system / dE (spring_mass)"},
   };
 }
 
@@ -114,6 +124,7 @@ RunOutput<Dim>::RunOutput(const Simulation<Dim>& sim, std::FILE* progress, const
     snapshot_index_ = int(d.scalar("out_snapshot_index"));
     last_snapshot_step_ = long(d.scalar("out_last_snapshot_step"));
     worst_closure_ = d.scalar("out_worst_closure");
+    worst_closure_system_ = d.scalars.count("out_worst_closure_system") ? d.scalar("out_worst_closure_system") : 0.0;
     worst_volume_ = d.scalar("out_worst_volume");
     min_wc_ratio_ = d.scalar("out_min_wc_ratio");
     wc_warned_ = d.scalar("out_wc_warned") != 0;
@@ -134,7 +145,7 @@ RunOutput<Dim>::RunOutput(const Simulation<Dim>& sim, std::FILE* progress, const
     << fmt::format("liquid_mass = {:.17g}  # kg (kg/m in 2D)\ndE = {:.17g}  # J, rho0 g L W H 2A\n",
                    sim.budget().mass(), sim.budget().dE())
     << fmt::format("dt_c = {:.17g}  # s\ndt_v = {:.17g}  # s\ndt_a = {:.17g}  # s\n", st.dt_c, st.dt_v, st.dt_a)
-    << fmt::format("motion = \"{}\"\n", sim.motion().describe());
+    << fmt::format("motion = \"{}\"\n", sim.describe_motion());
   if (!d) throw std::runtime_error("cannot write " + (fs::path(dir_) / "derived.toml").string());
 }
 
@@ -144,6 +155,7 @@ template <int Dim> void RunOutput<Dim>::save(CheckpointData& d) const {
   d.scalars["out_snapshot_index"] = snapshot_index_;
   d.scalars["out_last_snapshot_step"] = double(last_snapshot_step_);
   d.scalars["out_worst_closure"] = worst_closure_;
+  d.scalars["out_worst_closure_system"] = worst_closure_system_;
   d.scalars["out_worst_volume"] = worst_volume_;
   d.scalars["out_min_wc_ratio"] = min_wc_ratio_;
   d.scalars["out_wc_warned"] = wc_warned_ ? 1.0 : 0.0;
@@ -204,6 +216,7 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
   const BudgetRow& b = obs.budget;
   const bool last = obs.t >= cfg.end_time * (1 - 1e-12);
   worst_closure_ = std::max(worst_closure_, std::abs(b.closure_rel));
+  worst_closure_system_ = std::max(worst_closure_system_, std::abs(b.closure_system_rel));
   worst_volume_ = std::max(worst_volume_, std::abs(b.volume_error));
   min_wc_ratio_ = std::min(min_wc_ratio_, b.wc_ratio);
   if (b.wc_ratio < 10 && !wc_warned_) {
@@ -224,7 +237,8 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
                        b.E_D_viscous, b.E_D_turbulent, b.E_D_diffusion, b.E_D_shifting, b.E_D_total,
                        b.E_D_total / sim_.budget().dE(), b.W_wall_pressure, b.W_non_inertial, b.E_wall_clip, b.closure, b.closure_rel,
                        b.F_z, b.F_z_momentum, b.F_z_dyn, b.F_z_no_weight, b.W_ext, b.W_ext_dyn, b.E_M_stat,
-                       b.wc_ratio});
+                       b.wc_ratio, b.E_K_tank, b.E_spring, b.E_K_frame, b.E_D_struct_viscous, b.E_D_struct_coulomb,
+                       b.E_D_struct, b.E_system, b.closure_system, b.closure_system_rel});
     if (cfg.output.timeseries_interval > 0)
       while (next_series_ <= obs.t) next_series_ += cfg.output.timeseries_interval;
   }
@@ -283,6 +297,18 @@ template <int Dim> void RunOutput<Dim>::finish(const Observation<Dim>& last, con
     << fmt::format("| largest volume error | {:.3e} | |\n", worst_volume_)
     << fmt::format("| smallest c0 / max(U, sqrt(dp/rho0)) | {:.3g} | (eq. 4 wants >= 10{}) |\n", min_wc_ratio_,
                    min_wc_ratio_ < 10 ? ": VIOLATED" : "");
+  if (sim_.spring()) {
+    const double E_tank0 = sim_.budget().E_tank0();
+    f << fmt::format("\n## The tank on springs\n\n{}\n\n| quantity | value | unit |\n|---|---|---|\n",
+                     sim_.describe_motion())
+      << fmt::format("| tank + spring energy at t = 0 | {:.6g} | J |\n", E_tank0)
+      << fmt::format("| tank + spring energy now (E_K_tank + E_spring) | {:.6g} | J |\n", b.E_K_tank + b.E_spring)
+      << fmt::format("| E_D structural viscous | {:.6g} | J ({:.4f} dE) |\n", b.E_D_struct_viscous, b.E_D_struct_viscous / dE)
+      << fmt::format("| E_D Coulomb friction | {:.6g} | J ({:.4f} dE) |\n", b.E_D_struct_coulomb, b.E_D_struct_coulomb / dE)
+      << fmt::format("| E_D liquid (total above) | {:.6g} | J ({:.4f} of the energy lost by tank + spring) |\n",
+                     b.E_D_total, E_tank0 - b.E_K_tank - b.E_spring != 0 ? b.E_D_total / (E_tank0 - b.E_K_tank - b.E_spring) : 0.0)
+      << fmt::format("| largest closure residual of tank + spring + liquid | {:.3e} | dE |\n", worst_closure_system_);
+  }
   if (!f) throw std::runtime_error("cannot write " + path.string());
 }
 

@@ -44,6 +44,7 @@ template <int Dim> class RunOutput {
   int snapshot_index_ = 0;
   std::chrono::steady_clock::time_point start_, last_progress_;
   double worst_closure_ = 0, worst_volume_ = 0, min_wc_ratio_ = INFINITY;
+  double worst_closure_system_ = 0;  // spring_mass: largest |closure_system_rel|
   bool wc_warned_ = false;
   long last_snapshot_step_ = -1;
 };

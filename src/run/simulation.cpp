@@ -19,33 +19,51 @@ const char* dt_bound_name(DtBound b) {
     case DtBound::Limit: return "dt_max";
     case DtBound::EndTime: return "end_time";
     case DtBound::Diffusion: return "diffusion";
+    case DtBound::Release: return "release";
   }
   return "?";
 }
 
 namespace {
-// Peak-to-peak tank displacement over the run: the 2A of dE = rho0 g L W H 2A.
-double stroke(const MotionLaw& law, double end_time) {
+bool coupled(const Config& cfg) { return cfg.motion.law == MotionLawKind::SpringMass; }
+
+// Peak-to-peak tank displacement over the run: the 2A of dE = rho0 g L W H 2A. A spring-mounted
+// tank's motion is not known in advance: 2 A_r, its undamped stroke.
+double stroke(const MotionLaw* law, const Config& cfg) {
+  if (!law) return 2 * std::abs(cfg.motion.amplitude);
   double lo = 0, hi = 0;
   const int samples = 20000;
   for (int s = 0; s <= samples; ++s) {
-    const double z = law.at(end_time * s / samples).z;
+    const double z = law->at(cfg.end_time * s / samples).z;
     lo = std::min(lo, z);
     hi = std::max(hi, z);
   }
   return hi - lo;
 }
+
+double initial_acceleration(const MotionLaw* law, const Config& cfg) {
+  return law ? law->at(0.0).a : spring_mass_initial_acceleration(cfg.motion, cfg.scheme.gravity);
+}
 } // namespace
 
 template <int Dim>
 Simulation<Dim>::Simulation(const Config& cfg)
-    : cfg_(cfg), motion_(make_motion_law(cfg.motion)),
+    : cfg_(cfg), motion_(coupled(cfg) ? nullptr : make_motion_law(cfg.motion)),
       walls_(std::make_unique<MirrorWalls<Dim>>(tank_box<Dim>(cfg), cfg.l(), cfg.walls, cfg.fluid.rho0,
                                                 cfg.scheme.c0, cfg.scheme.ghost_tension_at_surface)),
-      scheme_(cfg), P_(initial_state<Dim>(cfg, motion_->at(0.0).a)),
-      budget_(cfg, stroke(*motion_, cfg.end_time)) {
+      scheme_(cfg), P_(initial_state<Dim>(cfg, initial_acceleration(motion_.get(), cfg))),
+      budget_(cfg, stroke(motion_.get(), cfg)) {
   sort_by_cell();
-  budget_.start(P_);
+  if (coupled(cfg)) {
+    double M_l = 0;
+    for (std::size_t i = 0; i < P_.n_owned; ++i) M_l += P_.m[i];
+    spring_ = std::make_unique<SpringMass>(spring_mass_params(cfg.motion, M_l, cfg.scheme.gravity));
+    a_walls_ = initial_acceleration(nullptr, cfg);
+    const TankEnergy e0{spring_->kinetic_energy(tank_), spring_->spring_energy(tank_)};
+    budget_.start(P_, &e0);
+  } else {
+    budget_.start(P_);
+  }
   evaluate_first_stage();  // ghosts, rates and dt bounds of t = 0 are known from construction on
 }
 
@@ -81,14 +99,32 @@ template <int Dim>
 void Simulation<Dim>::set_initial_velocity(const std::function<Vec<Dim>(const Vec<Dim>&)>& u_of_r) {
   if (step_ != 0) throw std::logic_error("set_initial_velocity: the run has already started");
   for (std::size_t i = 0; i < P_.n_owned; ++i) P_.u[i] = u_of_r(P_.r[i]);
-  budget_.start(P_);
+  const TankEnergy e0 = spring_ ? TankEnergy{spring_->kinetic_energy(tank_), spring_->spring_energy(tank_)} : TankEnergy{};
+  budget_.start(P_, spring_ ? &e0 : nullptr);
   k1_valid_ = false;
   evaluate_first_stage();
 }
 
-template <int Dim> void Simulation<Dim>::evaluate(double t, Rates<Dim>& rates, StageReport& report) {
-  const TankState tank = motion_->at(t);
-  scheme_.evaluate(P_, *walls_, tank.a, rates, report);
+template <int Dim>
+void Simulation<Dim>::evaluate(double t, const TankDof* y, Rates<Dim>& rates, StageReport& report) {
+  if (!spring_) {
+    const TankState tank = motion_->at(t);
+    scheme_.evaluate(P_, *walls_, tank.a, rates, report);
+    report.tank = tank;
+  } else {
+    // The tank on springs: this stage's liquid force F_z gives this stage's tank acceleration (S1),
+    // and the liquid's body force of (5) uses that same acceleration (reframe), so the energy of
+    // tank + liquid closes. Only the ghosts' hydrostatic correction, needed to compute F_z, uses the
+    // acceleration of the previous stage (docs/motion_laws.md, "Coupling").
+    scheme_.evaluate(P_, *walls_, a_walls_, rates, report);
+    report.tank = spring_->state(t_ < spring_->release_time(), *y, report.Fz_pairs);
+    scheme_.reframe(P_, a_walls_, report.tank.a, rates, report);
+    a_walls_ = report.tank.a;
+    last_Fz_ = report.Fz_pairs;
+    report.powers[P_struct_viscous] = spring_->viscous_power(report.tank.v);
+    report.powers[P_struct_coulomb] = spring_->coulomb_power(report.tank.v);
+  }
+  const TankState& tank = report.tank;
   // The power of the liquid's force on the moving tank, for W_ext (16) and W_ext^dyn (18).
   report.powers[P_load_work] = report.Fz_pairs * tank.v;
   report.powers[P_load_work_dyn] = (report.Fz_pairs + budget_.mass() * (cfg_.scheme.gravity + tank.a)) * tank.v;
@@ -97,7 +133,7 @@ template <int Dim> void Simulation<Dim>::evaluate(double t, Rates<Dim>& rates, S
 template <int Dim> void Simulation<Dim>::evaluate_first_stage() {
   if (k1_valid_) return;
   const auto start = std::chrono::steady_clock::now();
-  evaluate(t_, k1_, rep1_);
+  evaluate(t_, &tank_, k1_, rep1_);
   k1_valid_ = true;
   advance_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -120,12 +156,17 @@ template <int Dim> StepSize Simulation<Dim>::step_size() const {
   if (st.dt_a < st.dt) { st.dt = st.dt_a; st.bound = DtBound::Acceleration; }
   if (st.dt_d < st.dt) { st.dt = st.dt_d; st.bound = DtBound::Diffusion; }
   if (s.dt_max > 0 && s.dt_max < st.dt) { st.dt = s.dt_max; st.bound = DtBound::Limit; }
-  // Land exactly on the end time rather than overshoot it (and avoid a sliver of a last step).
-  const double left = cfg_.end_time - t_;
-  if (left < 1.5 * st.dt && left > 0) {
-    if (left <= st.dt) { st.dt = left; st.bound = DtBound::EndTime; }
-    else { st.dt = 0.5 * left; }
-  }
+  // Land exactly on the end time rather than overshoot it (and avoid a sliver of a last step), and
+  // on the release of a spring-mounted tank, so that no step straddles it.
+  auto land_on = [&](double target, DtBound bound) {
+    const double left = target - t_;
+    if (left < 1.5 * st.dt && left > 0) {
+      if (left <= st.dt) { st.dt = left; st.bound = bound; }
+      else { st.dt = 0.5 * left; }
+    }
+  };
+  if (spring_) land_on(spring_->release_time(), DtBound::Release);
+  land_on(cfg_.end_time, DtBound::EndTime);
   return st;
 }
 
@@ -133,12 +174,14 @@ template <int Dim> StepSize Simulation<Dim>::advance() {
   evaluate_first_stage();
   const auto start = std::chrono::steady_clock::now();
   const StepSize st = step_size();
-  rk4_.step(P_, t_, st.dt, k1_, rep1_, budget_.integrals(),
-            [this](double ts, Rates<Dim>& r, StageReport& rep) { evaluate(ts, r, rep); });
+  w_step_start_ = tank_.w;
+  rk4_.step(P_, t_, st.dt, k1_, rep1_, budget_.integrals(), spring_ ? &tank_ : nullptr,
+            [this](double ts, const TankDof* y, Rates<Dim>& r, StageReport& rep) { evaluate(ts, y, r, rep); });
   t_ += st.dt;
   ++step_;
   k1_valid_ = false;
   keep_inside();
+  stick();
   if (step_ % reorder_every == 0) sort_by_cell();
   advance_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (std::size_t i = 0; i < P_.n_owned; ++i) {
@@ -158,9 +201,10 @@ template <int Dim> void Simulation<Dim>::keep_inside() {
   const Vec<Dim> box = tank_box<Dim>(cfg_);
   constexpr int z = z_axis<Dim>;
   const double margin = 0.05 * cfg_.dr();
-  double dE = 0;
+  double dE = 0, dmw = 0;
   for (std::size_t i = 0; i < P_.n_owned; ++i) {
     const double before = 0.5 * P_.m[i] * P_.u[i].squaredNorm() + P_.m[i] * cfg_.scheme.gravity * P_.r[i][z];
+    const double w_before = P_.u[i][z];
     bool moved = false;
     for (int a = 0; a < Dim; ++a) {
       if (P_.r[i][a] < margin) {
@@ -176,9 +220,26 @@ template <int Dim> void Simulation<Dim>::keep_inside() {
     if (moved) {
       ++clipped_;
       dE += 0.5 * P_.m[i] * P_.u[i].squaredNorm() + P_.m[i] * cfg_.scheme.gravity * P_.r[i][z] - before;
+      dmw += P_.m[i] * (P_.u[i][z] - w_before);
     }
   }
   budget_.integrals()[P_wall_clip] += dE;
+  // A spring-mounted tank: the liquid's frame kinetic energy w_tank sum m w changes too (eq. S2).
+  if (spring_) budget_.integrals()[P_clip_frame] += tank_.w * dmw;
+}
+
+// Coulomb friction: the tank stops where its velocity reverses and static friction can hold it
+// (SpringMass::stick, with the liquid force of the last stage). The kinetic energy this removes,
+// tank and liquid frame share (eq. S2), is booked as Coulomb dissipation, so the closure stays exact.
+template <int Dim> void Simulation<Dim>::stick() {
+  if (!spring_) return;
+  const double w = tank_.w;
+  if (!spring_->stick(tank_, w_step_start_, last_Fz_)) return;
+  constexpr int z = z_axis<Dim>;
+  double sum_m_w = 0;
+  for (std::size_t i = 0; i < P_.n_owned; ++i) sum_m_w += P_.m[i] * P_.u[i][z];
+  const double before = 0.5 * spring_->params().mass_tank * w * w + w * sum_m_w + 0.5 * budget_.mass() * w * w;
+  budget_.integrals()[P_struct_coulomb] -= before;
 }
 
 template <int Dim> void Simulation<Dim>::save(CheckpointData& d) const {
@@ -203,6 +264,10 @@ template <int Dim> void Simulation<Dim>::save(CheckpointData& d) const {
   d.scalars["E0"] = budget_.E0();
   d.scalars["V0"] = budget_.V0();
   d.scalars["M"] = budget_.mass();
+  d.scalars["E_tank0"] = budget_.E_tank0();
+  d.scalars["tank_z"] = tank_.z;
+  d.scalars["tank_w"] = tank_.w;
+  d.scalars["tank_a_walls"] = a_walls_;
   for (std::size_t k = 0; k < n_powers; ++k) d.scalars["I_" + std::string(power_names[k])] = budget_.integrals()[k];
 }
 
@@ -228,9 +293,22 @@ template <int Dim> void Simulation<Dim>::restore(const CheckpointData& d) {
   step_ = long(d.scalar("step"));
   clipped_ = long(d.scalar("clipped"));
   PowerArray I{};
-  for (std::size_t k = 0; k < n_powers; ++k) I[k] = d.scalar("I_" + std::string(power_names[k]));
-  budget_.restore(d.scalar("E0"), d.scalar("V0"), d.scalar("M"), I);
+  for (std::size_t k = 0; k < n_powers; ++k) {
+    const std::string key = "I_" + std::string(power_names[k]);
+    I[k] = d.scalars.count(key) ? d.scalar(key) : 0.0;
+  }
+  // A checkpoint of a version without the tank on springs has none of its keys: they are zero.
+  const auto optional = [&](const char* key) { return d.scalars.count(key) ? d.scalar(key) : 0.0; };
+  budget_.restore(d.scalar("E0"), d.scalar("V0"), d.scalar("M"), optional("E_tank0"), I);
+  tank_ = {optional("tank_z"), optional("tank_w")};
+  a_walls_ = optional("tank_a_walls");
   k1_valid_ = false;
+}
+
+template <int Dim> BudgetRow Simulation<Dim>::budget_row() const {
+  if (!spring_) return budget_.row(P_, rep1_, rep1_.tank);
+  const TankEnergy e{spring_->kinetic_energy(tank_), spring_->spring_energy(tank_)};
+  return budget_.row(P_, rep1_, rep1_.tank, &e);
 }
 
 template <int Dim>
@@ -241,9 +319,9 @@ void Simulation<Dim>::run(const std::function<void(const Observation<Dim>&)>& ob
     evaluate_first_stage();
     StageTimer& timer = scheme_.timer();
     timer.mark(S_diagnostics);
-    const TankState tank = motion_->at(t_);
+    const TankState& tank = rep1_.tank;
     const StepSize st = step_size();
-    const BudgetRow row = budget_.row(P_, rep1_, tank);
+    const BudgetRow row = budget_row();
     timer.mark(S_output);
     if (observer) observer(Observation<Dim>{t_, step_, P_, rep1_, tank, st, row});
     timer.stop();

@@ -8,6 +8,7 @@
 #include "particles/particles.hpp"
 #include "scheme/delta_les_sph.hpp"
 #include "tank/motion.hpp"
+#include "tank/spring_mass.hpp"
 #include "time/rk4.hpp"
 
 #include <chrono>
@@ -17,7 +18,7 @@
 
 namespace sloshsph {
 
-enum class DtBound { Viscous = 0, Acceleration = 1, Sound = 2, Limit = 3, EndTime = 4, Diffusion = 5 };
+enum class DtBound { Viscous = 0, Acceleration = 1, Sound = 2, Limit = 3, EndTime = 4, Diffusion = 5, Release = 6 };
 const char* dt_bound_name(DtBound b);
 
 // The three bounds of (10), the diffusion bound dt_d, and the step they give.
@@ -61,9 +62,15 @@ template <int Dim> class Simulation {
   Particles<Dim>& particles() { return P_; }
   const Config& config() const { return cfg_; }
   const DeltaLesSph<Dim>& scheme() const { return scheme_; }
-  const MotionLaw& motion() const { return *motion_; }
+  // The tank motion: a prescribed law, or the spring-mounted tank (coupled; then spring() is set).
+  std::string describe_motion() const { return spring_ ? spring_->describe() : motion_->describe(); }
+  const SpringMass* spring() const { return spring_.get(); }
   const EnergyBudget<Dim>& budget() const { return budget_; }
   const StageReport& report() const { return rep1_; }
+  // The tank state at time() (after evaluate_first_stage()).
+  const TankState& tank() const { return rep1_.tank; }
+  // The budget row at time() from the first-stage report.
+  BudgetRow budget_row() const;
   // Sets the initial velocity field u(r) (m/s) of the owned particles and restarts the budget
   // from that state. Only before the first step.
   void set_initial_velocity(const std::function<Vec<Dim>(const Vec<Dim>&)>& u_of_r);
@@ -83,13 +90,20 @@ template <int Dim> class Simulation {
   long clipped() const { return clipped_; }
 
  private:
-  void evaluate(double t, Rates<Dim>& rates, StageReport& report);
+  void evaluate(double t, const TankDof* tank, Rates<Dim>& rates, StageReport& report);
   void keep_inside();
+  void stick();
   void sort_by_cell();
   static constexpr long reorder_every = 25;  // steps between memory reorderings
 
   Config cfg_;
-  std::unique_ptr<MotionLaw> motion_;
+  std::unique_ptr<MotionLaw> motion_;    // a prescribed law, or null when
+  std::unique_ptr<SpringMass> spring_;   // the tank is on springs: its state tank_ is integrated
+  TankDof tank_;                          // (z, w) at t_, spring_mass only
+  double a_walls_ = 0;                    // m/s^2, the tank acceleration of the last stage evaluated:
+                                          // the ghosts' hydrostatic correction of a coupled stage
+  double last_Fz_ = 0;                    // N, F_z of the last stage evaluated (stick rule)
+  double w_step_start_ = 0;               // m/s, tank_.w at the start of the step (stick rule)
   std::unique_ptr<WallModel<Dim>> walls_;
   DeltaLesSph<Dim> scheme_;
   RK4<Dim> rk4_;

@@ -315,6 +315,25 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
   report = rep;
 }
 
+template <int Dim>
+void DeltaLesSph<Dim>::reframe(const Particles<Dim>& P, double a_from, double a_to, Rates<Dim>& rates,
+                               StageReport& rep) const {
+  constexpr int z = z_axis<Dim>;
+  const double da = a_to - a_from;
+  double M = 0, sum_m_w = 0, sum_m_dw = 0, max_acc = 0;
+  for (std::size_t i = 0; i < P.n_owned; ++i) {  // serial: sums in index order
+    rates.du[i][z] -= da;                          // g_eff = -(g + a) e_z in (5)
+    const double m = P.m[i];
+    M += m;
+    sum_m_w += m * P.u[i][z];
+    sum_m_dw += m * rates.du[i][z];
+    max_acc = std::max(max_acc, rates.du[i].norm());
+  }
+  rep.powers[P_non_inertial] = -a_to * sum_m_w;
+  rep.Fz_momentum = -M * (g_ + a_to) - sum_m_dw;
+  rep.max_acc = max_acc;
+}
+
 template class DeltaLesSph<2>;
 template class DeltaLesSph<3>;
 

@@ -13,6 +13,7 @@
 #include "kernel/wendland.hpp"
 #include "neighbours/neighbour_list.hpp"
 #include "particles/particles.hpp"
+#include "tank/motion.hpp"
 
 #include <stdexcept>
 #include <string>
@@ -47,6 +48,7 @@ struct StageReport {
   // explicit diffusion operators (6) and (8) as the particles actually stand (for dt_d).
   double max_stiffness = 0;
   std::size_t n_free_surface = 0;
+  TankState tank;            // the tank state the stage was evaluated with (set by the simulation)
 };
 
 template <int Dim> class DeltaLesSph {
@@ -57,6 +59,11 @@ template <int Dim> class DeltaLesSph {
   // acceleration is a_tank (m/s^2). Rebuilds ghosts and neighbours.
   void evaluate(Particles<Dim>& P, const WallModel<Dim>& walls, double a_tank, Rates<Dim>& rates,
                 StageReport& report);
+
+  // Moves evaluated rates from the frame acceleration a_from to a_to: the body force -(g + a) e_z of
+  // (5) in du/dt, P_NI, F_z^momentum and max |du/dt| follow; the ghosts keep their state (a coupled
+  // tank learns its acceleration from this stage's F_z, which needs the ghosts first).
+  void reframe(const Particles<Dim>& P, double a_from, double a_to, Rates<Dim>& rates, StageReport& report) const;
 
   // Effective gravity in the tank frame: g_eff = -(g + a_tank) e_z.
   Vec<Dim> g_eff(double a_tank) const { return -(g_ + a_tank) * e_z<Dim>(); }

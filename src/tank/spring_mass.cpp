@@ -78,10 +78,12 @@ bool SpringMass::stick(TankDof& y, double w_before, double F_z) const {
   return true;
 }
 
-double SpringMass::rigid_release_acceleration() const {
-  const double M = p_.mass_tank + p_.mass_liquid, F = p_.stiffness * p_.amplitude;  // -k x at x = -A_r
-  if (std::abs(F) <= p_.friction) return 0.0;
-  return (F - (F > 0 ? p_.friction : -p_.friction)) / M;
+double spring_mass_initial_acceleration(const MotionConfig& cfg, double gravity) {
+  if (cfg.t_release > 0) return 0.0;
+  const double w0 = 2 * std::numbers::pi * cfg.frequency;
+  const double a_spring = w0 * w0 * cfg.amplitude, a_friction = cfg.friction * gravity;
+  if (std::abs(a_spring) <= a_friction) return 0.0;
+  return a_spring - (a_spring > 0 ? a_friction : -a_friction);
 }
 
 std::string SpringMass::describe() const {

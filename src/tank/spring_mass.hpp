@@ -39,6 +39,11 @@ struct SpringMassParams {
 // Throws std::runtime_error when M <= M_l (no structure left) or a parameter is out of range.
 SpringMassParams spring_mass_params(const MotionConfig& cfg, double liquid_mass, double gravity);
 
+// The tank acceleration at t = 0 (m/s^2), for the initial hydrostatic state: 0 when held
+// (t_release > 0) or when friction holds it, else that of a rigid liquid released from -A_r:
+// (k A_r - F_c sgn A_r) / M = (2 pi f0)^2 A_r - mu g sgn A_r (k / M = (2 pi f0)^2 in every case).
+double spring_mass_initial_acceleration(const MotionConfig& cfg, double gravity);
+
 class SpringMass {
  public:
   explicit SpringMass(const SpringMassParams& p); // throws std::runtime_error on bad parameters
@@ -62,9 +67,6 @@ class SpringMass {
     return 0.5 * p_.stiffness * x * x;
   }
   double kinetic_energy(const TankDof& y) const { return 0.5 * p_.mass_tank * y.w * y.w; }
-  // The acceleration at the release of a tank whose liquid moves with it (rigid), for the initial
-  // hydrostatic state when t_release = 0 (then 0 if friction holds it).
-  double rigid_release_acceleration() const;
 
   const SpringMassParams& params() const { return p_; }
   double release_time() const { return p_.t_release; }

@@ -3,9 +3,13 @@
 // integrated by the same weights, so running energies are consistent with the state to the
 // order of the scheme (scheme.md sections 4 and 6). The first stage is evaluated by the caller
 // (its rates also fix dt, eq. 10, and feed the observers); step() does stages 2 to 4.
+// A spring-mounted tank (tank/spring_mass.hpp) is advanced in the same stages: its rate at each
+// stage is the tank state that stage's evaluation reports (StageReport::tank, from that stage's F_z).
+#include "core/rk4_tableau.hpp"
 #include "diagnostics/powers.hpp"
 #include "particles/particles.hpp"
 #include "scheme/delta_les_sph.hpp"
+#include "tank/spring_mass.hpp"
 
 #include <array>
 
@@ -13,18 +17,22 @@ namespace sloshsph {
 
 template <int Dim> class RK4 {
  public:
-  // eval(t_stage, rates, report) evaluates the right-hand side at the state stored in P.
+  // eval(t_stage, tank_stage, rates, report) evaluates the right-hand side at the state stored in P
+  // and, when `tank` is not null (a coupled tank, advanced here too), at the tank state tank_stage.
   template <class Eval>
   void step(Particles<Dim>& P, double t, double dt, const Rates<Dim>& k1, const StageReport& rep1,
-            PowerArray& integrals, Eval&& eval) {
+            PowerArray& integrals, TankDof* tank, Eval&& eval) {
     const std::size_t n = P.n_owned;
     r0_.assign(P.r.begin(), P.r.begin() + n);
     u0_.assign(P.u.begin(), P.u.begin() + n);
     rho0_.assign(P.rho.begin(), P.rho.begin() + n);
     acc_.resize(n);
     PowerArray acc_pw{};
-    constexpr std::array<double, 4> weight = {1.0 / 6, 2.0 / 6, 2.0 / 6, 1.0 / 6};
-    constexpr std::array<double, 3> advance = {0.5, 0.5, 1.0};  // y_{s+1} = y0 + advance[s] dt k_s
+    constexpr const std::array<double, 4>& weight = rk4::weight;
+    constexpr const std::array<double, 3>& advance = rk4::advance;  // y_{s+1} = y0 + advance[s] dt k_s
+    TankRK4 tank_rk;
+    TankDof y_tank;
+    if (tank) tank_rk.start(*tank);
     const Rates<Dim>* k = &k1;
     const StageReport* rep = &rep1;
     for (int s = 0; s < 4; ++s) {
@@ -43,6 +51,7 @@ template <int Dim> class RK4 {
           acc_.drho[i] += w * k->drho[i];
         }
       }
+      if (tank) y_tank = tank_rk.stage(s, dt, rep->tank);  // stage s + 1, or the end of the step
       if (s == 3) break;
       const double a = advance[s] * dt;
       P.resize(n);  // drop the ghosts of the previous stage
@@ -52,7 +61,7 @@ template <int Dim> class RK4 {
         P.u[i] = u0_[i] + a * k->du[i];
         P.rho[i] = rho0_[i] + a * k->drho[i];
       }
-      eval(t + a, stage_rates_[s], stage_report_[s]);
+      eval(t + a, tank ? &y_tank : nullptr, stage_rates_[s], stage_report_[s]);
       k = &stage_rates_[s];
       rep = &stage_report_[s];
     }
@@ -64,6 +73,7 @@ template <int Dim> class RK4 {
       P.rho[i] = rho0_[i] + dt * acc_.drho[i];
     }
     for (std::size_t q = 0; q < n_powers; ++q) integrals[q] += dt * acc_pw[q];
+    if (tank) *tank = y_tank;
   }
 
  private:

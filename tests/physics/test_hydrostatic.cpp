@@ -23,7 +23,7 @@ struct Record {
 template <int Dim> std::vector<Record> run(const Config& cfg) {
   Simulation<Dim> sim(cfg);
   std::vector<Record> out;
-  const double g_eff = cfg.scheme.gravity + sim.motion().at(0).a;
+  const double g_eff = cfg.scheme.gravity + sim.tank().a;
   sim.run([&](const Observation<Dim>& o) {
     out.push_back({o.t, o.budget.E_K, o.budget.volume_error, test_support::bottom_pressure<Dim>(sim, g_eff)});
   });

@@ -93,7 +93,16 @@ TEST(SpringMass, HeldAndStaticFriction) {
   const double k = M * w0 * w0;
   const SpringMass stuck(params(0.0, 1.01 * k * A));
   EXPECT_EQ(stuck.state(false, {0.0, 0.0}, 0.0).a, 0.0);
-  EXPECT_EQ(stuck.rigid_release_acceleration(), 0.0);
+  MotionConfig c;
+  c.amplitude = A;
+  c.t_release = 0;
+  c.friction = 0.5;
+  EXPECT_NEAR(spring_mass_initial_acceleration(c, 9.81), w0 * w0 * A - 0.5 * 9.81, 1e-9);
+  c.friction = 100;
+  EXPECT_EQ(spring_mass_initial_acceleration(c, 9.81), 0.0);
+  c.t_release = 0.01;
+  c.friction = 0;
+  EXPECT_EQ(spring_mass_initial_acceleration(c, 9.81), 0.0);
 }
 
 // spring_mass_params: k = M (2 pi f0)^2 with M = mass_ratio x M_l, or from mass or stiffness.
