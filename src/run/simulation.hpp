@@ -65,6 +65,7 @@ template <int Dim> class Simulation {
   // The tank motion: a prescribed law, or the spring-mounted tank (coupled; then spring() is set).
   std::string describe_motion() const { return spring_ ? spring_->describe() : motion_->describe(); }
   const SpringMass* spring() const { return spring_.get(); }
+  const TankDof& tank_dof() const { return tank_; }  // spring_mass: the integrated (z, w) at time()
   const EnergyBudget<Dim>& budget() const { return budget_; }
   const StageReport& report() const { return rep1_; }
   // The tank state at time() (after evaluate_first_stage()).

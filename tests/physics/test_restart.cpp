@@ -26,6 +26,11 @@ template <int Dim> void expect_same_state(const Simulation<Dim>& a, const Simula
   }
   for (std::size_t k = 0; k < n_powers; ++k)
     ASSERT_EQ(std::memcmp(&a.budget().integrals()[k], &b.budget().integrals()[k], sizeof(double)), 0) << power_names[k];
+  const TankDof ya = a.tank_dof(), yb = b.tank_dof();  // spring_mass: the tank's own state
+  ASSERT_EQ(std::memcmp(&ya.z, &yb.z, sizeof(double)), 0) << "tank z";
+  ASSERT_EQ(std::memcmp(&ya.w, &yb.w, sizeof(double)), 0) << "tank w";
+  const TankState sa = a.tank(), sb = b.tank();
+  ASSERT_EQ(std::memcmp(&sa.a, &sb.a, sizeof(double)), 0) << "tank a";
 }
 
 template <int Dim> void check_restart(const Config& cfg, long at, long end) {
@@ -51,6 +56,15 @@ template <int Dim> void check_restart(const Config& cfg, long at, long end) {
 // Steps 2000 -> 2300 of the paper's 2D case are past the first impacts (t = 0.30 .. 0.35 s).
 TEST(Restart, Bitwise2DThroughImpacts) {
   check_restart<2>(test_support::test_case("cases/test/paper_2d_lowres.toml"), 2000, 2300);
+}
+
+// The tank on springs, with viscous damping and Coulomb friction: its state (z, w) and the
+// acceleration its ghosts use come back from the checkpoint too (steps 300 -> 500, after the release).
+TEST(Restart, Bitwise2DSpringMass) {
+  check_restart<2>(test_support::test_case("cases/spring/oil_2d.toml",
+                                           {"resolution.N=8", "motion.t_release=0.02", "motion.damping_ratio=0.01",
+                                            "motion.friction=0.02"}),
+                   300, 500);
 }
 
 TEST(Restart, Bitwise3D) {
