@@ -26,3 +26,6 @@ endforeach()
 add_test(NAME tools.plot COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_plot.py
          $<TARGET_FILE:sloshsph> ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.plot PROPERTIES LABELS tools)
+add_test(NAME tools.damping COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_damping.py
+         $<TARGET_FILE:sloshsph> ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.damping PROPERTIES LABELS tools)

@@ -43,7 +43,7 @@ class Run:
         _, last = np.unique(self.ts["step"][::-1], return_index=True)
         self.ts = self.ts[::-1][last]
         freq = self.case.get("motion", {}).get("frequency", 0.0)
-        self.T = 1.0 / freq if self.case["motion"].get("law") in ("release", "table") and freq > 0 else 1.0
+        self.T = 1.0 / freq if self.case["motion"].get("law") in ("release", "table", "spring_mass") and freq > 0 else 1.0
         self.t_unit = "t/T" if self.T != 1.0 else "t [s]"
         self.dim = int(self.case["dim"])
         self.N = int(self.case["resolution"]["N"])

@@ -146,6 +146,13 @@ RunOutput<Dim>::RunOutput(const Simulation<Dim>& sim, std::FILE* progress, const
                    sim.budget().mass(), sim.budget().dE())
     << fmt::format("dt_c = {:.17g}  # s\ndt_v = {:.17g}  # s\ndt_a = {:.17g}  # s\n", st.dt_c, st.dt_v, st.dt_a)
     << fmt::format("motion = \"{}\"\n", sim.describe_motion());
+  if (const SpringMass* s = sim.spring()) {
+    const SpringMassParams& p = s->params();
+    d << fmt::format("moving_mass = {:.17g}  # kg (kg/m in 2D), M = M_s + M_l of the spring_mass law\n",
+                     p.mass_tank + p.mass_liquid)
+      << fmt::format("tank_mass = {:.17g}  # kg, M_s\nstiffness = {:.17g}  # N/m, k\n", p.mass_tank, p.stiffness)
+      << fmt::format("damping = {:.17g}  # N s/m, c\nfriction_force = {:.17g}  # N, F_c\n", p.damping, p.friction);
+  }
   if (!d) throw std::runtime_error("cannot write " + (fs::path(dir_) / "derived.toml").string());
 }
 
