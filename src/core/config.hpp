@@ -7,7 +7,7 @@
 namespace sloshsph {
 
 enum class WallType { FreeSlip, NoSlip };
-enum class MotionLawKind { Rest, Constant, Release, Table };
+enum class MotionLawKind { Rest, Constant, Release, Table, SpringMass };
 enum class EnvelopeKind { Exponential, Linear };
 enum class TableColumn { Displacement, Acceleration };
 enum class InitialFlow { Rest, TaylorGreen, Shear, StandingWave };
@@ -55,6 +55,14 @@ struct MotionConfig {
   // Table law: CSV with a time column (s) and a displacement (m) or acceleration (m/s^2) column.
   std::string table_file;         // path, relative to the case file
   TableColumn table_column = TableColumn::Displacement;
+  // Spring-mass law (coupled, tank/spring_mass.hpp): released at t_release from `amplitude` below
+  // the static equilibrium, natural frequency `frequency` with the liquid moving rigidly. The
+  // experiment's values are not public: docs/motion_laws.md gives the assumptions behind these.
+  double mass = 0.0;          // kg (kg/m in 2D), total moving mass M incl. the liquid; 0 = derived
+  double mass_ratio = 10.0;   // M / liquid mass, when neither mass nor stiffness is given
+  double stiffness = 0.0;     // N/m (per m of width in 2D), k; 0 = M (2 pi f0)^2
+  double damping_ratio = 0.0; // zeta_s: viscous structural damping c = 2 zeta_s M (2 pi f0)
+  double friction = 0.0;      // mu: Coulomb friction F_c = mu M g
 };
 
 struct SchemeConfig {
@@ -74,9 +82,11 @@ struct SchemeConfig {
   double cfl_acceleration = 0.3;
   double cfl_sound = 0.6;
   // Not in the paper: dt_d = cfl_diffusion / max_i sum_j F_ij V_j (2 delta_ij + K (mu + mu^T_ij)/rho_i)
-  // keeps the explicit diffusion of (6) and (8) inside the RK4 stability region (2.78 on the
-  // negative real axis) where particles cluster; on a regular lattice at the caps it stays idle.
-  double cfl_diffusion = 2.0;
+  // bounds dt lambda of the explicit diffusion of (6) and (8) where particles cluster. Stability
+  // alone would allow 2.78 (RK4 on the negative real axis), but the RK4-weighted powers of such
+  // stiff modes are then far from their energy change: at 2.0 the closure residual of the
+  // paper's 2D case (N = 12, no-slip, 3 T) is 9% of dE, at 0.5 it is 0.4% (docs/verification.md).
+  double cfl_diffusion = 0.5;
   // Not in the paper (scheme.md section 5 leaves it open): false = the hydrostatic correction of a
   // wall ghost whose source is a free-surface particle is applied only where it raises the ghost
   // pressure, so no wall pulls a splash onto itself; true = always applied.

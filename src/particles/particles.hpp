@@ -10,8 +10,8 @@
 //   integrator      -> r, u, rho (owned)             the state
 //   scheme (EOS)    -> p, V (owned)
 //   walls           -> every field of the ghost range, from its source particle
-//   gradient pass   -> grad_rho, G, normD, lambda, du_raw terms (owned)
-//   surface pass    -> normal, free_surface, du (owned)
+//   gradient pass   -> grad_rho, G, normD, lambda, du of (9) (owned)
+//   surface pass    -> normal, free_surface, du treated at the free surface (owned)
 #include "core/types.hpp"
 
 #include <cstddef>

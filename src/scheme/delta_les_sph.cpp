@@ -95,12 +95,10 @@ template <int Dim> void DeltaLesSph<Dim>::equation_of_state(Particles<Dim>& P) c
 }
 
 // Renormalisation matrix and renormalised gradients (7); ||D|| for (6) and (8); the shifting
-// sum and max_j |u_ij| of (9).
+// velocity (9) with its limiter, into du (the surface pass then applies the free-surface treatment).
 template <int Dim> void DeltaLesSph<Dim>::gradient_pass(Particles<Dim>& P) {
   const std::size_t n = P.n_owned;
   L_inv_.resize(n);
-  shift_sum_.resize(n);
-  max_u_ij_.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     Mat<Dim> L = Mat<Dim>::Zero();      // sum_j r_ji (x) gradW V_j (symmetric for a radial kernel)
@@ -126,8 +124,14 @@ template <int Dim> void DeltaLesSph<Dim>::gradient_pass(Particles<Dim>& P) {
     P.G[i] = S * L_inv;  // G(a,b) = d u_a / d x_b, exact for linear u
     const Mat<Dim> D = 0.5 * (P.G[i] + P.G[i].transpose());
     P.normD[i] = std::sqrt(2.0 * D.squaredNorm());
-    shift_sum_[i] = shift;
-    max_u_ij_[i] = max_u;
+    // (9): du* = -U_max l sum, limited to min(|du*|, max_j |u_ij| / 2, U_max / 2).
+    Vec<Dim> du = Vec<Dim>::Zero();
+    if (shifting_) {
+      const Vec<Dim> du_star = -U_max_ * l_ * shift;
+      const double mag = du_star.norm();
+      if (mag > 0) du = std::min({mag, 0.5 * max_u, 0.5 * U_max_}) / mag * du_star;
+    }
+    P.du[i] = du;
   }
 }
 
@@ -168,14 +172,12 @@ template <int Dim> void DeltaLesSph<Dim>::surface_pass(Particles<Dim>& P, const 
   }
   // The ghosts need the flags and normals before the region test below.
   walls.update_surface(P);
-  // (c) shifting velocity (9), limited, then treated in the free-surface region.
+  // (c) the shifting velocity of the gradient pass, treated in the free-surface region (each
+  // particle reads only its own du: updating in place is safe).
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    Vec<Dim> du = Vec<Dim>::Zero();
+    Vec<Dim> du = P.du[i];
     if (shifting_) {
-      const Vec<Dim> du_star = -U_max_ * l_ * shift_sum_[i];
-      const double mag = du_star.norm();
-      if (mag > 0) du = std::min({mag, 0.5 * max_u_ij_[i], 0.5 * U_max_}) / mag * du_star;
       bool region = P.free_surface[i] != 0;
       bool aligned = true;  // kappa = 1: no neighbouring surface normal deviates by > 15 degrees
       const Vec<Dim>& n_i = P.normal[i];
@@ -316,6 +318,25 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
   rep.Fz_pairs = -f_ghost_z;
   rep.Fz_momentum = -M * (g_ + a_tank) - sum_m_dw;
   report = rep;
+}
+
+template <int Dim>
+void DeltaLesSph<Dim>::reframe(const Particles<Dim>& P, double a_from, double a_to, Rates<Dim>& rates,
+                               StageReport& rep) const {
+  constexpr int z = z_axis<Dim>;
+  const double da = a_to - a_from;
+  double M = 0, sum_m_w = 0, sum_m_dw = 0, max_acc = 0;
+  for (std::size_t i = 0; i < P.n_owned; ++i) {  // serial: sums in index order
+    rates.du[i][z] -= da;                          // g_eff = -(g + a) e_z in (5)
+    const double m = P.m[i];
+    M += m;
+    sum_m_w += m * P.u[i][z];
+    sum_m_dw += m * rates.du[i][z];
+    max_acc = std::max(max_acc, rates.du[i].norm());
+  }
+  rep.powers[P_non_inertial] = -a_to * sum_m_w;
+  rep.Fz_momentum = -M * (g_ + a_to) - sum_m_dw;
+  rep.max_acc = max_acc;
 }
 
 template class DeltaLesSph<2>;

@@ -3,8 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 using namespace sloshsph;
 
@@ -40,6 +42,23 @@ TEST(Budget, Paper2DFirstPeriod) {
   EXPECT_LT(worst_ni, 1e-3);
   EXPECT_LT(worst_closure, 5e-3);
 }
+
+// The paper's 2D case at N = 12 through its first three periods, past the first impacts, with
+// no-slip (the oil default) and free-slip walls: the closure residual stays below 0.5% of dE.
+// Measured: 4.1e-3 dE (no-slip) and 2.6e-5 dE (free-slip). It needs scheme.cfl_diffusion = 0.5
+// (the default): at 2.0 the no-slip residual is 9.2e-2 dE (docs/verification.md).
+class BudgetThreePeriods : public ::testing::TestWithParam<const char*> {};
+TEST_P(BudgetThreePeriods, ClosureBelowHalfAPercentOfDE) {
+  const Config cfg = test_support::test_case("cases/test/paper_2d_lowres.toml",
+                                             {"end_periods=3.0", std::string("walls.type=") + GetParam()});
+  Simulation<2> sim(cfg);
+  double worst = 0;
+  sim.run([&](const Observation<2>& o) { worst = std::max(worst, std::abs(o.budget.closure_rel)); });
+  std::printf("%s: largest closure residual %.2e dE over 3 T, %ld steps\n", GetParam(), worst, sim.steps());
+  EXPECT_NEAR(sim.time(), 3.0 / cfg.motion.frequency, 1e-12);
+  EXPECT_LT(worst, 5e-3);
+}
+INSTANTIATE_TEST_SUITE_P(Walls, BudgetThreePeriods, ::testing::Values("no_slip", "free_slip"));
 
 // A still tank under a constant upward acceleration: F_z = -M (g + a) within 0.5% after the
 // transient, and W_ext^dyn stays near zero (below 1e-4 of M (g + a) H).
