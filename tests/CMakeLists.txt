@@ -26,3 +26,20 @@ endforeach()
 add_test(NAME tools.plot COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_plot.py
          $<TARGET_FILE:sloshsph> ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.plot PROPERTIES LABELS tools)
+
+# The validation suite (tools/validate.py, docs/validation.md). validation_run is the solver
+# with an analytic initial velocity (standing wave, Taylor-Green) (the case file cannot express one).
+add_executable(validation_run ${CMAKE_CURRENT_SOURCE_DIR}/validation/validation_run.cpp)
+target_compile_options(validation_run PRIVATE ${SLOSHSPH_FLAGS})
+target_link_libraries(validation_run PRIVATE sloshsph_core CLI11::CLI11)
+
+# Short versions of the validation cases: tools/validate.py runs them (--force: never reuse an
+# old result) into the build folder and exits 1 when a tolerance is not met. `validation` runs in
+# CI; `validation-long` does not (ctest -L validation-long).
+foreach(vcase standing_wave dam_break paper_2d_short)
+  add_test(NAME validation.${vcase}
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/validate.py --case ${vcase} --quick --check --force
+                   --build ${CMAKE_BINARY_DIR} --runs ${CMAKE_BINARY_DIR}/validation-quick)
+endforeach()
+set_tests_properties(validation.standing_wave validation.dam_break PROPERTIES LABELS validation ENVIRONMENT OMP_NUM_THREADS=1)
+set_tests_properties(validation.paper_2d_short PROPERTIES LABELS validation-long ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 3600)

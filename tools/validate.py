@@ -1,0 +1,723 @@
+#!/usr/bin/python3
+"""The validation suite: runs the cases of cases/validation/ (and the paper's cases), compares
+them with their references, and regenerates docs/validation.md and docs/figures/validation/.
+
+    /usr/bin/python3 tools/validate.py [--case NAME] [--quick] [--long] [--jobs J] [--check]
+                                       [--report-only] [--force] [--build DIR] [--runs DIR]
+
+  (no option)    the suite's runs labelled `validation` (standing wave at three resolutions, dam
+                 break at two, paper 2D N = 22 to 3 T), then the report
+  --case NAME    one case only (repeatable); the report still lists every case
+  --long         also the runs labelled `validation-long` (the paper's 2D convergence runs, N = 22
+                 to 75 to t_f: days on 2 cores)
+  --quick        the short versions of the cases (ctest), in --runs (default runs/validation-quick);
+                 no report unless --report is given
+  --check        exit 1 when a tolerance of the selected cases is not met (ctest uses it)
+  --report-only  post-process what is there, run nothing
+  --jobs J       runs at a time (default 1), each with --threads threads (default 1)
+
+A run whose folder holds a completed summary.md and the same run key (parsed case file, overrides,
+driver) is not run again: an interrupted suite resumes where it stopped. An interrupted run with a
+checkpoint is continued with `sloshsph restart`; one without is started again.
+
+Needs Debian's python3-numpy, python3-matplotlib and python3-h5py.
+"""
+import argparse
+import glob
+import hashlib
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import time
+import tomllib
+
+import matplotlib
+
+matplotlib.use("Agg")
+import h5py  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CASES_DIR = os.path.join(REPO, "cases", "validation")
+DATA_DIR = os.path.normpath(os.path.join(REPO, "..", "shared", "data"))
+FIG_REL = "figures/validation"
+
+
+# --------------------------------------------------------------------------------------------
+# The suite, declared in one place. A run: id, case file (relative to the repository), overrides,
+# label ("validation" or "validation-long"), driver ("sloshsph" or "validation_run", the solver
+# with an analytic initial velocity). `quick` runs are the ctest versions.
+# --------------------------------------------------------------------------------------------
+def R(id, case, sets=(), label="validation", driver="sloshsph"):
+    return dict(id=id, case=case, sets=list(sets), label=label, driver=driver)
+
+
+SW = "cases/validation/standing_wave.toml"
+DB = "cases/validation/dam_break.toml"
+TG = "cases/validation/taylor_green.toml"
+T3 = ["end_time=0.4608"]  # 3 T of the paper's motion law (T = 1 / 6.51 Hz)
+SUITE = {
+    "standing_wave": dict(
+        title="Viscous standing wave (2D, free-slip, linear amplitude)",
+        runs=[R(f"N{n}", SW, [f"resolution.N={n}"], driver="validation_run") for n in (20, 32, 50)],
+        quick=[R("quick_N20", SW, ["resolution.N=20"], driver="validation_run")]),
+    "dam_break": dict(
+        title="Dam break (2D, Martin & Moyce 1952, aspect ratio 2)",
+        runs=[R(f"N{n}", DB, [f"resolution.N={n}"]) for n in (40, 80)],
+        quick=[R("quick_N30", DB, ["resolution.N=30", "end_time=0.2", "output.snapshot_interval=0.005"])]),
+    "taylor_green": dict(
+        title="Taylor-Green vortex (2D periodic box, Re = 100)",
+        runs=[R("N50", TG, [], driver="validation_run")],
+        quick=[R("quick", TG, [], driver="validation_run")],
+        optional=TG),
+    "paper_2d_short": dict(
+        title="The paper's 2D case, short and long",
+        runs=[R("oil_N22_3T", "cases/paper/oil_2d_N22.toml", T3)] + [
+            R(f"{fl}_N{n}", f"cases/paper/{fl}_2d_N{n}.toml", [], label="validation-long")
+            for fl in ("oil", "water") for n in (22, 33, 50, 75)],
+        quick=[R("oil_N22_3T", "cases/paper/oil_2d_N22.toml", T3, label="validation-long")]),
+}
+
+
+# --------------------------------------------------------------------------------------------
+# Case files: validation metadata in comment lines "#validation key = value" (TOML), because the
+# solver refuses unknown keys. read_meta(path) gives them as a dict.
+# --------------------------------------------------------------------------------------------
+def read_meta(path):
+    lines = []
+    with open(path) as f:
+        for line in f:
+            if line.startswith("#validation "):
+                lines.append(line[len("#validation "):])
+    return tomllib.loads("".join(lines))
+
+
+def read_case(path):
+    with open(path, "rb") as f:
+        return tomllib.load(f)
+
+
+# --------------------------------------------------------------------------------------------
+# Running
+# --------------------------------------------------------------------------------------------
+class Runner:
+    def __init__(self, args):
+        self.args = args
+        self.build = os.path.abspath(args.build)
+        self.runs_dir = os.path.abspath(args.runs)
+
+    def folder(self, case, run):
+        return os.path.join(self.runs_dir, case, run["id"])
+
+    def key(self, run):
+        # The parsed case (comments other than the metadata do not count), overrides, driver.
+        content = json.dumps(read_case(os.path.join(REPO, run["case"])), sort_keys=True)
+        meta = read_meta(os.path.join(REPO, run["case"]))
+        return dict(case=run["case"], sha256=hashlib.sha256(content.encode()).hexdigest(), sets=run["sets"],
+                    driver=run["driver"], meta=meta)
+
+    def command(self, run, out):
+        case = os.path.join(REPO, run["case"])
+        sets = sum((["--set", s] for s in run["sets"]), [])
+        threads = ["--threads", str(self.args.threads)]
+        if run["driver"] == "validation_run":
+            meta = read_meta(case)
+            exe = os.path.join(self.build, "tests", "validation_run")
+            init = ["--init", meta["init"]]
+            if meta["init"] == "standing_wave":
+                init += ["--amplitude", repr(meta["amplitude"]), "--mode", str(meta.get("mode", 1))]
+            else:
+                init += ["--velocity", repr(meta["U"])]
+            return [exe, case] + init + sets + threads + ["--output", out]
+        return [os.path.join(self.build, "sloshsph"), "run", case] + sets + threads + ["--output", out]
+
+    def complete(self, case, run):
+        out = self.folder(case, run)
+        try:
+            with open(os.path.join(out, "summary.md")) as f:
+                if "status: completed" not in f.read():
+                    return False
+            with open(os.path.join(out, "validate.key")) as f:
+                return json.load(f) == self.key(run)
+        except (OSError, ValueError):
+            return False
+
+    def start(self, case, run):
+        out = self.folder(case, run)
+        ckpts = sorted(glob.glob(os.path.join(out, "checkpoints", "checkpoint_*.h5")))
+        key_ok = False
+        try:
+            with open(os.path.join(out, "validate.key")) as f:
+                key_ok = json.load(f) == self.key(run)
+        except (OSError, ValueError):
+            pass
+        if ckpts and key_ok and run["driver"] == "sloshsph" and not self.args.force:
+            cmd = [os.path.join(self.build, "sloshsph"), "restart", out, "--threads", str(self.args.threads)]
+        else:
+            if os.path.isdir(out):
+                subprocess.run(["rm", "-rf", out], check=True)
+            os.makedirs(out)
+            with open(os.path.join(out, "validate.key"), "w") as f:
+                json.dump(self.key(run), f, indent=1)
+            cmd = self.command(run, out)
+        log = open(os.path.join(out, "run.log"), "a")
+        log.write("$ " + " ".join(cmd) + "\n")
+        log.flush()
+        env = dict(os.environ, OMP_NUM_THREADS=str(self.args.threads))
+        return subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, cwd=REPO), log
+
+    def run_all(self, todo):
+        """todo: list of (case, run). Runs what is not complete, J at a time, with a progress line."""
+        pending = [(c, r) for c, r in todo if self.args.force or not self.complete(c, r)]
+        skipped = len(todo) - len(pending)
+        if skipped:
+            print(f"validate: {skipped} of {len(todo)} runs already complete (skipped)", flush=True)
+        running, done, failed = [], 0, []
+        total = len(pending)
+        last_line = 0.0
+        while pending or running:
+            while pending and len(running) < self.args.jobs:
+                c, r = pending.pop(0)
+                p, log = self.start(c, r)
+                running.append((c, r, p, log, time.time()))
+                print(f"validate: started {c}/{r['id']}: {' '.join(p.args)}", flush=True)
+            for item in list(running):
+                c, r, p, log, t0 = item
+                if p.poll() is not None:
+                    log.close()
+                    running.remove(item)
+                    done += 1
+                    status = "done" if p.returncode == 0 else f"FAILED (exit {p.returncode}, see {self.folder(c, r)}/run.log)"
+                    if p.returncode != 0:
+                        failed.append(f"{c}/{r['id']}")
+                    print(f"validate: [{done}/{total}] {c}/{r['id']} {status} in {time.time() - t0:.0f} s", flush=True)
+            if running and time.time() - last_line > 30:
+                last_line = time.time()
+                parts = [f"{c}/{r['id']} {self.percent(c, r)}" for c, r, *_ in running]
+                print(f"validate: {done}/{total} done, running: {', '.join(parts)}", flush=True)
+            time.sleep(0.5)
+        return failed
+
+    def percent(self, case, run):
+        try:
+            with open(os.path.join(self.folder(case, run), "run.log"), "rb") as f:
+                f.seek(max(0, os.path.getsize(f.name) - 4000))
+                tail = f.read().decode(errors="replace")
+            m = re.findall(r"\(\s*([\d.]+)%\)", tail)
+            return f"{m[-1]}%" if m else "starting"
+        except OSError:
+            return "?"
+
+
+# --------------------------------------------------------------------------------------------
+# Reading run folders
+# --------------------------------------------------------------------------------------------
+class RunData:
+    def __init__(self, folder):
+        self.folder = folder
+        self.case = read_case(os.path.join(folder, "case.toml"))
+        self.derived = read_case(os.path.join(folder, "derived.toml"))
+        ts = np.genfromtxt(os.path.join(folder, "timeseries.csv"), delimiter=",", names=True, comments="#")
+        _, last = np.unique(ts["step"][::-1], return_index=True)  # a restart may repeat steps
+        self.ts = ts[::-1][last]
+        self.summary = summary_values(os.path.join(folder, "summary.md"))
+        self.N = int(self.case["resolution"]["N"])
+        self.dr = float(self.derived["dr"])
+        self.n = int(self.derived["n_fluid"])
+
+    def snapshots(self):
+        for f in sorted(glob.glob(os.path.join(self.folder, "snapshots", "snap_*.h5"))):
+            with h5py.File(f, "r") as h:
+                yield float(h.attrs["time"]), h["position"][:]
+
+
+def summary_values(path):
+    vals = {}
+    try:
+        with open(path) as f:
+            for line in f:
+                m = re.match(r"\|\s*([^|]+?)\s*\|\s*([-+]?[0-9.]+(?:[eE][-+]?[0-9]+)?|inf|nan)\s*\|", line)
+                if m:
+                    vals[m.group(1)] = float(m.group(2))
+                if line.startswith("status:"):
+                    vals["status"] = line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return vals
+
+
+def cost(rd):
+    return dict(wall=rd.summary.get("wall time", float("nan")), rate=rd.summary.get("particle-steps per second", float("nan")),
+                steps=rd.summary.get("steps", float("nan")))
+
+
+def read_data(name):
+    path = os.path.join(DATA_DIR, name)
+    with open(path) as f:
+        lines = f.read().splitlines()
+    header = "\n".join(line for line in lines if line.startswith("#"))
+    body = [line for line in lines if line.strip() and not line.startswith("#")]
+    names = body[0].split(",")
+    values = np.array([[float(v) for v in line.split(",")] for line in body[1:]])
+    return {n: values[:, i] for i, n in enumerate(names)}, header
+
+
+# --------------------------------------------------------------------------------------------
+# Post-processing, one function per case: returns dict(tables=[...], checks=[...], figures=[...],
+# text=[...]). A table: dict(header=[...], rows=[[...]]); a check: dict(name, measured, reference,
+# tolerance, passed).
+# --------------------------------------------------------------------------------------------
+def fmt(x, spec=".4g"):
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "—"
+    return format(x, spec)
+
+
+def post_standing_wave(folders, figdir):
+    meta = read_meta(os.path.join(REPO, SW))
+    res = dict(tables=[], checks=[], figures=[], text=[])
+    rows, curves = [], []
+    fits = []
+    for rid, folder in folders:
+        if folder is None:
+            rows.append([rid] + ["not run yet"] + [""] * 11)
+            continue
+        rd = RunData(folder)
+        ts = rd.ts
+        L = rd.case["tank"]["length"]
+        H = rd.case["fill"]["height"]
+        g = rd.case["scheme"]["gravity"]
+        nu = rd.case["fluid"]["nu"]
+        k = meta.get("mode", 1) * math.pi / L
+        omega = math.sqrt(g * k * math.tanh(k * H))
+        theory = 4 * nu * k * k
+        t = ts["time"]
+        # Mechanical energy: E_total - (E_total(0) - E_K(0)): the initial state is the flat rest
+        # state plus the kinetic energy of the wave.
+        E = ts["E_total"] - (ts["E_total"][0] - ts["E_K"][0])
+        E0 = E[0]
+        ok = E > 0
+        rate_budget = -np.polyfit(t[ok], np.log(E[ok] / E0), 1)[0]
+        # The measure: E_K at its peaks, t = m T / 2, where the elevation is zero and all the wave's
+        # energy is kinetic (the peak of a parabola through the three samples around the largest).
+        Tp = 2 * math.pi / omega
+        peaks_t, peaks_e = [], []
+        for m in range(0, int(t[-1] / (Tp / 2)) + 1):
+            sel = np.nonzero(np.abs(t - m * Tp / 2) < Tp / 8)[0]
+            if len(sel) < 5 or sel[-1] == len(t) - 1:
+                continue
+            i = sel[np.argmax(ts["E_K"][sel])]
+            if 0 < i < len(t) - 1:
+                y0, y1, y2 = np.log(ts["E_K"][i - 1:i + 2])
+                d = (y0 - y2) / (2 * (y0 - 2 * y1 + y2)) if y0 - 2 * y1 + y2 < 0 else 0.0
+                peaks_t.append(t[i] + d * (t[i + 1] - t[i]))
+                peaks_e.append(math.exp(y1 - 0.25 * (y0 - y2) * d))
+            else:
+                peaks_t.append(t[i])
+                peaks_e.append(ts["E_K"][i])
+        rate = -np.polyfit(peaks_t, np.log(np.array(peaks_e) / peaks_e[0]), 1)[0] if len(peaks_t) > 1 else float("nan")
+        # The rest state's E_P + E_C drifts (the lattice settles): the budget's E mixes it in.
+        drift = (ts["E_P"] + ts["E_C"] - ts["E_P"][0] - ts["E_C"][0])[np.searchsorted(t, peaks_t[-1])] / E0
+        ED = ts["E_D"][-1]
+        parts = {c: ts[c][-1] / ED for c in ("E_D_V", "E_D_turb", "E_D_delta", "E_D_shift")}
+        numerical = parts["E_D_delta"] + parts["E_D_shift"]
+        lost = E0 - E[-1]
+        c = cost(rd)
+        err = rate / theory - 1
+        fits.append(dict(N=rd.N, rate=rate, err=err, numerical=numerical, parts=parts, theory=theory))
+        rows.append([rid, f"{rd.N} ({rd.n})", fmt(rate), fmt(theory), f"{100 * err:+.1f}%", fmt(rate_budget),
+                     f"{100 * drift:+.1f}%",
+                     f"{100 * parts['E_D_V']:.1f}%", f"{100 * parts['E_D_turb']:.1f}%", f"{100 * parts['E_D_delta']:.1f}%",
+                     f"{100 * parts['E_D_shift']:.1f}%", f"{100 * ts['closure'][-1] / E0:.2g}%",
+                     f"{fmt(c['wall'], '.0f')} s / {fmt(c['rate'], '.3g')}"])
+        curves.append((rd.N, t / Tp, ts["E_K"] / E0, theory * Tp, np.array(peaks_t) / Tp, np.array(peaks_e) / E0))
+        res.setdefault("energy", []).append((rid, lost, ED, E0))
+    res["tables"].append(dict(
+        header=["run", "N (particles)", "decay rate [1/s] (E_K peaks)", "theory 4 nu k^2", "error",
+                "rate from E_total - E_rest(0)", "drift of E_P + E_C at the last peak / E0", "E_D: viscous", "sub-grid", "density diffusion", "shifting", "closure / E0",
+                "wall time / particle-steps per s"],
+        rows=rows))
+    if fits:
+        finest = max(fits, key=lambda f: f["N"])
+        tol = meta.get("tolerance", 0.10)
+        res["checks"].append(dict(name=f"decay rate at the finest resolution (N = {finest['N']})",
+                                  measured=fmt(finest["rate"]) + " 1/s", reference=fmt(finest["theory"]) + " 1/s",
+                                  error=f"{100 * finest['err']:+.1f}%", tolerance=f"{100 * tol:.0f}%",
+                                  passed=abs(finest["err"]) <= tol))
+    if curves:
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
+        for N, tt, e, th, pt, pe in curves:
+            line, = a1.semilogy(tt, e, lw=0.7, label=f"E_K, N = {N}")
+            a1.semilogy(pt, pe, "o", color=line.get_color())
+        tt = np.linspace(0, max(c[1][-1] for c in curves), 50)
+        a1.semilogy(tt, np.exp(-curves[0][3] * tt), "k--", label="exp(-4 nu k^2 t)")
+        a1.set_xlabel("t / T")
+        a1.set_ylim(1e-2, 1.5)
+        a1.set_ylabel("E_K / E_K(0) (peaks: wave energy)")
+        a1.legend(fontsize=8)
+        Ns = [f["N"] for f in fits]
+        for key, name in (("E_D_V", "resolved viscous"), ("E_D_turb", "sub-grid"), ("E_D_delta", "density diffusion"),
+                          ("E_D_shift", "shifting")):
+            a2.plot(Ns, [100 * f["parts"][key] for f in fits], "o-", label=name)
+        a2.plot(Ns, [100 * abs(f["err"]) for f in fits], "ks--", label="|decay rate error|")
+        a2.set_xscale("log")
+        a2.set_xticks(Ns)
+        a2.set_xticklabels([str(n) for n in Ns])
+        a2.set_xlabel("N = H / dr")
+        a2.set_ylabel("% of E_D(t_f)")
+        a2.axhline(0, color="0.7", lw=0.5)
+        a2.legend(fontsize=8)
+        res["figures"].append(savefig(fig, figdir, "standing_wave.png"))
+    return res
+
+
+def surge(pos, dr, a):
+    """Front x (largest x of a particle with >= 3 others within 2 dr, plus dr / 2: a particle
+    stands for a cell of width dr, so that Z(0) = 1) and the residual height at the left wall
+    (largest z among such particles with x < 2 dr, plus dr / 2)."""
+    x, z = pos[:, 0], pos[:, 2]
+
+    def ok(i):
+        d2 = (x - x[i]) ** 2 + (z - z[i]) ** 2
+        return np.count_nonzero(d2 < (2 * dr) ** 2) - 1 >= 3
+
+    front = next((x[i] for i in np.argsort(-x) if ok(i)), float("nan")) + dr / 2
+    wall = np.nonzero(x < 2 * dr)[0]
+    height = next((z[i] for i in wall[np.argsort(-z[wall])] if ok(i)), float("nan")) + dr / 2
+    return front, height
+
+
+def post_dam_break(folders, figdir):
+    meta = read_meta(os.path.join(REPO, DB))
+    a = meta["a"]
+    shift_T = meta["time_shift_T"]
+    shift_tau = shift_T / math.sqrt(2)
+    tol = meta.get("tolerance", 0.05)
+    front_data, hdr = read_data("martin_moyce_1952.csv")
+    height_data, _ = read_data("martin_moyce_1952_height.csv")
+    res = dict(tables=[], checks=[], figures=[], text=[])
+    rows, curves = [], []
+    for rid, folder in folders:
+        if folder is None:
+            rows.append([rid, "not run yet"] + [""] * 7)
+            continue
+        rd = RunData(folder)
+        g = rd.case["scheme"]["gravity"]
+        t, xf, hh = [], [], []
+        for ti, pos in rd.snapshots():
+            f, h = surge(pos, rd.dr, a)
+            t.append(ti)
+            xf.append(f)
+            hh.append(h)
+        t, xf, hh = np.array(t), np.array(xf), np.array(hh)
+        T = t * math.sqrt(2 * g / a)
+        tau = t * math.sqrt(g / a)
+        Z = xf / a
+        Hs = hh / (2 * a)
+
+        def compare(Td, Zd, Ts, Zs, shift):
+            inside = (Td - shift >= Ts[0]) & (Td - shift <= Ts[-1])
+            Zi = np.interp(Td[inside] - shift, Ts, Zs)
+            return np.abs(Zi / Zd[inside] - 1), inside
+
+        ef, inside_f = compare(front_data["T"], front_data["Z"], T, Z, shift_T)
+        ef0, _ = compare(front_data["T"], front_data["Z"], T, Z, 0.0)
+        later = front_data["T"][inside_f] > front_data["T"][0]
+        ef_later = ef[later].max() if later.any() else float("nan")
+        eh, inside_h = compare(height_data["tau"], height_data["Hstar"], tau, Hs, shift_tau)
+        # The shift that fits best (information only).
+        shifts = np.linspace(-0.3, 0.6, 91)
+        best = shifts[np.argmin([np.max(compare(front_data["T"], front_data["Z"], T, Z, s)[0]) for s in shifts])]
+        c = cost(rd)
+        complete_f = inside_f.all()
+        rows.append([rid, f"{rd.N} ({rd.n})", f"{100 * ef.max():.1f}% (at T = {front_data['T'][inside_f][np.argmax(ef)]:.2f})"
+                     + ("" if complete_f else f", {inside_f.sum()} of {len(inside_f)} points"),
+                     f"{100 * ef_later:.1f}%", f"{100 * ef.mean():.1f}%", f"{100 * ef0.max():.1f}%", f"{best:+.2f}",
+                     f"{100 * eh.max():.1f}% / {100 * eh.mean():.1f}%" + ("" if inside_h.all() else f" ({inside_h.sum()} of {len(inside_h)} points)"),
+                     f"{fmt(c['wall'], '.0f')} s / {fmt(c['rate'], '.3g')}"])
+        curves.append((rd.N, T, Z, tau, Hs, ef, complete_f))
+    res["tables"].append(dict(
+        header=["run", "N (particles)", f"front: largest error, shift {shift_T}",
+                f"largest error for T > {front_data['T'][0]}", "mean error", "largest error, no shift",
+                "best-fitting shift of T", f"H*: largest / mean error, shift {shift_tau:.3f} in tau", "wall time / particle-steps per s"],
+        rows=rows))
+    if curves:
+        finest = max(curves, key=lambda c: c[0])
+        res["checks"].append(dict(name=f"front Z over the tabulated range (N = {finest[0]}), time shift {shift_T}",
+                                  measured=f"largest error {100 * finest[5].max():.1f}%", reference="Martin & Moyce (1952)",
+                                  error=f"{100 * finest[5].max():.1f}%", tolerance=f"{100 * tol:.0f}%",
+                                  passed=bool(finest[6] and finest[5].max() <= tol)))
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
+        a1.plot(front_data["T"], front_data["Z"], "ko", label="Martin & Moyce 1952")
+        a2.plot(height_data["tau"], height_data["Hstar"], "ko", label="Martin & Moyce 1952")
+        for N, T, Z, tau, Hs, *_ in curves:
+            a1.plot(T + shift_T, Z, label=f"SPH N = {N}, T + {shift_T}")
+            a2.plot(tau + shift_tau, Hs, label=f"SPH N = {N}, tau + {shift_tau:.3f}")
+        a1.set_xlim(0, front_data["T"][-1] + 0.5)
+        a1.set_ylim(1, front_data["Z"][-1] + 0.5)
+        a1.set_xlabel("T = t sqrt(2 g / a)")
+        a1.set_ylabel("Z = x_front / a")
+        a2.set_xlabel("tau = t sqrt(g / a)")
+        a2.set_ylabel("H* = h / (2 a)")
+        a1.legend(fontsize=8)
+        a2.legend(fontsize=8)
+        res["figures"].append(savefig(fig, figdir, "dam_break.png"))
+        res["text"].append(f"Data: `../shared/data/martin_moyce_1952.csv` and `martin_moyce_1952_height.csv`; "
+                           f"their header: _{' '.join(hdr.replace('#', '').split())}_")
+    return res
+
+
+def post_taylor_green(folders, figdir):
+    res = dict(tables=[], checks=[], figures=[], text=[])
+    if not os.path.exists(os.path.join(REPO, TG)):
+        res["text"].append(f"**not available yet**: `{TG}` does not exist (it needs periodic boundaries).")
+        return res
+    meta = read_meta(os.path.join(REPO, TG))
+    L, U, Re = meta["L"], meta["U"], meta["Re"]
+    ref = math.exp(-16 * math.pi ** 2 / Re)
+    tol = meta.get("tolerance", 0.03)
+    rows, curves = [], []
+    for rid, folder in folders:
+        if folder is None:
+            rows.append([rid, "not run yet", "", "", "", ""])
+            continue
+        rd = RunData(folder)
+        ts = rd.ts
+        tstar = ts["time"] * U / L
+        ek = ts["E_K"] / ts["E_K"][0]
+        v = float(np.interp(1.0, tstar, ek)) if tstar[-1] >= 1.0 - 1e-9 else float("nan")
+        c = cost(rd)
+        rows.append([rid, f"{rd.N} ({rd.n})", fmt(v), fmt(ref), f"{100 * (v / ref - 1):+.1f}%",
+                     f"{fmt(c['wall'], '.0f')} s / {fmt(c['rate'], '.3g')}"])
+        curves.append((rd.N, tstar, ek, v))
+    res["tables"].append(dict(header=["run", "N (particles)", "E_K(1)/E_K(0)", "exp(-16 pi^2 / Re)", "error",
+                                      "wall time / particle-steps per s"], rows=rows))
+    if curves:
+        v = curves[-1][3]
+        res["checks"].append(dict(name="E_K(t U/L = 1) / E_K(0)", measured=fmt(v), reference=fmt(ref),
+                                  error=f"{100 * (v / ref - 1):+.1f}%", tolerance=f"{100 * tol:.0f}%",
+                                  passed=math.isfinite(v) and abs(v / ref - 1) <= tol))
+        fig, ax = plt.subplots(figsize=(6, 4))
+        for N, ts_, ek, _ in curves:
+            ax.semilogy(ts_, ek, label=f"N = {N}")
+        ax.semilogy(curves[0][1], np.exp(-16 * math.pi ** 2 * curves[0][1] / Re), "k--", label="exp(-16 pi^2 t / Re)")
+        ax.set_xlabel("t U / L")
+        ax.set_ylabel("E_K / E_K(0)")
+        ax.legend(fontsize=8)
+        res["figures"].append(savefig(fig, figdir, "taylor_green.png"))
+    return res
+
+
+def post_paper_2d(folders, figdir):
+    res = dict(tables=[], checks=[], figures=[], text=[])
+    rows = []
+    finals = {}
+    plotted = []
+    for rid, folder in folders:
+        if folder is None:
+            rows.append([rid, "not run yet"] + [""] * 9)
+            continue
+        rd = RunData(folder)
+        ts = rd.ts
+        dE = float(rd.derived["dE"])
+        T = 1.0 / rd.case["motion"]["frequency"]
+        e = {c: ts[c][-1] / dE for c in ("E_D", "E_D_V", "E_D_turb", "E_D_delta", "E_D_shift", "W_ext_dyn", "closure_rel")}
+        worst = float(np.max(np.abs(ts["closure_rel"])))
+        c = cost(rd)
+        rows.append([rid, f"{rd.N} ({rd.n})", f"{ts['time'][-1] / T:.2f}", fmt(e["E_D"], ".3f"),
+                     " / ".join(fmt(e[k], ".3f") for k in ("E_D_V", "E_D_turb", "E_D_delta", "E_D_shift")),
+                     fmt(e["W_ext_dyn"], ".3f"), fmt(e["E_D"] - e["W_ext_dyn"], ".3f"), f"{e['closure_rel']:.2e} / {worst:.2e}",
+                     str(int(rd.summary.get("particles put back inside the tank", float("nan")))) if "particles put back inside the tank" in rd.summary else "—",
+                     f"{fmt(c['wall'], '.0f')} s / {fmt(c['rate'], '.3g')}"])
+        finals[rid] = (rd, e)
+        plotted.append((rid, ts["time"] / T, ts, dE))
+    res["tables"].append(dict(
+        header=["run", "N (particles)", "t_end / T", "E_D / dE", "viscous / sub-grid / diffusion / shifting (/ dE)",
+                "W_ext^dyn / dE", "E_D - W_ext^dyn", "closure at t_end / largest (/ dE)", "particles put back",
+                "wall time / particle-steps per s"],
+        rows=rows))
+    if "oil_N22_3T" in finals:
+        rd, e = finals["oil_N22_3T"]
+        worst = float(np.max(np.abs(rd.ts["closure_rel"])))
+        # Budget closure: the time-integration error of the energy budget, against 1% of dE.
+        res["checks"].append(dict(name="oil N = 22 to 3 T: largest closure residual of the energy budget",
+                                  measured=f"{worst:.3g} dE", reference="0", error=f"{worst:.3g} dE",
+                                  tolerance="0.01 dE", passed=worst <= 0.01))
+    for fl in ("oil", "water"):
+        have = [(int(r.split("_N")[1]), finals[r][1]["E_D"]) for r in finals if r.startswith(f"{fl}_N") and not r.endswith("3T")]
+        have.sort()
+        if len(have) >= 2 and have[-1][0] == 75 and have[-2][0] == 50:
+            var = abs(have[-1][1] / have[-2][1] - 1)
+            res["checks"].append(dict(name=f"2D {fl}: E_D(t_f) between N = 50 and 75", measured=f"{100 * var:.1f}%",
+                                      reference="converged (paper: oil yes, water no)", error=f"{100 * var:.1f}%",
+                                      tolerance="3%" if fl == "oil" else "— (paper: not converged)",
+                                      passed=(var <= 0.03) if fl == "oil" else None))
+        elif fl == "oil":
+            res["text"].append("2D oil `E_D(t_f)` between `N = 50` and `75` (tolerance 3%): **not run yet** "
+                               "(`validation-long`).")
+    if plotted:
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
+        for rid, tt, ts, dE in plotted:
+            a1.plot(tt, ts["E_D"] / dE, label=f"E_D, {rid}")
+            a1.plot(tt, ts["W_ext_dyn"] / dE, "--", label=f"W_ext^dyn, {rid}")
+            a2.plot(tt, ts["closure_rel"], label=rid)
+        for key, name, ls in (("E_D_V", "viscous", ":"), ("E_D_turb", "sub-grid", "-."), ("E_D_delta", "diffusion", (0, (1, 3))),
+                              ("E_D_shift", "shifting", (0, (5, 2)))):
+            rid, tt, ts, dE = plotted[0]
+            a1.plot(tt, ts[key] / dE, ls=ls, lw=0.9, label=f"{name}, {rid}")
+        a1.set_xlabel("t / T")
+        a1.set_ylabel("/ dE")
+        a1.legend(fontsize=7)
+        a2.set_xlabel("t / T")
+        a2.set_ylabel("closure residual / dE")
+        a2.legend(fontsize=7)
+        res["figures"].append(savefig(fig, figdir, "paper_2d.png"))
+    return res
+
+
+POST = dict(standing_wave=post_standing_wave, dam_break=post_dam_break, taylor_green=post_taylor_green,
+            paper_2d_short=post_paper_2d)
+
+
+def savefig(fig, folder, name):
+    os.makedirs(folder, exist_ok=True)
+    fig.tight_layout()
+    path = os.path.join(folder, name)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+# --------------------------------------------------------------------------------------------
+# The report
+# --------------------------------------------------------------------------------------------
+INTRO = """# Validation
+
+Generated by `/usr/bin/python3 tools/validate.py` from the runs of the current code (do not edit by
+hand: edit `tools/validate.py` or `docs/validation_notes.md`, then rerun it). Every number below comes
+from a run folder under `runs/validation/`; a run without results is marked **not run yet**.
+Wall times are single-threaded (`--threads 1`) on the 2-core development VM, shared with other work:
+take them as upper bounds.
+"""
+
+
+def write_report(results, path, runner, args):
+    out = [INTRO]
+    notes = os.path.join(REPO, "docs", "validation_notes.md")
+    checks = []
+    for name, r in results.items():
+        out.append(f"\n## {SUITE[name]['title']} (`{name}`)\n")
+        note_md = section_notes(notes, name)
+        if note_md:
+            out.append(note_md + "\n")
+        for t in r["tables"]:
+            out.append("| " + " | ".join(t["header"]) + " |")
+            out.append("|" + "---|" * len(t["header"]))
+            for row in t["rows"]:
+                out.append("| " + " | ".join(str(c) for c in row) + " |")
+            out.append("")
+        for line in r["text"]:
+            out.append(line + "\n")
+        for c in r["checks"]:
+            checks.append((name, c))
+        for f in r["figures"]:
+            out.append(f"![{name}]({os.path.relpath(f, os.path.dirname(path))})\n")
+    out.append("\n## Tolerances\n")
+    out.append("| case | check | measured | reference | error | tolerance | result |")
+    out.append("|---|---|---|---|---|---|---|")
+    for name, c in checks:
+        verdict = "—" if c["passed"] is None else ("met" if c["passed"] else "**NOT MET**")
+        out.append(f"| {name} | {c['name']} | {c['measured']} | {c['reference']} | {c['error']} | {c['tolerance']} | {verdict} |")
+    for key, title in (("rerun", "How to rerun"), ("Conventions", "Conventions")):
+        text = section_notes(notes, key)
+        if text:
+            out.append(f"\n## {title}\n")
+            out.append(text)
+    with open(path, "w") as f:
+        f.write("\n".join(out).rstrip() + "\n")
+    print("wrote", path)
+
+
+def section_notes(path, name):
+    """The paragraph under '## name' in docs/validation_notes.md (hand-written text of the report)."""
+    try:
+        with open(path) as f:
+            text = f.read()
+    except OSError:
+        return ""
+    m = re.search(rf"^## {re.escape(name)}\s*\n(.*?)(?=^## |\Z)", text, re.S | re.M)
+    return m.group(1).strip() if m else ""
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--case", action="append", choices=list(SUITE), help="one case (repeatable; default all)")
+    ap.add_argument("--quick", action="store_true", help="the short (ctest) versions")
+    ap.add_argument("--long", action="store_true", help="also the validation-long runs")
+    ap.add_argument("--check", action="store_true", help="exit 1 when a tolerance is not met")
+    ap.add_argument("--report-only", action="store_true", help="run nothing, post-process what is there")
+    ap.add_argument("--report", action="store_true", help="with --quick: write the report anyway")
+    ap.add_argument("--force", action="store_true", help="run again even when complete")
+    ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--build", default=os.path.join(REPO, "build"))
+    ap.add_argument("--runs", default=None, help="runs folder (default runs/validation, runs/validation-quick)")
+    ap.add_argument("--docs", default=os.path.join(REPO, "docs"), help="where validation.md and its figures go")
+    args = ap.parse_args(argv)
+    if args.runs is None:
+        args.runs = os.path.join(REPO, "runs", "validation-quick" if args.quick else "validation")
+    runner = Runner(args)
+    selected = args.case or list(SUITE)
+    todo, per_case = [], {}
+    for name in selected:
+        spec = SUITE[name]
+        runs = spec["quick"] if args.quick else spec["runs"]
+        if spec.get("optional") and not os.path.exists(os.path.join(REPO, spec["optional"])):
+            per_case[name] = []
+            continue
+        per_case[name] = runs
+        for r in runs:
+            if r["label"] == "validation" or args.long or (args.quick and args.case):
+                todo.append((name, r))
+    failed = [] if args.report_only else runner.run_all(todo)
+    figdir = os.path.join(args.docs, FIG_REL) if (not args.quick or args.report) else os.path.join(args.runs, "figures")
+    results = {}
+    for name in (list(SUITE) if not args.quick else selected):
+        folders = []
+        for r in per_case.get(name, SUITE[name]["quick"] if args.quick else SUITE[name]["runs"]):
+            ok = runner.complete(name, r)
+            folders.append((r["id"], runner.folder(name, r) if ok else None))
+        if SUITE[name].get("optional") and not os.path.exists(os.path.join(REPO, SUITE[name]["optional"])):
+            folders = []
+        results[name] = POST[name](folders, figdir)
+    bad = False
+    for name, r in results.items():
+        for c in r["checks"]:
+            verdict = "—" if c["passed"] is None else ("met" if c["passed"] else "NOT MET")
+            print(f"validate: {name}: {c['name']}: {c['measured']} vs {c['reference']} (error {c['error']}, "
+                  f"tolerance {c['tolerance']}): {verdict}")
+            if name in selected and c["passed"] is False:
+                bad = True
+        for t in r["tables"]:
+            for row in t["rows"]:
+                print(f"validate: {name}: " + " | ".join(str(x) for x in row))
+    if not args.quick or args.report:
+        write_report(results, os.path.join(args.docs, "validation.md"), runner, args)
+    if failed:
+        print("validate: failed runs:", ", ".join(failed))
+    if args.check and (bad or failed):
+        return 1
+    if args.check:
+        missing = [f"{n}/{r['id']}" for n, r in todo if not runner.complete(n, r)]
+        if missing:
+            print("validate: no result for", ", ".join(missing))
+            return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
