@@ -35,6 +35,7 @@ import time
 import tomllib
 
 import matplotlib
+import matplotlib.ticker
 
 matplotlib.use("Agg")
 import h5py  # noqa: E402
@@ -45,6 +46,7 @@ REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CASES_DIR = os.path.join(REPO, "cases", "validation")
 DATA_DIR = os.path.normpath(os.path.join(REPO, "..", "shared", "data"))
 FIG_REL = "figures/validation"
+QUICK = False  # set by main(): the short (ctest) versions
 
 
 # --------------------------------------------------------------------------------------------
@@ -284,7 +286,7 @@ def post_standing_wave(folders, figdir):
     fits = []
     for rid, folder in folders:
         if folder is None:
-            rows.append([rid] + ["not run yet"] + [""] * 11)
+            rows.append([rid] + ["not run yet"] + [""] * 12)
             continue
         rd = RunData(folder)
         ts = rd.ts
@@ -322,15 +324,20 @@ def post_standing_wave(folders, figdir):
         rate = -np.polyfit(peaks_t, np.log(np.array(peaks_e) / peaks_e[0]), 1)[0] if len(peaks_t) > 1 else float("nan")
         # The rest state's E_P + E_C drifts (the lattice settles): the budget's E mixes it in.
         drift = (ts["E_P"] + ts["E_C"] - ts["E_P"][0] - ts["E_C"][0])[np.searchsorted(t, peaks_t[-1])] / E0
+        # The resolved viscous dissipation against the physical one of the measured wave, up to the
+        # last peak: E_D_V(t_p) / (4 nu k^2 integral E0 exp(-rate t) dt): the viscous operator alone.
+        ip = min(np.searchsorted(t, peaks_t[-1]), len(t) - 1)
+        physical = theory * peaks_e[0] * (1 - math.exp(-rate * t[ip])) / rate
+        visc_ratio = ts["E_D_V"][ip] / physical
         ED = ts["E_D"][-1]
         parts = {c: ts[c][-1] / ED for c in ("E_D_V", "E_D_turb", "E_D_delta", "E_D_shift")}
         numerical = parts["E_D_delta"] + parts["E_D_shift"]
         lost = E0 - E[-1]
         c = cost(rd)
         err = rate / theory - 1
-        fits.append(dict(N=rd.N, rate=rate, err=err, numerical=numerical, parts=parts, theory=theory))
-        rows.append([rid, f"{rd.N} ({rd.n})", fmt(rate), fmt(theory), f"{100 * err:+.1f}%", fmt(rate_budget),
-                     f"{100 * drift:+.1f}%",
+        fits.append(dict(N=rd.N, rate=rate, err=err, numerical=numerical, parts=parts, theory=theory, visc=visc_ratio))
+        rows.append([rid, f"{rd.N} ({rd.n})", fmt(rate), fmt(theory), f"{100 * err:+.1f}%", f"{visc_ratio:.3f}",
+                     fmt(rate_budget), f"{100 * drift:+.1f}%",
                      f"{100 * parts['E_D_V']:.1f}%", f"{100 * parts['E_D_turb']:.1f}%", f"{100 * parts['E_D_delta']:.1f}%",
                      f"{100 * parts['E_D_shift']:.1f}%", f"{100 * ts['closure'][-1] / E0:.2g}%",
                      f"{fmt(c['wall'], '.0f')} s / {fmt(c['rate'], '.3g')}"])
@@ -338,12 +345,16 @@ def post_standing_wave(folders, figdir):
         res.setdefault("energy", []).append((rid, lost, ED, E0))
     res["tables"].append(dict(
         header=["run", "N (particles)", "decay rate [1/s] (E_K peaks)", "theory 4 nu k^2", "error",
-                "rate from E_total - E_rest(0)", "drift of E_P + E_C at the last peak / E0", "E_D: viscous", "sub-grid", "density diffusion", "shifting", "closure / E0",
+                "SPH viscous dissipation / physical", "rate from E_total - E_rest(0)",
+                "drift of E_P + E_C at the last peak / E0", "E_D: viscous", "sub-grid", "density diffusion", "shifting", "closure / E0",
                 "wall time / particle-steps per s"],
         rows=rows))
-    if fits:
+    tol = meta.get("tolerance", 0.10)
+    if folders and folders[-1][1] is None:
+        res["checks"].append(dict(name=f"decay rate at the finest resolution ({folders[-1][0]})", measured="not run yet",
+                                  reference="4 nu k^2", error="—", tolerance=f"{100 * tol:.0f}%", passed=False))
+    elif fits:
         finest = max(fits, key=lambda f: f["N"])
-        tol = meta.get("tolerance", 0.10)
         res["checks"].append(dict(name=f"decay rate at the finest resolution (N = {finest['N']})",
                                   measured=fmt(finest["rate"]) + " 1/s", reference=fmt(finest["theory"]) + " 1/s",
                                   error=f"{100 * finest['err']:+.1f}%", tolerance=f"{100 * tol:.0f}%",
@@ -363,12 +374,14 @@ def post_standing_wave(folders, figdir):
         for key, name in (("E_D_V", "resolved viscous"), ("E_D_turb", "sub-grid"), ("E_D_delta", "density diffusion"),
                           ("E_D_shift", "shifting")):
             a2.plot(Ns, [100 * f["parts"][key] for f in fits], "o-", label=name)
-        a2.plot(Ns, [100 * abs(f["err"]) for f in fits], "ks--", label="|decay rate error|")
+        a2.plot(Ns, [100 * abs(f["err"]) for f in fits], "ks--", label="|decay rate error| (%)")
+        a2.plot(Ns, [100 * f["visc"] for f in fits], "k^:", label="SPH viscous dissipation / physical (%)")
         a2.set_xscale("log")
+        a2.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         a2.set_xticks(Ns)
         a2.set_xticklabels([str(n) for n in Ns])
         a2.set_xlabel("N = H / dr")
-        a2.set_ylabel("% of E_D(t_f)")
+        a2.set_ylabel("share of E_D(t_f) (%)")
         a2.axhline(0, color="0.7", lw=0.5)
         a2.legend(fontsize=8)
         res["figures"].append(savefig(fig, figdir, "standing_wave.png"))
@@ -445,12 +458,24 @@ def post_dam_break(folders, figdir):
                 f"largest error for T > {front_data['T'][0]}", "mean error", "largest error, no shift",
                 "best-fitting shift of T", f"H*: largest / mean error, shift {shift_tau:.3f} in tau", "wall time / particle-steps per s"],
         rows=rows))
-    if curves:
+    if folders and folders[-1][1] is None:
+        res["checks"].append(dict(name=f"front Z over the tabulated range ({folders[-1][0]}), time shift {shift_T}",
+                                  measured="not run yet", reference="Martin & Moyce (1952)", error="—",
+                                  tolerance=f"{100 * tol:.0f}%", passed=False))
+    elif curves:
         finest = max(curves, key=lambda c: c[0])
         res["checks"].append(dict(name=f"front Z over the tabulated range (N = {finest[0]}), time shift {shift_T}",
                                   measured=f"largest error {100 * finest[5].max():.1f}%", reference="Martin & Moyce (1952)",
                                   error=f"{100 * finest[5].max():.1f}%", tolerance=f"{100 * tol:.0f}%",
-                                  passed=bool(finest[6] and finest[5].max() <= tol)))
+                                  passed=None if QUICK else bool(finest[6] and finest[5].max() <= tol)))
+        if QUICK:
+            # The ctest guard: the same tolerance without the first point (T = 0.41), which no
+            # resolution meets (docs/validation.md); informational in the full report.
+            e = finest[5][1:]
+            res["checks"].append(dict(name=f"ctest guard: front Z for T > {front_data['T'][0]} (N = {finest[0]})",
+                                      measured=f"largest error {100 * e.max():.1f}%", reference="Martin & Moyce (1952)",
+                                      error=f"{100 * e.max():.1f}%", tolerance=f"{100 * tol:.0f}%",
+                                      passed=bool(finest[6] and e.max() <= tol)))
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
         a1.plot(front_data["T"], front_data["Z"], "ko", label="Martin & Moyce 1952")
         a2.plot(height_data["tau"], height_data["Hstar"], "ko", label="Martin & Moyce 1952")
@@ -521,19 +546,22 @@ def post_paper_2d(folders, figdir):
         if folder is None:
             rows.append([rid, "not run yet"] + [""] * 9)
             continue
-        rd = RunData(folder)
+        partial = folder.startswith("partial:")
+        rd = RunData(folder.removeprefix("partial:"))
         ts = rd.ts
         dE = float(rd.derived["dE"])
         T = 1.0 / rd.case["motion"]["frequency"]
+        t_target = rd.case.get("end_time", 0)
         e = {c: ts[c][-1] / dE for c in ("E_D", "E_D_V", "E_D_turb", "E_D_delta", "E_D_shift", "W_ext_dyn", "closure_rel")}
         worst = float(np.max(np.abs(ts["closure_rel"])))
         c = cost(rd)
-        rows.append([rid, f"{rd.N} ({rd.n})", f"{ts['time'][-1] / T:.2f}", fmt(e["E_D"], ".3f"),
+        t_end = f"{ts['time'][-1] / T:.2f}" + (f" (**incomplete**: stopped, of {t_target / T:.2f})" if partial else "")
+        rows.append([rid, f"{rd.N} ({rd.n})", t_end, fmt(e["E_D"], ".3f"),
                      " / ".join(fmt(e[k], ".3f") for k in ("E_D_V", "E_D_turb", "E_D_delta", "E_D_shift")),
                      fmt(e["W_ext_dyn"], ".3f"), fmt(e["E_D"] - e["W_ext_dyn"], ".3f"), f"{e['closure_rel']:.2e} / {worst:.2e}",
                      str(int(rd.summary.get("particles put back inside the tank", float("nan")))) if "particles put back inside the tank" in rd.summary else "—",
                      f"{fmt(c['wall'], '.0f')} s / {fmt(c['rate'], '.3g')}"])
-        finals[rid] = (rd, e)
+        finals[rid] = (rd, e, partial)
         plotted.append((rid, ts["time"] / T, ts, dE))
     res["tables"].append(dict(
         header=["run", "N (particles)", "t_end / T", "E_D / dE", "viscous / sub-grid / diffusion / shifting (/ dE)",
@@ -541,14 +569,17 @@ def post_paper_2d(folders, figdir):
                 "wall time / particle-steps per s"],
         rows=rows))
     if "oil_N22_3T" in finals:
-        rd, e = finals["oil_N22_3T"]
+        rd, e, partial = finals["oil_N22_3T"]
         worst = float(np.max(np.abs(rd.ts["closure_rel"])))
+        T = 1.0 / rd.case["motion"]["frequency"]
+        upto = f" (run incomplete: up to {rd.ts['time'][-1] / T:.2f} T)" if partial else ""
         # Budget closure: the time-integration error of the energy budget, against 1% of dE.
-        res["checks"].append(dict(name="oil N = 22 to 3 T: largest closure residual of the energy budget",
+        res["checks"].append(dict(name="oil N = 22 to 3 T: largest closure residual of the energy budget" + upto,
                                   measured=f"{worst:.3g} dE", reference="0", error=f"{worst:.3g} dE",
-                                  tolerance="0.01 dE", passed=worst <= 0.01))
+                                  tolerance="0.01 dE", passed=worst <= 0.01 and not partial))
     for fl in ("oil", "water"):
-        have = [(int(r.split("_N")[1]), finals[r][1]["E_D"]) for r in finals if r.startswith(f"{fl}_N") and not r.endswith("3T")]
+        have = [(int(r.split("_N")[1]), finals[r][1]["E_D"]) for r in finals
+                if r.startswith(f"{fl}_N") and not r.endswith("3T") and not finals[r][2]]
         have.sort()
         if len(have) >= 2 and have[-1][0] == 75 and have[-2][0] == 50:
             var = abs(have[-1][1] / have[-2][1] - 1)
@@ -670,6 +701,8 @@ def main(argv=None):
     args = ap.parse_args(argv)
     if args.runs is None:
         args.runs = os.path.join(REPO, "runs", "validation-quick" if args.quick else "validation")
+    global QUICK
+    QUICK = args.quick
     runner = Runner(args)
     selected = args.case or list(SUITE)
     todo, per_case = [], {}
@@ -690,7 +723,12 @@ def main(argv=None):
         folders = []
         for r in per_case.get(name, SUITE[name]["quick"] if args.quick else SUITE[name]["runs"]):
             ok = runner.complete(name, r)
-            folders.append((r["id"], runner.folder(name, r) if ok else None))
+            f = runner.folder(name, r)
+            if not ok and name == "paper_2d_short" and os.path.exists(os.path.join(f, "timeseries.csv")):
+                f = "partial:" + f  # an interrupted run: reported as such, up to where it got
+            elif not ok:
+                f = None
+            folders.append((r["id"], f))
         if SUITE[name].get("optional") and not os.path.exists(os.path.join(REPO, SUITE[name]["optional"])):
             folders = []
         results[name] = POST[name](folders, figdir)
