@@ -178,9 +178,24 @@ class Runner:
         skipped = len(todo) - len(pending)
         if skipped:
             print(f"validate: {skipped} of {len(todo)} runs already complete (skipped)", flush=True)
-        running, done, failed = [], 0, []
+        running, failed = [], []
         total = len(pending)
-        last_line = 0.0
+        try:
+            self.loop(pending, running, failed, total)
+        except KeyboardInterrupt:
+            # The runs got the signal too: sloshsph writes a checkpoint and exits 75.
+            for c, r, p, log, _ in running:
+                try:
+                    p.wait(timeout=120)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+                log.close()
+            print("\nvalidate: interrupted; the same command resumes where it stopped", flush=True)
+            sys.exit(130)
+        return failed
+
+    def loop(self, pending, running, failed, total):
+        done, last_line = 0, 0.0
         while pending or running:
             while pending and len(running) < self.args.jobs:
                 c, r = pending.pop(0)
@@ -202,7 +217,6 @@ class Runner:
                 parts = [f"{c}/{r['id']} {self.percent(c, r)}" for c, r, *_ in running]
                 print(f"validate: {done}/{total} done, running: {', '.join(parts)}", flush=True)
             time.sleep(0.5)
-        return failed
 
     def percent(self, case, run):
         try:
@@ -358,7 +372,7 @@ def post_standing_wave(folders, figdir):
         res["checks"].append(dict(name=f"decay rate at the finest resolution (N = {finest['N']})",
                                   measured=fmt(finest["rate"]) + " 1/s", reference=fmt(finest["theory"]) + " 1/s",
                                   error=f"{100 * finest['err']:+.1f}%", tolerance=f"{100 * tol:.0f}%",
-                                  passed=abs(finest["err"]) <= tol))
+                                  passed=bool(abs(finest["err"]) <= tol)))
     if curves:
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
         for N, tt, e, th, pt, pe in curves:
@@ -525,7 +539,7 @@ def post_taylor_green(folders, figdir):
         v = curves[-1][3]
         res["checks"].append(dict(name="E_K(t U/L = 1) / E_K(0)", measured=fmt(v), reference=fmt(ref),
                                   error=f"{100 * (v / ref - 1):+.1f}%", tolerance=f"{100 * tol:.0f}%",
-                                  passed=math.isfinite(v) and abs(v / ref - 1) <= tol))
+                                  passed=bool(math.isfinite(v) and abs(v / ref - 1) <= tol)))
         fig, ax = plt.subplots(figsize=(6, 4))
         for N, ts_, ek, _ in curves:
             ax.semilogy(ts_, ek, label=f"N = {N}")
@@ -576,7 +590,7 @@ def post_paper_2d(folders, figdir):
         # Budget closure: the time-integration error of the energy budget, against 1% of dE.
         res["checks"].append(dict(name="oil N = 22 to 3 T: largest closure residual of the energy budget" + upto,
                                   measured=f"{worst:.3g} dE", reference="0", error=f"{worst:.3g} dE",
-                                  tolerance="0.01 dE", passed=worst <= 0.01 and not partial))
+                                  tolerance="0.01 dE", passed=bool(worst <= 0.01 and not partial)))
     for fl in ("oil", "water"):
         have = [(int(r.split("_N")[1]), finals[r][1]["E_D"]) for r in finals
                 if r.startswith(f"{fl}_N") and not r.endswith("3T") and not finals[r][2]]
@@ -586,7 +600,7 @@ def post_paper_2d(folders, figdir):
             res["checks"].append(dict(name=f"2D {fl}: E_D(t_f) between N = 50 and 75", measured=f"{100 * var:.1f}%",
                                       reference="converged (paper: oil yes, water no)", error=f"{100 * var:.1f}%",
                                       tolerance="3%" if fl == "oil" else "— (paper: not converged)",
-                                      passed=(var <= 0.03) if fl == "oil" else None))
+                                      passed=bool(var <= 0.03) if fl == "oil" else None))
         elif fl == "oil":
             res["text"].append("2D oil `E_D(t_f)` between `N = 50` and `75` (tolerance 3%): **not run yet** "
                                "(`validation-long`).")

@@ -1,0 +1,89 @@
+#!/usr/bin/python3
+"""Tests of the post-processing of tools/validate.py on synthetic inputs with known answers:
+the #validation metadata lines, the dam-break front (spray excluded), the standing-wave decay
+rate from E_K peaks, the Taylor-Green slot. Usage: test_validate.py REPO"""
+import math
+import os
+import sys
+import tempfile
+
+import numpy as np
+
+repo = sys.argv[1]
+sys.path.insert(0, os.path.join(repo, "tools"))
+import validate  # noqa: E402
+
+failures = 0
+passed = 0
+
+
+def check(cond, what):
+    global failures, passed
+    if cond:
+        passed += 1
+    else:
+        failures += 1
+        print("FAILED:", what)
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    # Metadata: comment lines "#validation key = value", parsed as TOML; other comments ignored.
+    case = os.path.join(tmp, "c.toml")
+    with open(case, "w") as f:
+        f.write('# a comment\n#validation L = 2.5   # m\n#validation init = "taylor_green"\nname = "x"\n#validationX = 1\n')
+    meta = validate.read_meta(case)
+    check(meta == {"L": 2.5, "init": "taylor_green"}, f"read_meta: {meta}")
+
+    # Dam-break front: a 20 x 40 lattice (dr = 1) and one drop far ahead: the front is the
+    # lattice's last column + dr/2, the height its top row + dr/2.
+    dr = 1.0
+    xs, zs = np.meshgrid(np.arange(20) + 0.5, np.arange(40) + 0.5)
+    pos = np.zeros((xs.size + 1, 3))
+    pos[:-1, 0], pos[:-1, 2] = xs.ravel(), zs.ravel()
+    pos[-1] = (35.0, 0.0, 0.5)
+    front, height = validate.surge(pos, dr, 20.0)
+    check(abs(front - 20.0) < 1e-12, f"front {front} (spray at 35 excluded)")
+    check(abs(height - 40.0) < 1e-12, f"height {height}")
+
+    # Standing wave: E_K = E0 exp(-r t) cos^2(omega t), the rest state E_P + E_C drifting down;
+    # the rate from the E_K peaks is r.
+    run = os.path.join(tmp, "sw")
+    os.makedirs(run)
+    L, H, g, nu, N = 1.0, 1.0, 1.0, 0.004, 20
+    with open(os.path.join(run, "case.toml"), "w") as f:
+        f.write(f'name = "sw"\ndim = 2\nend_time = 8.0\n[tank]\nlength = {L}\n[fill]\nheight = {H}\n'
+                f'[fluid]\nnu = {nu}\n[scheme]\ngravity = {g}\n[resolution]\nN = {N}\n')
+    with open(os.path.join(run, "derived.toml"), "w") as f:
+        f.write(f"dr = {H / N}\nn_fluid = 400\n")
+    with open(os.path.join(run, "summary.md"), "w") as f:
+        f.write("status: completed\n\n| quantity | value | unit |\n|---|---|---|\n| wall time | 12.5 | s |\n"
+                "| particle-steps per second | 1.5e+04 | 1/s |\n")
+    k = math.pi / L
+    omega = math.sqrt(g * k * math.tanh(k * H))
+    r = 0.95 * 4 * nu * k * k
+    t = np.arange(0, 2.25 * 2 * math.pi / omega, 0.01)
+    E0 = 0.625
+    EK = E0 * np.exp(-r * t) * np.cos(omega * t) ** 2
+    EP = 500 + E0 * np.exp(-r * t) * np.sin(omega * t) ** 2 - 0.05 * t
+    ED = E0 - E0 * np.exp(-r * t) + 0.05 * t
+    cols = dict(time=t, step=np.arange(len(t)), E_K=EK, E_P=EP, E_C=0 * t, E_total=EK + EP, E_D=ED, E_D_V=0.8 * ED,
+                E_D_turb=0.05 * ED, E_D_delta=0.05 * ED, E_D_shift=0.1 * ED, closure=0 * t)
+    with open(os.path.join(run, "timeseries.csv"), "w") as f:
+        f.write(",".join(cols) + "\n")
+        for i in range(len(t)):
+            f.write(",".join(repr(float(c[i])) for c in cols.values()) + "\n")
+    res = validate.post_standing_wave([("N20", run)], os.path.join(tmp, "figs"))
+    row = res["tables"][0]["rows"][0]
+    check(abs(float(row[2]) / r - 1) < 2e-3, f"standing-wave rate {row[2]} vs {r:.4g}")
+    check(abs(float(row[4].rstrip("%")) + 5.0) < 0.3, f"standing-wave error {row[4]} (-5%)")
+    check(res["checks"][0]["passed"] is True, "standing-wave check at -5% (tolerance 10%) passes")
+    check(row[-1] == "12 s / 1.5e+04", f"wall time and rate from summary.md: {row[-1]}")
+    check(os.path.getsize(res["figures"][0]) > 5000, "standing-wave figure written")
+
+    # The Taylor-Green slot reads cases/validation/taylor_green.toml, or says it is not available.
+    tg = validate.post_taylor_green([], os.path.join(tmp, "figs"))
+    if not os.path.exists(os.path.join(repo, validate.TG)):
+        check(any("not available yet" in s for s in tg["text"]), "taylor_green: not available yet")
+
+print(f"{passed} passed, {failures} failed")
+sys.exit(1 if failures else 0)
