@@ -26,9 +26,12 @@ endforeach()
 add_test(NAME tools.plot COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_plot.py
          $<TARGET_FILE:sloshsph> ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.plot PROPERTIES LABELS tools)
+add_test(NAME tools.validate COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_validate.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.validate PROPERTIES LABELS tools)
 
 # The validation suite (tools/validate.py, docs/validation.md). validation_run is the solver
-# with an analytic initial velocity (standing wave, Taylor-Green) (the case file cannot express one).
+# started from an analytic velocity field (standing wave, Taylor-Green), which a case file cannot
+# express.
 add_executable(validation_run ${CMAKE_CURRENT_SOURCE_DIR}/validation/validation_run.cpp)
 target_compile_options(validation_run PRIVATE ${SLOSHSPH_FLAGS})
 target_link_libraries(validation_run PRIVATE sloshsph_core CLI11::CLI11)
@@ -43,5 +46,3 @@ foreach(vcase standing_wave dam_break paper_2d_short)
 endforeach()
 set_tests_properties(validation.standing_wave validation.dam_break PROPERTIES LABELS validation ENVIRONMENT OMP_NUM_THREADS=1)
 set_tests_properties(validation.paper_2d_short PROPERTIES LABELS validation-long ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 3600)
-add_test(NAME tools.validate COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_validate.py ${PROJECT_SOURCE_DIR})
-set_tests_properties(tools.validate PROPERTIES LABELS tools)
