@@ -32,7 +32,7 @@
 
 int main(int argc, char** argv) {
   using namespace sloshsph;
-  CLI::App app{"sloshsph with a linear standing wave as initial velocity (validation)"};
+  CLI::App app{"sloshsph run from an analytic initial velocity field (validation)"};
   std::string case_path, output;
   std::vector<std::string> overrides;
   int threads = 0, mode = 1;
@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
   try {
     if (!output.empty()) overrides.push_back("output.directory=\"" + output + "\"");
     Config cfg = load_case(case_path, overrides);
-    if (cfg.dim != 2) throw std::runtime_error("standing_wave_run: the case must be 2D");
+    if (cfg.dim != 2) throw std::runtime_error("validation_run: the case must be 2D");
     if (threads > 0) cfg.threads = threads;
     if (cfg.threads > 0) omp_set_num_threads(cfg.threads);
     const double L = cfg.tank.length, H = cfg.fill.height, g = cfg.scheme.gravity;
