@@ -29,3 +29,16 @@ set_tests_properties(tools.plot PROPERTIES LABELS tools)
 add_test(NAME tools.damping COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_damping.py
          $<TARGET_FILE:sloshsph> ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.damping PROPERTIES LABELS tools)
+add_test(NAME tools.validate COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_validate.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.validate PROPERTIES LABELS tools)
+
+# Short versions of the validation cases: tools/validate.py runs them (--force: never reuse an
+# old result) into the build folder and exits 1 when a tolerance is not met. `validation` runs in
+# CI; `validation-long` does not (ctest -L validation-long).
+foreach(vcase standing_wave dam_break taylor_green paper_2d_short)
+  add_test(NAME validation.${vcase}
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/validate.py --case ${vcase} --quick --check --force
+                   --build ${CMAKE_BINARY_DIR} --runs ${CMAKE_BINARY_DIR}/validation-quick)
+endforeach()
+set_tests_properties(validation.standing_wave validation.dam_break validation.taylor_green PROPERTIES LABELS validation ENVIRONMENT OMP_NUM_THREADS=1)
+set_tests_properties(validation.paper_2d_short PROPERTIES LABELS validation-long ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 3600)
