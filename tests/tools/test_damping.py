@@ -13,20 +13,10 @@ import numpy as np
 
 binary, repo = sys.argv[1], sys.argv[2]
 sys.path.insert(0, os.path.join(repo, "tools"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish  # noqa: E402
 import damping  # noqa: E402
 import sweep  # noqa: E402
-
-failures = 0
-passed = 0
-
-
-def check(cond, what):
-    global failures, passed
-    if cond:
-        passed += 1
-    else:
-        failures += 1
-        print("FAILED:", what)
 
 
 with tempfile.TemporaryDirectory() as tmp:
@@ -79,5 +69,4 @@ with tempfile.TemporaryDirectory() as tmp:
     check(r.returncode == 0 and r.stdout.count("skip ") == 2, "a second sweep skips both completed runs")
     check(os.path.getmtime(os.path.join(out, "A0.03_H0.03_oil", "timeseries.csv")) == stamp, "and does not rerun them")
 
-print(f"{passed} passed, {failures} failed")
-sys.exit(1 if failures else 0)
+finish()

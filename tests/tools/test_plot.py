@@ -8,20 +8,11 @@ import tempfile
 
 binary, repo = sys.argv[1], sys.argv[2]
 sys.path.insert(0, os.path.join(repo, "tools"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish  # noqa: E402
 import plot  # noqa: E402
 
 FIGURES = ["motion.png", "dissipation.png", "convergence.png", "force.png", "work.png", "closure.png", "slices.png"]
-failures = 0
-passed = 0
-
-
-def check(cond, what):
-    global failures, passed
-    if cond:
-        passed += 1
-    else:
-        failures += 1
-        print("FAILED:", what)
 
 
 with tempfile.TemporaryDirectory() as tmp:
@@ -46,5 +37,4 @@ with tempfile.TemporaryDirectory() as tmp:
     except SystemExit as e:
         check("not a sloshsph run folder" in str(e), "refusal names the problem")
 
-print(f"{passed} passed, {failures} failed")
-sys.exit(1 if failures else 0)
+finish()

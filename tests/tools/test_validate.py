@@ -11,19 +11,9 @@ import numpy as np
 
 repo = sys.argv[1]
 sys.path.insert(0, os.path.join(repo, "tools"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from checks import check, finish  # noqa: E402
 import validate  # noqa: E402
-
-failures = 0
-passed = 0
-
-
-def check(cond, what):
-    global failures, passed
-    if cond:
-        passed += 1
-    else:
-        failures += 1
-        print("FAILED:", what)
 
 
 with tempfile.TemporaryDirectory() as tmp:
@@ -85,5 +75,4 @@ with tempfile.TemporaryDirectory() as tmp:
     if not os.path.exists(os.path.join(repo, validate.TG)):
         check(any("not available yet" in s for s in tg["text"]), "taylor_green: not available yet")
 
-print(f"{passed} passed, {failures} failed")
-sys.exit(1 if failures else 0)
+finish()
