@@ -60,11 +60,9 @@ Simulation<Dim>::Simulation(const Config& cfg)
     for (std::size_t i = 0; i < P_.n_owned; ++i) M_l += P_.m[i];
     spring_ = std::make_unique<SpringMass>(spring_mass_params(cfg.motion, M_l, cfg.scheme.gravity));
     a_walls_ = initial_acceleration(nullptr, cfg);
-    const TankEnergy e0{spring_->kinetic_energy(tank_), spring_->spring_energy(tank_)};
-    budget_.start(P_, &e0);
-  } else {
-    budget_.start(P_);
   }
+  const TankEnergy e0 = tank_energy();
+  budget_.start(P_, spring_ ? &e0 : nullptr);
   evaluate_first_stage();  // ghosts, rates and dt bounds of t = 0 are known from construction on
 }
 
@@ -100,7 +98,7 @@ template <int Dim>
 void Simulation<Dim>::set_initial_velocity(const std::function<Vec<Dim>(const Vec<Dim>&)>& u_of_r) {
   if (step_ != 0) throw std::logic_error("set_initial_velocity: the run has already started");
   for (std::size_t i = 0; i < P_.n_owned; ++i) P_.u[i] = u_of_r(P_.r[i]);
-  const TankEnergy e0 = spring_ ? TankEnergy{spring_->kinetic_energy(tank_), spring_->spring_energy(tank_)} : TankEnergy{};
+  const TankEnergy e0 = tank_energy();
   budget_.start(P_, spring_ ? &e0 : nullptr);
   k1_valid_ = false;
   evaluate_first_stage();
@@ -310,10 +308,13 @@ template <int Dim> void Simulation<Dim>::restore(const CheckpointData& d) {
   k1_valid_ = false;
 }
 
+template <int Dim> TankEnergy Simulation<Dim>::tank_energy() const {
+  return spring_ ? TankEnergy{spring_->kinetic_energy(tank_), spring_->spring_energy(tank_)} : TankEnergy{};
+}
+
 template <int Dim> BudgetRow Simulation<Dim>::budget_row() const {
-  if (!spring_) return budget_.row(P_, rep1_, rep1_.tank);
-  const TankEnergy e{spring_->kinetic_energy(tank_), spring_->spring_energy(tank_)};
-  return budget_.row(P_, rep1_, rep1_.tank, &e);
+  const TankEnergy e = tank_energy();
+  return budget_.row(P_, rep1_, rep1_.tank, spring_ ? &e : nullptr);
 }
 
 template <int Dim>

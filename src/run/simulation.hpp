@@ -94,6 +94,8 @@ template <int Dim> class Simulation {
   void evaluate(double t, const TankDof* tank, Rates<Dim>& rates, StageReport& report);
   void keep_inside();
   void stick();
+  // Kinetic and spring energy of a spring-mounted tank (zero for an imposed motion).
+  TankEnergy tank_energy() const;
   void sort_by_cell();
   static constexpr long reorder_every = 25;  // steps between memory reorderings
 
