@@ -595,7 +595,8 @@ def post_paper_2d(folders, figdir):
         c = cost(rd)
         t_end = f"{ts['time'][-1] / T:.2f}" + (f" (**incomplete**: stopped, of {t_target / T:.2f})" if partial else "")
         rows.append([rid, f"{rd.N} ({rd.n})", t_end, fmt(e["E_D"], ".3f"),
-                     " / ".join(fmt(e[k], ".3f") for k in ("E_D_V", "E_D_turb", "E_D_delta", "E_D_shift")),
+                     " / ".join(fmt(e[k], ".3f") for k in ("E_D_V", "E_D_turb")) + " / "
+                     + f"{fmt(e['E_D_delta'] + e['E_D_shift'], '.3f')} ({fmt(e['E_D_delta'], '.3f')} {e['E_D_shift']:+.3f})",
                      fmt(e["W_ext_dyn"], ".3f"), fmt(e["E_D"] - e["W_ext_dyn"], ".3f"), fmt(e["W_wall_pressure"], ".2g"),
                      f"{e['closure_rel']:.2e} / {worst:.2e}",
                      str(int(rd.summary.get("particles put back inside the tank", float("nan")))) if "particles put back inside the tank" in rd.summary else "—",
@@ -603,7 +604,7 @@ def post_paper_2d(folders, figdir):
         finals[rid] = (rd, e, partial)
         plotted.append((rid, ts["time"] / T, ts, dE))
     res["tables"].append(dict(
-        header=["run", "N (particles)", "t_end / T", "E_D / dE", "viscous / sub-grid / diffusion / shifting (/ dE)",
+        header=["run", "N (particles)", "t_end / T", "E_D / dE", "viscous / sub-grid / numerical (= diffusion + shifting) (/ dE)",
                 "W_ext^dyn / dE", "E_D - W_ext^dyn", "W_wall_pressure / dE", "closure at t_end / largest (/ dE)", "particles put back",
                 "wall time / particle-steps per s"],
         rows=rows))
@@ -630,11 +631,12 @@ def post_paper_2d(folders, figdir):
             res["text"].append("2D oil `E_D(t_f)` between `N = 50` and `75` (tolerance 3%): **not run yet** "
                                "(`validation-long`).")
     if plotted:
-        fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
+        fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(16, 4))
         for rid, tt, ts, dE in plotted:
             a1.plot(tt, ts["E_D"] / dE, label=f"E_D, {rid}")
             a1.plot(tt, ts["W_ext_dyn"] / dE, "--", label=f"W_ext^dyn, {rid}")
             a2.plot(tt, ts["closure_rel"], label=rid)
+            a3.plot(tt, ts["F_z_dyn"], lw=0.6, label=rid)
         for key, name, ls in (("E_D_V", "viscous", ":"), ("E_D_turb", "sub-grid", "-."), ("E_D_delta", "diffusion", (0, (1, 3))),
                               ("E_D_shift", "shifting", (0, (5, 2)))):
             rid, tt, ts, dE = plotted[0]
@@ -645,6 +647,9 @@ def post_paper_2d(folders, figdir):
         a2.set_xlabel("t / T")
         a2.set_ylabel("closure residual / dE")
         a2.legend(fontsize=7)
+        a3.set_xlabel("t / T")
+        a3.set_ylabel("F_z^dyn (N/m), eq. (17)")
+        a3.legend(fontsize=7)
         res["figures"].append(savefig(fig, figdir, "paper_2d.png"))
     return res
 

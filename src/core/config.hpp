@@ -95,6 +95,11 @@ struct SchemeConfig {
   // no-slip velocity (reversed); false = they see the free-slip (mirrored) velocity, the viscous
   // terms (8) and <grad u>^L still the no-slip one. Same for free-slip walls.
   bool no_slip_continuity = false;
+  // Not in the paper: true = the shifting velocity du (9), the free-surface flags and normals are
+  // computed at the first stage of each RK4 step and kept through its other stages, so that the
+  // right-hand side is smooth within a step and the energy budget closes; false = recomputed at
+  // every stage (scheme.md section 4).
+  bool shifting_per_step = true;
   double dt_max = 0.0;          // s, optional extra upper bound on dt (0 = none)
   // Not physics: the neighbour list reaches l (1 + neighbour_skin) and is reused over RK stages and
   // steps until a particle has moved half the skin; results do not depend on it (bitwise).

@@ -133,7 +133,9 @@ void Simulation<Dim>::evaluate(double t, const TankDof* y, Rates<Dim>& rates, St
 template <int Dim> void Simulation<Dim>::evaluate_first_stage() {
   if (k1_valid_) return;
   const auto start = std::chrono::steady_clock::now();
+  scheme_.hold_shifting(false);  // the step's first stage computes du and the free surface ...
   evaluate(t_, &tank_, k1_, rep1_);
+  scheme_.hold_shifting(cfg_.scheme.shifting_per_step);  // ... and its other stages keep them
   k1_valid_ = true;
   advance_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }

@@ -98,7 +98,8 @@ void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const WallModel<Dim>& walls, 
   gradient_pass(P);               // L, lambda, <grad rho>^L, <grad u>^L, ||D||, shifting sums
   walls.update_gradients(P, g);
   timer_.mark(S_surface);
-  surface_pass(P, walls);         // normals, free surface, du (eq. 9 + section 3 of scheme.md)
+  if (!hold_shifting_) surface_pass(P, walls);  // normals, free surface, du (eq. 9 + scheme.md section 3)
+  else walls.update_surface(P);   // held: ghosts made since get their sources' flags and normals
   walls.update_shifting(P);
   timer_.mark(S_rates);
   rates_pass(P, a_tank, rates, report); // eq. (5) with (6) and (8); powers; loads
@@ -157,6 +158,7 @@ template <int Dim> void DeltaLesSph<Dim>::gradient_pass(Particles<Dim>& P) {
     const Mat<Dim> D = 0.5 * (G + G.transpose());
     P.normD[i] = std::sqrt(2.0 * D.squaredNorm());
     // (9): du* = -U_max l sum, limited to min(|du*|, max_j |u_ij| / 2, U_max / 2).
+    if (hold_shifting_) continue;  // du is the one of the step's first stage
     Vec<Dim> du = Vec<Dim>::Zero();
     if (shifting_) {
       const Vec<Dim> du_star = -U_max_ * l_ * shift;

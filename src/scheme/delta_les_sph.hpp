@@ -71,6 +71,13 @@ template <int Dim> class DeltaLesSph {
   // Effective gravity in the tank frame: g_eff = -(g + a_tank) e_z.
   Vec<Dim> g_eff(double a_tank) const { return -(g_ + a_tank) * e_z<Dim>(); }
 
+  // hold = true: the next evaluations keep the shifting velocity du, the free-surface flags and
+  // the normals of the last evaluation instead of computing them again (the RK4 stages 2 to 4 of
+  // a step, scheme.shifting_per_step): the limiter and the thresholds of (9) and of the surface
+  // treatment are not smooth in the state, and recomputing them within a step costs the energy
+  // budget its closure (docs/equations.md, "Shifting once per step").
+  void hold_shifting(bool hold) { hold_shifting_ = hold; }
+
   const NeighbourList<Dim>& neighbours() const { return nl_; }
   // The caller reordered or replaced the owned particles: the next evaluate rebuilds.
   void invalidate_neighbours() { nl_.invalidate(); }
@@ -144,6 +151,7 @@ template <int Dim> class DeltaLesSph {
   static SymMat pack(const Mat<Dim>& A);
   static Mat<Dim> unpack(const SymMat& s);
   std::vector<SymMat> L_inv_;
+  bool hold_shifting_ = false;
   StageTimer timer_;
   double pair_count_ = 0;  // pairs within l (not the skin's), summed over evaluations
   double builds_ = 0;      // neighbour-list builds

@@ -256,6 +256,36 @@ TYPED_TEST(OperatorTest, ShiftingRespectsItsLimiter) {
   for (std::size_t i = 0; i < P.n_owned; ++i) EXPECT_EQ(P.du[i].norm(), 0.0);
 }
 
+// shifting_per_step: with hold_shifting, an evaluation at a moved state keeps du, the flags and
+// the normals of the last one (the RK4 stages 2 to 4); without, it computes them again.
+TYPED_TEST(OperatorTest, HoldShiftingKeepsDuFlagsAndNormals) {
+  constexpr int Dim = TestFixture::Dim;
+  auto P = this->patch(0.2);
+  this->set_linear_fields(P);
+  DeltaLesSph<Dim> scheme(this->cfg);
+  test::evaluate<Dim>(scheme, P, this->no_walls);
+  const std::vector<Vec<Dim>> du0(P.du.begin(), P.du.begin() + P.n_owned);
+  const std::vector<Vec<Dim>> n0(P.normal.begin(), P.normal.begin() + P.n_owned);
+  const std::vector<char> fs0(P.free_surface.begin(), P.free_surface.begin() + P.n_owned);
+  std::size_t moved_du = 0;
+  for (std::size_t i = 0; i < P.n_owned; ++i) moved_du += P.du[i].norm() > 0 ? 1 : 0;
+  ASSERT_GT(moved_du, P.n_owned / 4);  // the perturbed patch shifts (away from its surface)
+  // A stage state: every particle moved by a third of dr along a field that is not uniform.
+  for (std::size_t i = 0; i < P.n_owned; ++i) P.r[i][0] += 0.33 * this->dr * std::sin(1e3 * P.r[i][0] + i);
+  scheme.hold_shifting(true);
+  test::evaluate<Dim>(scheme, P, this->no_walls);
+  for (std::size_t i = 0; i < P.n_owned; ++i) {
+    EXPECT_EQ(P.du[i], du0[i]) << i;
+    EXPECT_EQ(P.normal[i], n0[i]) << i;
+    EXPECT_EQ(P.free_surface[i], fs0[i]) << i;
+  }
+  scheme.hold_shifting(false);
+  test::evaluate<Dim>(scheme, P, this->no_walls);
+  std::size_t changed = 0;
+  for (std::size_t i = 0; i < P.n_owned; ++i) changed += P.du[i] != du0[i] ? 1 : 0;
+  EXPECT_GT(changed, P.n_owned / 4);
+}
+
 TYPED_TEST(OperatorTest, FreeSurfaceOnPatchEdgesOnly) {
   constexpr int Dim = TestFixture::Dim;
   auto P = this->patch(0.0);
