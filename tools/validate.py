@@ -91,12 +91,19 @@ SUITE = {
         title="The paper's 2D case, short and long",
         runs=[R("oil_N22_3T", "cases/paper/oil_2d_N22.toml", T3)] + [
             R(f"{fl}_N{n}", f"cases/paper/{fl}_2d_N{n}.toml", [], label="validation-long")
-            for fl in ("oil", "water") for n in (22, 33, 50, 75)],
+            for n in (22, 33, 50, 75) for fl in ("oil", "water")],  # coarse first: each level for both fluids
         quick=[R("oil_N22_3T", "cases/paper/oil_2d_N22.toml", T3, label="validation-long")],
         partial=True),
     "paper_2d_mu": dict(
         title="The paper's 2D case: sub-grid to molecular viscosity mu^T/mu (figure 14)",
         runs=[R(f"{fl}_N{n}", f"cases/paper/{fl}_2d_N22.toml", [f"resolution.N={n}"] + MU_SETS) for fl, n in MU_N.items()],
+        quick=[], partial=True),
+    # Days on a 2-core machine (sloshsph info: 3D N = 22 to 5.25 T needs at least 3.2 h on 2 threads):
+    # validation-long, resumed from checkpoints; an unfinished run is reported up to where it got.
+    "paper_3d": dict(
+        title="The paper's case in 3D, and 2D against 3D at equal N",
+        runs=[R(f"{fl}_N22", f"cases/paper/{fl}_3d_N22.toml", [f"end_time={5.25 * T_PAPER:.5f}"], label="validation-long")
+              for fl in ("oil", "water")],
         quick=[], partial=True),
 }
 
@@ -574,14 +581,18 @@ def post_taylor_green(folders, figdir):
     return res
 
 
-def post_paper_2d(folders, figdir):
-    res = dict(tables=[], checks=[], figures=[], text=[])
-    rows = []
-    finals = {}
-    plotted = []
+PAPER_HEADER = ["run", "N (particles)", "t_end / T", "E_D / dE", "viscous / sub-grid / numerical (= diffusion + shifting) (/ dE)",
+                "W_ext^dyn / dE", "E_D - W_ext^dyn", "W_wall_pressure / dE", "closure at t_end / largest (/ dE)", "particles put back",
+                "wall time / particle-steps per s"]
+
+
+def paper_runs(folders):
+    """The table rows of the paper's case (2D or 3D) and, per run id, (RunData, final values / dE,
+    partial); plus (id, t/T, time series, dE) for the plots."""
+    rows, finals, plotted = [], {}, []
     for rid, folder in folders:
         if folder is None:
-            rows.append([rid, "not run yet"] + [""] * 10)
+            rows.append([rid, "not run yet"] + [""] * (len(PAPER_HEADER) - 2))
             continue
         partial = folder.startswith("partial:")
         rd = RunData(folder.removeprefix("partial:"))
@@ -599,15 +610,17 @@ def post_paper_2d(folders, figdir):
                      + f"{fmt(e['E_D_delta'] + e['E_D_shift'], '.3f')} ({fmt(e['E_D_delta'], '.3f')} {e['E_D_shift']:+.3f})",
                      fmt(e["W_ext_dyn"], ".3f"), fmt(e["E_D"] - e["W_ext_dyn"], ".3f"), fmt(e["W_wall_pressure"], ".2g"),
                      f"{e['closure_rel']:.2e} / {worst:.2e}",
-                     str(int(rd.summary.get("particles put back inside the tank", float("nan")))) if "particles put back inside the tank" in rd.summary else "—",
+                     str(int(rd.summary["particles put back inside the tank"])) if "particles put back inside the tank" in rd.summary else "—",
                      f"{fmt(c['wall'], '.0f')} s / {fmt(c['rate'], '.3g')}"])
         finals[rid] = (rd, e, partial)
         plotted.append((rid, ts["time"] / T, ts, dE))
-    res["tables"].append(dict(
-        header=["run", "N (particles)", "t_end / T", "E_D / dE", "viscous / sub-grid / numerical (= diffusion + shifting) (/ dE)",
-                "W_ext^dyn / dE", "E_D - W_ext^dyn", "W_wall_pressure / dE", "closure at t_end / largest (/ dE)", "particles put back",
-                "wall time / particle-steps per s"],
-        rows=rows))
+    return rows, finals, plotted
+
+
+def post_paper_2d(folders, figdir):
+    res = dict(tables=[], checks=[], figures=[], text=[])
+    rows, finals, plotted = paper_runs(folders)
+    res["tables"].append(dict(header=PAPER_HEADER, rows=rows))
     if "oil_N22_3T" in finals:
         rd, e, partial = finals["oil_N22_3T"]
         worst = float(np.max(np.abs(rd.ts["closure_rel"])))
@@ -651,6 +664,46 @@ def post_paper_2d(folders, figdir):
         a3.set_ylabel("F_z^dyn (N/m), eq. (17)")
         a3.legend(fontsize=7)
         res["figures"].append(savefig(fig, figdir, "paper_2d.png"))
+    return res
+
+
+def post_paper_3d(folders, figdir):
+    """The 3D runs, and 2D against 3D at equal N: E_D / dE of both at the last time both reached."""
+    res = dict(tables=[], checks=[], figures=[], text=[])
+    rows, finals, plotted = paper_runs(folders)
+    res["tables"].append(dict(header=PAPER_HEADER, rows=rows))
+    compare, pairs = [], []
+    for rid, (rd, e, partial) in finals.items():
+        fl, n = rid.split("_N")
+        two_d = os.path.join(os.path.dirname(os.path.dirname(rd.folder)), "paper_2d_short", f"{fl}_N{n}")
+        if not os.path.exists(os.path.join(two_d, "timeseries.csv")):
+            compare.append([rid, "no 2D run at this N yet", "", "", ""])
+            continue
+        r2 = RunData(two_d)
+        T = 1.0 / rd.case["motion"]["frequency"]
+        t = min(rd.ts["time"][-1], r2.ts["time"][-1])
+        at = lambda r: float(np.interp(t, r.ts["time"], r.ts["E_D"])) / float(r.derived["dE"])
+        e3, e2 = at(rd), at(r2)
+        compare.append([rid, f"{t / T:.2f}", fmt(e2, ".3f"), fmt(e3, ".3f"), f"{100 * (e3 / e2 - 1):+.1f}%" if e2 else "—"])
+        pairs.append((rid, rd, r2, T))
+    if compare:
+        res["tables"].append(dict(header=["3D run", "t / T (both reached)", "E_D / dE, 2D", "E_D / dE, 3D", "3D against 2D"],
+                                  rows=compare))
+    if plotted:
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
+        for rid, tt, ts, dE in plotted:
+            a1.plot(tt, ts["E_D"] / dE, label=f"E_D, 3D {rid}")
+            a1.plot(tt, ts["W_ext_dyn"] / dE, "--", label=f"W_ext^dyn, 3D {rid}")
+            a2.plot(tt, ts["closure_rel"], label=rid)
+        for rid, rd, r2, T in pairs:
+            a1.plot(r2.ts["time"] / T, r2.ts["E_D"] / float(r2.derived["dE"]), ":", label=f"E_D, 2D {rid}")
+        a1.set_xlabel("t / T")
+        a1.set_ylabel("/ dE")
+        a1.legend(fontsize=7)
+        a2.set_xlabel("t / T")
+        a2.set_ylabel("closure residual / dE")
+        a2.legend(fontsize=7)
+        res["figures"].append(savefig(fig, figdir, "paper_3d.png"))
     return res
 
 
@@ -738,7 +791,7 @@ def post_paper_2d_mu(folders, figdir):
 
 
 POST = dict(standing_wave=post_standing_wave, dam_break=post_dam_break, taylor_green=post_taylor_green,
-            paper_2d_short=post_paper_2d, paper_2d_mu=post_paper_2d_mu)
+            paper_2d_short=post_paper_2d, paper_2d_mu=post_paper_2d_mu, paper_3d=post_paper_3d)
 
 
 def savefig(fig, folder, name, tight=True):
