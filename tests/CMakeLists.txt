@@ -41,4 +41,5 @@ foreach(vcase standing_wave dam_break taylor_green paper_2d_short)
                    --build ${CMAKE_BINARY_DIR} --runs ${CMAKE_BINARY_DIR}/validation-quick)
 endforeach()
 set_tests_properties(validation.standing_wave validation.dam_break validation.taylor_green PROPERTIES LABELS validation ENVIRONMENT OMP_NUM_THREADS=1)
-set_tests_properties(validation.paper_2d_short PROPERTIES LABELS validation-long ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 3600)
+# The paper's 2D oil case at N = 22 to 3 T: about 5 min on one core.
+set_tests_properties(validation.paper_2d_short PROPERTIES LABELS validation ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 3600)

@@ -92,7 +92,7 @@ SUITE = {
         runs=[R("oil_N22_3T", "cases/paper/oil_2d_N22.toml", T3)] + [
             R(f"{fl}_N{n}", f"cases/paper/{fl}_2d_N{n}.toml", [], label="validation-long")
             for n in (22, 33, 50, 75) for fl in ("oil", "water")],  # coarse first: each level for both fluids
-        quick=[R("oil_N22_3T", "cases/paper/oil_2d_N22.toml", T3, label="validation-long")],
+        quick=[R("oil_N22_3T", "cases/paper/oil_2d_N22.toml", T3)],
         partial=True),
     "paper_2d_mu": dict(
         title="The paper's 2D case: sub-grid to molecular viscosity mu^T/mu (figure 14)",
