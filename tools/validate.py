@@ -717,9 +717,29 @@ def mu_ratio_stats(ratio, mass):
                 below_5=float(np.mean(r < 5)), mass_mean=float(np.sum(m * r) / np.sum(m)))
 
 
+def sibling_runs(folders, spec):
+    """Run folders of other cases next to these ones: (id, folder or "partial:" folder) for each
+    (case, run id) of spec that has a time series; "partial:" unless its summary says completed."""
+    known = [f.removeprefix("partial:") for _, f in folders if f]
+    if not known:
+        return []
+    root = os.path.dirname(os.path.dirname(known[0]))
+    out = []
+    for case, rid in spec:
+        f = os.path.join(root, case, rid)
+        if os.path.exists(os.path.join(f, "timeseries.csv")):
+            done = summary_values(os.path.join(f, "summary.md")).get("status", "").startswith("completed")
+            out.append((f"{rid} ({case})", f if done else "partial:" + f))
+    return out
+
+
 def post_paper_2d_mu(folders, figdir):
     res = dict(tables=[], checks=[], figures=[], text=[])
     runs, stats, latest = [], [], {}  # latest: the last of MU_TIMES that the run reached
+    # The paper's full runs, where they exist, give the statistics at their resolution too (table only).
+    own = {rid for rid, _ in folders}
+    folders = list(folders) + sibling_runs(folders, [("paper_2d_short", f"{fl}_N{n}") for n in (22, 33, 50, 75)
+                                                     for fl in ("oil", "water")] + [("paper_3d", f"{fl}_N22") for fl in ("oil", "water")])
     for rid, folder in folders:
         if folder is None:
             runs.append([rid, "not run yet"] + [""] * 6)
@@ -759,13 +779,15 @@ def post_paper_2d_mu(folders, figdir):
     for rid, (rd, tT, st, *_) in latest.items():
         fl = rd.case["fluid"]["preset"]
         when = "" if abs(tT - MU_TIMES[-1]) < 0.05 else f"**{MU_TIMES[-1]:g} T not reached**; at {tT:.2f} T: "
-        rows.append([fl, f"{rd.N} (2D)", paper.get(fl, "—"),
+        rows.append([fl, f"{rd.N} ({rd.case.get('dim', 2)}D)", paper.get(fl, "—"),
                      when + f"median {st['median']:.3g}, 90th percentile {st['p90']:.3g}, max {st['max']:.3g}; "
                      f"{100 * st['below_05']:.0f}% of the particles < 0.5, {100 * st['below_5']:.0f}% < 5; "
                      f"mass-weighted mean {st['mass_mean']:.3g}"])
+    latest = {rid: v for rid, v in latest.items() if rid in own}  # the figure: this case's own runs
     if rows:
         res["tables"].append(dict(header=["fluid", "N (here)", "paper, figure 14 (3D, t = 5.2 T)",
                                           "here (t = 5.2 T, else the latest of 2, 4 T reached)"], rows=rows))
+    if latest:
         fig, axes = plt.subplots(1, len(latest), figsize=(5 * len(latest) + 1, 3), squeeze=False, layout="constrained")
         drawn = []
         for ax, (rid, (rd, tT, st, f, note)) in zip(axes[0], latest.items()):
