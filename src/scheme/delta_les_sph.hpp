@@ -2,7 +2,8 @@
 // The δ-LES-SPH right-hand side (paper section IV, eqs. 5-9) at one Runge-Kutta stage.
 // evaluate() reads top to bottom as the data flows:
 //   state equation -> wall ghosts -> neighbours -> gradient pass -> surface pass (detection,
-//   shifting) -> rates pass (continuity, momentum, powers, wall loads).
+//   shifting) -> rates pass (continuity, momentum, powers, wall loads). With hold_shifting (the
+//   RK4 stages 2 to 4), du and the surface pass are skipped: the first stage's are kept.
 // Every loop over particles writes only to its own particle i: results do not depend on the
 // number of threads, and every sum over particles is done serially in index order.
 #include "boundary/walls.hpp"
