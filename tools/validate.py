@@ -222,8 +222,11 @@ class Runner:
                     log.close()
                     running.remove(item)
                     done += 1
-                    status = "done" if p.returncode == 0 else f"FAILED (exit {p.returncode}, see {self.folder(c, r)}/run.log)"
-                    if p.returncode != 0:
+                    # 75: sloshsph was stopped by a signal and wrote a checkpoint; the same command resumes it.
+                    status = ("done" if p.returncode == 0 else
+                              "stopped by a signal (checkpoint written; the same command resumes it)" if p.returncode == 75 else
+                              f"FAILED (exit {p.returncode}, see {self.folder(c, r)}/run.log)")
+                    if p.returncode not in (0, 75):
                         failed.append(f"{c}/{r['id']}")
                     print(f"validate: [{done}/{total}] {c}/{r['id']} {status} in {time.time() - t0:.0f} s", flush=True)
             if running and time.time() - last_line > 30:
