@@ -751,6 +751,8 @@ def post_paper_2d_mu(folders, figdir):
         rd = RunData(folder.removeprefix("partial:"))
         T = 1.0 / rd.case["motion"]["frequency"]
         ts = rd.ts
+        if rid not in own and ts["time"][-1] < (MU_TIMES[0] - 0.05) * T:
+            continue  # another case's run that has not reached the first time yet: nothing to show
         c = cost(rd)
         status = rd.summary.get("status", "stopped")  # "failed at step ...", or no summary: interrupted
         t_end = f"{ts['time'][-1] / T:.2f}" + (f" (**incomplete**: {status}; of {rd.case['end_time'] / T:.2f})" if partial else "")
