@@ -620,6 +620,22 @@ def paper_runs(folders):
     return rows, finals, plotted
 
 
+def draw_budget(a1, a2, plotted, tag=""):
+    """E_D and W_ext^dyn over dE on a1, the closure residual on a2, one line each per run."""
+    for rid, tt, ts, dE in plotted:
+        a1.plot(tt, ts["E_D"] / dE, label=f"E_D, {tag}{rid}")
+        a1.plot(tt, ts["W_ext_dyn"] / dE, "--", label=f"W_ext^dyn, {tag}{rid}")
+        a2.plot(tt, ts["closure_rel"], label=rid)
+
+
+def label_axes(*axes):
+    """(axis, y label) pairs of time plots: t / T on x, a small legend."""
+    for ax, ylabel in axes:
+        ax.set_xlabel("t / T")
+        ax.set_ylabel(ylabel)
+        ax.legend(fontsize=7)
+
+
 def post_paper_2d(folders, figdir):
     res = dict(tables=[], checks=[], figures=[], text=[])
     rows, finals, plotted = paper_runs(folders)
@@ -647,25 +663,24 @@ def post_paper_2d(folders, figdir):
             res["text"].append("2D oil `E_D(t_f)` between `N = 50` and `75` (tolerance 3%): **not run yet** "
                                "(`validation-long`).")
     if plotted:
+        # Runs that have not reached 2 T would only crowd the legends (they are in the table).
+        plotted = [p for p in plotted if p[1][-1] >= 2.0] or plotted
         fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(16, 4))
+        draw_budget(a1, a2, plotted)
         for rid, tt, ts, dE in plotted:
-            a1.plot(tt, ts["E_D"] / dE, label=f"E_D, {rid}")
-            a1.plot(tt, ts["W_ext_dyn"] / dE, "--", label=f"W_ext^dyn, {rid}")
-            a2.plot(tt, ts["closure_rel"], label=rid)
-            a3.plot(tt, ts["F_z_dyn"], lw=0.6, label=rid)
+            # The pressure noise of a weakly compressible liquid hides the load: mean over bins of T/50.
+            edges = np.arange(0.0, tt[-1] + 0.02, 0.02)
+            k = np.digitize(tt, edges)
+            counts = np.bincount(k, minlength=len(edges) + 1)
+            means = np.bincount(k, weights=ts["F_z_dyn"], minlength=len(edges) + 1)
+            ok = counts > 0
+            a3.plot((np.arange(len(counts)) - 0.5)[ok] * 0.02, means[ok] / counts[ok], lw=0.7, label=rid)
+        longest = max(plotted, key=lambda p: p[1][-1])  # the components of the longest run
+        rid, tt, ts, dE = longest
         for key, name, ls in (("E_D_V", "viscous", ":"), ("E_D_turb", "sub-grid", "-."), ("E_D_delta", "diffusion", (0, (1, 3))),
                               ("E_D_shift", "shifting", (0, (5, 2)))):
-            rid, tt, ts, dE = plotted[0]
             a1.plot(tt, ts[key] / dE, ls=ls, lw=0.9, label=f"{name}, {rid}")
-        a1.set_xlabel("t / T")
-        a1.set_ylabel("/ dE")
-        a1.legend(fontsize=7)
-        a2.set_xlabel("t / T")
-        a2.set_ylabel("closure residual / dE")
-        a2.legend(fontsize=7)
-        a3.set_xlabel("t / T")
-        a3.set_ylabel("F_z^dyn (N/m), eq. (17)")
-        a3.legend(fontsize=7)
+        label_axes((a1, "/ dE"), (a2, "closure residual / dE"), (a3, "F_z^dyn (N/m), eq. (17), mean over T/50"))
         res["figures"].append(savefig(fig, figdir, "paper_2d.png"))
     return res
 
@@ -694,18 +709,10 @@ def post_paper_3d(folders, figdir):
                                   rows=compare))
     if plotted:
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
-        for rid, tt, ts, dE in plotted:
-            a1.plot(tt, ts["E_D"] / dE, label=f"E_D, 3D {rid}")
-            a1.plot(tt, ts["W_ext_dyn"] / dE, "--", label=f"W_ext^dyn, 3D {rid}")
-            a2.plot(tt, ts["closure_rel"], label=rid)
+        draw_budget(a1, a2, plotted, tag="3D ")
         for rid, rd, r2, T in pairs:
             a1.plot(r2.ts["time"] / T, r2.ts["E_D"] / float(r2.derived["dE"]), ":", label=f"E_D, 2D {rid}")
-        a1.set_xlabel("t / T")
-        a1.set_ylabel("/ dE")
-        a1.legend(fontsize=7)
-        a2.set_xlabel("t / T")
-        a2.set_ylabel("closure residual / dE")
-        a2.legend(fontsize=7)
+        label_axes((a1, "/ dE"), (a2, "closure residual / dE"))
         res["figures"].append(savefig(fig, figdir, "paper_3d.png"))
     return res
 
