@@ -145,6 +145,7 @@ template <int Dim> void DeltaLesSph<Dim>::gradient_pass(Particles<Dim>& P) {
       const Vec<Dim> u_ji = P.u[j] - P.u[i];
       add_velocity_gradient_sum(P, i, q, S);
       s_rho += (P.rho[j] - P.rho[i]) * P.V[j] * q.gradW;
+      if (hold_shifting_) return;  // du is held: its sums are not needed
       shift += terms::shifting_sum<Dim>(kernel_.W(q.r), W_dr_, R_, n_shift_, q.gradW, P.V[j]);
       max_u = std::max(max_u, u_ji.norm());
     });
