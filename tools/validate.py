@@ -636,6 +636,51 @@ def label_axes(*axes):
         ax.legend(fontsize=7)
 
 
+def convergence(finals):
+    """E_D with N per fluid: at t_f for the complete runs, and at the latest time that every run
+    past 2 T reached (interrupted ones included), with the split; the check on the two finest
+    complete levels (the tolerance of issue 4 is for N = 50 against 75, oil)."""
+    rows, checks = [], []
+    at = lambda rd, t, k: float(np.interp(t, rd.ts["time"], rd.ts[k])) / float(rd.derived["dE"])
+    for fl in ("oil", "water"):
+        runs = sorted((finals[r][0].N, r) for r in finals if r.startswith(f"{fl}_N") and not r.endswith("3T"))
+        T = lambda rd: 1.0 / rd.case["motion"]["frequency"]
+        past2 = [(n, r) for n, r in runs if finals[r][0].ts["time"][-1] >= 2 * T(finals[r][0])]
+        if not past2:
+            continue
+        t_c = min(finals[r][0].ts["time"][-1] for _, r in past2)
+        prev_f = prev_c = None
+        for n, r in past2:
+            rd, e, partial = finals[r]
+            ec = at(rd, t_c, "E_D")
+            split = " / ".join(fmt(at(rd, t_c, k), ".3f") for k in ("E_D_V", "E_D_turb")) + " / " + \
+                fmt(at(rd, t_c, "E_D_delta") + at(rd, t_c, "E_D_shift"), ".3f")
+            ef = None if partial else e["E_D"]
+            rows.append([fl, n, f"{rd.ts['time'][-1] / T(rd):.2f}" + (" (stopped)" if partial else ""),
+                         fmt(ef, ".3f") if ef is not None else "—",
+                         f"{100 * (ef / prev_f - 1):+.1f}%" if ef is not None and prev_f else "—",
+                         f"{t_c / T(rd):.2f}", fmt(ec, ".3f"), f"{100 * (ec / prev_c - 1):+.1f}%" if prev_c else "—", split])
+            prev_c = ec
+            if ef is not None:
+                prev_f = ef
+        complete = [(n, finals[r][1]["E_D"]) for n, r in runs if not finals[r][2]]
+        if len(complete) >= 2:
+            (n1, e1), (n2, e2) = complete[-2], complete[-1]
+            var = abs(e2 / e1 - 1)
+            finest = (n1, n2) == (50, 75)
+            checks.append(dict(
+                name=f"2D {fl}: E_D(t_f) between N = {n1} and {n2}"
+                     + ("" if finest else " (the finest complete levels; the tolerance is for N = 50 and 75)"),
+                measured=f"{100 * var:.1f}%", reference="converged (paper: oil yes, water no)", error=f"{100 * var:.1f}%",
+                tolerance="3%" if fl == "oil" else "— (paper: not converged)",
+                passed=bool(var <= 0.03) if (fl == "oil" and finest) else None))
+    if not rows:
+        return None, checks
+    return dict(header=["fluid", "N", "t_end / T", "E_D(t_f) / dE", "change from the coarser N", "t_c / T (every level)",
+                        "E_D(t_c) / dE", "change from the coarser N", "viscous / sub-grid / numerical at t_c (/ dE)"],
+                rows=rows), checks
+
+
 def post_paper_2d(folders, figdir):
     res = dict(tables=[], checks=[], figures=[], text=[])
     rows, finals, plotted = paper_runs(folders)
@@ -649,19 +694,13 @@ def post_paper_2d(folders, figdir):
         res["checks"].append(dict(name="oil N = 22 to 3 T: largest closure residual of the energy budget" + upto,
                                   measured=f"{worst:.3g} dE", reference="0", error=f"{worst:.3g} dE",
                                   tolerance="0.01 dE", passed=bool(worst <= 0.01 and not partial)))
-    for fl in ("oil", "water"):
-        have = [(int(r.split("_N")[1]), finals[r][1]["E_D"]) for r in finals
-                if r.startswith(f"{fl}_N") and not r.endswith("3T") and not finals[r][2]]
-        have.sort()
-        if len(have) >= 2 and have[-1][0] == 75 and have[-2][0] == 50:
-            var = abs(have[-1][1] / have[-2][1] - 1)
-            res["checks"].append(dict(name=f"2D {fl}: E_D(t_f) between N = 50 and 75", measured=f"{100 * var:.1f}%",
-                                      reference="converged (paper: oil yes, water no)", error=f"{100 * var:.1f}%",
-                                      tolerance="3%" if fl == "oil" else "— (paper: not converged)",
-                                      passed=bool(var <= 0.03) if fl == "oil" else None))
-        elif fl == "oil":
-            res["text"].append("2D oil `E_D(t_f)` between `N = 50` and `75` (tolerance 3%): **not run yet** "
-                               "(`validation-long`).")
+    table, checks = convergence(finals)
+    if table:
+        res["tables"].append(table)
+    res["checks"] += checks
+    if not any(c["name"].startswith("2D oil: E_D(t_f) between N = 50 and 75") for c in checks):
+        res["text"].append("2D oil `E_D(t_f)` between `N = 50` and `75` (tolerance 3%): **not run yet** "
+                           "(`validation-long`).")
     if plotted:
         # Runs that have not reached 2 T would only crowd the legends (they are in the table).
         plotted = [p for p in plotted if p[1][-1] >= 2.0] or plotted
