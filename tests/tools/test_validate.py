@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Tests of the post-processing of tools/validate.py on synthetic inputs with known answers:
 the #validation metadata lines, the dam-break front (spray excluded), the standing-wave decay
-rate from E_K peaks, the Taylor-Green slot, the mu^T/mu statistics. Usage: test_validate.py REPO"""
+rate from E_K peaks, the Taylor-Green slot, the mu^T/mu statistics, the convergence table. Usage: test_validate.py REPO"""
 import math
 import os
 import sys
@@ -86,5 +86,29 @@ with tempfile.TemporaryDirectory() as tmp:
     # A run that has not reached a time: no snapshot near it, reported as such.
     check(validate.post_paper_2d_mu([("oil_N15", None)], os.path.join(tmp, "figs"))["tables"][0]["rows"][0][1]
           == "not run yet", "paper_2d_mu: a missing run is 'not run yet'")
+
+    # Convergence with N (paper's case): E_D / dE = s t with s = 1 (N = 22, to 26.25 T), 1.1
+    # (N = 33, stopped at 5 T), 1.02 (N = 50, complete), 1 (N = 75, stopped at 1 T: before 2 T, left
+    # out). Common time 5 T: 5, 5.5 (+10%), 5.1 (-7.3%); at t_f 26.25 and 26.775 (+2.0%, N = 22
+    # against 50: the finest complete levels, reported without a verdict as they are not 50 and 75).
+    class Run:
+        def __init__(self, N, t_end, slope):
+            t = np.linspace(0.0, t_end, 200)
+            self.N, self.derived, self.case = N, {"dE": 2.0}, {"motion": {"frequency": 1.0}}
+            self.ts = dict(time=t, E_D=2 * slope * t, E_D_V=0.5 * t, E_D_turb=1.5 * t, E_D_delta=0 * t, E_D_shift=0 * t)
+
+    finals = {}
+    for N, t_end, slope, partial in ((22, 26.25, 1.0, False), (33, 5.0, 1.1, True), (50, 26.25, 1.02, False),
+                                     (75, 1.0, 1.0, True)):
+        rd = Run(N, t_end, slope)
+        finals[f"oil_N{N}"] = (rd, {"E_D": rd.ts["E_D"][-1] / 2.0}, partial)
+    table, conv_checks = validate.convergence(finals)
+    rows = {r[1]: r for r in table["rows"]}
+    check(sorted(rows) == [22, 33, 50], f"convergence: the levels past 2 T: {sorted(rows)}")
+    check(rows[22][5] == "5.00" and rows[22][6] == "5.000" and rows[33][7] == "+10.0%" and rows[50][7] == "-7.3%",
+          f"convergence at the common time: {[rows[n][5:8] for n in (22, 33, 50)]}")
+    check(rows[33][3] == "—" and rows[50][4] == "+2.0%", f"convergence at t_f: {rows[33][3]}, {rows[50][4]}")
+    check(len(conv_checks) == 1 and conv_checks[0]["measured"] == "2.0%" and conv_checks[0]["passed"] is None
+          and "N = 22 and 50" in conv_checks[0]["name"], f"convergence check: {conv_checks}")
 
 finish()
