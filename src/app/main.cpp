@@ -33,7 +33,10 @@ extern "C" void on_signal(int) {
 
 template <int Dim> int run_case(const Config& cfg, long max_steps, const CheckpointData* restart) {
   Simulation<Dim> sim(cfg);
-  if (restart) sim.restore(*restart);
+  if (restart)
+    for (const auto& key : sim.restore(*restart))
+      fmt::print(stderr, "warning: the checkpoint has no '{}' (an older version wrote it): it restarts from 0; "
+                         "the closure residual carries its past value\n", key);
   RunOutput<Dim> out(sim, stderr, restart);
   CheckpointStore store((std::filesystem::path(out.directory()) / "checkpoints").string());
   // The disk must hold the next checkpoint before the run starts.

@@ -277,7 +277,7 @@ template <int Dim> void Simulation<Dim>::save(CheckpointData& d) const {
   for (std::size_t k = 0; k < n_powers; ++k) d.scalars["I_" + std::string(power_names[k])] = budget_.integrals()[k];
 }
 
-template <int Dim> void Simulation<Dim>::restore(const CheckpointData& d) {
+template <int Dim> std::vector<std::string> Simulation<Dim>::restore(const CheckpointData& d) {
   if (int(d.scalar("dim")) != Dim) throw std::runtime_error("checkpoint of a different dimension");
   const auto& r = d.real("r");
   const auto& u = d.real("u");
@@ -298,18 +298,22 @@ template <int Dim> void Simulation<Dim>::restore(const CheckpointData& d) {
   t_ = d.scalar("t");
   step_ = long(d.scalar("step"));
   clipped_ = long(d.scalar("clipped"));
+  // A checkpoint of an older version may lack a power integral or the spring keys: they restart
+  // from zero, and the caller is told which (the closure residual then carries their past).
+  std::vector<std::string> missing;
+  const auto optional = [&](const std::string& key) {
+    if (d.scalars.count(key)) return d.scalar(key);
+    missing.push_back(key);
+    return 0.0;
+  };
   PowerArray I{};
-  for (std::size_t k = 0; k < n_powers; ++k) {
-    const std::string key = "I_" + std::string(power_names[k]);
-    I[k] = d.scalars.count(key) ? d.scalar(key) : 0.0;
-  }
-  // A checkpoint of a version without the tank on springs has none of its keys: they are zero.
-  const auto optional = [&](const char* key) { return d.scalars.count(key) ? d.scalar(key) : 0.0; };
+  for (std::size_t k = 0; k < n_powers; ++k) I[k] = optional("I_" + std::string(power_names[k]));
   budget_.restore(d.scalar("E0"), d.scalar("V0"), d.scalar("M"), optional("E_tank0"), I);
   tank_ = {optional("tank_z"), optional("tank_w")};
   a_walls_ = optional("tank_a_walls");
   k1_valid_ = false;
   scheme_.invalidate_neighbours();
+  return missing;
 }
 
 template <int Dim> TankEnergy Simulation<Dim>::tank_energy() const {

@@ -51,7 +51,8 @@ template <int Dim> class Simulation {
   // Everything the run needs to continue bitwise identically (after a step, before the next
   // first-stage evaluation), and its inverse.
   void save(CheckpointData& data) const;
-  void restore(const CheckpointData& data);
+  // Returns the scalars the checkpoint lacked (an older version's), restored as zero.
+  std::vector<std::string> restore(const CheckpointData& data);
 
   // One full step: evaluates the first stage if not done yet, then RK4. Returns the step taken.
   StepSize advance();

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -47,7 +48,8 @@ template <int Dim> void check_restart(const Config& cfg, long at, long end) {
   }
   write_checkpoint((std::filesystem::temp_directory_path() / "sloshsph_restart.h5").string(), d);
   Simulation<Dim> second(cfg);
-  second.restore(read_checkpoint((std::filesystem::temp_directory_path() / "sloshsph_restart.h5").string()));
+  EXPECT_TRUE(second.restore(read_checkpoint((std::filesystem::temp_directory_path() / "sloshsph_restart.h5").string()))
+                  .empty());
   second.run(nullptr, end);
   expect_same_state(whole, second);
 }
@@ -69,6 +71,28 @@ TEST(Restart, Bitwise2DSpringMass) {
 
 TEST(Restart, Bitwise3D) {
   check_restart<3>(test_support::test_case("cases/test/hydrostatic_3d.toml", {"motion.law=\"release\""}), 15, 30);
+}
+
+// A checkpoint of an older version, without a power integral or the spring keys: the restore
+// names what it lacked and restarts those from zero (main prints them as warnings).
+TEST(Restart, MissingKeysAreNamed) {
+  const Config cfg = test_support::test_case("cases/test/hydrostatic_3d.toml", {"motion.law=\"release\""});
+  CheckpointData d;
+  {
+    Simulation<3> first(cfg);
+    first.run(nullptr, 5);
+    first.save(d);
+  }
+  const std::string lost = "I_" + std::string(power_names[0]);
+  ASSERT_EQ(d.scalars.erase(lost), 1u);
+  ASSERT_EQ(d.scalars.erase("tank_z"), 1u);
+  Simulation<3> second(cfg);
+  auto missing = second.restore(d);
+  std::sort(missing.begin(), missing.end());
+  std::vector<std::string> want{lost, "tank_z"};
+  std::sort(want.begin(), want.end());
+  EXPECT_EQ(missing, want);
+  EXPECT_EQ(second.budget().integrals()[0], 0.0);
 }
 
 // The command line: SIGTERM mid-run writes a checkpoint and exits with 75; `restart` finishes
