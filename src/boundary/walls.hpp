@@ -23,7 +23,9 @@ template <int Dim> class WallModel {
   // Moves the existing ghosts with their sources (while the neighbour list is reused): the same
   // ghosts, in the same order, at the positions make_ghosts would give them, bit for bit.
   virtual void move_ghosts(Particles<Dim>& P) const = 0;
-  // Fills the ghosts' u, rho, p, V, m from their sources; g_eff is the effective gravity vector.
+  // Fills the ghosts' u, u_slip, rho, p, V, m from their sources; g_eff is the effective gravity
+  // vector. u is what the viscous terms see (the wall condition), u_slip the impermeable-wall
+  // velocity that the inviscid terms see (scheme.no_slip_continuity = false).
   virtual void update_state(Particles<Dim>& P, const Vec<Dim>& g_eff) const = 0;
   // Fills grad_rho, normD, lambda after the gradient pass (G is not needed on ghosts).
   virtual void update_gradients(Particles<Dim>& P, const Vec<Dim>& g_eff) const = 0;
@@ -116,11 +118,10 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
       const unsigned mask = P.flip[g];
       // Free-slip reflects the normal components; no-slip reverses the whole velocity once per
       // wall, so the mean of a fluid-ghost pair vanishes on every wall (also at edges/corners).
-      if (no_slip_) {
-        P.u[g] = (std::popcount(mask) % 2 ? -1.0 : 1.0) * P.u[s];
-      } else {
-        P.u[g] = reflect(P.u[s], mask);
-      }
+      // The free-slip image also serves the inviscid terms of no-slip walls: a wall at rest then
+      // does no pressure work (docs/notes/blowup_investigation.md).
+      P.u_slip[g] = reflect(P.u[s], mask);
+      P.u[g] = no_slip_ ? (std::popcount(mask) % 2 ? -1.0 : 1.0) * P.u[s] : P.u_slip[g];
       // Hydrostatic correction with the effective gravity: p_g = p_s + rho0 g_eff . (r_g - r_s).
       // For a free-surface source (flag of the last surface pass) the correction is kept only
       // where it raises the ghost pressure: liquid in contact with air holds on to no wall, and

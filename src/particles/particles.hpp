@@ -36,6 +36,8 @@ template <int Dim> struct Particles {
   std::vector<Vec<Dim>> normal; // outward free-surface normal (0 where undefined)
   std::vector<char> free_surface; // 1 on the free surface (scheme.md section 3)
   std::vector<Vec<Dim>> du;    // m/s, shifting velocity, eq. (9)
+  std::vector<Vec<Dim>> u_slip; // m/s, ghost range only: the free-slip velocity of a wall image,
+                                // which the inviscid terms see (= u at free-slip walls)
   // ---- ghost bookkeeping (range [n_owned, size())) ----
   std::vector<std::size_t> source; // owned particle a ghost images
   std::vector<unsigned> flip;      // bit a set: mirrored across a wall normal to axis a
@@ -57,7 +59,7 @@ template <int Dim> struct Particles {
  private:
   template <class Fn> void for_each_array(Fn&& fn) {
     fn(id); fn(r); fn(u); fn(rho); fn(m); fn(p); fn(V); fn(grad_rho); fn(normD);
-    fn(lambda); fn(normal); fn(free_surface); fn(du); fn(source); fn(flip);
+    fn(lambda); fn(normal); fn(free_surface); fn(du); fn(u_slip); fn(source); fn(flip);
   }
 };
 

@@ -280,8 +280,7 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
         const bool ghost = !fluid(P, j);  // a wall pair: booked as wall power and load
         // The velocity the inviscid terms see: a ghost's free-slip (mirrored) velocity unless
         // no_slip_continuity (then its no-slip velocity, as the viscous terms).
-        const Vec<Dim> u_j_inv = (ghost && !no_slip_continuity_) ? MirrorWalls<Dim>::reflect(P.u[P.source[j]], P.flip[j])
-                                                                   : P.u[j];
+        const Vec<Dim>& u_j_inv = (ghost && !no_slip_continuity_) ? P.u_slip[j] : P.u[j];
         const Vec<Dim> u_ji_inv = u_j_inv - u_i;
         // (5) continuity, Lagrangian and ALE parts.
         const auto c = terms::continuity<Dim>(rho_i, P.rho[j], u_ji_inv, du_i, P.du[j], gradW, V_j);
