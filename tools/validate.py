@@ -299,9 +299,35 @@ def summary_values(path):
     return vals
 
 
+COST_HEADER = "wall time (all sittings) / particle-steps per core-second"
+
+
 def cost(rd):
-    return dict(wall=rd.summary.get("wall time", float("nan")), rate=rd.summary.get("particle-steps per second", float("nan")),
-                steps=rd.summary.get("steps", float("nan")))
+    """Wall time and throughput of a run, over all the processes it took (run.log has one
+    `$ command` line each; its progress lines give each process's wall time and last step, its
+    --threads the cores): total wall, and particle-steps per core-second = n * steps / sum of
+    wall * threads. Without run.log, summary.md (one process)."""
+    wall = rd.summary.get("wall time", float("nan"))
+    rate = rd.summary.get("particle-steps per second", float("nan"))
+    steps = rd.summary.get("steps", float("nan"))
+    try:
+        with open(os.path.join(rd.folder, "run.log")) as f:
+            log = f.read()
+    except OSError:
+        log = ""
+    segments = re.split(r"^\$ ", log, flags=re.M)[1:]
+    walls, cores = [], []
+    for seg in segments:
+        w = re.findall(r"step (\d+) .*?wall ([0-9.]+) s", seg)
+        th = re.search(r"--threads (\d+)", seg.split("\n", 1)[0])
+        if w:
+            walls.append(float(w[-1][1]))
+            cores.append(float(w[-1][1]) * (int(th.group(1)) if th else 1))
+            steps = int(w[-1][0])
+    if walls:
+        wall = sum(walls)
+        rate = rd.n * steps / sum(cores) if sum(cores) > 0 else float("nan")
+    return dict(wall=wall, rate=rate, steps=steps, sittings=len(walls))
 
 
 def read_data(name):
@@ -394,7 +420,7 @@ def post_standing_wave(folders, figdir):
         header=["run", "N (particles)", "decay rate [1/s] (E_K peaks)", "theory 4 nu k^2", "error",
                 "SPH viscous dissipation / physical", "rate from E_total - E_rest(0)",
                 "drift of E_P + E_C at the last peak / E0", "E_D: viscous", "sub-grid", "density diffusion", "shifting", "closure / E0",
-                "wall time / particle-steps per s"],
+                COST_HEADER],
         rows=rows))
     tol = meta.get("tolerance", 0.10)
     if folders and folders[-1][1] is None:
@@ -503,7 +529,7 @@ def post_dam_break(folders, figdir):
     res["tables"].append(dict(
         header=["run", "N (particles)", f"front: largest error, shift {shift_T}",
                 f"largest error for T > {front_data['T'][0]}", "mean error", "largest error, no shift",
-                "best-fitting shift of T", f"H*: largest / mean error, shift {shift_tau:.3f} in tau", "wall time / particle-steps per s"],
+                "best-fitting shift of T", f"H*: largest / mean error, shift {shift_tau:.3f} in tau", COST_HEADER],
         rows=rows))
     if folders and folders[-1][1] is None:
         res["checks"].append(dict(name=f"front Z over the tabulated range ({folders[-1][0]}), time shift {shift_T}",
@@ -567,7 +593,7 @@ def post_taylor_green(folders, figdir):
                      f"{fmt(c['wall'], '.0f')} s / {fmt(c['rate'], '.3g')}"])
         curves.append((rd.N, tstar, ek, v))
     res["tables"].append(dict(header=["run", "N (particles)", "E_K(1)/E_K(0)", "exp(-16 pi^2 / Re)", "error",
-                                      "wall time / particle-steps per s"], rows=rows))
+                                      COST_HEADER], rows=rows))
     if curves:
         v = curves[-1][3]
         res["checks"].append(dict(name="E_K(t U/L = 1) / E_K(0)", measured=fmt(v), reference=fmt(ref),
@@ -586,7 +612,7 @@ def post_taylor_green(folders, figdir):
 
 PAPER_HEADER = ["run", "N (particles)", "t_end / T", "E_D / dE", "viscous / sub-grid / numerical (= diffusion + shifting) (/ dE)",
                 "W_ext^dyn / dE", "E_D - W_ext^dyn", "W_wall_pressure / dE", "closure at t_end / largest (/ dE)", "particles put back",
-                "wall time / particle-steps per s"]
+                COST_HEADER]
 
 
 def paper_runs(folders):
@@ -819,7 +845,7 @@ def post_paper_2d_mu(folders, figdir):
                          [f"{100 * st['below_05']:.1f}", f"{100 * st['below_5']:.1f}", fmt(st["mass_mean"], ".3g")])
             latest[rid] = (rd, t / T, st, f, f" (run incomplete: {ts['time'][-1] / T:.2f} T)" if partial else "")
     res["tables"].append(dict(header=["run", "N (particles)", "t_end / T", "steps", "smallest dt [s]",
-                                      "E_D(t_end) [dE]", "largest closure residual [dE]", "wall time [s] / particle-steps per s"],
+                                      "E_D(t_end) [dE]", "largest closure residual [dE]", COST_HEADER],
                               rows=runs))
     res["tables"].append(dict(header=["run", "t / T", "snapshot t / T", "particles", "median mu^T/mu", "90th percentile",
                                       "99th percentile", "max", "share < 0.5 [%]", "share < 5 [%]",

@@ -1,5 +1,7 @@
 #include "run/output.hpp"
 
+#include <omp.h>
+
 #include "io/case_file.hpp"
 
 #include <filesystem>
@@ -128,6 +130,10 @@ RunOutput<Dim>::RunOutput(const Simulation<Dim>& sim, std::FILE* progress, const
     worst_volume_ = d.scalar("out_worst_volume");
     min_wc_ratio_ = d.scalar("out_min_wc_ratio");
     wc_warned_ = d.scalar("out_wc_warned") != 0;
+    // Older checkpoints lack the wall time: the summary then counts this process only.
+    wall_before_ = d.scalars.count("out_wall_time") ? d.scalar("out_wall_time") : 0.0;
+    t_start_ = d.scalar("t");
+    step_start_ = long(d.scalar("step"));
   }
   {
     std::ofstream f(fs::path(dir_) / "case.toml");
@@ -166,6 +172,7 @@ template <int Dim> void RunOutput<Dim>::save(CheckpointData& d) const {
   d.scalars["out_worst_volume"] = worst_volume_;
   d.scalars["out_min_wc_ratio"] = min_wc_ratio_;
   d.scalars["out_wc_warned"] = wc_warned_ ? 1.0 : 0.0;
+  d.scalars["out_wall_time"] = wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
 template <int Dim> void RunOutput<Dim>::snapshot(const Observation<Dim>& obs) {
@@ -271,7 +278,8 @@ template <int Dim> void RunOutput<Dim>::progress_line(const Observation<Dim>& ob
   const Config& cfg = sim_.config();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double frac = cfg.end_time > 0 ? obs.t / cfg.end_time : 1.0;
-  const double eta = frac > 0 ? wall * (1 - frac) / frac : 0.0;
+  const double done = obs.t - t_start_;  // by this process (a restart started at t_start_)
+  const double eta = done > 0 ? wall * (cfg.end_time - obs.t) / done : 0.0;
   fmt::print(progress_, "{}t = {:.5f} / {:.5f} s ({:5.1f}%)  step {}  dt = {:.3e} s ({})  particles {} + {} ghosts  "
                         "wall {:.1f} s  ETA {:.0f} s   {}",
              final ? "\r" : "\r", obs.t, cfg.end_time, 100 * frac, obs.step, obs.step_size.dt,
@@ -286,14 +294,16 @@ template <int Dim> void RunOutput<Dim>::finish(const Observation<Dim>& last, con
   const BudgetRow& b = last.budget;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double dE = sim_.budget().dE();
-  const double rate = wall > 0 ? double(last.particles.n_owned) * double(last.step) / wall : 0.0;
+  const double rate = wall > 0 ? double(last.particles.n_owned) * double(last.step - step_start_) / wall : 0.0;
   const fs::path path = fs::path(dir_) / "summary.md";
   std::ofstream f(path);
   f << fmt::format("# Summary of run `{}`\n\nstatus: {}\n\n", cfg.name, status)
     << fmt::format("| quantity | value | unit |\n|---|---|---|\n")
     << fmt::format("| simulated time | {:.6g} | s |\n| steps | {} | |\n| fluid particles | {} | |\n", last.t, last.step,
                    last.particles.n_owned)
-    << fmt::format("| wall time | {:.1f} | s |\n| particle-steps per second | {:.4g} | 1/s |\n", wall, rate)
+    << fmt::format("| wall time | {:.1f} | s{} |\n", wall_before_ + wall,
+                   step_start_ > 0 ? fmt::format(", all processes of the run; this one: {:.1f} s from step {}", wall, step_start_) : "")
+    << fmt::format("| particle-steps per second | {:.4g} | 1/s, this process, {} thread(s) |\n", rate, omp_get_max_threads())
     << fmt::format("| dE = rho0 g L W H 2A | {:.6g} | J |\n", dE)
     << fmt::format("| E_D resolved viscous | {:.6g} | J ({:.4f} dE) |\n", b.E_D_viscous, b.E_D_viscous / dE)
     << fmt::format("| E_D sub-grid | {:.6g} | J ({:.4f} dE) |\n", b.E_D_turbulent, b.E_D_turbulent / dE)

@@ -96,7 +96,8 @@ TEST(Restart, MissingKeysAreNamed) {
 }
 
 // The command line: SIGTERM mid-run writes a checkpoint and exits with 75; `restart` finishes
-// the run, and its time series is byte for byte that of an uninterrupted run.
+// the run, and its time series is byte for byte that of an uninterrupted run; its summary
+// counts the wall time of both processes.
 TEST(Restart, SignalThenRestartFromTheCommandLine) {
   namespace fs = std::filesystem;
   const fs::path base = fs::temp_directory_path() / "sloshsph_signal";
@@ -122,4 +123,8 @@ TEST(Restart, SignalThenRestartFromTheCommandLine) {
     return ss.str();
   };
   EXPECT_EQ(slurp(base / "whole" / "timeseries.csv"), slurp(base / "cut" / "timeseries.csv"));
+  // The summary's wall time is the run's (both processes), the rate the restarted process's.
+  const std::string summary = slurp(base / "cut" / "summary.md");
+  EXPECT_NE(summary.find("all processes of the run; this one:"), std::string::npos) << summary;
+  EXPECT_EQ(slurp(base / "whole" / "summary.md").find("all processes"), std::string::npos);
 }

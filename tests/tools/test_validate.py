@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Tests of the post-processing of tools/validate.py on synthetic inputs with known answers:
 the #validation metadata lines, the dam-break front (spray excluded), the standing-wave decay
-rate from E_K peaks, the Taylor-Green slot, the mu^T/mu statistics, the convergence table. Usage: test_validate.py REPO"""
+rate from E_K peaks, the Taylor-Green slot, the mu^T/mu statistics, the convergence table, the cost over sittings. Usage: test_validate.py REPO"""
 import math
 import os
 import sys
@@ -86,6 +86,17 @@ with tempfile.TemporaryDirectory() as tmp:
     # A run that has not reached a time: no snapshot near it, reported as such.
     check(validate.post_paper_2d_mu([("oil_N15", None)], os.path.join(tmp, "figs"))["tables"][0]["rows"][0][1]
           == "not run yet", "paper_2d_mu: a missing run is 'not run yet'")
+
+    # Cost over sittings: run.log with two processes, 1 then 2 threads, 20 s to step 200 and 30 s to
+    # step 500: wall 50 s, particle-steps per core-second 400 * 500 / (20 * 1 + 30 * 2) = 2500.
+    class Folder:
+        folder, n, summary = run, 400, {"wall time": 30.0, "particle-steps per second": 1.0, "steps": 500}
+    with open(os.path.join(run, "run.log"), "w") as f:
+        f.write("$ sloshsph run c.toml --threads 1 --output x\nt = 0.1 / 1 s  step 100  dt = 1e-3 s  wall 10.0 s  ETA 1 s"
+                "\rt = 0.2 / 1 s  step 200  dt = 1e-3 s  wall 20.0 s  ETA 1 s\nstopped by a signal\n"
+                "$ sloshsph restart x --threads 2\nt = 1 / 1 s  step 500  dt = 1e-3 s  wall 30.0 s  ETA 0 s\n")
+    c = validate.cost(Folder)
+    check(c["wall"] == 50.0 and abs(c["rate"] - 2500.0) < 1e-9 and c["sittings"] == 2, f"cost over sittings: {c}")
 
     # Convergence with N (paper's case): E_D / dE = s t with s = 1 (N = 22, to 26.25 T), 1.1
     # (N = 33, stopped at 5 T), 1.02 (N = 50, complete), 1 (N = 75, stopped at 1 T: before 2 T, left
