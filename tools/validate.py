@@ -684,8 +684,8 @@ def convergence(finals):
             ef = None if partial else e["E_D"]
             rows.append([fl, n, f"{rd.ts['time'][-1] / T(rd):.2f}" + (" (stopped)" if partial else ""),
                          fmt(ef, ".3f") if ef is not None else "—",
-                         f"{100 * (ef / prev_f - 1):+.1f}%" if ef is not None and prev_f else "—",
-                         f"{t_c / T(rd):.2f}", fmt(ec, ".3f"), f"{100 * (ec / prev_c - 1):+.1f}%" if prev_c else "—", split])
+                         f"{100 * (ef / prev_f - 1):+.2f}%" if ef is not None and prev_f else "—",
+                         f"{t_c / T(rd):.2f}", fmt(ec, ".3f"), f"{100 * (ec / prev_c - 1):+.2f}%" if prev_c else "—", split])
             prev_c = ec
             if ef is not None:
                 prev_f = ef
@@ -697,7 +697,7 @@ def convergence(finals):
             checks.append(dict(
                 name=f"2D {fl}: E_D(t_f) between N = {n1} and {n2}"
                      + ("" if finest else " (the finest complete levels; the tolerance is for N = 50 and 75)"),
-                measured=f"{100 * var:.1f}%", reference="converged (paper: oil yes, water no)", error=f"{100 * var:.1f}%",
+                measured=f"{100 * var:.2f}%", reference="converged (paper: oil yes, water no)", error=f"{100 * var:.2f}%",
                 tolerance="3%" if fl == "oil" else "— (paper: not converged)",
                 passed=bool(var <= 0.03) if (fl == "oil" and finest) else None))
     if not rows:

@@ -116,10 +116,10 @@ with tempfile.TemporaryDirectory() as tmp:
     table, conv_checks = validate.convergence(finals)
     rows = {r[1]: r for r in table["rows"]}
     check(sorted(rows) == [22, 33, 50], f"convergence: the levels past 2 T: {sorted(rows)}")
-    check(rows[22][5] == "5.00" and rows[22][6] == "5.000" and rows[33][7] == "+10.0%" and rows[50][7] == "-7.3%",
+    check(rows[22][5] == "5.00" and rows[22][6] == "5.000" and rows[33][7] == "+10.00%" and rows[50][7] == "-7.27%",
           f"convergence at the common time: {[rows[n][5:8] for n in (22, 33, 50)]}")
-    check(rows[33][3] == "—" and rows[50][4] == "+2.0%", f"convergence at t_f: {rows[33][3]}, {rows[50][4]}")
-    check(len(conv_checks) == 1 and conv_checks[0]["measured"] == "2.0%" and conv_checks[0]["passed"] is None
+    check(rows[33][3] == "—" and rows[50][4] == "+2.00%", f"convergence at t_f: {rows[33][3]}, {rows[50][4]}")
+    check(len(conv_checks) == 1 and conv_checks[0]["measured"] == "2.00%" and conv_checks[0]["passed"] is None
           and "N = 22 and 50" in conv_checks[0]["name"], f"convergence check: {conv_checks}")
 
 finish()
