@@ -55,9 +55,9 @@ template <int Dim> class NoWalls final : public WallModel<Dim> {
 template <int Dim> class MirrorWalls final : public WallModel<Dim> {
  public:
   MirrorWalls(const Vec<Dim>& box, WallType type, double rho0, double c0, bool ghost_tension_at_surface = false,
-              unsigned periodic = 0)
+              unsigned periodic = 0, bool wall_suction = true)
       : box_(box), no_slip_(type == WallType::NoSlip), rho0_(rho0), c0_(c0),
-        surface_tension_(ghost_tension_at_surface), periodic_(periodic) {}
+        surface_tension_(ghost_tension_at_surface), suction_(wall_suction), periodic_(periodic) {}
 
   void make_ghosts(Particles<Dim>& P, double reach) const override {
     const std::size_t n = P.n_owned;
@@ -133,6 +133,8 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
         if (mask & (1u << a)) dp += rho0_ * g_eff[a] * (P.r[g][a] - P.r[s][a]);
       if (!surface_tension_ && P.free_surface[s] && dp < 0) dp = 0;
       P.p[g] = P.p[s] + dp;
+      // scheme.wall_suction = false: a wall image never pulls (docs/notes/wall_suction.md).
+      if (!suction_ && mask && P.p[g] < 0) P.p[g] = 0;
       P.rho[g] = mask ? rho0_ + P.p[g] / (c0_ * c0_) : P.rho[s];
       P.m[g] = P.m[s];
       P.V[g] = P.V[s];
@@ -203,7 +205,7 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
   Vec<Dim> box_;
   bool no_slip_;
   double rho0_, c0_;
-  bool surface_tension_;
+  bool surface_tension_, suction_;
   unsigned periodic_;
 };
 

@@ -91,6 +91,11 @@ struct SchemeConfig {
   // wall ghost whose source is a free-surface particle is applied only where it raises the ghost
   // pressure, so no wall pulls a splash onto itself; true = always applied.
   bool ghost_tension_at_surface = false;
+  // Not in the paper: true = a wall ghost's pressure may be negative, so a stretched particle and
+  // its image pull it onto the wall (suction: liquid stays on the lid); false = ghost pressures
+  // are kept >= 0, walls push and never pull (docs/notes/wall_suction.md). true until the
+  // paper's runs have judged false.
+  bool wall_suction = true;
   // Not in the paper: true = the inviscid terms of (5) (continuity, ALE momentum) see the ghosts'
   // no-slip velocity (reversed); false = they see the free-slip (mirrored) velocity, the viscous
   // terms (8) and <grad u>^L still the no-slip one. Same for free-slip walls.

@@ -49,7 +49,7 @@ const std::vector<Section>& sections() {
       {"initial", {"flow", "amplitude"}},
       {"scheme",
        {"c0", "kernel_radius", "C_S", "C_delta", "mu_T_cap", "delta_cap", "R_shift", "n_shift", "U_max",
-        "shifting", "density_diffusion", "les", "cfl_viscous", "cfl_acceleration", "cfl_sound", "cfl_diffusion", "ghost_tension_at_surface", "no_slip_continuity", "shifting_per_step", "dt_max", "neighbour_skin",
+        "shifting", "density_diffusion", "les", "cfl_viscous", "cfl_acceleration", "cfl_sound", "cfl_diffusion", "ghost_tension_at_surface", "wall_suction", "no_slip_continuity", "shifting_per_step", "dt_max", "neighbour_skin",
         "gravity", "fs_lambda_surface", "fs_lambda_interior", "fs_lambda_freeze", "fs_normal_angle"}},
       {"output", {"directory", "timeseries_interval", "snapshot_interval", "progress_interval", "checkpoint_interval",
                   "checkpoint_wall_interval", "particle_powers"}},
@@ -767,6 +767,7 @@ Config Reader::read() {
   get(item("scheme", "density_diffusion"), s.density_diffusion);
   get(item("scheme", "les"), s.les);
   get(item("scheme", "ghost_tension_at_surface"), s.ghost_tension_at_surface);
+  get(item("scheme", "wall_suction"), s.wall_suction);
   get(item("scheme", "no_slip_continuity"), s.no_slip_continuity);
   get(item("scheme", "shifting_per_step"), s.shifting_per_step);
   pos_key("scheme", "cfl_viscous", s.cfl_viscous);
@@ -958,6 +959,7 @@ std::string to_toml(const Config& c) {
   w.kv("density_diffusion", s.density_diffusion);
   w.kv("les", s.les);
   w.kv("ghost_tension_at_surface", s.ghost_tension_at_surface);
+  w.kv("wall_suction", s.wall_suction);
   w.kv("no_slip_continuity", s.no_slip_continuity);
   w.kv("shifting_per_step", s.shifting_per_step);
   w.kv("cfl_viscous", s.cfl_viscous);
