@@ -93,8 +93,8 @@ struct SchemeConfig {
   bool ghost_tension_at_surface = false;
   // Not in the paper: true = a wall ghost's pressure may be negative, so a stretched particle and
   // its image pull it onto the wall (suction: liquid stays on the lid); false = ghost pressures
-  // are kept >= 0, walls push and never pull (docs/notes/wall_suction.md). true until the
-  // paper's runs have judged false.
+  // are kept >= 0, walls push and never pull, but walls at rest then do pressure work (2.96 dE
+  // in the paper's oil case at N = 22): a diagnostic, not a fix (docs/notes/wall_suction.md).
   bool wall_suction = true;
   // Not in the paper: true = the inviscid terms of (5) (continuity, ALE momentum) see the ghosts'
   // no-slip velocity (reversed); false = they see the free-slip (mirrored) velocity, the viscous
