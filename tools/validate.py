@@ -668,9 +668,9 @@ def convergence(finals):
     complete levels (the tolerance of issue 4 is for N = 50 against 75, oil)."""
     rows, checks = [], []
     at = lambda rd, t, k: float(np.interp(t, rd.ts["time"], rd.ts[k])) / float(rd.derived["dE"])
+    T = lambda rd: 1.0 / rd.case["motion"]["frequency"]
     for fl in ("oil", "water"):
         runs = sorted((finals[r][0].N, r) for r in finals if r.startswith(f"{fl}_N") and not r.endswith("3T"))
-        T = lambda rd: 1.0 / rd.case["motion"]["frequency"]
         past2 = [(n, r) for n, r in runs if finals[r][0].ts["time"][-1] >= 2 * T(finals[r][0])]
         if not past2:
             continue
