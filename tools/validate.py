@@ -707,6 +707,35 @@ def convergence(finals):
                 rows=rows), checks
 
 
+SHIFT_HEADER = ["run", "t_end / T", "E_D_shift / dE (RK4)", "-integral P_shift dt / dE (trapezoid)",
+                "of which: continuity, E_C channel", "momentum, E_K channel", "potential"]
+
+
+def shifting_channels(finals):
+    """Where the shifting term (P(du) of scheme.md section 6) takes its energy from: its ALE
+    continuity part (p/rho times the ALE density change, an exchange with E_C: P_shift_mass),
+    its potential part (P_shift_pot) and the rest (the ALE momentum part, an exchange with E_K),
+    each as -integral dt / dE (positive = dissipated). The time series holds the powers at the
+    start of each step, so the trapezoidal integral only approximates the RK4 one (E_D_shift),
+    which is given next to it."""
+    rows = []
+    for rid, (rd, e, partial) in finals.items():
+        ts = rd.ts
+        try:
+            if len(ts["P_shift_mass"]) < 2:
+                continue
+        except (KeyError, ValueError):  # a time series written before the column existed
+            continue
+        dE = float(rd.derived["dE"])
+        T = 1.0 / rd.case["motion"]["frequency"]
+        dt = np.diff(ts["time"])
+        D = lambda k: -float(np.sum(0.5 * (ts[k][1:] + ts[k][:-1]) * dt)) / dE  # trapezoid
+        total, mass, pot = D("P_shift"), D("P_shift_mass"), D("P_shift_pot")
+        rows.append([rid, f"{ts['time'][-1] / T:.2f}" + (" (stopped)" if partial else ""), fmt(e["E_D_shift"], ".3f"),
+                     fmt(total, ".3f"), fmt(mass, ".3f"), fmt(total - mass - pot, ".3f"), fmt(pot, ".3f")])
+    return dict(header=SHIFT_HEADER, rows=rows) if rows else None
+
+
 def post_paper_2d(folders, figdir):
     res = dict(tables=[], checks=[], figures=[], text=[])
     rows, finals, plotted = paper_runs(folders)
@@ -724,6 +753,8 @@ def post_paper_2d(folders, figdir):
     if table:
         res["tables"].append(table)
     res["checks"] += checks
+    if (table := shifting_channels(finals)):
+        res["tables"].append(table)
     if not any(c["name"].startswith("2D oil: E_D(t_f) between N = 50 and 75") for c in checks):
         res["text"].append("2D oil `E_D(t_f)` between `N = 50` and `75` (tolerance 3%): **not run yet** "
                            "(`validation-long`).")
@@ -772,6 +803,8 @@ def post_paper_3d(folders, figdir):
     if compare:
         res["tables"].append(dict(header=["3D run", "t / T (both reached)", "E_D / dE, 2D", "E_D / dE, 3D", "3D against 2D"],
                                   rows=compare))
+    if (table := shifting_channels(finals)):
+        res["tables"].append(table)
     if plotted:
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
         draw_budget(a1, a2, plotted, tag="3D ")

@@ -122,4 +122,14 @@ with tempfile.TemporaryDirectory() as tmp:
     check(len(conv_checks) == 1 and conv_checks[0]["measured"] == "2.00%" and conv_checks[0]["passed"] is None
           and "N = 22 and 50" in conv_checks[0]["name"], f"convergence check: {conv_checks}")
 
+    # Shifting channels: over t in [0, 2] (T = 1), dE = 2, P_shift = -3 + t, P_shift_mass = -4 + 2 t,
+    # P_shift_pot = 0.5 (linear: the trapezoid is exact). -integral / dE: total (6 - 2) / 2 = 2, E_C
+    # channel (8 - 4) / 2 = 2, potential -0.5, so the momentum part is 2 - 2 + 0.5 = 0.5.
+    t = np.linspace(0.0, 2.0, 11)
+    rd = Run(22, 2.0, 1.0)
+    rd.ts = dict(time=t, P_shift=-3 + t, P_shift_mass=-4 + 2 * t, P_shift_pot=0.5 + 0 * t)
+    ch = validate.shifting_channels({"oil_N22": (rd, {"E_D_shift": 2.01}, True), "old": (Run(33, 2.0, 1.0), {}, False)})
+    check(ch["rows"] == [["oil_N22", "2.00 (stopped)", "2.010", "2.000", "2.000", "0.500", "-0.500"]],
+          f"shifting channels (a run without the columns left out): {ch['rows']}")
+
 finish()
