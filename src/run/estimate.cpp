@@ -1,10 +1,12 @@
 #include "run/estimate.hpp"
 
 #include "boundary/walls.hpp"
+#include "kernel/wendland.hpp"
 #include "particles/initial_state.hpp"
 #include "run/output.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fmt/format.h>
 #include <fstream>
@@ -58,9 +60,32 @@ template <int Dim> RunEstimate estimate_run(const Config& cfg, int threads) {
   if (dt_v < e.dt0) { e.dt0 = dt_v; e.dt0_bound = "viscous"; }
   if (s.dt_max > 0 && s.dt_max < e.dt0) { e.dt0 = s.dt_max; e.dt0_bound = "dt_max"; }
   e.steps_min = std::ceil(cfg.end_time / e.dt0);
+  // sum_j F_ij V_j over the lattice within l, then the stiffness of rates_pass with the caps:
+  // 2 delta_ij + K (mu + mu^T_ij) / rho0, delta_ij <= delta_cap l c0, mu^T_ij <= mu_T_cap l c0 rho0 / K.
+  const WendlandC2<Dim> kernel(cfg.l());
+  const int reach = static_cast<int>(std::ceil(cfg.l() / cfg.dr()));
+  double sum_F = 0;
+  std::array<int, Dim> k{};
+  k.fill(-reach);
+  for (bool more = true; more;) {
+    double r2 = 0;
+    for (int a = 0; a < Dim; ++a) r2 += double(k[a]) * k[a];
+    const double r = std::sqrt(r2) * cfg.dr();
+    if (r > 0 && r < cfg.l()) sum_F += kernel.F(r) * std::pow(cfg.dr(), Dim);
+    more = false;
+    for (int a = 0; a < Dim && !more; ++a) {
+      if (k[a] < reach) { ++k[a]; more = true; } else { k[a] = -reach; }
+    }
+  }
+  const double K = 2.0 * (Dim + 2);
+  const double diffusivity = (s.density_diffusion ? 2.0 * s.delta_cap * cfg.l() * s.c0 : 0.0) +
+                             K * cfg.mu() / cfg.fluid.rho0 + (s.les ? s.mu_T_cap * cfg.l() * s.c0 : 0.0);
+  e.dt_capped = sum_F * diffusivity > 0 ? s.cfl_diffusion / (sum_F * diffusivity) : INFINITY;
+  e.steps_max = std::ceil(cfg.end_time / std::min(e.dt0, e.dt_capped));
   e.threads = std::max(1, threads);
   e.throughput = Dim == 3 ? throughput_3d : throughput_2d;
   e.wall_s_min = n * e.steps_min / (e.throughput * e.threads);
+  e.wall_s_max = n * e.steps_max / (e.throughput * e.threads);
   e.snapshots = cfg.output.snapshot_interval > 0 ? long(std::floor(cfg.end_time / cfg.output.snapshot_interval)) + 2 : 1;
   e.snapshot_bytes = double(e.snapshots) * n * snapshot_bytes_per_particle;
   const double rows = cfg.output.timeseries_interval > 0 ? cfg.end_time / cfg.output.timeseries_interval : e.steps_min;
@@ -78,9 +103,13 @@ std::string describe(const RunEstimate& e, const Config& cfg) {
   s += fmt::format("dt at t = 0: {:.3e} s ({} bound of eq. 10); steps to t = {} s: at least {:.0f} (impacts shrink dt: the paper "
                    "needed 1.4 times end_time/dt_c)\n",
                    e.dt0, e.dt0_bound, cfg.end_time, e.steps_min);
-  s += fmt::format("wall time: at least {:.0f} s ({:.2f} h) on {} thread(s) at {:.0f} particle-steps per "
-                   "core-second (docs/performance.md)\n",
-                   e.wall_s_min, e.wall_s_min / 3600, e.threads, e.throughput);
+  s += fmt::format("  about {:.0f} if the diffusion bound binds throughout with delta_ij and mu^T_ij at their caps (dt = {:.3e} s "
+                   "at scheme.cfl_diffusion = {} on a regular lattice, less where particles cluster; the paper's case at "
+                   "N = 22 took 175 800 steps to 26.25 T in 2D, 3.6 times the sound bound's)\n",
+                   e.steps_max, std::min(e.dt0, e.dt_capped), cfg.scheme.cfl_diffusion);
+  s += fmt::format("wall time: {:.0f} s ({:.2f} h) at the sound bound, {:.0f} s ({:.2f} h) at the capped diffusion bound, on {} "
+                   "thread(s) at {:.0f} particle-steps per core-second (docs/performance.md)\n",
+                   e.wall_s_min, e.wall_s_min / 3600, e.wall_s_max, e.wall_s_max / 3600, e.threads, e.throughput);
   s += fmt::format("output: {} snapshots, {:.2f} GiB; time series {:.3f} GiB\n", e.snapshots, gib(e.snapshot_bytes),
                    gib(e.timeseries_bytes));
   return s;

@@ -15,9 +15,15 @@ struct RunEstimate {
   double dt0 = 0;               // s, step size at t = 0 (the liquid at rest: acoustic bound)
   std::string dt0_bound = "sound"; // which bound of (10) gives it
   double steps_min = 0;         // end_time / dt0: a lower bound (impacts shrink dt)
+  // The diffusion bound dt_d (scheme.cfl_diffusion) with delta_ij and mu^T_ij at their caps after
+  // eq. (8), on the initial lattice: the step of a violent phase (in the paper's 3D oil case,
+  // from the first steps on: no-slip shear at the wall edges). steps_max = end_time / min(dt0, it).
+  double dt_capped = 0;
+  double steps_max = 0;
   double throughput = 0;        // particle-steps per second per core assumed
   int threads = 1;
   double wall_s_min = 0;        // s, at that throughput
+  double wall_s_max = 0;        // s, the same for steps_max
   long snapshots = 0;
   double snapshot_bytes = 0, timeseries_bytes = 0;
 };
