@@ -7,6 +7,8 @@
 namespace sloshsph {
 
 enum class WallType { FreeSlip, NoSlip };
+// The discrete div(rho du) of the ALE continuity (5): the paper's sum or the difference form.
+enum class AleDivergence { Sum, Difference };
 enum class MotionLawKind { Rest, Constant, Release, Table, SpringMass };
 enum class EnvelopeKind { Exponential, Linear };
 enum class TableColumn { Displacement, Acceleration };
@@ -100,6 +102,12 @@ struct SchemeConfig {
   // no-slip velocity (reversed); false = they see the free-slip (mirrored) velocity, the viscous
   // terms (8) and <grad u>^L still the no-slip one. Same for free-slip walls.
   bool no_slip_continuity = false;
+  // Not in the paper, a diagnostic: the div(rho du) of the ALE continuity (5) as the paper's
+  // sum (rho_j du_j + rho_i du_i) . gradW V_j, which conserves the total mass flux but adds
+  // 2 rho_i du_i . sum_j gradW V_j wherever the kernel is not full or particles are disordered,
+  // or as the difference (rho_j du_j - rho_i du_i), which is exact for uniform fields and does not
+  // conserve it (docs/notes/shifting_source.md).
+  AleDivergence ale_divergence = AleDivergence::Sum;
   // Not in the paper: true = the shifting velocity du (9), the free-surface flags and normals are
   // computed at the first stage of each RK4 step and kept through its other stages, so that the
   // right-hand side is smooth within a step and the energy budget closes; false = recomputed at

@@ -49,7 +49,7 @@ const std::vector<Section>& sections() {
       {"initial", {"flow", "amplitude"}},
       {"scheme",
        {"c0", "kernel_radius", "C_S", "C_delta", "mu_T_cap", "delta_cap", "R_shift", "n_shift", "U_max",
-        "shifting", "density_diffusion", "les", "cfl_viscous", "cfl_acceleration", "cfl_sound", "cfl_diffusion", "ghost_tension_at_surface", "wall_suction", "no_slip_continuity", "shifting_per_step", "dt_max", "neighbour_skin",
+        "shifting", "density_diffusion", "les", "cfl_viscous", "cfl_acceleration", "cfl_sound", "cfl_diffusion", "ghost_tension_at_surface", "wall_suction", "no_slip_continuity", "ale_divergence", "shifting_per_step", "dt_max", "neighbour_skin",
         "gravity", "fs_lambda_surface", "fs_lambda_interior", "fs_lambda_freeze", "fs_normal_angle"}},
       {"output", {"directory", "timeseries_interval", "snapshot_interval", "progress_interval", "checkpoint_interval",
                   "checkpoint_wall_interval", "particle_powers"}},
@@ -86,6 +86,7 @@ constexpr Named<InitialFlow> kFlows[] = {{"rest", InitialFlow::Rest},
                                          {"shear", InitialFlow::Shear},
                                          {"standing_wave", InitialFlow::StandingWave}};
 constexpr Named<WallType> kWalls[] = {{"free_slip", WallType::FreeSlip}, {"no_slip", WallType::NoSlip}};
+constexpr Named<AleDivergence> kAleDivergences[] = {{"sum", AleDivergence::Sum}, {"difference", AleDivergence::Difference}};
 constexpr std::string_view kPresets[] = {"water", "oil", "custom"};
 
 template <class E, std::size_t K> std::string_view name_of(const Named<E> (&names)[K], E v) {
@@ -769,6 +770,7 @@ Config Reader::read() {
   get(item("scheme", "ghost_tension_at_surface"), s.ghost_tension_at_surface);
   get(item("scheme", "wall_suction"), s.wall_suction);
   get(item("scheme", "no_slip_continuity"), s.no_slip_continuity);
+  get_enum(item("scheme", "ale_divergence"), kAleDivergences, s.ale_divergence);
   get(item("scheme", "shifting_per_step"), s.shifting_per_step);
   pos_key("scheme", "cfl_viscous", s.cfl_viscous);
   pos_key("scheme", "cfl_acceleration", s.cfl_acceleration);
@@ -961,6 +963,7 @@ std::string to_toml(const Config& c) {
   w.kv("ghost_tension_at_surface", s.ghost_tension_at_surface);
   w.kv("wall_suction", s.wall_suction);
   w.kv("no_slip_continuity", s.no_slip_continuity);
+  w.kv("ale_divergence", quote(name_of(kAleDivergences, s.ale_divergence)), "\"sum\" (eq. 5) or \"difference\" (diagnostic)");
   w.kv("shifting_per_step", s.shifting_per_step);
   w.kv("cfl_viscous", s.cfl_viscous);
   w.kv("cfl_acceleration", s.cfl_acceleration);

@@ -20,17 +20,19 @@ inline double harmonic_mean(double a, double b) {
 inline double pressure(double rho, double rho0, double c0) { return c0 * c0 * (rho - rho0); }
 
 // Continuity (5), split into the Lagrangian part -rho_i u_ji . gradW V_j and the ALE (shifting)
-// part [-rho_i du_ji + rho_j du_j + rho_i du_i] . gradW V_j.
+// part [-rho_i du_ji + rho_j du_j + rho_i du_i] . gradW V_j; with difference = true (a diagnostic,
+// scheme.ale_divergence) the div(rho du) in it is rho_j du_j - rho_i du_i instead.
 struct ContinuityPair {
   double convective;
   double ale;
 };
 template <int Dim>
 inline ContinuityPair continuity(double rho_i, double rho_j, const Vec<Dim>& u_ji, const Vec<Dim>& du_i,
-                                 const Vec<Dim>& du_j, const Vec<Dim>& gradW, double V_j) {
+                                 const Vec<Dim>& du_j, const Vec<Dim>& gradW, double V_j, bool difference = false) {
   const Vec<Dim> du_ji = du_j - du_i;
-  return {-rho_i * u_ji.dot(gradW) * V_j,
-          (-rho_i * du_ji + rho_j * du_j + rho_i * du_i).dot(gradW) * V_j};
+  const double ale = difference ? (-rho_i * du_ji + rho_j * du_j - rho_i * du_i).dot(gradW) * V_j
+                                : (-rho_i * du_ji + rho_j * du_j + rho_i * du_i).dot(gradW) * V_j;
+  return {-rho_i * u_ji.dot(gradW) * V_j, ale};
 }
 
 // Density diffusion (6): delta_ij psi_ji . gradW V_j with

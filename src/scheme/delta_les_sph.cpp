@@ -59,6 +59,7 @@ DeltaLesSph<Dim>::DeltaLesSph(const Config& cfg)
       delta_max_(cfg.scheme.delta_cap * cfg.l() * cfg.scheme.c0), U_max_(cfg.scheme.U_max),
       R_(cfg.scheme.R_shift), n_shift_(cfg.scheme.n_shift), W_dr_(0),
       shifting_(cfg.scheme.shifting), diffusion_(cfg.scheme.density_diffusion), les_(cfg.scheme.les), no_slip_continuity_(cfg.scheme.no_slip_continuity),
+      ale_difference_(cfg.scheme.ale_divergence == AleDivergence::Difference),
       diagnostics_(cfg.output.particle_powers),
       lam_surface_(cfg.scheme.fs_lambda_surface), lam_interior_(cfg.scheme.fs_lambda_interior),
       lam_freeze_(cfg.scheme.fs_lambda_freeze),
@@ -283,7 +284,7 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
         const Vec<Dim>& u_j_inv = (ghost && !no_slip_continuity_) ? P.u_slip[j] : P.u[j];
         const Vec<Dim> u_ji_inv = u_j_inv - u_i;
         // (5) continuity, Lagrangian and ALE parts.
-        const auto c = terms::continuity<Dim>(rho_i, P.rho[j], u_ji_inv, du_i, P.du[j], gradW, V_j);
+        const auto c = terms::continuity<Dim>(rho_i, P.rho[j], u_ji_inv, du_i, P.du[j], gradW, V_j, ale_difference_);
         // (6) density diffusion with the LES coefficient delta_ij (capped).
         double d = 0, delta_ij = 0;
         if (diffusion_) {

@@ -143,7 +143,7 @@ template <int Dim> class DeltaLesSph {
   double dr_, l_, l2_, skin_, rho0_, c0_, mu_, g_, K_;
   double CS_l2_, Cd_l2_, mu_T_max_, delta_max_;
   double U_max_, R_, n_shift_, W_dr_;
-  bool shifting_, diffusion_, les_, no_slip_continuity_, diagnostics_;
+  bool shifting_, diffusion_, les_, no_slip_continuity_, ale_difference_, diagnostics_;
   double lam_surface_, lam_interior_, lam_freeze_, cos_normal_;
   WendlandC2<Dim> kernel_;
   NeighbourList<Dim> nl_;

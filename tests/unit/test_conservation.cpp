@@ -144,6 +144,38 @@ TYPED_TEST(ConservationTest, InviscidPowerIsRoundOff) {
   }
 }
 
+// scheme.ale_divergence. The paper's sum form of div(rho du) in the ALE continuity (5),
+// (rho_j du_j + rho_i du_i) . gradW V_j, is antisymmetric pair by pair, so sum_i V_i div_i = 0
+// (round-off). The difference form is exact for uniform rho and du, where the sum form leaves
+// 2 rho du . sum_j gradW V_j wherever the kernel is not full (the shifting's energy source,
+// docs/notes/shifting_source.md).
+TYPED_TEST(ConservationTest, AleDivergenceForms) {
+  constexpr int Dim = TestFixture::Dim;
+  auto P = this->random_patch(606);
+  DeltaLesSph<Dim> scheme(this->cfg);
+  test::evaluate<Dim>(scheme, P, this->no_walls, 0.0);  // builds the neighbour list and du
+  const auto& nl = scheme.neighbours();
+  const Vec<Dim> d = Vec<Dim>::Constant(0.3), zero = Vec<Dim>::Zero();
+  double total = 0, scale = 0, uniform_difference = 0, uniform_sum = 0;
+  for (std::size_t i = 0; i < P.n_owned; ++i)
+    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
+      const std::size_t j = nl[k];
+      const Vec<Dim> r_ji = P.r[j] - P.r[i];
+      const Vec<Dim> gW = scheme.kernel().grad(r_ji, r_ji.norm());
+      // div(rho du) alone: the ALE part minus its -rho_i du_ji . gradW V_j.
+      const double div = terms::continuity<Dim>(P.rho[i], P.rho[j], zero, P.du[i], P.du[j], gW, P.V[j]).ale +
+                         P.rho[i] * (P.du[j] - P.du[i]).dot(gW) * P.V[j];
+      total += P.V[i] * div;
+      scale += P.V[i] * std::abs(div);
+      uniform_difference += terms::continuity<Dim>(1000.0, 1000.0, zero, d, d, gW, P.V[j], true).ale;
+      uniform_sum += terms::continuity<Dim>(1000.0, 1000.0, zero, d, d, gW, P.V[j], false).ale;
+    }
+  ASSERT_GT(scale, 0.0);
+  EXPECT_LT(std::abs(total), 1e-13 * scale) << "scale " << scale;
+  EXPECT_EQ(uniform_difference, 0.0);
+  EXPECT_GT(std::abs(uniform_sum), 1.0) << "the patch's edges leave sum_j gradW V_j != 0";
+}
+
 TYPED_TEST(ConservationTest, ViscousPowersAreDissipative) {
   constexpr int Dim = TestFixture::Dim;
   this->cfg.scheme.shifting = false;
