@@ -91,7 +91,12 @@ SUITE = {
         title="The paper's 2D case, short and long",
         runs=[R("oil_N22_3T", "cases/paper/oil_2d_N22.toml", T3)] + [
             R(f"{fl}_N{n}", f"cases/paper/{fl}_2d_N{n}.toml", [], label="validation-long")
-            for n in (22, 33, 50, 75) for fl in ("oil", "water")],  # coarse first: each level for both fluids
+            for n in (22, 33) for fl in ("oil", "water")] + [  # coarse first: each level for both fluids
+            # The difference form of div(rho du) in the ALE continuity (docs/notes/shifting_source.md).
+            R(f"{fl}_N22_difference", f"cases/paper/{fl}_2d_N22.toml", ['scheme.ale_divergence="difference"'],
+              label="validation-long") for fl in ("oil", "water")] + [
+            R(f"{fl}_N{n}", f"cases/paper/{fl}_2d_N{n}.toml", [], label="validation-long")
+            for n in (50, 75) for fl in ("oil", "water")],
         quick=[R("oil_N22_3T", "cases/paper/oil_2d_N22.toml", T3)],
         partial=True),
     "paper_2d_mu": dict(
@@ -670,7 +675,7 @@ def convergence(finals):
     at = lambda rd, t, k: float(np.interp(t, rd.ts["time"], rd.ts[k])) / float(rd.derived["dE"])
     T = lambda rd: 1.0 / rd.case["motion"]["frequency"]
     for fl in ("oil", "water"):
-        runs = sorted((finals[r][0].N, r) for r in finals if r.startswith(f"{fl}_N") and not r.endswith("3T"))
+        runs = sorted((finals[r][0].N, r) for r in finals if re.fullmatch(rf"{fl}_N\d+", r))  # the paper's scheme only
         past2 = [(n, r) for n, r in runs if finals[r][0].ts["time"][-1] >= 2 * T(finals[r][0])]
         if not past2:
             continue

@@ -113,7 +113,10 @@ with tempfile.TemporaryDirectory() as tmp:
                                      (75, 1.0, 1.0, True)):
         rd = Run(N, t_end, slope)
         finals[f"oil_N{N}"] = (rd, {"E_D": rd.ts["E_D"][-1] / 2.0}, partial)
+    # Runs of another scheme (ids with a suffix) stay out of the convergence table.
+    finals["oil_N22_difference"] = (Run(22, 26.25, 3.0), {"E_D": 99.0}, False)
     table, conv_checks = validate.convergence(finals)
+    del finals["oil_N22_difference"]
     rows = {r[1]: r for r in table["rows"]}
     check(sorted(rows) == [22, 33, 50], f"convergence: the levels past 2 T: {sorted(rows)}")
     check(rows[22][5] == "5.00" and rows[22][6] == "5.000" and rows[33][7] == "+10.00%" and rows[50][7] == "-7.27%",
