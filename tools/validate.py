@@ -93,8 +93,8 @@ SUITE = {
             R(f"{fl}_N{n}", f"cases/paper/{fl}_2d_N{n}.toml", [], label="validation-long")
             for n in (22, 33) for fl in ("oil", "water")] + [  # coarse first: each level for both fluids
             # The difference form of div(rho du) in the ALE continuity (docs/notes/shifting_source.md).
-            R(f"{fl}_N22_difference", f"cases/paper/{fl}_2d_N22.toml", ['scheme.ale_divergence="difference"'],
-              label="validation-long") for fl in ("oil", "water")] + [
+            R(f"{fl}_N{n}_difference", f"cases/paper/{fl}_2d_N{n}.toml", ['scheme.ale_divergence="difference"'],
+              label="validation-long") for fl, n in (("oil", 22), ("water", 22), ("oil", 33))] + [
             R(f"{fl}_N{n}", f"cases/paper/{fl}_2d_N{n}.toml", [], label="validation-long")
             for n in (50, 75) for fl in ("oil", "water")],
         quick=[R("oil_N22_3T", "cases/paper/oil_2d_N22.toml", T3)],
@@ -667,15 +667,17 @@ def label_axes(*axes):
         ax.legend(fontsize=7)
 
 
-def convergence(finals):
+def convergence(finals, form=None):
     """E_D with N per fluid: at t_f for the complete runs, and at the latest time that every run
     past 2 T reached (interrupted ones included), with the split; the check on the two finest
-    complete levels (the tolerance of issue 4 is for N = 50 against 75, oil)."""
+    complete levels (the tolerance of issue 4 is for N = 50 against 75, oil). With form, the runs
+    `{fluid}_N{n}_{form}` of a variant scheme instead, without checks."""
     rows, checks = [], []
+    pattern = r"{}_N\d+" + (f"_{form}" if form else "")
     at = lambda rd, t, k: float(np.interp(t, rd.ts["time"], rd.ts[k])) / float(rd.derived["dE"])
     T = lambda rd: 1.0 / rd.case["motion"]["frequency"]
     for fl in ("oil", "water"):
-        runs = sorted((finals[r][0].N, r) for r in finals if re.fullmatch(rf"{fl}_N\d+", r))  # the paper's scheme only
+        runs = sorted((finals[r][0].N, r) for r in finals if re.fullmatch(pattern.format(fl), r))
         past2 = [(n, r) for n, r in runs if finals[r][0].ts["time"][-1] >= 2 * T(finals[r][0])]
         if not past2:
             continue
@@ -687,7 +689,7 @@ def convergence(finals):
             split = " / ".join(fmt(at(rd, t_c, k), ".3f") for k in ("E_D_V", "E_D_turb")) + " / " + \
                 fmt(at(rd, t_c, "E_D_delta") + at(rd, t_c, "E_D_shift"), ".3f")
             ef = None if partial else e["E_D"]
-            rows.append([fl, n, f"{rd.ts['time'][-1] / T(rd):.2f}" + (" (stopped)" if partial else ""),
+            rows.append([f"{fl}, {form} form" if form else fl, n, f"{rd.ts['time'][-1] / T(rd):.2f}" + (" (stopped)" if partial else ""),
                          fmt(ef, ".3f") if ef is not None else "—",
                          f"{100 * (ef / prev_f - 1):+.2f}%" if ef is not None and prev_f else "—",
                          f"{t_c / T(rd):.2f}", fmt(ec, ".3f"), f"{100 * (ec / prev_c - 1):+.2f}%" if prev_c else "—", split])
@@ -695,7 +697,7 @@ def convergence(finals):
             if ef is not None:
                 prev_f = ef
         complete = [(n, finals[r][1]["E_D"]) for n, r in runs if not finals[r][2]]
-        if len(complete) >= 2:
+        if len(complete) >= 2 and not form:
             (n1, e1), (n2, e2) = complete[-2], complete[-1]
             var = abs(e2 / e1 - 1)
             finest = (n1, n2) == (50, 75)
@@ -758,6 +760,8 @@ def post_paper_2d(folders, figdir):
     if table:
         res["tables"].append(table)
     res["checks"] += checks
+    if (table := convergence(finals, form="difference")[0]):
+        res["tables"].append(table)
     if (table := shifting_channels(finals)):
         res["tables"].append(table)
     if not any(c["name"].startswith("2D oil: E_D(t_f) between N = 50 and 75") for c in checks):

@@ -116,6 +116,9 @@ with tempfile.TemporaryDirectory() as tmp:
     # Runs of another scheme (ids with a suffix) stay out of the convergence table.
     finals["oil_N22_difference"] = (Run(22, 26.25, 3.0), {"E_D": 99.0}, False)
     table, conv_checks = validate.convergence(finals)
+    diff_table, diff_checks = validate.convergence(finals, form="difference")
+    check(diff_table["rows"][0][:2] == ["oil, difference form", 22] and len(diff_table["rows"]) == 1 and not diff_checks,
+          f"convergence of the difference form: {diff_table['rows']}, {diff_checks}")
     del finals["oil_N22_difference"]
     rows = {r[1]: r for r in table["rows"]}
     check(sorted(rows) == [22, 33, 50], f"convergence: the levels past 2 T: {sorted(rows)}")
