@@ -767,27 +767,34 @@ def post_paper_2d(folders, figdir):
     if not any(c["name"].startswith("2D oil: E_D(t_f) between N = 50 and 75") for c in checks):
         res["text"].append("2D oil `E_D(t_f)` between `N = 50` and `75` (tolerance 3%): **not run yet** "
                            "(`validation-long`).")
-    if plotted:
-        # Runs that have not reached 2 T would only crowd the legends (they are in the table).
-        plotted = [p for p in plotted if p[1][-1] >= 2.0] or plotted
-        fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(16, 4))
-        draw_budget(a1, a2, plotted)
-        for rid, tt, ts, dE in plotted:
-            # The pressure noise of a weakly compressible liquid hides the load: mean over bins of T/50.
-            edges = np.arange(0.0, tt[-1] + 0.02, 0.02)
-            k = np.digitize(tt, edges)
-            counts = np.bincount(k, minlength=len(edges) + 1)
-            means = np.bincount(k, weights=ts["F_z_dyn"], minlength=len(edges) + 1)
-            ok = counts > 0
-            a3.plot((np.arange(len(counts)) - 0.5)[ok] * 0.02, means[ok] / counts[ok], lw=0.7, label=rid)
-        longest = max(plotted, key=lambda p: p[1][-1])  # the components of the longest run
-        rid, tt, ts, dE = longest
-        for key, name, ls in (("E_D_V", "viscous", ":"), ("E_D_turb", "sub-grid", "-."), ("E_D_delta", "diffusion", (0, (1, 3))),
-                              ("E_D_shift", "shifting", (0, (5, 2)))):
-            a1.plot(tt, ts[key] / dE, ls=ls, lw=0.9, label=f"{name}, {rid}")
-        label_axes((a1, "/ dE"), (a2, "closure residual / dE"), (a3, "F_z^dyn (N/m), eq. (17), mean over T/50"))
-        res["figures"].append(savefig(fig, figdir, "paper_2d.png"))
+    # Runs that have not reached 2 T would only crowd the legends (they are in the table); one
+    # figure per form of div(rho du), the default's first.
+    plotted = [p for p in plotted if p[1][-1] >= 2.0] or plotted
+    for name, runs in (("paper_2d.png", [p for p in plotted if not p[0].endswith("_difference")]),
+                       ("paper_2d_difference.png", [p for p in plotted if p[0].endswith("_difference")])):
+        if runs:
+            res["figures"].append(figure_2d(runs, figdir, name))
     return res
+
+
+def figure_2d(plotted, figdir, name):
+    """E_D, W_ext^dyn and the components of the longest run; closure residual; vertical load."""
+    fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(16, 4))
+    draw_budget(a1, a2, plotted)
+    for rid, tt, ts, dE in plotted:
+        # The pressure noise of a weakly compressible liquid hides the load: mean over bins of T/50.
+        edges = np.arange(0.0, tt[-1] + 0.02, 0.02)
+        k = np.digitize(tt, edges)
+        counts = np.bincount(k, minlength=len(edges) + 1)
+        means = np.bincount(k, weights=ts["F_z_dyn"], minlength=len(edges) + 1)
+        ok = counts > 0
+        a3.plot((np.arange(len(counts)) - 0.5)[ok] * 0.02, means[ok] / counts[ok], lw=0.7, label=rid)
+    rid, tt, ts, dE = max(plotted, key=lambda p: p[1][-1])  # the components of the longest run
+    for key, label, ls in (("E_D_V", "viscous", ":"), ("E_D_turb", "sub-grid", "-."), ("E_D_delta", "diffusion", (0, (1, 3))),
+                           ("E_D_shift", "shifting", (0, (5, 2)))):
+        a1.plot(tt, ts[key] / dE, ls=ls, lw=0.9, label=f"{label}, {rid}")
+    label_axes((a1, "/ dE"), (a2, "closure residual / dE"), (a3, "F_z^dyn (N/m), eq. (17), mean over T/50"))
+    return savefig(fig, figdir, name)
 
 
 def post_paper_3d(folders, figdir):

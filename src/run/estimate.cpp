@@ -61,7 +61,7 @@ template <int Dim> RunEstimate estimate_run(const Config& cfg, int threads) {
   if (s.dt_max > 0 && s.dt_max < e.dt0) { e.dt0 = s.dt_max; e.dt0_bound = "dt_max"; }
   e.steps_min = std::ceil(cfg.end_time / e.dt0);
   // sum_j F_ij V_j over the lattice within l, then the stiffness of rates_pass with the caps:
-  // 2 delta_ij + K (mu + mu^T_ij) / rho0, delta_ij <= delta_cap l c0, mu^T_ij <= mu_T_cap l c0 rho0 / K.
+  // 2 delta_ij + K (mu + mu^T_ij) / rho0 with delta_ij and mu^T_ij at their caps (Config).
   const WendlandC2<Dim> kernel(cfg.l());
   const int reach = static_cast<int>(std::ceil(cfg.l() / cfg.dr()));
   double sum_F = 0;
@@ -78,8 +78,8 @@ template <int Dim> RunEstimate estimate_run(const Config& cfg, int threads) {
     }
   }
   const double K = 2.0 * (Dim + 2);
-  const double diffusivity = (s.density_diffusion ? 2.0 * s.delta_cap * cfg.l() * s.c0 : 0.0) +
-                             K * cfg.mu() / cfg.fluid.rho0 + (s.les ? s.mu_T_cap * cfg.l() * s.c0 : 0.0);
+  const double diffusivity = (s.density_diffusion ? 2.0 * cfg.delta_max() : 0.0) +
+                             K * (cfg.mu() + (s.les ? cfg.mu_T_max() : 0.0)) / cfg.fluid.rho0;
   e.dt_capped = sum_F * diffusivity > 0 ? s.cfl_diffusion / (sum_F * diffusivity) : INFINITY;
   e.steps_max = std::ceil(cfg.end_time / std::min(e.dt0, e.dt_capped));
   e.threads = std::max(1, threads);
