@@ -158,9 +158,10 @@ struct Config {
   double dr() const { return fill.height / N; }
   double l() const { return (scheme.kernel_radius > 0 ? scheme.kernel_radius : (dim == 3 ? 2.7 : 4.0)) * dr(); }
   double mu() const { return fluid.rho0 * fluid.nu; }
-  // The caps after eq. (8), K = 2 (dim + 2): delta_ij <= delta_max(), mu^T_ij <= mu_T_max().
+  double K() const { return 2.0 * (dim + 2); }  // the constant of the viscous term, eq. (8)
+  // The caps after eq. (8): delta_ij <= delta_max(), mu^T_ij <= mu_T_max().
   double delta_max() const { return scheme.delta_cap * l() * scheme.c0; }
-  double mu_T_max() const { return scheme.mu_T_cap * l() * scheme.c0 * fluid.rho0 / (2.0 * (dim + 2)); }
+  double mu_T_max() const { return scheme.mu_T_cap * l() * scheme.c0 * fluid.rho0 / K(); }
 };
 
 } // namespace sloshsph

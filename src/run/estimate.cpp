@@ -77,7 +77,7 @@ template <int Dim> RunEstimate estimate_run(const Config& cfg, int threads) {
       if (k[a] < reach) { ++k[a]; more = true; } else { k[a] = -reach; }
     }
   }
-  const double K = 2.0 * (Dim + 2);
+  const double K = cfg.K();
   const double diffusivity = (s.density_diffusion ? 2.0 * cfg.delta_max() : 0.0) +
                              K * (cfg.mu() + (s.les ? cfg.mu_T_max() : 0.0)) / cfg.fluid.rho0;
   e.dt_capped = sum_F * diffusivity > 0 ? s.cfl_diffusion / (sum_F * diffusivity) : INFINITY;

@@ -53,7 +53,7 @@ template <int Dim> Mat<Dim> DeltaLesSph<Dim>::unpack(const SymMat& s) {
 template <int Dim>
 DeltaLesSph<Dim>::DeltaLesSph(const Config& cfg)
     : dr_(cfg.dr()), l_(cfg.l()), l2_(cfg.l() * cfg.l()), skin_(cfg.scheme.neighbour_skin * cfg.l()), rho0_(cfg.fluid.rho0), c0_(cfg.scheme.c0), mu_(cfg.mu()),
-      g_(cfg.scheme.gravity), K_(2.0 * (Dim + 2)),
+      g_(cfg.scheme.gravity), K_(cfg.K()),
       CS_l2_(std::pow(cfg.scheme.C_S * cfg.l(), 2)), Cd_l2_(std::pow(cfg.scheme.C_delta * cfg.l(), 2)),
       mu_T_max_(cfg.mu_T_max()), delta_max_(cfg.delta_max()), U_max_(cfg.scheme.U_max),
       R_(cfg.scheme.R_shift), n_shift_(cfg.scheme.n_shift), W_dr_(0),
