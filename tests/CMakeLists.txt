@@ -31,6 +31,8 @@ add_test(NAME tools.damping COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}
 set_tests_properties(tools.damping PROPERTIES LABELS tools)
 add_test(NAME tools.validate COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_validate.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.validate PROPERTIES LABELS tools)
+add_test(NAME tools.run_archive COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_run_archive.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.run_archive PROPERTIES LABELS tools)
 
 # Short versions of the validation cases: tools/validate.py runs them (--force: never reuse an
 # old result) into the build folder and exits 1 when a tolerance is not met. `validation` runs in

@@ -40,6 +40,7 @@ import matplotlib.ticker
 
 matplotlib.use("Agg")
 import h5py  # noqa: E402
+import run_archive  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -72,6 +73,7 @@ T_PAPER = 1 / 6.51  # s, the forcing period of the paper's case
 # Snapshots every T/10 land on 2 T, 4 T and 5.2 T.
 MU_TIMES = (2.0, 4.0, 5.2)  # t / T
 MU_N = dict(oil=15, water=15)
+C0_HIGH = 80.0  # m/s, the sound-speed variant of the paper's 2D oil case (the paper: 40 m/s)
 MU_SETS = [f"end_time={5.25 * T_PAPER:.5f}", f"output.snapshot_interval={T_PAPER / 10:.7f}"]
 SUITE = {
     "standing_wave": dict(
@@ -95,6 +97,9 @@ SUITE = {
             # The difference form of div(rho du) in the ALE continuity (docs/notes/shifting_source.md).
             R(f"{fl}_N{n}_difference", f"cases/paper/{fl}_2d_N{n}.toml", ['scheme.ale_divergence="difference"'],
               label="validation-long") for fl, n in (("oil", 22), ("water", 22), ("oil", 33))] + [
+            # Twice the paper's sound speed: eq. (4) is not kept at the impacts with c0 = 40 m/s
+            # (the wc_ratio column); how much of the dissipation depends on c0.
+            R(f"oil_N22_c0_{C0_HIGH:g}", "cases/paper/oil_2d_N22.toml", [f"scheme.c0={C0_HIGH:g}"], label="validation-long")] + [
             R(f"{fl}_N{n}", f"cases/paper/{fl}_2d_N{n}.toml", [], label="validation-long")
             for n in (50, 75) for fl in ("oil", "water")],
         quick=[R("oil_N22_3T", "cases/paper/oil_2d_N22.toml", T3)],
@@ -139,6 +144,8 @@ class Runner:
         self.args = args
         self.build = os.path.abspath(args.build)
         self.runs_dir = os.path.abspath(args.runs)
+        # Digests of the validation-long runs (run_archive), committed; not for the ctest versions.
+        self.results = None if args.quick else os.path.abspath(args.results)
 
     def folder(self, case, run):
         return os.path.join(self.runs_dir, case, run["id"])
@@ -156,27 +163,51 @@ class Runner:
         threads = ["--threads", str(self.args.threads)]
         return [os.path.join(self.build, "sloshsph"), "run", case] + sets + threads + ["--output", out]
 
-    def complete(self, case, run):
-        out = self.folder(case, run)
+    def key_ok(self, case, run):
+        """The run folder was made from the current case file and overrides."""
         try:
-            with open(os.path.join(out, "summary.md")) as f:
-                if "status: completed" not in f.read():
-                    return False
-            with open(os.path.join(out, "validate.key")) as f:
+            with open(os.path.join(self.folder(case, run), "validate.key")) as f:
                 return json.load(f) == self.key(run)
         except (OSError, ValueError):
             return False
 
+    def complete(self, case, run):
+        try:
+            with open(os.path.join(self.folder(case, run), "summary.md")) as f:
+                if "status: completed" not in f.read():
+                    return False
+        except OSError:
+            return False
+        return self.key_ok(case, run)
+
+    def digest(self, case, run):
+        """The committed digest of a validation-long run, or None (run_archive)."""
+        if self.results is None or run["label"] != "validation-long":
+            return None
+        return os.path.join(self.results, case, run["id"])
+
+    def restore(self, case, run):
+        """A run folder that is not on this machine, made again from its digest."""
+        d = self.digest(case, run)
+        if d and run_archive.restore(d, self.folder(case, run)):
+            print(f"validate: {case}/{run['id']}: restored from {os.path.relpath(d, REPO)}", flush=True)
+
+    def archive(self, case, run):
+        """Writes the digest of a run that got further than it (the same case file only)."""
+        d, f = self.digest(case, run), self.folder(case, run)
+        if not d or not self.key_ok(case, run):
+            return
+        done = self.complete(case, run)
+        if not run_archive.stale(f, d, done):
+            return
+        period = 1.0 / read_case(os.path.join(f, "case.toml"))["motion"]["frequency"]
+        if run_archive.archive(f, d, period, done, [t * period for t in MU_TIMES]):
+            print(f"validate: {case}/{run['id']}: digest written to {os.path.relpath(d, REPO)}", flush=True)
+
     def start(self, case, run):
         out = self.folder(case, run)
         ckpts = sorted(glob.glob(os.path.join(out, "checkpoints", "checkpoint_*.h5")))
-        key_ok = False
-        try:
-            with open(os.path.join(out, "validate.key")) as f:
-                key_ok = json.load(f) == self.key(run)
-        except (OSError, ValueError):
-            pass
-        if ckpts and key_ok and not self.args.force:
+        if ckpts and self.key_ok(case, run) and not self.args.force:
             cmd = [os.path.join(self.build, "sloshsph"), "restart", out, "--threads", str(self.args.threads)]
         else:
             if os.path.isdir(out):
@@ -209,6 +240,7 @@ class Runner:
                 except subprocess.TimeoutExpired:
                     p.kill()
                 log.close()
+                self.archive(c, r)
             print("\nvalidate: interrupted; the same command resumes where it stopped", flush=True)
             sys.exit(130)
         return failed
@@ -233,6 +265,7 @@ class Runner:
                               f"FAILED (exit {p.returncode}, see {self.folder(c, r)}/run.log)")
                     if p.returncode not in (0, 75):
                         failed.append(f"{c}/{r['id']}")
+                    self.archive(c, r)
                     print(f"validate: [{done}/{total}] {c}/{r['id']} {status} in {time.time() - t0:.0f} s", flush=True)
             if running and time.time() - last_line > 30:
                 last_line = time.time()
@@ -259,9 +292,9 @@ class RunData:
         self.folder = folder
         self.case = read_case(os.path.join(folder, "case.toml"))
         self.derived = read_case(os.path.join(folder, "derived.toml"))
-        ts = np.genfromtxt(os.path.join(folder, "timeseries.csv"), delimiter=",", names=True, comments="#")
-        _, last = np.unique(ts["step"][::-1], return_index=True)  # a restart may repeat steps
-        self.ts = ts[::-1][last]
+        # The series: every step, or the blocks of a digest (run_archive) and the steps after them.
+        self.ts, blocks, full = run_archive.read_series(folder)
+        self.reduced = run_archive.reductions(full, blocks)
         self.summary = summary_values(os.path.join(folder, "summary.md"))
         self.N = int(self.case["resolution"]["N"])
         self.dr = float(self.derived["dr"])
@@ -287,6 +320,24 @@ class RunData:
         i = int(np.argmin(np.abs(np.array(times) - t)))
         with h5py.File(files[i], "r") as h:
             return times[i], {k: h[k][:] for k in fields}
+
+
+def extreme(rd, col, kind):
+    """The largest |col| (kind "absmax"), largest or smallest value over a run's whole series,
+    also for a run known from its digest only in blocks (RunData.reduced)."""
+    key = f"{col}__{kind}"
+    if key in getattr(rd, "reduced", {}):
+        return rd.reduced[key]
+    v = np.asarray(rd.ts[col], float)
+    return float(dict(absmax=lambda: np.max(np.abs(v)), max=v.max, min=v.min)[kind]())
+
+
+def integral(rd, col):
+    """The trapezoidal integral over t of a power column of a run's series (see extreme)."""
+    if f"int_{col}" in getattr(rd, "reduced", {}):
+        return rd.reduced[f"int_{col}"]
+    v, t = np.asarray(rd.ts[col], float), np.asarray(rd.ts["time"], float)
+    return float(np.sum(0.5 * (v[1:] + v[:-1]) * np.diff(t)))
 
 
 def summary_values(path):
@@ -636,7 +687,7 @@ def paper_runs(folders):
         t_target = rd.case.get("end_time", 0)
         e = {c: ts[c][-1] / dE for c in ("E_D", "E_D_V", "E_D_turb", "E_D_delta", "E_D_shift", "W_ext_dyn", "W_wall_pressure")}
         e["closure_rel"] = ts["closure_rel"][-1]  # already / dE
-        worst = float(np.max(np.abs(ts["closure_rel"])))
+        worst = extreme(rd, "closure_rel", "absmax")
         c = cost(rd)
         t_end = f"{ts['time'][-1] / T:.2f}" + (f" (**incomplete**: stopped, of {t_target / T:.2f})" if partial else "")
         rows.append([rid, f"{rd.N} ({rd.n})", t_end, fmt(e["E_D"], ".3f"),
@@ -735,12 +786,36 @@ def shifting_channels(finals):
             continue
         dE = float(rd.derived["dE"])
         T = 1.0 / rd.case["motion"]["frequency"]
-        dt = np.diff(ts["time"])
-        D = lambda k: -float(np.sum(0.5 * (ts[k][1:] + ts[k][:-1]) * dt)) / dE  # trapezoid
+        D = lambda k: -integral(rd, k) / dE  # trapezoid
         total, mass, pot = D("P_shift"), D("P_shift_mass"), D("P_shift_pot")
         rows.append([rid, f"{ts['time'][-1] / T:.2f}" + (" (stopped)" if partial else ""), fmt(e["E_D_shift"], ".3f"),
                      fmt(total, ".3f"), fmt(mass, ".3f"), fmt(total - mass - pot, ".3f"), fmt(pot, ".3f")])
     return dict(header=SHIFT_HEADER, rows=rows) if rows else None
+
+
+C0_HEADER = ["run", "c0 [m/s]", "t_end / T", "steps", "smallest dt [s]", "smallest wc_ratio (eq. 4 wants >= 10)",
+             "E_D at 2 T / 3 T / t_end (/ dE)", "viscous / sub-grid / diffusion / shifting at t_end (/ dE)",
+             "W_ext^dyn(t_end) / dE", "largest closure / dE", COST_HEADER]
+
+
+def sound_speed(finals):
+    """The paper's 2D oil case at N = 22 with its c0 and with C0_HIGH: what eq. (4)'s margin
+    changes (the runs `oil_N22` and `oil_N22_c0_<c0>`)."""
+    rows = []
+    for rid in sorted((r for r in finals if re.fullmatch(r"oil_N22(_c0_[0-9.]+)?", r)), key=len):
+        rd, e, partial = finals[rid]
+        dE, T = float(rd.derived["dE"]), 1.0 / rd.case["motion"]["frequency"]
+        at = lambda tT: fmt(float(np.interp(tT * T, rd.ts["time"], rd.ts["E_D"])) / dE, ".3f") \
+            if rd.ts["time"][-1] >= tT * T else "—"
+        c = cost(rd)
+        rows.append([rid, fmt(float(rd.case["scheme"]["c0"]), "g"),
+                     f"{rd.ts['time'][-1] / T:.2f}" + (" (stopped)" if partial else ""), str(int(rd.ts["step"][-1])),
+                     f"{extreme(rd, 'dt', 'min'):.2g}", f"{extreme(rd, 'wc_ratio', 'min'):.2f}",
+                     f"{at(2)} / {at(3)} / {fmt(e['E_D'], '.3f')}",
+                     " / ".join(fmt(e[k], ".3f") for k in ("E_D_V", "E_D_turb", "E_D_delta", "E_D_shift")),
+                     fmt(e["W_ext_dyn"], ".3f"), f"{extreme(rd, 'closure_rel', 'absmax'):.2e}",
+                     f"{fmt(c['wall'], '.0f')} s / {fmt(c['rate'], '.3g')}"])
+    return dict(header=C0_HEADER, rows=rows) if len(rows) > 1 else None
 
 
 def post_paper_2d(folders, figdir):
@@ -749,7 +824,7 @@ def post_paper_2d(folders, figdir):
     res["tables"].append(dict(header=PAPER_HEADER, rows=rows))
     if "oil_N22_3T" in finals:
         rd, e, partial = finals["oil_N22_3T"]
-        worst = float(np.max(np.abs(rd.ts["closure_rel"])))
+        worst = extreme(rd, "closure_rel", "absmax")
         T = 1.0 / rd.case["motion"]["frequency"]
         upto = f" (run incomplete: up to {rd.ts['time'][-1] / T:.2f} T)" if partial else ""
         # Budget closure: the time-integration error of the energy budget, against 1% of dE.
@@ -762,6 +837,8 @@ def post_paper_2d(folders, figdir):
     res["checks"] += checks
     if (table := convergence(finals, form="difference")[0]):
         res["tables"].append(table)
+    if (table := sound_speed(finals)):
+        res["tables"].append(table)
     if (table := shifting_channels(finals)):
         res["tables"].append(table)
     if not any(c["name"].startswith("2D oil: E_D(t_f) between N = 50 and 75") for c in checks):
@@ -770,8 +847,11 @@ def post_paper_2d(folders, figdir):
     # Runs that have not reached 2 T would only crowd the legends (they are in the table); one
     # figure per form of div(rho du), the default's first.
     plotted = [p for p in plotted if p[1][-1] >= 2.0] or plotted
-    for name, runs in (("paper_2d.png", [p for p in plotted if not p[0].endswith("_difference")]),
-                       ("paper_2d_difference.png", [p for p in plotted if p[0].endswith("_difference")])):
+    variant = lambda rid: rid.endswith("_difference") or "_c0_" in rid
+    for name, runs in (("paper_2d.png", [p for p in plotted if not variant(p[0])]),
+                       ("paper_2d_difference.png", [p for p in plotted if p[0].endswith("_difference")]),
+                       ("paper_2d_c0.png", [p for p in plotted if re.fullmatch(r"oil_N22(_c0_[0-9.]+)?", p[0])]
+                        if any("_c0_" in p[0] for p in plotted) else [])):
         if runs:
             res["figures"].append(figure_2d(runs, figdir, name))
     return res
@@ -878,8 +958,8 @@ def post_paper_2d_mu(folders, figdir):
         status = rd.summary.get("status", "stopped")  # "failed at step ...", or no summary: interrupted
         t_end = f"{ts['time'][-1] / T:.2f}" + (f" (**incomplete**: {status}; of {rd.case['end_time'] / T:.2f})" if partial else "")
         # E_D and the closure residual say whether the state at these times is still physical.
-        runs.append([rid, f"{rd.N} ({rd.n})", t_end, str(int(ts["step"][-1])), f"{ts['dt'].min():.2g}",
-                     fmt(ts["E_D_norm"][-1], ".3g"), f"{np.max(np.abs(ts['closure_rel'])):.3g}",
+        runs.append([rid, f"{rd.N} ({rd.n})", t_end, str(int(ts["step"][-1])), f"{extreme(rd, 'dt', 'min'):.2g}",
+                     fmt(ts["E_D_norm"][-1], ".3g"), f"{extreme(rd, 'closure_rel', 'absmax'):.3g}",
                      f"{fmt(c['wall'], '.0f')} / {fmt(c['rate'], '.3g')}"])
         for tT in MU_TIMES:
             snap = rd.snapshot_near(tT * T, ("muT_over_mu", "mass", "position"))
@@ -959,7 +1039,9 @@ INTRO = """# Validation
 
 Generated by `/usr/bin/python3 tools/validate.py` from the runs of the current code (do not edit by
 hand: edit `tools/validate.py` or `docs/validation_notes.md`, then rerun it). Every number below comes
-from a run folder under `runs/validation/`; a run without results is marked **not run yet**.
+from a run folder under `runs/validation/`, or for a `validation-long` run that is not on the
+machine, from its digest under `results/validation/` (`tools/run_archive.py`: the time series in
+blocks of T/50, committed); a run without results is marked **not run yet**.
 Wall times are single-threaded (`--threads 1`) on the 2-core development VM, shared with other work:
 take them as upper bounds.
 """
@@ -1016,6 +1098,7 @@ def section_notes(path, name):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--case", action="append", choices=list(SUITE), help="one case (repeatable; default all)")
+    ap.add_argument("--run", action="append", metavar="ID", help="only the runs of this id in the cases (repeatable)")
     ap.add_argument("--quick", action="store_true", help="the short (ctest) versions")
     ap.add_argument("--long", action="store_true", help="also the validation-long runs")
     ap.add_argument("--check", action="store_true", help="exit 1 when a tolerance is not met")
@@ -1027,6 +1110,8 @@ def main(argv=None):
     ap.add_argument("--build", default=os.path.join(REPO, "build"))
     ap.add_argument("--runs", default=None, help="runs folder (default runs/validation, runs/validation-quick)")
     ap.add_argument("--docs", default=os.path.join(REPO, "docs"), help="where validation.md and its figures go")
+    ap.add_argument("--results", default=os.path.join(REPO, "results", "validation"),
+                    help="the digests of the validation-long runs (tools/run_archive.py)")
     args = ap.parse_args(argv)
     if args.runs is None:
         args.runs = os.path.join(REPO, "runs", "validation-quick" if args.quick else "validation")
@@ -1043,9 +1128,18 @@ def main(argv=None):
             continue
         per_case[name] = runs
         for r in runs:
+            if args.run and r["id"] not in args.run:
+                continue
             if r["label"] == "validation" or args.long or (args.quick and args.case):
                 todo.append((name, r))
+    if args.run and (unknown := set(args.run) - {r["id"] for n in selected for r in per_case[n]}):
+        ap.error(f"--run: no run {', '.join(sorted(unknown))} in {', '.join(selected)}")
+    everything = [(n, r) for n in SUITE for r in SUITE[n]["runs"]] if not args.quick else []
+    for name, r in everything:  # a fresh clone: the long runs from their digests
+        runner.restore(name, r)
     failed = [] if args.report_only else runner.run_all(todo)
+    for name, r in everything:  # runs that stopped outside this process (killed, another machine)
+        runner.archive(name, r)
     figdir = os.path.join(args.docs, FIG_REL) if (not args.quick or args.report) else os.path.join(args.runs, "figures")
     results = {}
     for name in (list(SUITE) if not args.quick else selected):
