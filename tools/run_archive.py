@@ -116,6 +116,11 @@ def make_blocks(full, width, start=None):
     return cols
 
 
+def has_series(folder):
+    """The run folder has a time series: its own, or the blocks of a digest."""
+    return any(os.path.exists(os.path.join(folder, n)) for n in ("timeseries.csv", BLOCKS))
+
+
 def read_series(folder):
     """(series, blocks, full): the time series of a run folder as one structured array (blocks,
     then the steps after them), and its two parts (each None when absent)."""
@@ -249,7 +254,7 @@ def restore(dest, folder):
     series. Returns True when it did."""
     if not os.path.exists(os.path.join(dest, BLOCKS + ".gz")):
         return False
-    if any(os.path.exists(os.path.join(folder, n)) for n in ("timeseries.csv", BLOCKS)):
+    if has_series(folder):
         return False
     os.makedirs(folder, exist_ok=True)
     for name in COPIED + ("run.log",):

@@ -886,7 +886,7 @@ def post_paper_3d(folders, figdir):
     for rid, (rd, e, partial) in finals.items():
         fl, n = rid.split("_N")
         two_d = os.path.join(os.path.dirname(os.path.dirname(rd.folder)), "paper_2d_short", f"{fl}_N{n}")
-        if not os.path.exists(os.path.join(two_d, "timeseries.csv")):
+        if not run_archive.has_series(two_d):
             compare.append([rid, "no 2D run at this N yet", "", "", ""])
             continue
         r2 = RunData(two_d)
@@ -931,7 +931,7 @@ def sibling_runs(folders, spec):
     out = []
     for case, rid in spec:
         f = os.path.join(root, case, rid)
-        if os.path.exists(os.path.join(f, "timeseries.csv")):
+        if run_archive.has_series(f):
             done = summary_values(os.path.join(f, "summary.md")).get("status", "").startswith("completed")
             out.append((f"{rid} ({case})", f if done else "partial:" + f))
     return out
@@ -1147,7 +1147,7 @@ def main(argv=None):
         for r in per_case.get(name, SUITE[name]["quick"] if args.quick else SUITE[name]["runs"]):
             ok = runner.complete(name, r)
             f = runner.folder(name, r)
-            if not ok and SUITE[name].get("partial") and os.path.exists(os.path.join(f, "timeseries.csv")):
+            if not ok and SUITE[name].get("partial") and run_archive.has_series(f):
                 f = "partial:" + f  # an interrupted run: reported as such, up to where it got
             elif not ok:
                 f = None
