@@ -13,7 +13,7 @@ The digest keeps what the report and a restart need, in a few MB:
   running columns that keep the whole-series reductions exact: `<col>__absmax`, `__min`, `__max`
   (EXTREMA) and `int_<P>`, the trapezoidal integral of P from t = 0 (INTEGRALS);
 - snapshots near the times of MU_TIMES (position, mass, muT_over_mu; float32);
-- an unfinished run's latest checkpoint, and the blocks cut at its step, so that
+- an unfinished run's latest checkpoint (gzipped), and the blocks cut at its step, so that
   `tools/validate.py --long` continues it (`sloshsph restart` appends to a new timeseries.csv).
 
 A folder restored from a digest has timeseries.blocks.csv (up to the checkpoint) and, once it
@@ -184,6 +184,12 @@ def _snapshot_times(folder):
     return out
 
 
+def _gzip(src, dst):
+    """gzip with mtime 0: the same file gives the same bytes (no change for git)."""
+    with open(src, "rb") as f, open(dst, "wb") as raw, gzip.GzipFile(fileobj=raw, mode="wb", mtime=0) as z:
+        shutil.copyfileobj(f, z)
+
+
 def archive(folder, dest, period, complete, snapshot_times=()):
     """Writes the digest of run folder `folder` to `dest` (replacing it). `period`: the block width
     is period / BLOCKS_PER_PERIOD; `complete`: the run finished (no checkpoint kept);
@@ -211,7 +217,7 @@ def archive(folder, dest, period, complete, snapshot_times=()):
     os.makedirs(os.path.join(tmp, "snapshots"))
     rows = np.column_stack([np.concatenate([p[n] for p in parts]) for n in names])
     with open(os.path.join(tmp, BLOCKS + ".gz"), "wb") as raw, gzip.GzipFile(fileobj=raw, mode="wb", mtime=0) as z:
-        z.write((",".join(names) + "\n").encode())  # mtime 0: the same digest gives the same bytes
+        z.write((",".join(names) + "\n").encode())
         np.savetxt(z, rows, delimiter=",", fmt="%.10g")
     for name in COPIED:
         if os.path.exists(os.path.join(folder, name)):
@@ -237,7 +243,7 @@ def archive(folder, dest, period, complete, snapshot_times=()):
                     dst.create_dataset(field, data=src[field][:].astype(np.float32), compression="gzip")
     if ckpt is not None:
         os.makedirs(os.path.join(tmp, "checkpoints"))
-        shutil.copy2(ckpt, os.path.join(tmp, "checkpoints"))
+        _gzip(ckpt, os.path.join(tmp, "checkpoints", os.path.basename(ckpt) + ".gz"))
     with open(os.path.join(tmp, "ARCHIVE.json"), "w") as f:
         json.dump(dict(t_end=float(rows[-1, names.index("time")]), step=int(rows[-1, names.index("step")]),
                        source=_source(folder),
@@ -261,11 +267,15 @@ def restore(dest, folder):
         if os.path.exists(os.path.join(dest, name)):
             shutil.copy2(os.path.join(dest, name), folder)
     for sub in ("snapshots", "checkpoints"):
-        files = glob.glob(os.path.join(dest, sub, "*.h5"))
+        files = glob.glob(os.path.join(dest, sub, "*.h5")) + glob.glob(os.path.join(dest, sub, "*.h5.gz"))
         if files:
             os.makedirs(os.path.join(folder, sub), exist_ok=True)
         for f in files:
-            shutil.copy2(f, os.path.join(folder, sub))
+            if f.endswith(".gz"):
+                with gzip.open(f, "rb") as src, open(os.path.join(folder, sub, os.path.basename(f)[:-3]), "wb") as dst:
+                    shutil.copyfileobj(src, dst)
+            else:
+                shutil.copy2(f, os.path.join(folder, sub))
     with gzip.open(os.path.join(dest, BLOCKS + ".gz"), "rt") as src, open(os.path.join(folder, BLOCKS), "w") as dst:
         shutil.copyfileobj(src, dst)
     return True

@@ -102,7 +102,7 @@ with tempfile.TemporaryDirectory() as tmp:
         meta = json.load(f)
     check(meta["checkpoint"] == "checkpoint_00000001.h5" and meta["step"] == ckpt_step - 1
           and meta["source"] == [N_STEPS - 1, "checkpoint_00000002.h5"], f"ARCHIVE.json: {meta}")
-    check(sorted(os.listdir(os.path.join(dest, "checkpoints"))) == ["checkpoint_00000001.h5"], "only that checkpoint kept")
+    check(sorted(os.listdir(os.path.join(dest, "checkpoints"))) == ["checkpoint_00000001.h5.gz"], "only that checkpoint kept")
     check(meta["snapshots"] == ["snap_000000.h5", "snap_000002.h5"], f"snapshots within T/20 of 0.3, 0.69: {meta['snapshots']}")
     with h5py.File(os.path.join(dest, "snapshots", "snap_000002.h5")) as h:
         check(sorted(h) == ["mass", "muT_over_mu", "position"] and h["position"].dtype == np.float32
@@ -120,7 +120,7 @@ with tempfile.TemporaryDirectory() as tmp:
     check(ra.restore(dest, other), "restored")
     check(not ra.restore(dest, other), "not over a folder that has a series")
     check(not ra.stale(other, dest, complete=False), "a restored folder that has not run on is not stale")
-    check(filecmp.cmp(os.path.join(dest, "checkpoints", "checkpoint_00000001.h5"),
+    check(filecmp.cmp(os.path.join(run, "checkpoints", "checkpoint_00000001.h5"),
                       os.path.join(other, "checkpoints", "checkpoint_00000001.h5"), shallow=False), "checkpoint restored")
     rd = validate.RunData(other)
     check(rd.ts["step"][-1] == ckpt_step - 1 and validate.extreme(rd, "closure_rel", "absmax") == 0.5,
