@@ -6,10 +6,12 @@
 #include "core/config.hpp"
 #include "core/types.hpp"
 #include "particles/particles.hpp"
+#include "physics/terms.hpp"
 
 #include <array>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <memory>
 
 namespace sloshsph {
@@ -55,8 +57,9 @@ template <int Dim> class NoWalls final : public WallModel<Dim> {
 template <int Dim> class MirrorWalls final : public WallModel<Dim> {
  public:
   MirrorWalls(const Vec<Dim>& box, WallType type, double rho0, double c0, bool ghost_tension_at_surface = false,
-              unsigned periodic = 0, bool wall_suction = true)
-      : box_(box), no_slip_(type == WallType::NoSlip), rho0_(rho0), c0_(c0),
+              unsigned periodic = 0, bool wall_suction = true,
+              double min_pressure = -std::numeric_limits<double>::infinity())
+      : box_(box), no_slip_(type == WallType::NoSlip), rho0_(rho0), c0_(c0), p_min_(min_pressure),
         surface_tension_(ghost_tension_at_surface), suction_(wall_suction), periodic_(periodic) {}
 
   void make_ghosts(Particles<Dim>& P, double reach) const override {
@@ -132,10 +135,17 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
       for (int a = 0; a < Dim; ++a)
         if (mask & (1u << a)) dp += rho0_ * g_eff[a] * (P.r[g][a] - P.r[s][a]);
       if (!surface_tension_ && P.free_surface[s] && dp < 0) dp = 0;
-      P.p[g] = P.p[s] + dp;
-      // scheme.wall_suction = false: a wall image never pulls (docs/notes/wall_suction.md).
-      if (!suction_ && mask && P.p[g] < 0) P.p[g] = 0;
-      P.rho[g] = mask ? rho0_ + P.p[g] / (c0_ * c0_) : P.rho[s];
+      if (mask && std::isfinite(p_min_)) {
+        // scheme.min_pressure: the image carries the source's density plus the hydrostatic
+        // correction, and its pressure comes from the same cut state equation (3).
+        P.rho[g] = P.rho[s] + dp / (c0_ * c0_);
+        P.p[g] = terms::pressure(P.rho[g], rho0_, c0_, p_min_);
+      } else {
+        P.p[g] = P.p[s] + dp;
+        // scheme.wall_suction = false: a wall image never pulls (docs/notes/wall_suction.md).
+        if (!suction_ && mask && P.p[g] < 0) P.p[g] = 0;
+        P.rho[g] = mask ? rho0_ + P.p[g] / (c0_ * c0_) : P.rho[s];
+      }
       P.m[g] = P.m[s];
       P.V[g] = P.V[s];
     }
@@ -204,7 +214,7 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
 
   Vec<Dim> box_;
   bool no_slip_;
-  double rho0_, c0_;
+  double rho0_, c0_, p_min_;
   bool surface_tension_, suction_;
   unsigned periodic_;
 };

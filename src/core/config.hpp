@@ -1,6 +1,7 @@
 #pragma once
 // The effective parameters of a run, as read from the TOML case file (io/case_file) and the
 // command line. SI units throughout; each field says its unit. Defaults are the paper's values.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -98,6 +99,12 @@ struct SchemeConfig {
   // are kept >= 0, walls push and never pull, but walls at rest then do pressure work (2.96 dE
   // in the paper's oil case at N = 22): a diagnostic, not a fix (docs/notes/wall_suction.md).
   bool wall_suction = true;
+  // Not in the paper, a diagnostic: the state equation (3) is cut at this pressure (Pa, <= 0),
+  // p = max(c0^2 (rho - rho0), min_pressure), a cavitation pressure for every particle and so for
+  // its wall images; E_C (12) comes from the same state equation, so the budget stays exact and
+  // mirrored pairs still do no work. -inf (the default) = the paper's linear (3), no cut
+  // (docs/notes/wall_suction.md, "Cutting the tension").
+  double min_pressure = -std::numeric_limits<double>::infinity();
   // Not in the paper: true = the inviscid terms of (5) (continuity, ALE momentum) see the ghosts'
   // no-slip velocity (reversed); false = they see the free-slip (mirrored) velocity, the viscous
   // terms (8) and <grad u>^L still the no-slip one. Same for free-slip walls.

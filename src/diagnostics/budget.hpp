@@ -4,6 +4,7 @@
 #include "core/config.hpp"
 #include "diagnostics/powers.hpp"
 #include "particles/particles.hpp"
+#include "physics/terms.hpp"
 #include "scheme/delta_les_sph.hpp"
 #include "tank/motion.hpp"
 
@@ -44,7 +45,7 @@ template <int Dim> class EnergyBudget {
  public:
   EnergyBudget() = default;
   EnergyBudget(const Config& cfg, double stroke)
-      : rho0_(cfg.fluid.rho0), c0_(cfg.scheme.c0), g_(cfg.scheme.gravity) {
+      : rho0_(cfg.fluid.rho0), c0_(cfg.scheme.c0), p_min_(cfg.scheme.min_pressure), g_(cfg.scheme.gravity) {
     const double W = Dim == 3 ? cfg.tank.width : 1.0;
     // dE = rho0 g L W H 2A (paper, section VI); with no stroke, 2A is replaced by H.
     dE_ = rho0_ * g_ * cfg.tank.length * W * cfg.fill.height * (stroke > 0 ? stroke : cfg.fill.height);
@@ -133,10 +134,10 @@ template <int Dim> class EnergyBudget {
       const double m = P.m[i], rho = P.rho[i];
       r.E_K += 0.5 * m * P.u[i].squaredNorm();
       r.E_P += m * g_ * P.r[i][z];
-      r.E_C += m * c0_ * c0_ * (std::log(rho / rho0_) + rho0_ / rho - 1.0);  // (12), E_C(rho0) = 0
+      r.E_C += m * terms::elastic_energy(rho, rho0_, c0_, p_min_);  // (12), E_C(rho0) = 0
       r.volume += m / rho;
       r.max_speed = std::max(r.max_speed, P.u[i].norm());
-      const double p = c0_ * c0_ * (rho - rho0_);
+      const double p = terms::pressure(rho, rho0_, c0_, p_min_);
       r.max_p = std::max(r.max_p, p);
       r.min_p = std::min(r.min_p, p);
     }
@@ -144,7 +145,7 @@ template <int Dim> class EnergyBudget {
     return r;
   }
 
-  double rho0_ = 1, c0_ = 1, g_ = 9.81, dE_ = 1;
+  double rho0_ = 1, c0_ = 1, p_min_ = -INFINITY, g_ = 9.81, dE_ = 1;
   double E0_ = 0, V0_ = 0, M_ = 0;
   double E_tank0_ = 0;  // J, E_K_tank + E_spring at t = 0 (the frame term is 0: the tank starts at rest)
   PowerArray integrals_{};

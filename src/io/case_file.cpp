@@ -49,7 +49,7 @@ const std::vector<Section>& sections() {
       {"initial", {"flow", "amplitude"}},
       {"scheme",
        {"c0", "kernel_radius", "C_S", "C_delta", "mu_T_cap", "delta_cap", "R_shift", "n_shift", "U_max",
-        "shifting", "density_diffusion", "les", "cfl_viscous", "cfl_acceleration", "cfl_sound", "cfl_diffusion", "ghost_tension_at_surface", "wall_suction", "no_slip_continuity", "ale_divergence", "shifting_per_step", "dt_max", "neighbour_skin",
+        "shifting", "density_diffusion", "les", "cfl_viscous", "cfl_acceleration", "cfl_sound", "cfl_diffusion", "ghost_tension_at_surface", "wall_suction", "min_pressure", "no_slip_continuity", "ale_divergence", "shifting_per_step", "dt_max", "neighbour_skin",
         "gravity", "fs_lambda_surface", "fs_lambda_interior", "fs_lambda_freeze", "fs_normal_angle"}},
       {"output", {"directory", "timeseries_interval", "snapshot_interval", "progress_interval", "checkpoint_interval",
                   "checkpoint_wall_interval", "particle_powers"}},
@@ -769,6 +769,12 @@ Config Reader::read() {
   get(item("scheme", "les"), s.les);
   get(item("scheme", "ghost_tension_at_surface"), s.ghost_tension_at_surface);
   get(item("scheme", "wall_suction"), s.wall_suction);
+  if (const Item pm = item("scheme", "min_pressure"); get(pm, s.min_pressure)) {
+    check(pm, s.min_pressure, s.min_pressure <= 0,
+          "must be <= 0 Pa (a cut of the tension; a positive value would cut the hydrostatic pressure)");
+    if (!s.wall_suction)
+      check(pm, s.min_pressure, false, "and scheme.wall_suction = false are two different cuts of the wall tension: give one");
+  }
   get(item("scheme", "no_slip_continuity"), s.no_slip_continuity);
   get_enum(item("scheme", "ale_divergence"), kAleDivergences, s.ale_divergence);
   get(item("scheme", "shifting_per_step"), s.shifting_per_step);
@@ -962,6 +968,8 @@ std::string to_toml(const Config& c) {
   w.kv("les", s.les);
   w.kv("ghost_tension_at_surface", s.ghost_tension_at_surface);
   w.kv("wall_suction", s.wall_suction);
+  if (std::isfinite(s.min_pressure))  // absent = the paper's uncut (3)
+    w.kv("min_pressure", s.min_pressure, "Pa, cut of the state equation (3), a diagnostic");
   w.kv("no_slip_continuity", s.no_slip_continuity);
   w.kv("ale_divergence", quote(name_of(kAleDivergences, s.ale_divergence)), "\"sum\" (eq. 5) or \"difference\" (diagnostic)");
   w.kv("shifting_per_step", s.shifting_per_step);

@@ -95,7 +95,7 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank
   P.resize(P.n_owned);
   P.shrink_to_fit();
   for (std::size_t i = 0; i < P.n_owned; ++i) {
-    P.p[i] = terms::pressure(P.rho[i], rho0, c0);
+    P.p[i] = terms::pressure(P.rho[i], rho0, c0, cfg.scheme.min_pressure);
     P.V[i] = P.m[i] / P.rho[i];
     P.du[i].setZero();
   }

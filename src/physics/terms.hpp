@@ -6,6 +6,7 @@
 // (or m_i / rho_i) to form powers from the same numbers.
 #include "core/types.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace sloshsph::terms {
@@ -16,8 +17,19 @@ inline double harmonic_mean(double a, double b) {
   return s > 0.0 ? 2.0 * a * b / s : 0.0;
 }
 
-// Linear state equation (3): p = c0^2 (rho - rho0).
-inline double pressure(double rho, double rho0, double c0) { return c0 * c0 * (rho - rho0); }
+// Linear state equation (3): p = c0^2 (rho - rho0), cut at p_min (scheme.min_pressure, a
+// diagnostic; -inf = the paper's (3) unchanged).
+inline double pressure(double rho, double rho0, double c0, double p_min) {
+  return std::max(c0 * c0 * (rho - rho0), p_min);
+}
+
+// Elastic energy per unit mass of (12) for that state equation: e_C = integral from rho0 to rho
+// of p / rho'^2, zero at rho0. Below rho_c = rho0 + p_min / c0^2 the pressure is p_min.
+inline double elastic_energy(double rho, double rho0, double c0, double p_min) {
+  const double c2 = c0 * c0, rho_c = rho0 + p_min / c2;
+  if (rho >= rho_c) return c2 * (std::log(rho / rho0) + rho0 / rho - 1.0);
+  return c2 * (std::log(rho_c / rho0) + rho0 / rho_c - 1.0) + p_min * (1.0 / rho_c - 1.0 / rho);
+}
 
 // Continuity (5), split into the Lagrangian part -rho_i u_ji . gradW V_j and the ALE (shifting)
 // part [-rho_i du_ji + rho_j du_j + rho_i du_i] . gradW V_j; with difference = true (a diagnostic,

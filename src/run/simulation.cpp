@@ -51,7 +51,8 @@ Simulation<Dim>::Simulation(const Config& cfg)
     : cfg_(cfg), motion_(coupled(cfg) ? nullptr : make_motion_law(cfg.motion)),
       walls_(std::make_unique<MirrorWalls<Dim>>(tank_box<Dim>(cfg), cfg.walls, cfg.fluid.rho0,
                                                 cfg.scheme.c0, cfg.scheme.ghost_tension_at_surface,
-                                                cfg.periodic, cfg.scheme.wall_suction)),
+                                                cfg.periodic, cfg.scheme.wall_suction,
+                                                cfg.scheme.min_pressure)),
       scheme_(cfg), P_(initial_state<Dim>(cfg, initial_acceleration(motion_.get(), cfg))),
       budget_(cfg, stroke(motion_.get(), cfg)) {
   sort_by_cell();

@@ -52,7 +52,7 @@ template <int Dim> Mat<Dim> DeltaLesSph<Dim>::unpack(const SymMat& s) {
 
 template <int Dim>
 DeltaLesSph<Dim>::DeltaLesSph(const Config& cfg)
-    : dr_(cfg.dr()), l_(cfg.l()), l2_(cfg.l() * cfg.l()), skin_(cfg.scheme.neighbour_skin * cfg.l()), rho0_(cfg.fluid.rho0), c0_(cfg.scheme.c0), mu_(cfg.mu()),
+    : dr_(cfg.dr()), l_(cfg.l()), l2_(cfg.l() * cfg.l()), skin_(cfg.scheme.neighbour_skin * cfg.l()), rho0_(cfg.fluid.rho0), c0_(cfg.scheme.c0), p_min_(cfg.scheme.min_pressure), mu_(cfg.mu()),
       g_(cfg.scheme.gravity), K_(cfg.K()),
       CS_l2_(std::pow(cfg.scheme.C_S * cfg.l(), 2)), Cd_l2_(std::pow(cfg.scheme.C_delta * cfg.l(), 2)),
       mu_T_max_(cfg.mu_T_max()), delta_max_(cfg.delta_max()), U_max_(cfg.scheme.U_max),
@@ -119,7 +119,7 @@ template <int Dim> void DeltaLesSph<Dim>::check_state(const Particles<Dim>& P) c
 template <int Dim> void DeltaLesSph<Dim>::equation_of_state(Particles<Dim>& P) const {
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < P.n_owned; ++i) {
-    P.p[i] = terms::pressure(P.rho[i], rho0_, c0_);
+    P.p[i] = terms::pressure(P.rho[i], rho0_, c0_, p_min_);
     P.V[i] = P.m[i] / P.rho[i];
   }
 }

@@ -140,7 +140,7 @@ template <int Dim> class DeltaLesSph {
   }
 
   // Constants of the run (SI).
-  double dr_, l_, l2_, skin_, rho0_, c0_, mu_, g_, K_;
+  double dr_, l_, l2_, skin_, rho0_, c0_, p_min_, mu_, g_, K_;
   double CS_l2_, Cd_l2_, mu_T_max_, delta_max_;
   double U_max_, R_, n_shift_, W_dr_;
   bool shifting_, diffusion_, les_, no_slip_continuity_, ale_difference_, diagnostics_;

@@ -173,6 +173,8 @@ void expect_same(const Config& a, const Config& b) {
   EXPECT_EQ(s.fs_lambda_interior, t.fs_lambda_interior);
   EXPECT_EQ(s.fs_lambda_freeze, t.fs_lambda_freeze);
   EXPECT_EQ(s.fs_normal_angle, t.fs_normal_angle);
+  EXPECT_EQ(s.wall_suction, t.wall_suction);
+  EXPECT_EQ(s.min_pressure, t.min_pressure);
   EXPECT_EQ(a.output.directory, b.output.directory);
   EXPECT_EQ(a.output.timeseries_interval, b.output.timeseries_interval);
   EXPECT_EQ(a.output.snapshot_interval, b.output.snapshot_interval);
@@ -459,8 +461,11 @@ TEST(CaseFile, ToTomlRoundTripsDefaultsAndCodeBuiltConfigs) {
   c.scheme.dt_max = 5e-7;
   c.motion.acceleration = -0.0;
   c.fill.height = 0.06;
+  c.scheme.min_pressure = -1.0 / 3.0 * 1e3;
   const Config back = parse_case(to_toml(c), "code.toml");
   expect_same(back, c);
+  // The paper's uncut state equation (3), -inf, is written as no key at all.
+  EXPECT_EQ(to_toml(minimal).find("min_pressure"), std::string::npos);
 }
 
 TEST(CaseFile, ToTomlOfWaterKeepsItsWalls) {
@@ -552,6 +557,9 @@ TEST(CaseFileErrors, OutOfRange) {
   EXPECT_HAS(error_of(minimal_plus("[scheme]\nc0 = nan\n")), "key 'scheme.c0' = nan: must be finite");
   EXPECT_HAS(error_of(minimal_plus("[walls]\ntype = \"slip\"\n")), "key 'walls.type' = \"slip\"");
   EXPECT_HAS(error_of(minimal_plus("[fluid]\npreset = \"honey\"\n")), "key 'fluid.preset' = \"honey\"");
+  EXPECT_HAS(error_of(minimal_plus("[scheme]\nmin_pressure = 10.0\n")), "key 'scheme.min_pressure' = 10: must be <= 0 Pa");
+  EXPECT_HAS(error_of(minimal_plus("[scheme]\nwall_suction = false\nmin_pressure = 0.0\n")),
+             "scheme.wall_suction = false are two different cuts");
 }
 
 TEST(CaseFileErrors, SyntaxError) {

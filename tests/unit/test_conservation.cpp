@@ -2,24 +2,26 @@
 // random perturbed patch without walls: total momentum (and angular momentum without shifting),
 // the inviscid power at round-off, the sign of the viscous powers, the tank loads; and the
 // robustness of the passes for fragmented fluid (isolated particles, drops, jets).
-#include "boundary/walls.hpp"
-#include "physics/terms.hpp"
-#include "scheme/delta_les_sph.hpp"
-#include "support/sph_fixtures.hpp"
-
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
+
+#include "boundary/walls.hpp"
+#include "physics/terms.hpp"
+#include "scheme/delta_les_sph.hpp"
+#include "support/sph_fixtures.hpp"
 
 namespace sloshsph {
 namespace {
 
-template <class T> class ConservationTest : public ::testing::Test {
+template <class T>
+class ConservationTest : public ::testing::Test {
  protected:
   static constexpr int Dim = T::value;
 
@@ -51,7 +53,8 @@ template <class T> class ConservationTest : public ::testing::Test {
 TYPED_TEST_SUITE(ConservationTest, test::Dims);
 
 // sum_i m_i (du_i/dt - g_eff) and its scale sum_i |m_i (du_i/dt - g_eff)|.
-template <int Dim> std::pair<Vec<Dim>, double> momentum_rate(const Particles<Dim>& P, const Rates<Dim>& k, const Vec<Dim>& g) {
+template <int Dim>
+std::pair<Vec<Dim>, double> momentum_rate(const Particles<Dim>& P, const Rates<Dim>& k, const Vec<Dim>& g) {
   Vec<Dim> total = Vec<Dim>::Zero();
   double scale = 0;
   for (std::size_t i = 0; i < P.n_owned; ++i) {
@@ -258,40 +261,48 @@ TYPED_TEST(ConservationTest, TankLoadsAgreeWithMirrorWalls) {
 // computed here from the rates themselves:
 //   dE_K/dt = sum m u . du/dt,  dE_P/dt = sum m g dz/dt (dz/dt = w + dw_shift),
 //   dE_C/dt = sum m p / rho^2 drho/dt,
-// must equal the sum of the powers in the closure, at any state, with walls or not.
+// must equal the sum of the powers in the closure, at any state, with walls or not, and with the
+// state equation cut at p = 0 (scheme.min_pressure; about half the patch is then at the cut).
 TYPED_TEST(ConservationTest, InstantaneousEnergyBudgetCloses) {
   constexpr int Dim = TestFixture::Dim;
   constexpr int z = z_axis<Dim>;
   const double g = this->cfg.scheme.gravity;
   Vec<Dim> box = Vec<Dim>::Constant((Dim == 2 ? 20 : 11) * this->dr);
   box[z] *= 1.5;
-  MirrorWalls<Dim> free_slip(box, WallType::FreeSlip, this->rho0, this->cfg.scheme.c0);
-  MirrorWalls<Dim> no_slip(box, WallType::NoSlip, this->rho0, this->cfg.scheme.c0);
-  const std::array<const WallModel<Dim>*, 3> models = {&this->no_walls, &free_slip, &no_slip};
-  for (const WallModel<Dim>* W : models) {
-    for (bool shifting : {false, true}) {
-      SCOPED_TRACE(::testing::Message() << (W == &this->no_walls ? "no walls" : (W->no_slip() ? "no-slip" : "free-slip"))
-                                        << (shifting ? ", shifting" : ""));
-      Config cfg = this->cfg;
-      cfg.scheme.shifting = shifting;
-      DeltaLesSph<Dim> scheme(cfg);
-      auto P = this->random_patch(808);
-      const double a_tank = -35.0;
-      const auto e = test::evaluate<Dim>(scheme, P, *W, a_tank);
-      double dE = 0, scale = 0;
-      for (std::size_t i = 0; i < P.n_owned; ++i) {
-        const double dEK = P.m[i] * P.u[i].dot(e.rates.du[i]);
-        const double dEP = P.m[i] * g * e.rates.dr[i][z];
-        const double dEC = P.m[i] * P.p[i] / (P.rho[i] * P.rho[i]) * e.rates.drho[i];
-        dE += dEK + dEP + dEC;
-        scale += std::abs(dEK) + std::abs(dEP) + std::abs(dEC);
-      }
-      double closure = 0;
-      for (std::size_t k = 0; k < n_powers; ++k)
-        if (in_closure(k)) closure += e.report.powers[k];
-      EXPECT_NEAR(dE, closure, 1e-12 * scale) << "scale " << scale << " W";
-      if (!shifting) {
-        EXPECT_EQ(e.report.powers[P_shifting], 0.0);
+  for (double p_min : {-std::numeric_limits<double>::infinity(), 0.0}) {
+    MirrorWalls<Dim> free_slip(box, WallType::FreeSlip, this->rho0, this->cfg.scheme.c0, false, 0, true, p_min);
+    MirrorWalls<Dim> no_slip(box, WallType::NoSlip, this->rho0, this->cfg.scheme.c0, false, 0, true, p_min);
+    const std::array<const WallModel<Dim>*, 3> models = {&this->no_walls, &free_slip, &no_slip};
+    for (const WallModel<Dim>* W : models) {
+      for (bool shifting : {false, true}) {
+        SCOPED_TRACE(::testing::Message()
+                     << (W == &this->no_walls ? "no walls" : (W->no_slip() ? "no-slip" : "free-slip"))
+                     << (shifting ? ", shifting" : "") << ", min_pressure " << p_min);
+        Config cfg = this->cfg;
+        cfg.scheme.shifting = shifting;
+        cfg.scheme.min_pressure = p_min;
+        DeltaLesSph<Dim> scheme(cfg);
+        auto P = this->random_patch(808);
+        const double a_tank = -35.0;
+        const auto e = test::evaluate<Dim>(scheme, P, *W, a_tank);
+        double dE = 0, scale = 0;
+        for (std::size_t i = 0; i < P.n_owned; ++i) {
+          const double dEK = P.m[i] * P.u[i].dot(e.rates.du[i]);
+          const double dEP = P.m[i] * g * e.rates.dr[i][z];
+          const double dEC = P.m[i] * P.p[i] / (P.rho[i] * P.rho[i]) * e.rates.drho[i];
+          dE += dEK + dEP + dEC;
+          scale += std::abs(dEK) + std::abs(dEP) + std::abs(dEC);
+        }
+        double closure = 0;
+        for (std::size_t k = 0; k < n_powers; ++k)
+          if (in_closure(k)) closure += e.report.powers[k];
+        EXPECT_NEAR(dE, closure, 1e-12 * scale) << "scale " << scale << " W";
+        if (!shifting) {
+          EXPECT_EQ(e.report.powers[P_shifting], 0.0);
+        }
+        if (p_min == 0.0) {
+          EXPECT_EQ(*std::min_element(P.p.begin(), P.p.begin() + P.n_owned), 0.0);
+        }
       }
     }
   }
@@ -307,28 +318,31 @@ TYPED_TEST(ConservationTest, WallPressureDoesNoWorkWithoutGravity) {
   Vec<Dim> box = Vec<Dim>::Constant((Dim == 2 ? 20 : 11) * this->dr);
   box[z_axis<Dim>] *= 1.5;
   const double a_tank = -this->cfg.scheme.gravity;  // g_eff = 0
-  for (WallType type : {WallType::FreeSlip, WallType::NoSlip}) {
-    for (bool shifting : {false, true}) {
-      SCOPED_TRACE(::testing::Message() << (type == WallType::NoSlip ? "no-slip" : "free-slip")
-                                        << (shifting ? ", shifting" : ""));
-      MirrorWalls<Dim> walls(box, type, this->rho0, this->cfg.scheme.c0);
-      auto power = [&](bool no_slip_continuity) {
-        Config cfg = this->cfg;
-        cfg.scheme.shifting = shifting;
-        cfg.scheme.no_slip_continuity = no_slip_continuity;
-        DeltaLesSph<Dim> scheme(cfg);
-        auto P = this->random_patch(1212);
-        const auto e = test::evaluate<Dim>(scheme, P, walls, a_tank);
-        EXPECT_GT(P.n_ghost(), 0u);
-        double scale = 0;  // sum_i V_i |p_i| |u_i| / dr: the size of one particle's pressure work
-        for (std::size_t i = 0; i < P.n_owned; ++i) scale += P.V[i] * std::abs(P.p[i]) * P.u[i].norm() / this->dr;
-        return std::make_pair(e.report.powers[P_wall_pressure], scale);
-      };
-      const auto [mirrored, scale] = power(false);
-      EXPECT_LT(std::abs(mirrored), 1e-12 * scale) << "scale " << scale << " W";
-      if (type == WallType::NoSlip) {
-        const auto [reversed, scale_r] = power(true);
-        EXPECT_GT(std::abs(reversed), 1e-5 * scale_r) << "the reversed velocity should do work here";
+  for (double p_min : {-std::numeric_limits<double>::infinity(), 0.0}) {
+    for (WallType type : {WallType::FreeSlip, WallType::NoSlip}) {
+      for (bool shifting : {false, true}) {
+        SCOPED_TRACE(::testing::Message() << (type == WallType::NoSlip ? "no-slip" : "free-slip")
+                                          << (shifting ? ", shifting" : "") << ", min_pressure " << p_min);
+        MirrorWalls<Dim> walls(box, type, this->rho0, this->cfg.scheme.c0, false, 0, true, p_min);
+        auto power = [&](bool no_slip_continuity) {
+          Config cfg = this->cfg;
+          cfg.scheme.shifting = shifting;
+          cfg.scheme.min_pressure = p_min;
+          cfg.scheme.no_slip_continuity = no_slip_continuity;
+          DeltaLesSph<Dim> scheme(cfg);
+          auto P = this->random_patch(1212);
+          const auto e = test::evaluate<Dim>(scheme, P, walls, a_tank);
+          EXPECT_GT(P.n_ghost(), 0u);
+          double scale = 0;  // sum_i V_i |p_i| |u_i| / dr: the size of one particle's pressure work
+          for (std::size_t i = 0; i < P.n_owned; ++i) scale += P.V[i] * std::abs(P.p[i]) * P.u[i].norm() / this->dr;
+          return std::make_pair(e.report.powers[P_wall_pressure], scale);
+        };
+        const auto [mirrored, scale] = power(false);
+        EXPECT_LT(std::abs(mirrored), 1e-12 * scale) << "scale " << scale << " W";
+        if (type == WallType::NoSlip) {
+          const auto [reversed, scale_r] = power(true);
+          EXPECT_GT(std::abs(reversed), 1e-5 * scale_r) << "the reversed velocity should do work here";
+        }
       }
     }
   }
@@ -369,7 +383,8 @@ TYPED_TEST(ConservationTest, ResultsDoNotDependOnThreadCount) {
 
 // Every derived field and rate of the owned particles is finite, and lambda in [0, 1].
 template <int Dim>
-void expect_finite(const DeltaLesSph<Dim>& scheme, const Particles<Dim>& P, const Rates<Dim>& k, const StageReport& rep) {
+void expect_finite(const DeltaLesSph<Dim>& scheme, const Particles<Dim>& P, const Rates<Dim>& k,
+                   const StageReport& rep) {
   for (std::size_t i = 0; i < P.n_owned; ++i) {
     EXPECT_TRUE(std::isfinite(k.drho[i])) << i;
     EXPECT_TRUE(k.du[i].allFinite()) << i;
