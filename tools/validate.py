@@ -99,7 +99,10 @@ SUITE = {
               label="validation-long") for fl, n in (("oil", 22), ("water", 22), ("oil", 33))] + [
             # Twice the paper's sound speed: eq. (4) is not kept at the impacts with c0 = 40 m/s
             # (the wc_ratio column); how much of the dissipation depends on c0.
-            R(f"oil_N22_c0_{C0_HIGH:g}", "cases/paper/oil_2d_N22.toml", [f"scheme.c0={C0_HIGH:g}"], label="validation-long")] + [
+            R(f"oil_N22_c0_{C0_HIGH:g}", "cases/paper/oil_2d_N22.toml", [f"scheme.c0={C0_HIGH:g}"], label="validation-long"),
+            # The paper's c0 with 10% smaller diffusion-bound steps: the flow is chaotic past ~3 T,
+            # so this sizes the spread of the t_f values the c0 run is compared against.
+            R("oil_N22_spread", "cases/paper/oil_2d_N22.toml", ["scheme.cfl_diffusion=0.45"], label="validation-long")] + [
             R(f"{fl}_N{n}", f"cases/paper/{fl}_2d_N{n}.toml", [], label="validation-long")
             for n in (50, 75) for fl in ("oil", "water")],
         quick=[R("oil_N22_3T", "cases/paper/oil_2d_N22.toml", T3)],
@@ -793,6 +796,7 @@ def shifting_channels(finals):
     return dict(header=SHIFT_HEADER, rows=rows) if rows else None
 
 
+C0_RUNS = r"oil_N22(_c0_[0-9.]+|_spread)?"
 C0_HEADER = ["run", "c0 [m/s]", "t_end / T", "steps", "smallest dt [s]", "smallest wc_ratio (eq. 4 wants >= 10)",
              "E_D at 2 T / 3 T / t_end (/ dE)", "viscous / sub-grid / diffusion / shifting at t_end (/ dE)",
              "W_ext^dyn(t_end) / dE", "largest closure / dE", COST_HEADER]
@@ -800,9 +804,10 @@ C0_HEADER = ["run", "c0 [m/s]", "t_end / T", "steps", "smallest dt [s]", "smalle
 
 def sound_speed(finals):
     """The paper's 2D oil case at N = 22 with its c0 and with C0_HIGH: what eq. (4)'s margin
-    changes (the runs `oil_N22` and `oil_N22_c0_<c0>`)."""
+    changes (the runs `oil_N22` and `oil_N22_c0_<c0>`), next to the spread of runs at the same c0
+    (`oil_N22_spread`)."""
     rows = []
-    for rid in sorted((r for r in finals if re.fullmatch(r"oil_N22(_c0_[0-9.]+)?", r)), key=len):
+    for rid in sorted((r for r in finals if re.fullmatch(C0_RUNS, r)), key=len):
         rd, e, partial = finals[rid]
         dE, T = float(rd.derived["dE"]), 1.0 / rd.case["motion"]["frequency"]
         at = lambda tT: fmt(float(np.interp(tT * T, rd.ts["time"], rd.ts["E_D"])) / dE, ".3f") \
@@ -847,10 +852,10 @@ def post_paper_2d(folders, figdir):
     # Runs that have not reached 2 T would only crowd the legends (they are in the table); one
     # figure per form of div(rho du), the default's first.
     plotted = [p for p in plotted if p[1][-1] >= 2.0] or plotted
-    variant = lambda rid: rid.endswith("_difference") or "_c0_" in rid
+    variant = lambda rid: rid.endswith("_difference") or rid != "oil_N22" and re.fullmatch(C0_RUNS, rid)
     for name, runs in (("paper_2d.png", [p for p in plotted if not variant(p[0])]),
                        ("paper_2d_difference.png", [p for p in plotted if p[0].endswith("_difference")]),
-                       ("paper_2d_c0.png", [p for p in plotted if re.fullmatch(r"oil_N22(_c0_[0-9.]+)?", p[0])]
+                       ("paper_2d_c0.png", [p for p in plotted if re.fullmatch(C0_RUNS, p[0])]
                         if any("_c0_" in p[0] for p in plotted) else [])):
         if runs:
             res["figures"].append(figure_2d(runs, figdir, name))
