@@ -19,7 +19,8 @@ them with their references, and regenerates docs/validation.md and docs/figures/
 
 A run whose folder holds a completed summary.md and the same run key (parsed case file and
 overrides) is not run again: an interrupted suite resumes where it stopped. An interrupted run with a
-checkpoint is continued with `sloshsph restart`; one without is started again.
+checkpoint is continued with `sloshsph restart`; one without is started again. Ctrl-C or SIGTERM stops
+the suite: each running run is passed one signal, writes a checkpoint and exits.
 
 Needs Debian's python3-numpy, python3-matplotlib and python3-h5py.
 """
@@ -30,6 +31,7 @@ import json
 import math
 import os
 import re
+import signal
 import subprocess
 import sys
 import time
@@ -223,7 +225,10 @@ class Runner:
         log.write("$ " + " ".join(cmd) + "\n")
         log.flush()
         env = dict(os.environ, OMP_NUM_THREADS=str(self.args.threads))
-        return subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, cwd=REPO), log
+        # Its own session: a Ctrl-C at the terminal reaches validate.py only, which passes on one
+        # signal (a second one would stop sloshsph at once, without its checkpoint).
+        return subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, cwd=REPO,
+                                start_new_session=True), log
 
     def run_all(self, todo):
         """todo: list of (case, run). Runs what is not complete, J at a time, with a progress line."""
@@ -236,7 +241,9 @@ class Runner:
         try:
             self.loop(pending, running, failed, total)
         except KeyboardInterrupt:
-            # The runs got the signal too: sloshsph writes a checkpoint and exits 75.
+            # sloshsph writes a checkpoint at the end of its step and exits 75.
+            for c, r, p, log, _ in running:
+                p.send_signal(signal.SIGINT)
             for c, r, p, log, _ in running:
                 try:
                     p.wait(timeout=120)
@@ -1101,6 +1108,8 @@ def section_notes(path, name):
 
 
 def main(argv=None):
+    # SIGTERM (a scheduler, `kill`) stops the suite as Ctrl-C does: the runs checkpoint first.
+    signal.signal(signal.SIGTERM, signal.default_int_handler)
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--case", action="append", choices=list(SUITE), help="one case (repeatable; default all)")
     ap.add_argument("--run", action="append", metavar="ID", help="only the runs of this id in the cases (repeatable)")
