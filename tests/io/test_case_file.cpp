@@ -32,7 +32,9 @@ N = 22
 height = 0.03
 )";
 
-// Every key, none at its default.
+// Every key, none at its default, except scheme.wall_suction: a finite scheme.min_pressure and
+// wall_suction = false are refused together (CaseFileErrors.OutOfRange), so `false` has its own
+// round trip (ToTomlRoundTripsDefaultsAndCodeBuiltConfigs).
 constexpr std::string_view kFull = R"(name = "full"
 dim = 3
 end_time = 1.25
@@ -49,7 +51,7 @@ contact_angle = 30.0
 meniscus = false
 block = true
 block_min = [0.0, 0.01, 0]
-block_max = [0.05, 0.04, 0.06]
+block_max = [0.2, 0.04, 0.06]
 
 [fluid]
 preset = "custom"
@@ -69,9 +71,18 @@ amplitude = 0.02
 envelope = "linear"
 decay_time = 2.0
 column = "acceleration"
+mass_ratio = 12.0
+stiffness = 900.0
+damping_ratio = 0.02
+friction = 0.1
 
 [walls]
 type = "free_slip"
+periodic = ["x"]
+
+[initial]
+flow = "standing_wave"
+amplitude = 0.001
 
 [scheme]
 c0 = 55.0
@@ -89,6 +100,13 @@ les = false
 cfl_viscous = 0.05
 cfl_acceleration = 0.25
 cfl_sound = 0.5
+cfl_diffusion = 0.4
+ghost_tension_at_surface = true
+min_pressure = -500.0
+no_slip_continuity = true
+ale_divergence = "difference"
+shifting_per_step = false
+neighbour_skin = 0.2
 dt_max = 1e-4
 gravity = 9.80665
 fs_lambda_surface = 0.25
@@ -101,6 +119,9 @@ directory = "out/full"
 timeseries_interval = 0.001
 snapshot_interval = 0.05
 progress_interval = 5.0
+checkpoint_interval = 0.5
+checkpoint_wall_interval = 600.0
+particle_powers = true
 )";
 
 // The message of the CaseError that parsing `text` throws ("" and a failure when none).
@@ -150,6 +171,11 @@ void expect_same(const Config& a, const Config& b) {
   EXPECT_EQ(a.motion.decay_time, b.motion.decay_time);
   EXPECT_EQ(a.motion.table_file, b.motion.table_file);
   EXPECT_EQ(a.motion.table_column, b.motion.table_column);
+  EXPECT_EQ(a.motion.mass, b.motion.mass);
+  EXPECT_EQ(a.motion.mass_ratio, b.motion.mass_ratio);
+  EXPECT_EQ(a.motion.stiffness, b.motion.stiffness);
+  EXPECT_EQ(a.motion.damping_ratio, b.motion.damping_ratio);
+  EXPECT_EQ(a.motion.friction, b.motion.friction);
   EXPECT_EQ(a.walls, b.walls);
   const SchemeConfig &s = a.scheme, &t = b.scheme;
   EXPECT_EQ(s.c0, t.c0);
@@ -167,6 +193,12 @@ void expect_same(const Config& a, const Config& b) {
   EXPECT_EQ(s.cfl_viscous, t.cfl_viscous);
   EXPECT_EQ(s.cfl_acceleration, t.cfl_acceleration);
   EXPECT_EQ(s.cfl_sound, t.cfl_sound);
+  EXPECT_EQ(s.cfl_diffusion, t.cfl_diffusion);
+  EXPECT_EQ(s.ghost_tension_at_surface, t.ghost_tension_at_surface);
+  EXPECT_EQ(s.no_slip_continuity, t.no_slip_continuity);
+  EXPECT_EQ(s.ale_divergence, t.ale_divergence);
+  EXPECT_EQ(s.shifting_per_step, t.shifting_per_step);
+  EXPECT_EQ(s.neighbour_skin, t.neighbour_skin);
   EXPECT_EQ(s.dt_max, t.dt_max);
   EXPECT_EQ(s.gravity, t.gravity);
   EXPECT_EQ(s.fs_lambda_surface, t.fs_lambda_surface);
@@ -179,6 +211,9 @@ void expect_same(const Config& a, const Config& b) {
   EXPECT_EQ(a.output.timeseries_interval, b.output.timeseries_interval);
   EXPECT_EQ(a.output.snapshot_interval, b.output.snapshot_interval);
   EXPECT_EQ(a.output.progress_interval, b.output.progress_interval);
+  EXPECT_EQ(a.output.checkpoint_interval, b.output.checkpoint_interval);
+  EXPECT_EQ(a.output.checkpoint_wall_interval, b.output.checkpoint_wall_interval);
+  EXPECT_EQ(a.output.particle_powers, b.output.particle_powers);
 }
 
 // A fresh folder under the system's temporary directory, removed at the end of the test.
@@ -225,7 +260,7 @@ TEST(CaseFile, FullFileSetsEveryField) {
   EXPECT_FALSE(c.fill.meniscus);
   EXPECT_TRUE(c.fill.block);
   EXPECT_EQ(c.fill.block_min, (std::vector<double>{0.0, 0.01, 0.0}));
-  EXPECT_EQ(c.fill.block_max, (std::vector<double>{0.05, 0.04, 0.06}));
+  EXPECT_EQ(c.fill.block_max, (std::vector<double>{0.2, 0.04, 0.06}));
   EXPECT_EQ(c.fluid.preset, "custom");
   EXPECT_EQ(c.fluid.rho0, 1100.0);
   EXPECT_EQ(c.fluid.nu, 2e-5);
@@ -240,7 +275,15 @@ TEST(CaseFile, FullFileSetsEveryField) {
   EXPECT_EQ(c.motion.decay_time, 2.0);
   EXPECT_EQ(c.motion.table_file, "");
   EXPECT_EQ(c.motion.table_column, TableColumn::Acceleration);
+  EXPECT_EQ(c.motion.mass, 0.0);  // follows from stiffness and frequency (both may not be given)
+  EXPECT_EQ(c.motion.mass_ratio, 12.0);
+  EXPECT_EQ(c.motion.stiffness, 900.0);
+  EXPECT_EQ(c.motion.damping_ratio, 0.02);
+  EXPECT_EQ(c.motion.friction, 0.1);
   EXPECT_EQ(c.walls, WallType::FreeSlip);
+  EXPECT_EQ(c.periodic, 1u);  // x
+  EXPECT_EQ(c.initial.flow, InitialFlow::StandingWave);
+  EXPECT_EQ(c.initial.amplitude, 0.001);
   const SchemeConfig& s = c.scheme;
   EXPECT_EQ(s.c0, 55.0);
   EXPECT_EQ(s.kernel_radius, 3.0);
@@ -257,6 +300,14 @@ TEST(CaseFile, FullFileSetsEveryField) {
   EXPECT_EQ(s.cfl_viscous, 0.05);
   EXPECT_EQ(s.cfl_acceleration, 0.25);
   EXPECT_EQ(s.cfl_sound, 0.5);
+  EXPECT_EQ(s.cfl_diffusion, 0.4);
+  EXPECT_TRUE(s.ghost_tension_at_surface);
+  EXPECT_TRUE(s.wall_suction);
+  EXPECT_EQ(s.min_pressure, -500.0);
+  EXPECT_TRUE(s.no_slip_continuity);
+  EXPECT_EQ(s.ale_divergence, AleDivergence::Difference);
+  EXPECT_FALSE(s.shifting_per_step);
+  EXPECT_EQ(s.neighbour_skin, 0.2);
   EXPECT_EQ(s.dt_max, 1e-4);
   EXPECT_EQ(s.gravity, 9.80665);
   EXPECT_EQ(s.fs_lambda_surface, 0.25);
@@ -267,6 +318,9 @@ TEST(CaseFile, FullFileSetsEveryField) {
   EXPECT_EQ(c.output.timeseries_interval, 0.001);
   EXPECT_EQ(c.output.snapshot_interval, 0.05);
   EXPECT_EQ(c.output.progress_interval, 5.0);
+  EXPECT_EQ(c.output.checkpoint_interval, 0.5);
+  EXPECT_EQ(c.output.checkpoint_wall_interval, 600.0);
+  EXPECT_TRUE(c.output.particle_powers);
 }
 
 TEST(CaseFile, MinimalFileTakesTheDefaults) {
@@ -466,6 +520,10 @@ TEST(CaseFile, ToTomlRoundTripsDefaultsAndCodeBuiltConfigs) {
   expect_same(back, c);
   // The paper's uncut state equation (3), -inf, is written as no key at all.
   EXPECT_EQ(to_toml(minimal).find("min_pressure"), std::string::npos);
+
+  Config no_suction = minimal;  // the one key kFull cannot set off its default
+  no_suction.scheme.wall_suction = false;
+  expect_same(parse_case(to_toml(no_suction), "no_suction.toml"), no_suction);
 }
 
 TEST(CaseFile, ToTomlOfWaterKeepsItsWalls) {
