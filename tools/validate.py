@@ -15,6 +15,8 @@ them with their references, and regenerates docs/validation.md and docs/figures/
                  no report unless --report is given
   --check        exit 1 when a tolerance of the selected cases is not met (ctest uses it)
   --report-only  post-process what is there, run nothing
+  --status       one line per selected run: complete, how far it got and its ETA, or not run
+                 (from the run folders, else the committed digests); writes nothing
   --jobs J       runs at a time (default 1), each with --threads threads (default 1)
 
 A run whose folder holds a completed summary.md and the same run key (parsed case file and
@@ -381,19 +383,67 @@ def cost(rd):
             log = f.read()
     except OSError:
         log = ""
-    segments = re.split(r"^\$ ", log, flags=re.M)[1:]
     walls, cores = [], []
-    for seg in segments:
-        w = re.findall(r"step (\d+) .*?wall ([0-9.]+) s", seg)
-        th = re.search(r"--threads (\d+)", seg.split("\n", 1)[0])
-        if w:
-            walls.append(float(w[-1][1]))
-            cores.append(float(w[-1][1]) * (int(th.group(1)) if th else 1))
-            steps = int(w[-1][0])
+    for s in sittings(log):
+        walls.append(s["wall"])
+        cores.append(s["wall"] * s["threads"])
+        steps = s["step"]
     if walls:
         wall = sum(walls)
         rate = rd.n * steps / sum(cores) if sum(cores) > 0 else float("nan")
     return dict(wall=wall, rate=rate, steps=steps, sittings=len(walls))
+
+
+# A progress line of sloshsph (app/main.cpp, run/output.cpp): "t = 0.5 / 4.032 s ( 12.4%)  step ...  wall 3.2 s  ETA 120 s".
+PROGRESS = re.compile(r"t = ([0-9.e+-]+) / ([0-9.e+-]+) s\s+(?:\(\s*[0-9.]+%\)\s+)?step (\d+) .*?wall ([0-9.]+) s\s+ETA (\d+) s")
+
+
+def sittings(log):
+    """The processes of a run from its run.log (one `$ command` line each, then progress lines):
+    for each that got to a progress line, its threads and the last line's t, t_end (s), percent,
+    step, wall time (s, this process) and the ETA (s) it printed."""
+    out = []
+    for seg in re.split(r"^\$ ", log, flags=re.M)[1:]:
+        lines = PROGRESS.findall(seg)
+        if not lines:
+            continue
+        th = re.search(r"--threads (\d+)", seg.split("\n", 1)[0])
+        t, t_end, step, wall, eta = (float(x) for x in lines[-1])
+        out.append(dict(threads=int(th.group(1)) if th else 1, t=t, t_end=t_end, percent=100 * t / t_end,
+                        step=int(step), wall=wall, eta=eta))
+    return out
+
+
+def status(runner, todo):
+    """One line per run: complete, how far it got (from its folder, else its committed digest),
+    or not run; the wall time over its sittings, and the remaining time its last sitting printed."""
+    print("validate: status (from the run folder, else the committed digest in results/validation/):")
+    for case, run in todo:
+        where, folder = "", runner.folder(case, run)
+        if not os.path.exists(os.path.join(folder, "run.log")):
+            d = runner.digest(case, run)
+            folder, where = (d, " (digest)") if d and os.path.exists(os.path.join(d, "run.log")) else (None, "")
+        state, cost_text = "not run", ""
+        if folder:
+            with open(os.path.join(folder, "run.log"), errors="replace") as f:
+                sits = sittings(f.read())
+            summary = os.path.join(folder, "summary.md")
+            done = os.path.exists(summary) and "status: completed" in open(summary).read()
+            try:
+                with open(os.path.join(folder, "validate.key")) as f:
+                    same = json.load(f) == runner.key(run)
+            except (OSError, ValueError):
+                same = False
+            if sits:
+                last = sits[-1]
+                wall = sum(x["wall"] for x in sits)
+                cost_text = f"wall {wall:.0f} s in {len(sits)} sitting(s)"
+                state = ("complete" if done else
+                         f"at {last['percent']:.1f}% (t = {last['t']:.4g} of {last['t_end']:.4g} s), "
+                         f"ETA {last['eta'] / 3600:.1f} h on {last['threads']} thread(s)")
+            if not same:
+                state = "made from another case file or overrides: runs again from the start"
+        print(f"  {case + '/' + run['id']:<38} {run['label']:<16} {state}{where}" + (f"; {cost_text}" if cost_text else ""))
 
 
 def read_data(name):
@@ -1117,6 +1167,8 @@ def main(argv=None):
     ap.add_argument("--long", action="store_true", help="also the validation-long runs")
     ap.add_argument("--check", action="store_true", help="exit 1 when a tolerance is not met")
     ap.add_argument("--report-only", action="store_true", help="run nothing, post-process what is there")
+    ap.add_argument("--status", action="store_true",
+                    help="print how far each selected run got (and its ETA), change nothing")
     ap.add_argument("--report", action="store_true", help="with --quick: write the report anyway")
     ap.add_argument("--force", action="store_true", help="run again even when complete")
     ap.add_argument("--jobs", type=int, default=1)
@@ -1148,6 +1200,9 @@ def main(argv=None):
                 todo.append((name, r))
     if args.run and (unknown := set(args.run) - {r["id"] for n in selected for r in per_case[n]}):
         ap.error(f"--run: no run {', '.join(sorted(unknown))} in {', '.join(selected)}")
+    if args.status:
+        status(runner, todo)
+        return 0
     everything = [(n, r) for n in SUITE for r in SUITE[n]["runs"]] if not args.quick else []
     for name, r in everything:  # a fresh clone: the long runs from their digests
         runner.restore(name, r)

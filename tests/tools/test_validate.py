@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Tests of the post-processing of tools/validate.py on synthetic inputs with known answers:
 the #validation metadata lines, the dam-break front (spray excluded), the standing-wave decay
-rate from E_K peaks, the Taylor-Green slot, the mu^T/mu statistics, the convergence table, the cost over sittings. Usage: test_validate.py REPO"""
+rate from E_K peaks, the Taylor-Green slot, the mu^T/mu statistics, the convergence table, the cost over sittings and
+the sittings of --status. Usage: test_validate.py REPO"""
 import math
 import os
 import sys
@@ -97,6 +98,12 @@ with tempfile.TemporaryDirectory() as tmp:
                 "$ sloshsph restart x --threads 2\nt = 1 / 1 s  step 500  dt = 1e-3 s  wall 30.0 s  ETA 0 s\n")
     c = validate.cost(Folder)
     check(c["wall"] == 50.0 and abs(c["rate"] - 2500.0) < 1e-9 and c["sittings"] == 2, f"cost over sittings: {c}")
+    # The same log, sitting by sitting (--status): the last progress line of each process.
+    with open(os.path.join(run, "run.log")) as f:
+        sits = validate.sittings(f.read())
+    check([(s["threads"], s["t"], s["t_end"], s["percent"], s["step"], s["wall"], s["eta"]) for s in sits]
+          == [(1, 0.2, 1.0, 20.0, 200, 20.0, 1.0), (2, 1.0, 1.0, 100.0, 500, 30.0, 0.0)], f"sittings: {sits}")
+    check(validate.sittings("$ sloshsph run c.toml\nerror: no such file\n") == [], "a sitting without progress: none")
 
     # Convergence with N (paper's case): E_D / dE = s t with s = 1 (N = 22, to 26.25 T), 1.1
     # (N = 33, stopped at 5 T), 1.02 (N = 50, complete), 1 (N = 75, stopped at 1 T: before 2 T, left
