@@ -1158,8 +1158,10 @@ def section_notes(path, name):
 
 
 def main(argv=None):
-    # SIGTERM (a scheduler, `kill`) stops the suite as Ctrl-C does: the runs checkpoint first.
+    # SIGTERM (a scheduler, `kill`) stops the suite as Ctrl-C does: the runs checkpoint first. SIGINT
+    # too, also when started as a background job of a script (`... &`), which would ignore it.
     signal.signal(signal.SIGTERM, signal.default_int_handler)
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--case", action="append", choices=list(SUITE), help="one case (repeatable; default all)")
     ap.add_argument("--run", action="append", metavar="ID", help="only the runs of this id in the cases (repeatable)")
