@@ -170,22 +170,22 @@ class Runner:
         threads = ["--threads", str(self.args.threads)]
         return [os.path.join(self.build, "sloshsph"), "run", case] + sets + threads + ["--output", out]
 
-    def key_ok(self, case, run):
-        """The run folder was made from the current case file and overrides."""
+    def key_ok(self, case, run, folder=None):
+        """The run folder (or `folder`, e.g. its digest) was made from the current case file and overrides."""
         try:
-            with open(os.path.join(self.folder(case, run), "validate.key")) as f:
+            with open(os.path.join(folder or self.folder(case, run), "validate.key")) as f:
                 return json.load(f) == self.key(run)
         except (OSError, ValueError):
             return False
 
-    def complete(self, case, run):
+    def complete(self, case, run, folder=None):
         try:
-            with open(os.path.join(self.folder(case, run), "summary.md")) as f:
+            with open(os.path.join(folder or self.folder(case, run), "summary.md")) as f:
                 if "status: completed" not in f.read():
                     return False
         except OSError:
             return False
-        return self.key_ok(case, run)
+        return self.key_ok(case, run, folder)
 
     def digest(self, case, run):
         """The committed digest of a validation-long run, or None (run_archive)."""
@@ -427,13 +427,7 @@ def status(runner, todo):
         if folder:
             with open(os.path.join(folder, "run.log"), errors="replace") as f:
                 sits = sittings(f.read())
-            summary = os.path.join(folder, "summary.md")
-            done = os.path.exists(summary) and "status: completed" in open(summary).read()
-            try:
-                with open(os.path.join(folder, "validate.key")) as f:
-                    same = json.load(f) == runner.key(run)
-            except (OSError, ValueError):
-                same = False
+            done = runner.complete(case, run, folder)
             if sits:
                 last = sits[-1]
                 wall = sum(x["wall"] for x in sits)
@@ -441,7 +435,7 @@ def status(runner, todo):
                 state = ("complete" if done else
                          f"at {last['percent']:.1f}% (t = {last['t']:.4g} of {last['t_end']:.4g} s), "
                          f"ETA {last['eta'] / 3600:.1f} h on {last['threads']} thread(s)")
-            if not same:
+            if not runner.key_ok(case, run, folder):
                 state = "made from another case file or overrides: runs again from the start"
         print(f"  {case + '/' + run['id']:<38} {run['label']:<16} {state}{where}" + (f"; {cost_text}" if cost_text else ""))
 
