@@ -1,4 +1,5 @@
-"""Digests of the validation-long run folders, committed under results/validation/<case>/<run>/.
+"""Digests of the run folders of the paper's cases (tools/validate.py: paper_2d_short, paper_2d_mu,
+paper_3d; validation-long or not), committed under results/validation/<case>/<run>/.
 
 A run folder (runs/validation/...) is not committed: it holds every step's time series (about
 1 KB a step, 100 MB for one 2D run of the paper's case), the snapshots and the checkpoints. A
@@ -281,6 +282,14 @@ def restore(dest, folder):
     return True
 
 
+def _read(path):
+    try:
+        with open(path) as f:
+            return f.read()
+    except OSError:
+        return None
+
+
 def _last_step(folder):
     """The last step of a run folder's series, from the end of its files (without reading them)."""
     for name in ("timeseries.csv", BLOCKS):
@@ -304,8 +313,9 @@ def _source(folder):
 
 
 def stale(folder, dest, complete):
-    """True when the run folder got further than its digest (or there is no digest). A folder
-    restored from the digest and not run on is not."""
+    """True when the run folder got further than its digest (or there is no digest), or is a complete
+    run made again (its summary.md, wall time included, differs). A folder restored from the digest
+    and not run on is not."""
     step = _last_step(folder)
     if step is None:
         return False
@@ -314,4 +324,6 @@ def stale(folder, dest, complete):
             a = json.load(f)
     except (OSError, ValueError):
         return True
-    return (complete and not a["complete"]) or (step > a["step"] and _source(folder) != a["source"])
+    if complete and a["complete"]:  # a complete run made again (new code): its summary differs
+        return _read(os.path.join(folder, "summary.md")) != _read(os.path.join(dest, "summary.md"))
+    return complete or (step > a["step"] and _source(folder) != a["source"])

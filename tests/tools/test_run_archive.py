@@ -147,4 +147,17 @@ with tempfile.TemporaryDirectory() as tmp:
     check(validate.extreme(rd, "closure_rel", "absmax") == 0.5
           and abs(validate.integral(rd, "P_shift_mass") - t_end ** 2) < 1e-12, "the full series' own reductions")
 
+    # A complete run: its digest is stale once the run is made again (new code: another summary.md),
+    # not while the folder is the one digested or one restored from the digest.
+    with open(os.path.join(run, "summary.md"), "w") as f:
+        f.write("status: completed\n| wall time | 20.0 | s |\n")
+    done = os.path.join(tmp, "results", "oil_N22_done")
+    ra.archive(run, done, T, complete=True, snapshot_times=())
+    check(not ra.stale(run, done, complete=True), "a complete run just digested is not stale")
+    again = os.path.join(tmp, "again", "oil_N22")
+    check(ra.restore(done, again) and not ra.stale(again, done, complete=True), "nor one restored from it")
+    with open(os.path.join(run, "summary.md"), "w") as f:
+        f.write("status: completed\n| wall time | 21.5 | s |\n")
+    check(ra.stale(run, done, complete=True), "a complete run made again is stale")
+
 finish()

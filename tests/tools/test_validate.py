@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """Tests of the post-processing of tools/validate.py on synthetic inputs with known answers:
 the #validation metadata lines, the dam-break front (spray excluded), the standing-wave decay
-rate from E_K peaks, the Taylor-Green slot, the mu^T/mu statistics, the convergence table, the cost over sittings and
-the sittings of --status. Usage: test_validate.py REPO"""
+rate from E_K peaks, the Taylor-Green slot, the mu^T/mu statistics, the convergence table, the cost over sittings,
+the sittings of --status, the live progress and the sections a report keeps. Usage: test_validate.py REPO"""
 import math
 import os
 import sys
@@ -104,6 +104,14 @@ with tempfile.TemporaryDirectory() as tmp:
     check([(s["threads"], s["t"], s["t_end"], s["percent"], s["step"], s["wall"], s["eta"]) for s in sits]
           == [(1, 0.2, 1.0, 20.0, 200, 20.0, 1.0), (2, 1.0, 1.0, 100.0, 500, 30.0, 0.0)], f"sittings: {sits}")
     check(validate.sittings("$ sloshsph run c.toml\nerror: no such file\n") == [], "a sitting without progress: none")
+    # The live progress of a running run: its log's last progress line, the cut first line of the tail aside.
+    import argparse
+    runner = validate.Runner(argparse.Namespace(runs=tmp, build=tmp, results=tmp, quick=False))
+    os.makedirs(os.path.join(tmp, "c", "r"))
+    with open(os.path.join(tmp, "c", "r", "run.log"), "w") as f:
+        f.write("x" * 5000 + "t = 0.1 / 1 s  step 9  dt = 1e-3 s  wall 1.0 s  ETA 9 s\rt = 0.25 / 1 s  step 20  dt = 1e-3 s  wall 2.0 s  ETA 6 s\r")
+    check(runner.percent("c", dict(id="r")) == "25.0%" and runner.percent("c", dict(id="none")) == "?",
+          f"percent: {runner.percent('c', dict(id='r'))}")
 
     # Convergence with N (paper's case): E_D / dE = s t with s = 1 (N = 22, to 26.25 T), 1.1
     # (N = 33, stopped at 5 T), 1.02 (N = 50, complete), 1 (N = 75, stopped at 1 T: before 2 T, left
@@ -144,5 +152,28 @@ with tempfile.TemporaryDirectory() as tmp:
     ch = validate.shifting_channels({"oil_N22": (rd, {"E_D_shift": 2.01}, True), "old": (Run(33, 2.0, 1.0), {}, False)})
     check(ch["rows"] == [["oil_N22", "2.00 (stopped)", "2.010", "2.000", "2.000", "0.500", "-0.500"]],
           f"shifting channels (a run without the columns left out): {ch['rows']}")
+
+    # A report made where a case has no run folder keeps that case's section and its Tolerances
+    # rows from the previous report, marked once, in the order of the cases.
+    report = os.path.join(tmp, "validation.md")
+    with open(report, "w") as f:
+        f.write("# Validation\n\n## Dam break (old title) (`dam_break`)\n\nold text: front 7.0%\n\n"
+                "## Tolerances\n\n| case | check |\n|---|---|\n| dam_break | front | 8.6% | data | 8.6% | 5% | **NOT MET** |\n")
+    nothing = dict(name="front", measured="not run yet", reference="data", error="—", tolerance="5%", passed=False)
+    results = {"standing_wave": dict(tables=[], checks=[dict(name="rate", measured="1.0", reference="1.0", error="0%",
+                                                             tolerance="10%", passed=True)], figures=[], text=[]),
+               "dam_break": dict(tables=[dict(header=["run", "N"], rows=[["N40", "not run yet"]])], checks=[nothing],
+                                 figures=[], text=[])}
+    for _ in range(2):
+        validate.write_report(results, report, None, None, absent={"dam_break"})
+        text = open(report).read()
+        check("old text: front 7.0%" in text and text.count("_Kept from the previous report") == 1
+              and "| N40 | not run yet |" not in text and "## Dam break (old title) (`dam_break`)" in text,
+              f"kept section, marked once:\n{text}")
+        check(text.index("| standing_wave | rate |") < text.index("| dam_break | front | 8.6% |"), "kept rows in case order")
+    validate.write_report(results, report, None, None, absent=())
+    text = open(report).read()
+    check("| N40 | not run yet |" in text and "old text" not in text and "| dam_break | front | 8.6% |" not in text
+          and "| dam_break | front | not run yet |" in text, "a case with run folders is written anew")
 
 finish()
