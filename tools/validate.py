@@ -1120,10 +1120,34 @@ def previous_section(text, name):
     return m.group(0).rstrip() + "\n", rows
 
 
+def report_section(name, r, notes, path):
+    """The markdown of a case's section and its rows of the Tolerances table."""
+    out = [f"\n## {SUITE[name]['title']} (`{name}`)\n"]
+    note_md = section_notes(notes, name)
+    if note_md:
+        out.append(note_md + "\n")
+    for t in r["tables"]:
+        out.append("| " + " | ".join(t["header"]) + " |")
+        out.append("|" + "---|" * len(t["header"]))
+        for row in t["rows"]:
+            out.append("| " + " | ".join(str(c) for c in row) + " |")
+        out.append("")
+    for line in r["text"]:
+        out.append(line + "\n")
+    rows = []
+    for c in r["checks"]:
+        verdict = "—" if c["passed"] is None else ("met" if c["passed"] else "**NOT MET**")
+        rows.append(f"| {name} | {c['name']} | {c['measured']} | {c['reference']} | {c['error']} | {c['tolerance']} | {verdict} |")
+    for f in r["figures"]:
+        out.append(f"![{name}]({os.path.relpath(f, os.path.dirname(path))})\n")
+    return "\n".join(out), rows
+
+
 def write_report(results, path, runner, args, absent=()):
     """absent: the cases none of whose runs has a folder on this machine (a fresh clone has only the
     digests of the paper's cases): their sections are kept from the report at `path`, marked
-    as kept, rather than overwritten with "not run yet"."""
+    as kept, rather than overwritten with "not run yet" (unless the previous section is what would
+    be written anyway)."""
     try:
         with open(path) as f:
             previous = f.read()
@@ -1133,34 +1157,17 @@ def write_report(results, path, runner, args, absent=()):
     notes = os.path.join(REPO, "docs", "validation_notes.md")
     checks = []  # the rows of the Tolerances table, in the order of the cases
     for name, r in results.items():
+        section, rows = report_section(name, r, notes, path)
         kept = previous_section(previous, name) if name in absent else None
-        if kept:
-            section, rows = kept
-            heading, body = section.split("\n", 1)
+        if kept and kept[0].strip() != section.strip():
+            old, rows = kept
+            heading, body = old.split("\n", 1)
             body = body.lstrip("\n")
             mark = KEPT.format(name=name)
-            out.append("\n" + heading + "\n")
-            out.append(body if mark in body else mark + "\n\n" + body)
-            checks += rows
+            section = "\n" + heading + "\n\n" + (body if mark in body else mark + "\n\n" + body)
             print(f"validate: {name}: no run folder here; its section is kept from {os.path.relpath(path, REPO)}")
-            continue
-        out.append(f"\n## {SUITE[name]['title']} (`{name}`)\n")
-        note_md = section_notes(notes, name)
-        if note_md:
-            out.append(note_md + "\n")
-        for t in r["tables"]:
-            out.append("| " + " | ".join(t["header"]) + " |")
-            out.append("|" + "---|" * len(t["header"]))
-            for row in t["rows"]:
-                out.append("| " + " | ".join(str(c) for c in row) + " |")
-            out.append("")
-        for line in r["text"]:
-            out.append(line + "\n")
-        for c in r["checks"]:
-            verdict = "—" if c["passed"] is None else ("met" if c["passed"] else "**NOT MET**")
-            checks.append(f"| {name} | {c['name']} | {c['measured']} | {c['reference']} | {c['error']} | {c['tolerance']} | {verdict} |")
-        for f in r["figures"]:
-            out.append(f"![{name}]({os.path.relpath(f, os.path.dirname(path))})\n")
+        out.append(section)
+        checks += rows
     out.append("\n## Tolerances\n")
     out.append("| case | check | measured | reference | error | tolerance | result |")
     out.append("|---|---|---|---|---|---|---|")
