@@ -1143,7 +1143,7 @@ def report_section(name, r, notes, path):
     return "\n".join(out), rows
 
 
-def write_report(results, path, runner, args, absent=()):
+def write_report(results, path, absent=()):
     """absent: the cases none of whose runs has a folder on this machine (a fresh clone has only the
     digests of the paper's cases): their sections are kept from the report at `path`, marked
     as kept, rather than overwritten with "not run yet" (unless the previous section is what would
@@ -1276,7 +1276,7 @@ def main(argv=None):
             for row in t["rows"]:
                 print(f"validate: {name}: " + " | ".join(str(x) for x in row))
     if not args.quick or args.report:
-        write_report(results, os.path.join(args.docs, "validation.md"), runner, args, absent)
+        write_report(results, os.path.join(args.docs, "validation.md"), absent)
     if failed:
         print("validate: failed runs:", ", ".join(failed))
     if args.check and (bad or failed):

@@ -165,13 +165,13 @@ with tempfile.TemporaryDirectory() as tmp:
                "dam_break": dict(tables=[dict(header=["run", "N"], rows=[["N40", "not run yet"]])], checks=[nothing],
                                  figures=[], text=[])}
     for _ in range(2):
-        validate.write_report(results, report, None, None, absent={"dam_break"})
+        validate.write_report(results, report, absent={"dam_break"})
         text = open(report).read()
         check("old text: front 7.0%" in text and text.count("_Kept from the previous report") == 1
               and "| N40 | not run yet |" not in text and "## Dam break (old title) (`dam_break`)" in text,
               f"kept section, marked once:\n{text}")
         check(text.index("| standing_wave | rate |") < text.index("| dam_break | front | 8.6% |"), "kept rows in case order")
-    validate.write_report(results, report, None, None, absent=())
+    validate.write_report(results, report, absent=())
     text = open(report).read()
     check("| N40 | not run yet |" in text and "old text" not in text and "| dam_break | front | 8.6% |" not in text
           and "| dam_break | front | not run yet |" in text, "a case with run folders is written anew")
