@@ -1250,8 +1250,8 @@ def main(argv=None):
     figdir = os.path.join(args.docs, FIG_REL) if (not args.quick or args.report) else os.path.join(args.runs, "figures")
     results, absent = {}, set()
     for name in (list(SUITE) if not args.quick else selected):
-        folders = []
-        for r in per_case.get(name, SUITE[name]["quick"] if args.quick else SUITE[name]["runs"]):
+        folders, runs = [], per_case.get(name, SUITE[name]["quick"] if args.quick else SUITE[name]["runs"])
+        for r in runs:
             ok = runner.complete(name, r)
             f = runner.folder(name, r)
             if not ok and SUITE[name].get("partial") and run_archive.has_series(f):
@@ -1259,7 +1259,7 @@ def main(argv=None):
             elif not ok:
                 f = None
             folders.append((r["id"], f))
-        if not any(os.path.isdir(runner.folder(name, r)) for r in per_case.get(name, [])):
+        if not any(os.path.isdir(runner.folder(name, r)) for r in runs):
             absent.add(name)
         if SUITE[name].get("optional") and not os.path.exists(os.path.join(REPO, SUITE[name]["optional"])):
             folders = []
