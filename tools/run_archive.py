@@ -315,7 +315,8 @@ def _source(folder):
 def stale(folder, dest, complete):
     """True when the run folder got further than its digest (or there is no digest), or is a complete
     run made again (its summary.md, wall time included, differs). A folder restored from the digest
-    and not run on is not."""
+    and not run on is not; nor is an unfinished run that went on without a new checkpoint, since its
+    digest ends at that checkpoint and would be written again byte for byte."""
     step = _last_step(folder)
     if step is None:
         return False
@@ -326,4 +327,7 @@ def stale(folder, dest, complete):
         return True
     if complete and a["complete"]:  # a complete run made again (new code): its summary differs
         return _read(os.path.join(folder, "summary.md")) != _read(os.path.join(dest, "summary.md"))
-    return complete or (step > a["step"] and _source(folder) != a["source"])
+    if complete:
+        return True
+    newest = _source(folder)[1]
+    return step > a["step"] and (newest is None or newest != a["source"][1])

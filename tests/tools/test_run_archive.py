@@ -111,6 +111,13 @@ with tempfile.TemporaryDirectory() as tmp:
     check(log.count("warning") == 1 and "step 200" in log and "step 33 " not in log and log.count("$ ") == 2,
           f"condensed run.log: one of each message, the last progress line of each sitting:\n{log}")
     check(not ra.stale(run, dest, complete=False), "a fresh digest is not stale")
+    # The run goes on past its digest but writes no checkpoint: the digest would be the same, not stale.
+    write_series(os.path.join(run, "timeseries.csv"), series(np.arange(N_STEPS, N_STEPS + 5)), header=False, mode="a")
+    check(not ra.stale(run, dest, complete=False), "a run gone on without a new checkpoint is not stale")
+    write_checkpoint(os.path.join(run, "checkpoints", "checkpoint_00000003.h5"), N_STEPS)
+    check(ra.stale(run, dest, complete=False), "a run with a new checkpoint is stale")
+    os.remove(os.path.join(run, "checkpoints", "checkpoint_00000003.h5"))
+    write_series(os.path.join(run, "timeseries.csv"), full)  # back to the digested folder
     digest_bytes = open(os.path.join(dest, ra.BLOCKS + ".gz"), "rb").read()
     ra.archive(run, dest, T, complete=False, snapshot_times=(0.3, 0.69, 1.0))
     check(open(os.path.join(dest, ra.BLOCKS + ".gz"), "rb").read() == digest_bytes, "the same run, the same bytes")
