@@ -962,8 +962,9 @@ def post_paper_3d(folders, figdir):
     if plotted:
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
         draw_budget(a1, a2, plotted, tag="3D ")
-        for rid, rd, r2, T in pairs:
-            a1.plot(r2.ts["time"] / T, r2.ts["E_D"] / float(r2.derived["dE"]), ":", label=f"E_D, 2D {rid}")
+        for rid, rd, r2, T in pairs:  # 2D up to the 3D run's t_f (5.25 T), not its own 26 T
+            k = r2.ts["time"] <= rd.case.get("end_time", np.inf)
+            a1.plot(r2.ts["time"][k] / T, r2.ts["E_D"][k] / float(r2.derived["dE"]), ":", label=f"E_D, 2D {rid}")
         label_axes((a1, "/ dE"), (a2, "closure residual / dE"))
         res["figures"].append(savefig(fig, figdir, "paper_3d.png"))
     return res
