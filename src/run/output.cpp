@@ -135,6 +135,11 @@ RunOutput<Dim>::RunOutput(const Simulation<Dim>& sim, std::FILE* progress, const
     t_start_ = d.scalar("t");
     step_start_ = long(d.scalar("step"));
   }
+  // A restart leaves the run's case.toml and derived.toml as the run's start wrote them: the case
+  // is the checkpoint's own copy of it, and the derived values describe t = 0 (a restart's state
+  // would give no ghosts yet and the current dt bounds).
+  const bool keep = restart && fs::exists(fs::path(dir_) / "case.toml") && fs::exists(fs::path(dir_) / "derived.toml");
+  if (keep) return;
   {
     std::ofstream f(fs::path(dir_) / "case.toml");
     f << "# Effective case of this run (defaults and overrides applied); sloshsph run reads it as is.\n"

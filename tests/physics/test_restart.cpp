@@ -97,7 +97,7 @@ TEST(Restart, MissingKeysAreNamed) {
 
 // The command line: SIGTERM mid-run writes a checkpoint and exits with 75; `restart` finishes
 // the run, and its time series is byte for byte that of an uninterrupted run; its summary
-// counts the wall time of both processes.
+// counts the wall time of both processes; its case.toml and derived.toml are those of the start.
 TEST(Restart, SignalThenRestartFromTheCommandLine) {
   namespace fs = std::filesystem;
   const fs::path base = fs::temp_directory_path() / "sloshsph_signal";
@@ -115,13 +115,18 @@ TEST(Restart, SignalThenRestartFromTheCommandLine) {
   rc >> code;
   ASSERT_EQ(code, 75) << "the run should have been stopped by the signal (is it too fast?)";
   ASSERT_FALSE(CheckpointStore((base / "cut" / "checkpoints").string()).files().empty());
-  ASSERT_EQ(std::system((bin + " restart " + (base / "cut").string() + " --threads 1 --max-steps 1500 2>/dev/null").c_str()), 0);
   auto slurp = [](const fs::path& p) {
     std::ifstream f(p);
     std::stringstream ss;
     ss << f.rdbuf();
     return ss.str();
   };
+  const std::string case_before = slurp(base / "cut" / "case.toml"), derived_before = slurp(base / "cut" / "derived.toml");
+  ASSERT_EQ(std::system((bin + " restart " + (base / "cut").string() + " --threads 1 --max-steps 1500 2>/dev/null").c_str()), 0);
+  // The restart keeps the start's case.toml and t = 0 derived.toml.
+  EXPECT_EQ(case_before, slurp(base / "cut" / "case.toml"));
+  EXPECT_EQ(derived_before, slurp(base / "cut" / "derived.toml"));
+  EXPECT_EQ(slurp(base / "whole" / "derived.toml"), derived_before);
   EXPECT_EQ(slurp(base / "whole" / "timeseries.csv"), slurp(base / "cut" / "timeseries.csv"));
   // The summary's wall time is the run's (both processes), the rate the restarted process's.
   const std::string summary = slurp(base / "cut" / "summary.md");
