@@ -325,9 +325,7 @@ def stale(folder, dest, complete):
             a = json.load(f)
     except (OSError, ValueError):
         return True
-    if complete and a["complete"]:  # a complete run made again (new code): its summary differs
-        return _read(os.path.join(folder, "summary.md")) != _read(os.path.join(dest, "summary.md"))
-    if complete:
-        return True
+    if complete:  # newly complete, or a complete run made again (new code: its summary differs)
+        return not a["complete"] or _read(os.path.join(folder, "summary.md")) != _read(os.path.join(dest, "summary.md"))
     newest = _source(folder)[1]
     return step > a["step"] and (newest is None or newest != a["source"][1])
