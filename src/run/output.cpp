@@ -118,7 +118,6 @@ RunOutput<Dim>::RunOutput(const Simulation<Dim>& sim, std::FILE* progress, const
       series_(prepare_series(dir_, restart), timeseries_columns(), restart != nullptr),
       snapshots_((fs::path(dir_) / "snapshots").string(), Dim), progress_(progress),
       start_(std::chrono::steady_clock::now()), last_progress_(start_) {
-  const Config& cfg = sim.config();
   if (restart) {
     const CheckpointData& d = *restart;
     next_series_ = d.scalar("out_next_series");
@@ -139,25 +138,29 @@ RunOutput<Dim>::RunOutput(const Simulation<Dim>& sim, std::FILE* progress, const
   // is the checkpoint's own copy of it, and the derived values describe t = 0 (a restart's state
   // would give no ghosts yet and the current dt bounds).
   const bool keep = restart && fs::exists(fs::path(dir_) / "case.toml") && fs::exists(fs::path(dir_) / "derived.toml");
-  if (keep) return;
+  if (!keep) write_parameters();
+}
+
+template <int Dim> void RunOutput<Dim>::write_parameters() const {
+  const Config& cfg = sim_.config();
   {
     std::ofstream f(fs::path(dir_) / "case.toml");
     f << "# Effective case of this run (defaults and overrides applied); sloshsph run reads it as is.\n"
       << to_toml(cfg);
     if (!f) throw std::runtime_error("cannot write " + (fs::path(dir_) / "case.toml").string());
   }
-  const StepSize st = sim.step_size();
+  const StepSize st = sim_.step_size();
   std::ofstream d(fs::path(dir_) / "derived.toml");
   d << "# Quantities derived from the case at t = 0 (SI units).\n"
     << fmt::format("dim = {}\nN = {}\ndr = {:.17g}  # m\nl = {:.17g}  # m, kernel support radius\n", Dim, cfg.N,
                    cfg.dr(), cfg.l())
-    << fmt::format("h = {:.17g}  # m, l/2\nn_fluid = {}\nn_ghost = {}\n", cfg.l() / 2, sim.particles().n_owned,
-                   sim.particles().n_ghost())
+    << fmt::format("h = {:.17g}  # m, l/2\nn_fluid = {}\nn_ghost = {}\n", cfg.l() / 2, sim_.particles().n_owned,
+                   sim_.particles().n_ghost())
     << fmt::format("liquid_mass = {:.17g}  # kg (kg/m in 2D)\ndE = {:.17g}  # J, rho0 g L W H 2A\n",
-                   sim.budget().mass(), sim.budget().dE())
+                   sim_.budget().mass(), sim_.budget().dE())
     << fmt::format("dt_c = {:.17g}  # s\ndt_v = {:.17g}  # s\ndt_a = {:.17g}  # s\n", st.dt_c, st.dt_v, st.dt_a)
-    << fmt::format("motion = \"{}\"\n", sim.describe_motion());
-  if (const SpringMass* s = sim.spring()) {
+    << fmt::format("motion = \"{}\"\n", sim_.describe_motion());
+  if (const SpringMass* s = sim_.spring()) {
     const SpringMassParams& p = s->params();
     d << fmt::format("moving_mass = {:.17g}  # kg (kg/m in 2D), M = M_s + M_l of the spring_mass law\n",
                      p.mass_tank + p.mass_liquid)

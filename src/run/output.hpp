@@ -33,6 +33,8 @@ template <int Dim> class RunOutput {
   const std::string& directory() const { return dir_; }
 
  private:
+  // case.toml (the effective case) and derived.toml (the quantities derived at t = 0).
+  void write_parameters() const;
   void progress_line(const Observation<Dim>& obs, bool final);
 
   const Simulation<Dim>& sim_;
