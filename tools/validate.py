@@ -849,6 +849,37 @@ def shifting_channels(finals):
     return dict(header=SHIFT_HEADER, rows=rows) if rows else None
 
 
+CLOSURE_HEADER = ["run", "t / T", "closure / dE", "closure / E_D", "correlation of its growth with that of: E_D", "diffusion",
+                  "shifting", "put-back energy", "largest p", "share in the 10% largest blocks", "blocks where it falls"]
+
+
+def closure_origin(runs):
+    """Where the closure residual (the time-integration error, put-backs already booked in
+    E_wall_clip) grows: per block of T/50 after 1.2 T (before, the liquid barely moves), the
+    correlation of its growth with the growth of E_D, of its density-diffusion and shifting parts,
+    of the put-back energy |dE_wall_clip| and with the block's largest pressure (impacts), and how
+    much of it the 10% largest blocks hold.
+    runs: (id, RunData, t_end) with t_end the last time compared (a 2D run is cut at its 3D partner's)."""
+    rows = []
+    for rid, rd, t_end in runs:
+        ts, T, dE = rd.ts, 1.0 / rd.case["motion"]["frequency"], float(rd.derived["dE"])
+        t = np.asarray(ts["time"], float)
+        edges = np.arange(1.2 * T, min(t_end, t[-1]) + 1e-12, T / run_archive.BLOCKS_PER_PERIOD)
+        if len(edges) < 10:
+            continue
+        i = np.minimum(np.searchsorted(t, edges), len(t) - 1)
+        grow = lambda c: np.diff(np.asarray(ts[c], float)[i])
+        d_cl, d_ed, d_clip = grow("closure"), grow("E_D"), np.abs(grow("E_wall_clip"))
+        p_max = np.maximum.reduceat(np.asarray(ts["max_p"], float), i)[:-1]
+        corr = lambda x: fmt(np.corrcoef(d_cl, x)[0, 1], ".2f") if np.std(x) > 0 else "—"
+        top = np.sort(d_cl)[::-1][:max(1, len(d_cl) // 10)].sum() / d_cl.sum()
+        cl, ed = float(ts["closure"][i[-1]]), float(ts["E_D"][i[-1]])
+        rows.append([rid, f"{t[i[-1]] / T:.2f}", fmt(cl / dE, ".2e"), fmt(cl / ed, ".1e"), corr(d_ed), corr(grow("E_D_delta")),
+                     corr(grow("E_D_shift")), corr(d_clip), corr(p_max),
+                     f"{100 * top:.0f}%", f"{int(np.sum(d_cl < 0))} of {len(d_cl)}"])
+    return dict(header=CLOSURE_HEADER, rows=rows) if rows else None
+
+
 C0_RUNS = r"oil_N22(_c0_[0-9.]+|_spread)?"
 C0_HEADER = ["run", "c0 [m/s]", "t_end / T", "steps", "smallest dt [s]", "smallest wc_ratio (eq. 4 wants >= 10)",
              "E_D at 2 T / 3 T / t_end (/ dE)", "viscous / sub-grid / diffusion / shifting at t_end (/ dE)",
@@ -958,6 +989,9 @@ def post_paper_3d(folders, figdir):
         res["tables"].append(dict(header=["3D run", "t / T (both reached)", "E_D / dE, 2D", "E_D / dE, 3D", "3D against 2D"],
                                   rows=compare))
     if (table := shifting_channels(finals)):
+        res["tables"].append(table)
+    if (table := closure_origin([(rid, rd, rd.ts["time"][-1]) for rid, (rd, e, partial) in finals.items()] +
+                                [(f"{rid}, 2D", r2, rd.ts["time"][-1]) for rid, rd, r2, T in pairs])):
         res["tables"].append(table)
     if plotted:
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))

@@ -2,7 +2,7 @@
 """Tests of the post-processing of tools/validate.py on synthetic inputs with known answers:
 the #validation metadata lines, the dam-break front (spray excluded), the standing-wave decay
 rate from E_K peaks, the Taylor-Green slot, the mu^T/mu statistics, the convergence table, the cost over sittings,
-the sittings of --status, the live progress and the sections a report keeps. Usage: test_validate.py REPO"""
+the sittings of --status, the live progress, the closure origin and the sections a report keeps. Usage: test_validate.py REPO"""
 import math
 import os
 import sys
@@ -152,6 +152,19 @@ with tempfile.TemporaryDirectory() as tmp:
     ch = validate.shifting_channels({"oil_N22": (rd, {"E_D_shift": 2.01}, True), "old": (Run(33, 2.0, 1.0), {}, False)})
     check(ch["rows"] == [["oil_N22", "2.00 (stopped)", "2.010", "2.000", "2.000", "0.500", "-0.500"]],
           f"shifting channels (a run without the columns left out): {ch['rows']}")
+
+    # Closure origin: a residual that is 1% of the density diffusion, which grows unevenly but never
+    # falls (rate 1 +- 0.82): its growth per block correlates +1 with the diffusion's, -1 with the
+    # shifting's (its mirror), and not at all with put-backs or pressure that do not vary ("—").
+    # Cut at t_end = 3 T of a series to 4 T (T = 1, dE = 2): closure / E_D = 0.01 / 2.
+    rd = Run(22, 4.0, 1.0)
+    t = np.linspace(0.0, 4.0, 4001)
+    diff = t + 0.1 * np.sin(2 * np.pi * 1.3 * t)
+    rd.ts = dict(time=t, closure=0.01 * diff, E_D=2 * diff, E_D_delta=diff, E_D_shift=-diff, E_wall_clip=0 * t, max_p=1 + 0 * t)
+    rows = validate.closure_origin([("oil_N22", rd, 3.0)])["rows"]
+    check(rows[0][:9] == ["oil_N22", "3.00", format(0.01 * diff[3000] / 2, ".2e"), "5.0e-03", "1.00", "1.00", "-1.00", "—", "—"]
+          and rows[0][10] == "0 of 90", f"closure origin: {rows}")
+    check(validate.closure_origin([("short", rd, 1.3)]) is None, "closure origin: under 10 blocks after 1.2 T, no row")
 
     # A report made where a case has no run folder keeps that case's section and its Tolerances
     # rows from the previous report, marked once, in the order of the cases.
