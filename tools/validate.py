@@ -850,32 +850,31 @@ def shifting_channels(finals):
 
 
 CLOSURE_HEADER = ["run", "t / T", "closure / dE", "closure / E_D", "correlation of its growth with that of: E_D", "diffusion",
-                  "shifting", "put-back energy", "largest p", "share in the 10% largest blocks", "blocks where it falls"]
+                  "shifting", "put-back energy", "share in the 10% largest blocks", "blocks where it falls"]
 
 
 def closure_origin(runs):
     """Where the closure residual (the time-integration error, put-backs already booked in
-    E_wall_clip) grows: per block of T/50 after 1.2 T (before, the liquid barely moves), the
-    correlation of its growth with the growth of E_D, of its density-diffusion and shifting parts,
-    of the put-back energy |dE_wall_clip| and with the block's largest pressure (impacts), and how
-    much of it the 10% largest blocks hold.
+    E_wall_clip) grows: per block of the digests (run_archive.make_blocks, T/50) after 1.2 T
+    (before, the liquid barely moves), the correlation of its growth with the growth of E_D, of
+    its density-diffusion and shifting parts and of the put-back energy |dE_wall_clip|, and how
+    much of it the 10% largest blocks hold. (A digest keeps a block's last pressure, not its
+    largest, so impacts are not a column.)
     runs: (id, RunData, t_end) with t_end the last time compared (a 2D run is cut at its 3D partner's)."""
     rows = []
     for rid, rd, t_end in runs:
         ts, T, dE = rd.ts, 1.0 / rd.case["motion"]["frequency"], float(rd.derived["dE"])
         t = np.asarray(ts["time"], float)
-        edges = np.arange(1.2 * T, min(t_end, t[-1]) + 1e-12, T / run_archive.BLOCKS_PER_PERIOD)
-        if len(edges) < 10:
+        blocks = run_archive.make_blocks(ts[(t >= 1.2 * T) & (t <= t_end)], T / run_archive.BLOCKS_PER_PERIOD)
+        if len(blocks["time"]) < 11:
             continue
-        i = np.minimum(np.searchsorted(t, edges), len(t) - 1)
-        grow = lambda c: np.diff(np.asarray(ts[c], float)[i])
-        d_cl, d_ed, d_clip = grow("closure"), grow("E_D"), np.abs(grow("E_wall_clip"))
-        p_max = np.maximum.reduceat(np.asarray(ts["max_p"], float), i)[:-1]
+        grow = lambda c: np.diff(np.asarray(blocks[c], float))
+        d_cl = grow("closure")
         corr = lambda x: fmt(np.corrcoef(d_cl, x)[0, 1], ".2f") if np.std(x) > 0 else "—"
         top = np.sort(d_cl)[::-1][:max(1, len(d_cl) // 10)].sum() / d_cl.sum()
-        cl, ed = float(ts["closure"][i[-1]]), float(ts["E_D"][i[-1]])
-        rows.append([rid, f"{t[i[-1]] / T:.2f}", fmt(cl / dE, ".2e"), fmt(cl / ed, ".1e"), corr(d_ed), corr(grow("E_D_delta")),
-                     corr(grow("E_D_shift")), corr(d_clip), corr(p_max),
+        cl, ed = float(blocks["closure"][-1]), float(blocks["E_D"][-1])
+        rows.append([rid, f"{blocks['time'][-1] / T:.2f}", fmt(cl / dE, ".2e"), fmt(cl / ed, ".1e"), corr(grow("E_D")),
+                     corr(grow("E_D_delta")), corr(grow("E_D_shift")), corr(np.abs(grow("E_wall_clip"))),
                      f"{100 * top:.0f}%", f"{int(np.sum(d_cl < 0))} of {len(d_cl)}"])
     return dict(header=CLOSURE_HEADER, rows=rows) if rows else None
 

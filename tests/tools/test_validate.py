@@ -155,15 +155,19 @@ with tempfile.TemporaryDirectory() as tmp:
 
     # Closure origin: a residual that is 1% of the density diffusion, which grows unevenly but never
     # falls (rate 1 +- 0.82): its growth per block correlates +1 with the diffusion's, -1 with the
-    # shifting's (its mirror), and not at all with put-backs or pressure that do not vary ("—").
+    # shifting's (its mirror), and not at all with put-backs that do not vary ("—").
     # Cut at t_end = 3 T of a series to 4 T (T = 1, dE = 2): closure / E_D = 0.01 / 2.
     rd = Run(22, 4.0, 1.0)
     t = np.linspace(0.0, 4.0, 4001)
     diff = t + 0.1 * np.sin(2 * np.pi * 1.3 * t)
-    rd.ts = dict(time=t, closure=0.01 * diff, E_D=2 * diff, E_D_delta=diff, E_D_shift=-diff, E_wall_clip=0 * t, max_p=1 + 0 * t)
+    cols = dict(time=t, step=np.arange(t.size), closure=0.01 * diff, E_D=2 * diff, E_D_delta=diff, E_D_shift=-diff, E_wall_clip=0 * t)
+    rd.ts = np.rec.fromarrays(list(cols.values()), names=list(cols))
     rows = validate.closure_origin([("oil_N22", rd, 3.0)])["rows"]
-    check(rows[0][:9] == ["oil_N22", "3.00", format(0.01 * diff[3000] / 2, ".2e"), "5.0e-03", "1.00", "1.00", "-1.00", "—", "—"]
-          and rows[0][10] == "0 of 90", f"closure origin: {rows}")
+    # Blocks of T/50 from 1.2 to 3.0 (the last one the single sample at 3.0): 91 blocks, 90 growths.
+    # The 10% largest blocks hold more than a uniform 10% and at most 10% x the peak rate 1.82.
+    check(len(rows) == 1 and rows[0][:8] + rows[0][9:] == ["oil_N22", "3.00", format(0.01 * diff[3000] / 2, ".2e"), "5.0e-03",
+                                                          "1.00", "1.00", "-1.00", "—", "0 of 90"]
+          and 10 < float(rows[0][8].rstrip("%")) <= 18.2, f"closure origin: {rows}")
     check(validate.closure_origin([("short", rd, 1.3)]) is None, "closure origin: under 10 blocks after 1.2 T, no row")
 
     # A report made where a case has no run folder keeps that case's section and its Tolerances
