@@ -124,8 +124,11 @@ def has_series(folder):
 
 def read_series(folder):
     """(series, blocks, full): the time series of a run folder as one structured array (blocks,
-    then the steps after them), and its two parts (each None when absent)."""
+    then the steps after them), and its two parts (each None when absent). `folder` may also be a
+    digest (results/validation/...), read in place from its gzipped blocks."""
     full_path, blocks_path = os.path.join(folder, "timeseries.csv"), os.path.join(folder, BLOCKS)
+    if not os.path.exists(blocks_path):
+        blocks_path += ".gz"
     full = read_csv(full_path) if os.path.exists(full_path) else None
     blocks = read_csv(blocks_path) if os.path.exists(blocks_path) else None
     if blocks is None:

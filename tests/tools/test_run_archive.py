@@ -122,6 +122,11 @@ with tempfile.TemporaryDirectory() as tmp:
     ra.archive(run, dest, T, complete=False, snapshot_times=(0.3, 0.69, 1.0))
     check(open(os.path.join(dest, ra.BLOCKS + ".gz"), "rb").read() == digest_bytes, "the same run, the same bytes")
 
+    # The digest reads in place (no restore) as the restored folder does: the same blocks, reductions.
+    rd = validate.RunData(dest)
+    check(rd.ts["step"][-1] == ckpt_step - 1 and validate.extreme(rd, "closure_rel", "absmax") == 0.5
+          and validate.extreme(rd, "wc_ratio", "min") == 1.5, "a digest read in place")
+
     # Restore on another machine, then a restart writes the steps from the checkpoint's on.
     other = os.path.join(tmp, "other", "oil_N22")
     check(ra.restore(dest, other), "restored")
