@@ -458,6 +458,15 @@ def read_data(name):
 # text=[...]). A table: dict(header=[...], rows=[[...]]); a check: dict(name, measured, reference,
 # tolerance, passed).
 # --------------------------------------------------------------------------------------------
+def percent_share(f):
+    """A fraction as a whole percent, but never "0%" or "100%" for a share that is not exactly that
+    (99.9% of the particles below 5 with a max of 8 must not read "100%")."""
+    p = 100 * f
+    if p == 0 or p == 100 or 0.5 <= p < 99.5:
+        return f"{p:.0f}%"
+    return "< 0.1%" if p < 0.05 else "> 99.9%" if p > 99.95 else f"{p:.1f}%"
+
+
 def fmt(x, spec=".4g"):
     if x is None or (isinstance(x, float) and not math.isfinite(x)):
         return "—"
@@ -1079,7 +1088,7 @@ def post_paper_2d_mu(folders, figdir):
         when = "" if abs(tT - MU_TIMES[-1]) < 0.05 else f"**{MU_TIMES[-1]:g} T not reached**; at {tT:.2f} T: "
         rows.append([fl, f"{rd.N} ({rd.case.get('dim', 2)}D)", paper.get(fl, "—"),
                      when + f"median {st['median']:.3g}, 90th percentile {st['p90']:.3g}, max {st['max']:.3g}; "
-                     f"{100 * st['below_05']:.0f}% of the particles < 0.5, {100 * st['below_5']:.0f}% < 5; "
+                     f"{percent_share(st['below_05'])} of the particles < 0.5, {percent_share(st['below_5'])} < 5; "
                      f"mass-weighted mean {st['mass_mean']:.3g}"])
     latest = {rid: v for rid, v in latest.items() if rid in own}  # the figure: this case's own runs
     if rows:
