@@ -768,11 +768,15 @@ def paper_runs(folders):
 
 
 def draw_budget(a1, a2, plotted, tag=""):
-    """E_D and W_ext^dyn over dE on a1, the closure residual on a2, one line each per run."""
+    """E_D (solid) and W_ext^dyn (dashed) over dE on a1, the closure residual on a2; one colour per
+    run, returned by run id, so that up to ten runs stay apart (two lines per run on one cycle
+    repeated colours from the sixth run on)."""
+    colours = {rid: f"C{i % 10}" for i, (rid, *_) in enumerate(plotted)}
     for rid, tt, ts, dE in plotted:
-        a1.plot(tt, ts["E_D"] / dE, label=f"E_D, {tag}{rid}")
-        a1.plot(tt, ts["W_ext_dyn"] / dE, "--", label=f"W_ext^dyn, {tag}{rid}")
-        a2.plot(tt, ts["closure_rel"], label=rid)
+        a1.plot(tt, ts["E_D"] / dE, color=colours[rid], label=f"E_D, {tag}{rid}")
+        a1.plot(tt, ts["W_ext_dyn"] / dE, "--", color=colours[rid], label=f"W_ext^dyn, {tag}{rid}")
+        a2.plot(tt, ts["closure_rel"], color=colours[rid], label=rid)
+    return colours
 
 
 def label_axes(*axes):
@@ -957,7 +961,7 @@ def post_paper_2d(folders, figdir):
 def figure_2d(plotted, figdir, name):
     """E_D, W_ext^dyn and the components of the longest run; closure residual; vertical load."""
     fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(16, 4))
-    draw_budget(a1, a2, plotted)
+    colours = draw_budget(a1, a2, plotted)
     for rid, tt, ts, dE in plotted:
         # The pressure noise of a weakly compressible liquid hides the load: mean over bins of T/50.
         edges = np.arange(0.0, tt[-1] + 0.02, 0.02)
@@ -965,11 +969,11 @@ def figure_2d(plotted, figdir, name):
         counts = np.bincount(k, minlength=len(edges) + 1)
         means = np.bincount(k, weights=ts["F_z_dyn"], minlength=len(edges) + 1)
         ok = counts > 0
-        a3.plot((np.arange(len(counts)) - 0.5)[ok] * 0.02, means[ok] / counts[ok], lw=0.7, label=rid)
+        a3.plot((np.arange(len(counts)) - 0.5)[ok] * 0.02, means[ok] / counts[ok], lw=0.7, color=colours[rid], label=rid)
     rid, tt, ts, dE = max(plotted, key=lambda p: p[1][-1])  # the components of the longest run
     for key, label, ls in (("E_D_V", "viscous", ":"), ("E_D_turb", "sub-grid", "-."), ("E_D_delta", "diffusion", (0, (1, 3))),
                            ("E_D_shift", "shifting", (0, (5, 2)))):
-        a1.plot(tt, ts[key] / dE, ls=ls, lw=0.9, label=f"{label}, {rid}")
+        a1.plot(tt, ts[key] / dE, ls=ls, lw=0.9, color="0.4", label=f"{label}, {rid}")  # told apart by style
     label_axes((a1, "/ dE"), (a2, "closure residual / dE"), (a3, "F_z^dyn (N/m), eq. (17), mean over T/50"))
     return savefig(fig, figdir, name)
 
@@ -1003,10 +1007,11 @@ def post_paper_3d(folders, figdir):
         res["tables"].append(table)
     if plotted:
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
-        draw_budget(a1, a2, plotted, tag="3D ")
-        for rid, rd, r2, T in pairs:  # 2D up to the 3D run's t_f (5.25 T), not its own 26 T
+        colours = draw_budget(a1, a2, plotted, tag="3D ")
+        for rid, rd, r2, T in pairs:  # 2D up to the 3D run's t_f (5.25 T), not its own 26 T; its 3D partner's colour
             k = r2.ts["time"] <= rd.case.get("end_time", np.inf)
-            a1.plot(r2.ts["time"][k] / T, r2.ts["E_D"][k] / float(r2.derived["dE"]), ":", label=f"E_D, 2D {rid}")
+            a1.plot(r2.ts["time"][k] / T, r2.ts["E_D"][k] / float(r2.derived["dE"]), ":", color=colours[rid],
+                    label=f"E_D, 2D {rid}")
         label_axes((a1, "/ dE"), (a2, "closure residual / dE"))
         res["figures"].append(savefig(fig, figdir, "paper_3d.png"))
     return res
