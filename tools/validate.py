@@ -769,8 +769,8 @@ def paper_runs(folders):
 
 def draw_budget(a1, a2, plotted, tag=""):
     """E_D (solid) and W_ext^dyn (dashed) over dE on a1, the closure residual on a2; one colour per
-    run, returned by run id, so that up to ten runs stay apart (two lines per run on one cycle
-    repeated colours from the sixth run on)."""
+    run, returned by run id. Ten runs stay apart this way; with matplotlib's cycle drawing two
+    lines per run, colours repeated from the sixth run on."""
     colours = {rid: f"C{i % 10}" for i, (rid, *_) in enumerate(plotted)}
     for rid, tt, ts, dE in plotted:
         a1.plot(tt, ts["E_D"] / dE, color=colours[rid], label=f"E_D, {tag}{rid}")
