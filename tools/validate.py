@@ -309,6 +309,7 @@ class RunData:
         # The series: every step, or the blocks of a digest (run_archive) and the steps after them.
         self.ts, blocks, full = run_archive.read_series(folder)
         self.reduced = run_archive.reductions(full, blocks)
+        self.from_blocks = blocks is not None
         self.summary = summary_values(os.path.join(folder, "summary.md"))
         self.N = int(self.case["resolution"]["N"])
         self.dr = float(self.derived["dr"])
@@ -338,10 +339,13 @@ class RunData:
 
 def extreme(rd, col, kind):
     """The largest |col| (kind "absmax"), largest or smallest value over a run's whole series,
-    also for a run known from its digest only in blocks (RunData.reduced)."""
+    also for a run known from its digest only in blocks (RunData.reduced). Blocks keep a state
+    column's last value only: a reduction the digest does not carry cannot be taken from them."""
     key = f"{col}__{kind}"
     if key in getattr(rd, "reduced", {}):
         return rd.reduced[key]
+    if getattr(rd, "from_blocks", False):
+        raise ValueError(f"{rd.folder}: its digest keeps no {kind} of {col} (run_archive.EXTREMA)")
     v = np.asarray(rd.ts[col], float)
     return float(dict(absmax=lambda: np.max(np.abs(v)), max=v.max, min=v.min)[kind]())
 
@@ -350,6 +354,8 @@ def integral(rd, col):
     """The trapezoidal integral over t of a power column of a run's series (see extreme)."""
     if f"int_{col}" in getattr(rd, "reduced", {}):
         return rd.reduced[f"int_{col}"]
+    if getattr(rd, "from_blocks", False):
+        raise ValueError(f"{rd.folder}: its digest keeps no integral of {col} (run_archive.INTEGRALS)")
     v, t = np.asarray(rd.ts[col], float), np.asarray(rd.ts["time"], float)
     return float(np.sum(0.5 * (v[1:] + v[:-1]) * np.diff(t)))
 

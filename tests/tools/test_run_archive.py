@@ -126,6 +126,13 @@ with tempfile.TemporaryDirectory() as tmp:
     rd = validate.RunData(dest)
     check(rd.ts["step"][-1] == ckpt_step - 1 and validate.extreme(rd, "closure_rel", "absmax") == 0.5
           and validate.extreme(rd, "wc_ratio", "min") == 1.5, "a digest read in place")
+    for what, f in (("extremum", lambda: validate.extreme(rd, "E_D", "max")),
+                    ("integral", lambda: validate.integral(rd, "F_z_dyn"))):
+        try:
+            f()
+            check(False, f"an {what} that the digest does not carry is refused, not taken from the block ends")
+        except ValueError as e:
+            check("keeps no" in str(e), f"the refusal names what is missing: {e}")
 
     # Restore on another machine, then a restart writes the steps from the checkpoint's on.
     other = os.path.join(tmp, "other", "oil_N22")
