@@ -130,6 +130,13 @@ struct SchemeConfig {
   double fs_lambda_interior = 0.75;
   double fs_lambda_freeze = 0.55;
   double fs_normal_angle = 15.0; // deg
+  // Not in the paper: true = du is also frozen where lambda < fs_lambda_freeze outside the
+  // detected free-surface region (isolated fringes that the scan test misses).
+  bool fs_freeze_outside = false;
+  // Not in the paper, a diagnostic: true = the earlier rule that kept an inward du (n . du < 0)
+  // and a du without a normal untouched in the free-surface region; the paper removes the normal
+  // component whatever its sign (docs/notes/free_surface_shifting.md). Not for results.
+  bool fs_keep_inward = false;
 };
 
 struct OutputConfig {

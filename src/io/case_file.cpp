@@ -50,7 +50,7 @@ const std::vector<Section>& sections() {
       {"scheme",
        {"c0", "kernel_radius", "C_S", "C_delta", "mu_T_cap", "delta_cap", "R_shift", "n_shift", "U_max",
         "shifting", "density_diffusion", "les", "cfl_viscous", "cfl_acceleration", "cfl_sound", "cfl_diffusion", "ghost_tension_at_surface", "wall_suction", "min_pressure", "no_slip_continuity", "ale_divergence", "shifting_per_step", "dt_max", "neighbour_skin",
-        "gravity", "fs_lambda_surface", "fs_lambda_interior", "fs_lambda_freeze", "fs_normal_angle"}},
+        "gravity", "fs_lambda_surface", "fs_lambda_interior", "fs_lambda_freeze", "fs_normal_angle", "fs_freeze_outside", "fs_keep_inward"}},
       {"output", {"directory", "timeseries_interval", "snapshot_interval", "progress_interval", "checkpoint_interval",
                   "checkpoint_wall_interval", "particle_powers"}},
   };
@@ -802,6 +802,8 @@ Config Reader::read() {
   if (get(angle_n, s.fs_normal_angle))
     check(angle_n, s.fs_normal_angle, s.fs_normal_angle > 0 && s.fs_normal_angle <= 180,
           "must be in (0, 180] degrees");
+  get(item("scheme", "fs_freeze_outside"), s.fs_freeze_outside);
+  get(item("scheme", "fs_keep_inward"), s.fs_keep_inward);
 
   if ((c.periodic >> (c.dim - 1)) & 1u) {
     if (s.gravity != 0 || m.law != MotionLawKind::Rest)
@@ -984,6 +986,8 @@ std::string to_toml(const Config& c) {
   w.kv("fs_lambda_interior", s.fs_lambda_interior);
   w.kv("fs_lambda_freeze", s.fs_lambda_freeze);
   w.kv("fs_normal_angle", s.fs_normal_angle, "deg");
+  w.kv("fs_freeze_outside", s.fs_freeze_outside);
+  w.kv("fs_keep_inward", s.fs_keep_inward, "diagnostic: the earlier rule, not for results");
 
   const OutputConfig& o = c.output;
   w.section("output");

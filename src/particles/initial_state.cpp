@@ -56,9 +56,30 @@ template <int Dim> InitialFlowValue<Dim> initial_flow(const Config& cfg, const V
   return v;
 }
 
-template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank0) {
+template <int Dim> Lattice<Dim> fill_lattice(const Config& cfg) {
   const double dr = cfg.dr();
   const Vec<Dim> box = tank_box<Dim>(cfg);
+  Lattice<Dim> lat;
+  for (int a = 0; a < Dim; ++a) {
+    // The vertical spacing stays dr, so that N layers fill H exactly; a horizontal axis (and a
+    // periodic vertical one) gets the whole number of columns nearest to L / dr, spread over L.
+    const bool fit = a != z_axis<Dim> || ((cfg.periodic >> a) & 1u);
+    const double n = std::max(1.0, std::round(box[a] / dr));
+    lat.count[a] = static_cast<int>(fit ? n : std::floor(box[a] / dr + 1e-9));
+    // A whole L / dr keeps dr itself, bit for bit.
+    lat.spacing[a] = fit && std::abs(box[a] / dr - n) > 1e-9 ? box[a] / n : dr;
+  }
+  return lat;
+}
+
+template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank0) {
+  const Vec<Dim> box = tank_box<Dim>(cfg);
+  const Lattice<Dim> lat = fill_lattice<Dim>(cfg);
+  double cell_volume = std::pow(cfg.dr(), Dim);  // the earlier lattice's, bit for bit, where it fits
+  if (lat.spacing != Vec<Dim>::Constant(cfg.dr())) {
+    cell_volume = 1;
+    for (int a = 0; a < Dim; ++a) cell_volume *= lat.spacing[a];
+  }
   Vec<Dim> lo = Vec<Dim>::Zero(), hi = box;
   if (cfg.fill.block) {
     for (int a = 0; a < Dim; ++a) {
@@ -67,7 +88,7 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank
     }
   }
   int count[3] = {1, 1, 1};
-  for (int a = 0; a < Dim; ++a) count[a] = static_cast<int>(std::floor(box[a] / dr + 1e-9));
+  for (int a = 0; a < Dim; ++a) count[a] = lat.count[a];
   const double g = cfg.scheme.gravity + a_tank0;  // |g_eff| at t = 0
   const double rho0 = cfg.fluid.rho0, c0 = cfg.scheme.c0;
   Particles<Dim> P;
@@ -76,7 +97,7 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank
   for (k[0] = 0; k[0] < count[0]; ++k[0])
     for (k[1] = 0; k[1] < count[1]; ++k[1])
       for (k[2] = 0; k[2] < (Dim == 3 ? count[2] : 1); ++k[2]) {
-        for (int a = 0; a < Dim; ++a) x[a] = (k[a] + 0.5) * dr;
+        for (int a = 0; a < Dim; ++a) x[a] = (k[a] + 0.5) * lat.spacing[a];
         bool inside = true;
         for (int a = 0; a < Dim; ++a) inside = inside && x[a] > lo[a] && x[a] < hi[a];
         const double surface = initial_surface<Dim>(cfg, x);
@@ -88,7 +109,7 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank
         P.r.push_back(x);
         P.u.push_back(flow.u);
         P.rho.push_back(rho);
-        P.m.push_back(rho * std::pow(dr, Dim));
+        P.m.push_back(rho * cell_volume);
       }
   if (P.id.empty()) throw std::runtime_error("initial state: the fill holds no particle at this resolution");
   P.n_owned = P.id.size();
@@ -108,6 +129,8 @@ template double initial_surface<2>(const Config&, const Vec<2>&);
 template double initial_surface<3>(const Config&, const Vec<3>&);
 template InitialFlowValue<2> initial_flow<2>(const Config&, const Vec<2>&);
 template InitialFlowValue<3> initial_flow<3>(const Config&, const Vec<3>&);
+template Lattice<2> fill_lattice<2>(const Config&);
+template Lattice<3> fill_lattice<3>(const Config&);
 template Particles<2> initial_state<2>(const Config&, double);
 template Particles<3> initial_state<3>(const Config&, double);
 

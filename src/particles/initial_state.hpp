@@ -1,9 +1,11 @@
 #pragma once
-// The liquid at t = 0 (scheme.md section 7): particles on a Cartesian lattice of spacing dr whose
-// first layer is dr/2 from the walls, filling the layer below the free surface (flat at H, with
-// the static meniscus at every lateral wall) or a block. Hydrostatic pressure from the local
-// surface height with the effective gravity at t = 0, plus the initial flow's own pressure,
-// density from (3), mass = rho dr^n.
+// The liquid at t = 0 (scheme.md section 7): particles on a Cartesian lattice fitted to the box
+// (fill_lattice: spacing dr vertically, L / round(L / dr) along the other axes, so that every
+// wall is half a spacing from the first layer and no gap is left where L / dr is not whole),
+// filling the layer below the free surface (flat at H, with the static meniscus at every lateral
+// wall) or a block. Hydrostatic pressure from the local surface height with the effective gravity
+// at t = 0, plus the initial flow's own pressure, density from (3), mass = rho times the lattice
+// cell's volume.
 #include "core/config.hpp"
 #include "particles/particles.hpp"
 
@@ -28,6 +30,14 @@ template <int Dim> struct InitialFlowValue {
   double p;
 };
 template <int Dim> InitialFlowValue<Dim> initial_flow(const Config& cfg, const Vec<Dim>& x);
+
+// The fill lattice: particles per axis over the whole box, and their spacing (m); particle k of
+// axis a sits at (k + 1/2) spacing[a].
+template <int Dim> struct Lattice {
+  int count[3] = {1, 1, 1};
+  Vec<Dim> spacing;
+};
+template <int Dim> Lattice<Dim> fill_lattice(const Config& cfg);
 
 // Fills P with the owned fluid particles (ids 0..n-1 in lattice order); a_tank0 is the tank
 // acceleration at t = 0 (m/s^2).

@@ -38,9 +38,9 @@ template <int Dim> RunEstimate estimate_run(const Config& cfg, int threads) {
   RunEstimate e;
   e.machine_memory = mem_available();
   // Upper bound first (the whole box), so that an absurd case is refused without building it.
-  const Vec<Dim> box = tank_box<Dim>(cfg);
+  const Lattice<Dim> lat = fill_lattice<Dim>(cfg);
   double n_box = 1;
-  for (int a = 0; a < Dim; ++a) n_box *= std::floor(box[a] / cfg.dr());
+  for (int a = 0; a < Dim; ++a) n_box *= lat.count[a];
   const double per_particle = Dim == 3 ? bytes_per_particle_3d : bytes_per_particle_2d;
   if (e.machine_memory > 0 && n_box * per_particle > 4 * e.machine_memory) {
     e.n_fluid = static_cast<std::size_t>(n_box);

@@ -62,7 +62,8 @@ DeltaLesSph<Dim>::DeltaLesSph(const Config& cfg)
       diagnostics_(cfg.output.particle_powers),
       lam_surface_(cfg.scheme.fs_lambda_surface), lam_interior_(cfg.scheme.fs_lambda_interior),
       lam_freeze_(cfg.scheme.fs_lambda_freeze),
-      cos_normal_(std::cos(cfg.scheme.fs_normal_angle * std::numbers::pi / 180.0)), kernel_(cfg.l()) {
+      cos_normal_(std::cos(cfg.scheme.fs_normal_angle * std::numbers::pi / 180.0)),
+      freeze_outside_(cfg.scheme.fs_freeze_outside), keep_inward_(cfg.scheme.fs_keep_inward), kernel_(cfg.l()) {
   if (cfg.dim != Dim)
     throw std::invalid_argument(fmt::format("DeltaLesSph<{}> built for a case with dim = {}", Dim, cfg.dim));
   W_dr_ = kernel_.W(dr_);
@@ -208,8 +209,9 @@ template <int Dim> void DeltaLesSph<Dim>::surface_pass(Particles<Dim>& P, const 
   }
   // The ghosts need the flags and normals before the region test below.
   walls.update_surface(P);
-  // (c) the shifting velocity of the gradient pass, treated in the free-surface region (each
-  // particle reads only its own du: updating in place is safe).
+  // (c) the shifting velocity of the gradient pass, treated in the free-surface region as the
+  // paper says after (9): its normal component is nullified, whatever its sign (each particle
+  // reads only its own du: updating in place is safe).
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     Vec<Dim> du = P.du[i];
@@ -217,19 +219,22 @@ template <int Dim> void DeltaLesSph<Dim>::surface_pass(Particles<Dim>& P, const 
       bool region = P.free_surface[i] != 0;
       bool aligned = true;  // kappa = 1: no neighbouring surface normal deviates by > 15 degrees
       const Vec<Dim>& n_i = P.normal[i];
+      const bool has_normal = n_i.squaredNorm() > 0;
       for (std::size_t k = nl_.begin(i); k < nl_.end(i); ++k) {
         const std::size_t j = nl_[k];
         if (!P.free_surface[j] || (P.r[j] - P.r[i]).squaredNorm() >= l2_) continue;
         region = true;
-        if (P.normal[j].squaredNorm() > 0 && n_i.squaredNorm() > 0 && n_i.dot(P.normal[j]) < cos_normal_)
-          aligned = false;
+        if (P.normal[j].squaredNorm() > 0 && has_normal && n_i.dot(P.normal[j]) < cos_normal_) aligned = false;
       }
+      const bool fringe = P.lambda[i] < lam_freeze_;
       if (region) {
-        if (P.lambda[i] < lam_freeze_) {
-          du.setZero();
-        } else if (n_i.dot(du) >= 0) {
-          du = aligned ? Vec<Dim>(du - n_i * n_i.dot(du)) : Vec<Dim>::Zero();
+        if (fringe || (!has_normal && !keep_inward_)) {
+          du.setZero();  // too truncated a kernel, or no surface direction to shift along
+        } else if (!(keep_inward_ && n_i.dot(du) < 0)) {  // the diagnostic old rule keeps an inward du
+          du = aligned ? Vec<Dim>(du - n_i * n_i.dot(du)) : Vec<Dim>::Zero();  // (I - n n) du, kappa
         }
+      } else if (freeze_outside_ && fringe) {
+        du.setZero();  // an isolated fringe that the scan test did not flag
       }
     }
     P.du[i] = du;

@@ -145,6 +145,7 @@ template <int Dim> class DeltaLesSph {
   double U_max_, R_, n_shift_, W_dr_;
   bool shifting_, diffusion_, les_, no_slip_continuity_, ale_difference_, diagnostics_;
   double lam_surface_, lam_interior_, lam_freeze_, cos_normal_;
+  bool freeze_outside_, keep_inward_;
   WendlandC2<Dim> kernel_;
   NeighbourList<Dim> nl_;
   // Scratch of the owned particles, kept between calls to avoid reallocation.

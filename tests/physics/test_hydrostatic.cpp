@@ -109,6 +109,19 @@ TEST(Hydrostatic, Tank3DPaperKernelBias) {
   EXPECT_NEAR(bias, predicted, 0.003);
 }
 
+// A tank whose length is not a whole number of dr (the paper's is not: L / dr = 73.3 at N = 22,
+// 166.7 at N = 50). The lattice fitted to the box stays at rest; the earlier floor(L / dr)
+// columns left a gap at x = L whose column collapsed within milliseconds (issue 51).
+TEST(Hydrostatic, Tank2DNonWholeLength) {
+  check_still_liquid<2>(test_support::test_case("cases/test/hydrostatic_2d.toml", {"tank.length=0.1012"}), 0.0);
+}
+
+TEST(Hydrostatic, Tank3DNonWholeSection) {
+  check_still_liquid<3>(test_support::test_case("cases/test/hydrostatic_3d.toml",
+                                                {"scheme.kernel_radius=3.0", "tank.length=0.0316", "tank.width=0.0283"}),
+                        0.0);
+}
+
 TEST(Hydrostatic, AcceleratedTank2D) {
   const Config cfg = test_support::test_case("cases/test/accelerated_2d.toml");
   ASSERT_EQ(cfg.motion.law, MotionLawKind::Constant);

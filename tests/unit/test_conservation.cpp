@@ -111,7 +111,9 @@ TYPED_TEST(ConservationTest, MomentumIsConservedWithShifting) {
   const auto e = test::evaluate<Dim>(scheme, P, this->no_walls, a_tank);
   std::size_t shifted = 0;
   for (std::size_t i = 0; i < P.n_owned; ++i) shifted += P.du[i].norm() > 0 ? 1 : 0;
-  ASSERT_GT(shifted, P.n_owned / 5) << "the ALE terms must be active";
+  // The 3D patch (11 layers, l = 2.7 dr) is mostly free-surface region, where du keeps only its
+  // tangential part (none without a normal): 212 of its 1331 particles shift.
+  ASSERT_GT(shifted, P.n_owned / 10) << "the ALE terms must be active";
   const auto [total, scale] = momentum_rate<Dim>(P, e.rates, scheme.g_eff(a_tank));
   EXPECT_LT(total.norm(), 1e-13 * scale) << "scale " << scale;
   EXPECT_TRUE(std::isfinite(e.report.powers[P_shifting]));
