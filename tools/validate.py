@@ -158,11 +158,30 @@ class Runner:
         return os.path.join(self.runs_dir, case, run["id"])
 
     def key(self, run):
-        # The parsed case (comments other than the metadata do not count) and the overrides.
+        # The parsed case (comments other than the metadata do not count), the overrides, and the
+        # case as this solver reads it (`effective`): a changed default of the solver changes it,
+        # so a run made under an earlier scheme is not taken for a run of this one.
         content = json.dumps(read_case(os.path.join(REPO, run["case"])), sort_keys=True)
         meta = read_meta(os.path.join(REPO, run["case"]))
         return dict(case=run["case"], sha256=hashlib.sha256(content.encode()).hexdigest(), sets=run["sets"],
-                    meta=meta)
+                    meta=meta, effective=self.effective(run))
+
+    def effective(self, run):
+        """sha256 of `sloshsph info --effective` for the run (output.directory aside), cached; None
+        without a solver in --build (then no run folder counts as made by it)."""
+        cache = self.__dict__.setdefault("_effective", {})
+        name = (run["case"], tuple(run["sets"]))
+        if name not in cache:
+            exe = os.path.join(self.build, "sloshsph")
+            cache[name] = None
+            if os.access(exe, os.X_OK):
+                sets = sum((["--set", x] for x in run["sets"]), [])
+                p = subprocess.run([exe, "info", os.path.join(REPO, run["case"])] + sets + ["--effective"],
+                                   capture_output=True, text=True)
+                if p.returncode == 0:
+                    text = "\n".join(l for l in p.stdout.splitlines() if not l.startswith("directory ="))
+                    cache[name] = hashlib.sha256(text.encode()).hexdigest()
+        return cache[name]
 
     def command(self, run, out):
         case = os.path.join(REPO, run["case"])

@@ -169,6 +169,8 @@ int main(int argc, char** argv) {
   bool force = false;
   run->add_flag("--force", force, "run even if the memory estimate exceeds the available memory");
   auto* info = case_command("info", "describe what a case will cost, without running it");
+  bool effective = false;
+  info->add_flag("--effective", effective, "print the case as the solver reads it, every default filled in (TOML), and exit");
   long warmup = 3, bench_steps = 20;
   auto* bench = case_command("bench", "time full RK4 steps of a case (no output files); prints one JSON line");
   bench->add_option("--warmup", warmup, "steps before timing (default 3)");
@@ -197,6 +199,10 @@ int main(int argc, char** argv) {
   }
   if (threads > 0) cfg.threads = threads;
   if (cfg.threads > 0) omp_set_num_threads(cfg.threads);
+  if (effective) {
+    fmt::print("{}", to_toml(cfg));
+    return 0;
+  }
   try {
     if (info->parsed() || run->parsed()) {
       const int t = cfg.threads > 0 ? cfg.threads : omp_get_max_threads();

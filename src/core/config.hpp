@@ -84,12 +84,13 @@ struct SchemeConfig {
   double cfl_viscous = 0.031;   // eq. (10)
   double cfl_acceleration = 0.3;
   double cfl_sound = 0.6;
-  // Not in the paper: dt_d = cfl_diffusion / max_i sum_j F_ij V_j (2 delta_ij + K (mu + mu^T_ij)/rho_i)
-  // bounds dt lambda of the explicit diffusion of (6) and (8) where particles cluster. Stability
-  // alone would allow 2.78 (RK4 on the negative real axis), but the RK4-weighted powers of such
-  // stiff modes are then far from their energy change: at 2.0 the closure residual of the
-  // paper's 2D case (N = 12, no-slip, 3 T) is 9% of dE, at 0.5 it is 0.4% (docs/verification.md).
-  double cfl_diffusion = 0.5;
+  // Not in the paper, optional: dt_d = cfl_diffusion / max_i sum_j F_ij V_j (2 delta_ij + K (mu + mu^T_ij)/rho_i)
+  // bounds dt lambda of the explicit diffusion of (6) and (8) where particles cluster; 0 = off (the
+  // paper's eq. 10 alone, the default). It was needed while the free-surface rule kept an inward
+  // du (the bursts that rule drove cost the budget its closure: 9% of dE at N = 12 with 2.0); with
+  // the paper's rule eq. (10) alone closes the paper's 2D case to 4.6e-4 dE at N = 12 and 1.2e-3 dE
+  // at N = 22 over 3 T (docs/notes/free_surface_shifting.md).
+  double cfl_diffusion = 0.0;
   // Not in the paper (scheme.md section 5 leaves it open): false = the hydrostatic correction of a
   // wall ghost whose source is a free-surface particle is applied only where it raises the ghost
   // pressure, so no wall pulls a splash onto itself; true = always applied.

@@ -781,7 +781,7 @@ Config Reader::read() {
   pos_key("scheme", "cfl_viscous", s.cfl_viscous);
   pos_key("scheme", "cfl_acceleration", s.cfl_acceleration);
   pos_key("scheme", "cfl_sound", s.cfl_sound);
-  pos_key("scheme", "cfl_diffusion", s.cfl_diffusion);
+  nonneg_key("scheme", "cfl_diffusion", s.cfl_diffusion);
   nonneg_key("scheme", "dt_max", s.dt_max);
   const Item skin = item("scheme", "neighbour_skin");
   if (get(skin, s.neighbour_skin))
@@ -978,7 +978,7 @@ std::string to_toml(const Config& c) {
   w.kv("cfl_viscous", s.cfl_viscous);
   w.kv("cfl_acceleration", s.cfl_acceleration);
   w.kv("cfl_sound", s.cfl_sound);
-  w.kv("cfl_diffusion", s.cfl_diffusion);
+  w.kv("cfl_diffusion", s.cfl_diffusion, "0 = off (eq. 10 alone)");
   w.kv("dt_max", s.dt_max, "s, 0 = none");
   w.kv("neighbour_skin", s.neighbour_skin, "fraction of l; 0 = neighbour list rebuilt at every RK stage");
   w.kv("gravity", s.gravity, "m/s^2");

@@ -80,7 +80,7 @@ template <int Dim> RunEstimate estimate_run(const Config& cfg, int threads) {
   const double K = cfg.K();
   const double diffusivity = (s.density_diffusion ? 2.0 * cfg.delta_max() : 0.0) +
                              K * (cfg.mu() + (s.les ? cfg.mu_T_max() : 0.0)) / cfg.fluid.rho0;
-  e.dt_capped = sum_F * diffusivity > 0 ? s.cfl_diffusion / (sum_F * diffusivity) : INFINITY;
+  e.dt_capped = s.cfl_diffusion > 0 && sum_F * diffusivity > 0 ? s.cfl_diffusion / (sum_F * diffusivity) : INFINITY;
   e.steps_max = std::ceil(cfg.end_time / std::min(e.dt0, e.dt_capped));
   e.threads = std::max(1, threads);
   e.throughput = Dim == 3 ? throughput_3d : throughput_2d;
@@ -103,13 +103,16 @@ std::string describe(const RunEstimate& e, const Config& cfg) {
   s += fmt::format("dt at t = 0: {:.3e} s ({} bound of eq. 10); steps to t = {} s: at least {:.0f} (impacts shrink dt: the paper "
                    "needed 1.4 times end_time/dt_c)\n",
                    e.dt0, e.dt0_bound, cfg.end_time, e.steps_min);
-  s += fmt::format("  about {:.0f} if the diffusion bound binds throughout with delta_ij and mu^T_ij at their caps (dt = {:.3e} s "
-                   "at scheme.cfl_diffusion = {} on a regular lattice, less where particles cluster; the paper's case at "
-                   "N = 22 took 175 800 steps to 26.25 T in 2D, 3.6 times the sound bound's)\n",
-                   e.steps_max, std::min(e.dt0, e.dt_capped), cfg.scheme.cfl_diffusion);
-  s += fmt::format("wall time: {:.0f} s ({:.2f} h) at the sound bound, {:.0f} s ({:.2f} h) at the capped diffusion bound, on {} "
-                   "thread(s) at {:.0f} particle-steps per core-second (docs/performance.md)\n",
-                   e.wall_s_min, e.wall_s_min / 3600, e.wall_s_max, e.wall_s_max / 3600, e.threads, e.throughput);
+  const bool capped = std::isfinite(e.dt_capped);
+  if (capped)
+    s += fmt::format("  about {:.0f} if the diffusion bound binds throughout with delta_ij and mu^T_ij at their caps (dt = {:.3e} s "
+                     "at scheme.cfl_diffusion = {} on a regular lattice, less where particles cluster)\n",
+                     e.steps_max, std::min(e.dt0, e.dt_capped), cfg.scheme.cfl_diffusion);
+  else
+    s += "  the diffusion bound is off (scheme.cfl_diffusion = 0, the default: eq. 10 alone)\n";
+  s += fmt::format("wall time: {:.0f} s ({:.2f} h) at the sound bound", e.wall_s_min, e.wall_s_min / 3600);
+  if (capped) s += fmt::format(", {:.0f} s ({:.2f} h) at the capped diffusion bound", e.wall_s_max, e.wall_s_max / 3600);
+  s += fmt::format(", on {} thread(s) at {:.0f} particle-steps per core-second (docs/performance.md)\n", e.threads, e.throughput);
   s += fmt::format("output: {} snapshots, {:.2f} GiB; time series {:.3f} GiB\n", e.snapshots, gib(e.snapshot_bytes),
                    gib(e.timeseries_bytes));
   return s;

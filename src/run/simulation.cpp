@@ -152,7 +152,7 @@ template <int Dim> StepSize Simulation<Dim>::step_size() const {
   st.dt_a = rep1_.max_acc > 0 ? s.cfl_acceleration * std::sqrt(cfg_.dr() / rep1_.max_acc) : INFINITY;
   st.dt_c = s.cfl_sound * l / s.c0;
   if (!(rho_min > 0)) throw NonFiniteError("non-positive density: the run has blown up", -1, "rho");
-  st.dt_d = rep1_.max_stiffness > 0 ? s.cfl_diffusion / rep1_.max_stiffness : INFINITY;
+  st.dt_d = s.cfl_diffusion > 0 && rep1_.max_stiffness > 0 ? s.cfl_diffusion / rep1_.max_stiffness : INFINITY;
   st.dt = st.dt_c;
   st.bound = DtBound::Sound;
   if (st.dt_v < st.dt) { st.dt = st.dt_v; st.bound = DtBound::Viscous; }

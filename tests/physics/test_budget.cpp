@@ -45,8 +45,9 @@ TEST(Budget, Paper2DFirstPeriod) {
 
 // The paper's 2D case at N = 12 through its first three periods, past the first impacts, with
 // no-slip (the oil default) and free-slip walls: the closure residual stays below 0.5% of dE.
-// Measured: 4.1e-3 dE (no-slip) and 2.6e-5 dE (free-slip). It needs scheme.cfl_diffusion = 0.5
-// (the default): at 2.0 the no-slip residual is 9.2e-2 dE (docs/verification.md).
+// Measured with the paper's step (10) alone (the default): 4.6e-4 dE (no-slip) and 2.6e-5 dE
+// (free-slip). Under the earlier free-surface rule (scheme.fs_keep_inward) the no-slip residual
+// needed the diffusion bound: 9.2e-2 dE at scheme.cfl_diffusion = 2.0 (docs/verification.md).
 class BudgetThreePeriods : public ::testing::TestWithParam<const char*> {};
 TEST_P(BudgetThreePeriods, ClosureBelowHalfAPercentOfDE) {
   const Config cfg = test_support::test_case("cases/test/paper_2d_lowres.toml",

@@ -12,7 +12,7 @@ using namespace sloshsph;
 
 namespace {
 template <int Dim> void check_lattice_sum(const std::string& case_file) {
-  const Config cfg = test_support::test_case(case_file, {"scheme.les=false", "scheme.density_diffusion=false"});
+  const Config cfg = test_support::test_case(case_file, {"scheme.les=false", "scheme.density_diffusion=false", "scheme.cfl_diffusion=0.5"});
   const RunEstimate e = estimate_run<Dim>(cfg, 1);
   Simulation<Dim> sim(cfg);
   double dt_d = 0;
@@ -36,4 +36,15 @@ TEST(Estimate, CappedDiffusionBoundOfThePapersCase) {
   EXPECT_NEAR(eb.dt_capped / ea.dt_capped, 2.0, 1e-12);
   EXPECT_GT(ea.steps_max, 3 * ea.steps_min);  // the measured run took 3.6 times the sound bound's steps
   EXPECT_NE(describe(ea, a).find("capped diffusion bound"), std::string::npos);
+}
+
+// Off (the default, eq. 10 alone): no diffusion bound, one number of steps.
+TEST(Estimate, DiffusionBoundOff) {
+  const Config c = test_support::test_case("cases/paper/oil_2d_N22.toml");
+  ASSERT_EQ(c.scheme.cfl_diffusion, 0.0);
+  const RunEstimate e = estimate_run<2>(c, 1);
+  EXPECT_EQ(e.dt_capped, INFINITY);
+  EXPECT_EQ(e.steps_max, e.steps_min);
+  EXPECT_EQ(describe(e, c).find("capped diffusion bound"), std::string::npos);
+  EXPECT_NE(describe(e, c).find("diffusion bound is off"), std::string::npos);
 }
