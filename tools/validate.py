@@ -956,7 +956,18 @@ def post_paper_2d(folders, figdir):
         # Budget closure: the time-integration error of the energy budget, against 1% of dE.
         res["checks"].append(dict(name="oil N = 22 to 3 T: largest closure residual of the energy budget" + upto,
                                   measured=f"{worst:.3g} dE", reference="0", error=f"{worst:.3g} dE",
-                                  tolerance="0.01 dE", passed=bool(worst <= 0.01 and not partial)))
+                                  tolerance="0.005 dE", passed=bool(worst <= 0.005 and not partial)))
+        # The paper's free-surface shifting (issue 51): the shifting is no longer a source of the
+        # order of E_D (it was -1.9 dE of 2.0 under the earlier rule), the numerical part of E_D
+        # dissipates, and eq. (10) alone sets the step (16 228 steps with the diffusion bound).
+        shift, numerical = e["E_D_shift"], e["E_D_delta"] + e["E_D_shift"]
+        steps = int(rd.ts["step"][-1])
+        for name, measured, ok, tol in (
+                ("shifting energy E_D_shift", f"{shift:.3f} dE", shift > -0.3, "> -0.3 dE"),
+                ("numerical part E_D_delta + E_D_shift", f"{numerical:.3f} dE", numerical > 0, "> 0"),
+                ("steps", str(steps), steps <= 7000, "<= 7000")):
+            res["checks"].append(dict(name=f"oil N = 22 to 3 T: {name}" + upto, measured=measured, reference="—",
+                                      error="—", tolerance=tol, passed=bool(ok and not partial)))
     table, checks = convergence(finals)
     if table:
         res["tables"].append(table)
