@@ -32,7 +32,7 @@ import h5py
 import numpy as np
 
 BLOCKS_PER_PERIOD = 50
-EXTREMA = dict(closure_rel="absmax", dt="min", wc_ratio="min", max_speed="max")
+EXTREMA = dict(closure_rel="absmax", dt="min", wc_ratio="min", max_speed="max", dt_lambda_d="max")
 INTEGRALS = ("P_shift", "P_shift_mass", "P_shift_pot")
 SNAPSHOT_FIELDS = ("position", "mass", "muT_over_mu")
 COPIED = ("case.toml", "derived.toml", "validate.key", "summary.md", "timeseries.columns.md")

@@ -107,6 +107,10 @@ SUITE = {
             # The paper's c0 with 10% smaller diffusion-bound steps: the flow is chaotic past ~3 T,
             # so this sizes the spread of the t_f values the c0 run is compared against.
             R("oil_N22_spread", "cases/paper/oil_2d_N22.toml", ["scheme.cfl_diffusion=0.45"], label="validation-long")] + [
+            # The step of the paper's free-surface shifting (issue 51): the optional diffusion bound
+            # at 1.0 against eq. (10) alone, to t_f.
+            R(f"{fl}_N22_cfl1", f"cases/paper/{fl}_2d_N22.toml", ["scheme.cfl_diffusion=1.0"], label="validation-long")
+            for fl in ("oil", "water")] + [
             R(f"{fl}_N{n}", f"cases/paper/{fl}_2d_N{n}.toml", [], label="validation-long")
             for n in (50, 75) for fl in ("oil", "water")],
         quick=[R("oil_N22_3T", "cases/paper/oil_2d_N22.toml", T3)],

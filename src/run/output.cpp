@@ -23,7 +23,8 @@ std::vector<Column> timeseries_columns() {
       {"dt_v", "s", "viscous bound 0.031 min l^2 rho/(mu + mu^T) (eq. 10)"},
       {"dt_a", "s", "acceleration bound 0.3 min sqrt(dr/|a|) (eq. 10)"},
       {"dt_c", "s", "acoustic bound 0.6 l/c0 (eq. 10)"},
-      {"dt_d", "s", "diffusion-stability bound cfl_diffusion / max sum F V (2 delta + K nu_eff) (not in the paper)"},
+      {"dt_d", "s", "diffusion-stability bound cfl_diffusion / max sum F V (2 delta + K nu_eff) (not in the paper; inf when off)"},
+      {"dt_lambda_d", "", "dt max_i sum_j F V (2 delta + K nu_eff): the step's largest dt lambda of the diffusive terms (6), (8)"},
       {"z_tank", "m", "tank displacement from its initial position, up positive"},
       {"v_tank", "m/s", "tank velocity"},
       {"a_tank", "m/s^2", "tank acceleration; g_eff = -(g + a_tank) e_z"},
@@ -256,6 +257,7 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
     const StepSize& st = obs.step_size;
     const PowerArray& pw = obs.report.powers;
     series_.write_row({obs.t, double(obs.step), st.dt, double(static_cast<int>(st.bound)), st.dt_v, st.dt_a, st.dt_c, st.dt_d,
+                       st.dt * obs.report.max_stiffness,
                        obs.tank.z, obs.tank.v, obs.tank.a, b.E_K, b.E_P, b.E_C, b.E_total, b.volume, b.volume_error,
                        b.max_speed, b.max_p, b.min_p, double(obs.report.n_free_surface),
                        double(obs.particles.n_ghost()), pw[P_inviscid_fluid], pw[P_wall_pressure], pw[P_viscous],
