@@ -107,10 +107,10 @@ SUITE = {
             # The paper's c0 with 10% smaller diffusion-bound steps: the flow is chaotic past ~3 T,
             # so this sizes the spread of the t_f values the c0 run is compared against.
             R("oil_N22_spread", "cases/paper/oil_2d_N22.toml", ["scheme.cfl_diffusion=0.45"], label="validation-long")] + [
-            # The step of the paper's free-surface shifting (issue 51): the optional diffusion bound
-            # at 1.0 against eq. (10) alone, to t_f.
-            R(f"{fl}_N22_cfl1", f"cases/paper/{fl}_2d_N22.toml", ["scheme.cfl_diffusion=1.0"], label="validation-long")
-            for fl in ("oil", "water")] + [
+            # The step with the paper's free-surface shifting (issue 51): eq. (10) alone and the
+            # diffusion bound at 0.75, against the default 0.5, to t_f.
+            R(f"{fl}_N22_{tag}", f"cases/paper/{fl}_2d_N22.toml", [f"scheme.cfl_diffusion={c}"], label="validation-long")
+            for tag, c in (("eq10", "0"), ("cfl075", "0.75")) for fl in ("water", "oil")] + [
             R(f"{fl}_N{n}", f"cases/paper/{fl}_2d_N{n}.toml", [], label="validation-long")
             for n in (50, 75) for fl in ("oil", "water")],
         quick=[R("oil_N22_3T", "cases/paper/oil_2d_N22.toml", T3)],
@@ -962,14 +962,12 @@ def post_paper_2d(folders, figdir):
                                   measured=f"{worst:.3g} dE", reference="0", error=f"{worst:.3g} dE",
                                   tolerance="0.005 dE", passed=bool(worst <= 0.005 and not partial)))
         # The paper's free-surface shifting (issue 51): the shifting is no longer a source of the
-        # order of E_D (it was -1.9 dE of 2.0 under the earlier rule), the numerical part of E_D
-        # dissipates, and eq. (10) alone sets the step (16 228 steps with the diffusion bound).
+        # order of E_D (it was -1.9 dE of 2.0 under the earlier rule), and the numerical part of
+        # E_D dissipates.
         shift, numerical = e["E_D_shift"], e["E_D_delta"] + e["E_D_shift"]
-        steps = int(rd.ts["step"][-1])
         for name, measured, ok, tol in (
                 ("shifting energy E_D_shift", f"{shift:.3f} dE", shift > -0.3, "> -0.3 dE"),
-                ("numerical part E_D_delta + E_D_shift", f"{numerical:.3f} dE", numerical > 0, "> 0"),
-                ("steps", str(steps), steps <= 7000, "<= 7000")):
+                ("numerical part E_D_delta + E_D_shift", f"{numerical:.3f} dE", numerical > 0, "> 0")):
             res["checks"].append(dict(name=f"oil N = 22 to 3 T: {name}" + upto, measured=measured, reference="—",
                                       error="—", tolerance=tol, passed=bool(ok and not partial)))
     table, checks = convergence(finals)

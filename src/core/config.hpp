@@ -84,13 +84,14 @@ struct SchemeConfig {
   double cfl_viscous = 0.031;   // eq. (10)
   double cfl_acceleration = 0.3;
   double cfl_sound = 0.6;
-  // Not in the paper, optional: dt_d = cfl_diffusion / max_i sum_j F_ij V_j (2 delta_ij + K (mu + mu^T_ij)/rho_i)
-  // bounds dt lambda of the explicit diffusion of (6) and (8) where particles cluster; 0 = off (the
-  // paper's eq. 10 alone, the default). It was needed while the free-surface rule kept an inward
-  // du (the bursts that rule drove cost the budget its closure: 9% of dE at N = 12 with 2.0); with
-  // the paper's rule eq. (10) alone closes the paper's 2D case to 4.6e-4 dE at N = 12 and 1.2e-3 dE
-  // at N = 22 over 3 T (docs/notes/free_surface_shifting.md).
-  double cfl_diffusion = 0.0;
+  // Not in the paper: dt_d = cfl_diffusion / max_i sum_j F_ij V_j (2 delta_ij + K (mu + mu^T_ij)/rho_i)
+  // bounds dt lambda of the explicit diffusion of (6) and (8); 0 = off (the paper's eq. 10 alone).
+  // Wherever the shear puts delta_ij at its cap, the sound step of (10) gives dt lambda ~ 2: stable
+  // (RK4 allows 2.78), but the RK4-weighted powers of such modes then miss their energy change, and
+  // with eq. (10) alone the budget of the paper's 2D oil case at N = 22 closes only to 1.2% of dE at
+  // t_f (2.7% of dE for water at 3 T); at 0.5, to 1.3e-5 dE at 3 T in 2.9 times the steps
+  // (docs/notes/free_surface_shifting.md).
+  double cfl_diffusion = 0.5;
   // Not in the paper (scheme.md section 5 leaves it open): false = the hydrostatic correction of a
   // wall ghost whose source is a free-surface particle is applied only where it raises the ghost
   // pressure, so no wall pulls a splash onto itself; true = always applied.

@@ -109,7 +109,7 @@ std::string describe(const RunEstimate& e, const Config& cfg) {
                      "at scheme.cfl_diffusion = {} on a regular lattice, less where particles cluster)\n",
                      e.steps_max, std::min(e.dt0, e.dt_capped), cfg.scheme.cfl_diffusion);
   else
-    s += "  the diffusion bound is off (scheme.cfl_diffusion = 0, the default: eq. 10 alone)\n";
+    s += "  the diffusion bound is off (scheme.cfl_diffusion = 0: eq. 10 alone)\n";
   s += fmt::format("wall time: {:.0f} s ({:.2f} h) at the sound bound", e.wall_s_min, e.wall_s_min / 3600);
   if (capped) s += fmt::format(", {:.0f} s ({:.2f} h) at the capped diffusion bound", e.wall_s_max, e.wall_s_max / 3600);
   s += fmt::format(", on {} thread(s) at {:.0f} particle-steps per core-second (docs/performance.md)\n", e.threads, e.throughput);

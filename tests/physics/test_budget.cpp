@@ -45,9 +45,9 @@ TEST(Budget, Paper2DFirstPeriod) {
 
 // The paper's 2D case at N = 12 through its first three periods, past the first impacts, with
 // no-slip (the oil default) and free-slip walls: the closure residual stays below 0.5% of dE.
-// Measured with the paper's step (10) alone (the default): 4.6e-4 dE (no-slip) and 2.6e-5 dE
-// (free-slip). Under the earlier free-surface rule (scheme.fs_keep_inward) the no-slip residual
-// needed the diffusion bound: 9.2e-2 dE at scheme.cfl_diffusion = 2.0 (docs/verification.md).
+// Measured at the default scheme.cfl_diffusion = 0.5: 6.5e-6 dE (no-slip) and 2.4e-5 dE (free-slip);
+// with eq. (10) alone 4.6e-4 and 2.6e-5 dE. Under the earlier free-surface rule (fs_keep_inward)
+// the no-slip residual was 4.1e-3 dE at 0.5 and 9.2e-2 dE at 2.0 (docs/verification.md).
 class BudgetThreePeriods : public ::testing::TestWithParam<const char*> {};
 TEST_P(BudgetThreePeriods, ClosureBelowHalfAPercentOfDE) {
   const Config cfg = test_support::test_case("cases/test/paper_2d_lowres.toml",

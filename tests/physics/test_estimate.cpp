@@ -12,7 +12,7 @@ using namespace sloshsph;
 
 namespace {
 template <int Dim> void check_lattice_sum(const std::string& case_file) {
-  const Config cfg = test_support::test_case(case_file, {"scheme.les=false", "scheme.density_diffusion=false", "scheme.cfl_diffusion=0.5"});
+  const Config cfg = test_support::test_case(case_file, {"scheme.les=false", "scheme.density_diffusion=false"});
   const RunEstimate e = estimate_run<Dim>(cfg, 1);
   Simulation<Dim> sim(cfg);
   double dt_d = 0;
@@ -38,10 +38,9 @@ TEST(Estimate, CappedDiffusionBoundOfThePapersCase) {
   EXPECT_NE(describe(ea, a).find("capped diffusion bound"), std::string::npos);
 }
 
-// Off (the default, eq. 10 alone): no diffusion bound, one number of steps.
+// Off (eq. 10 alone): no diffusion bound, one number of steps.
 TEST(Estimate, DiffusionBoundOff) {
-  const Config c = test_support::test_case("cases/paper/oil_2d_N22.toml");
-  ASSERT_EQ(c.scheme.cfl_diffusion, 0.0);
+  const Config c = test_support::test_case("cases/paper/oil_2d_N22.toml", {"scheme.cfl_diffusion=0"});
   const RunEstimate e = estimate_run<2>(c, 1);
   EXPECT_EQ(e.dt_capped, INFINITY);
   EXPECT_EQ(e.steps_max, e.steps_min);
