@@ -19,7 +19,9 @@ foreach(test_src ${SLOSHSPH_TESTS})
   target_compile_definitions(${test_name} PRIVATE
     SLOSHSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SLOSHSPH_BINARY="$<TARGET_FILE:sloshsph>")
   add_dependencies(${test_name} sloshsph)  # test_cli runs the binary
-  gtest_discover_tests(${test_name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  # A passive OpenMP wait policy, as the sloshsph binary sets it (src/app/main.cpp): spinning
+  # threads of tests run side by side (ctest -j2) take each other's cores.
+  gtest_discover_tests(${test_name} PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=passive DISCOVERY_TIMEOUT 60)
 endforeach()
 
 # The post-processing (Python with Debian's numpy, matplotlib and h5py).

@@ -1,11 +1,13 @@
 // sloshsph command line: run a case, or describe it without running.
 #include "io/case_file.hpp"
+#include "io/run_folder.hpp"
 #include "run/estimate.hpp"
 #include "run/output.hpp"
 #include "run/simulation.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <omp.h>
 
 #include <chrono>
@@ -14,7 +16,9 @@
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <optional>
 #include <sys/resource.h>
+#include <unistd.h>
 
 namespace {
 
@@ -31,19 +35,27 @@ extern "C" void on_signal(int) {
   g_stop = 1;
 }
 
-template <int Dim> int run_case(const Config& cfg, long max_steps, const CheckpointData* restart) {
+// `folder` is cfg.output.directory, checked; it is claimed (and with `overwrite` emptied of an
+// earlier run's results) only once every start-up check has passed.
+template <int Dim>
+int run_case(const Config& cfg, long max_steps, const CheckpointData* restart, RunFolder& folder, bool overwrite) {
+  namespace fs = std::filesystem;
   Simulation<Dim> sim(cfg);
   if (restart)
     for (const auto& key : sim.restore(*restart))
       fmt::print(stderr, "warning: the checkpoint has no '{}' (an older version wrote it): it restarts from 0; "
                          "the closure residual carries its past value\n", key);
-  RunOutput<Dim> out(sim, stderr, restart);
-  CheckpointStore store((std::filesystem::path(out.directory()) / "checkpoints").string());
-  // The disk must hold the next checkpoint before the run starts.
+  // The disk must hold the next checkpoint before the run starts (the folder may not exist yet).
   const double ckpt_bytes = double(sim.particles().n_owned) * (2 * Dim + 4) * 8.0 + 1e6;
-  if (double(std::filesystem::space(store.directory()).available) < 2 * ckpt_bytes)
+  fs::path disk = fs::absolute(folder.directory());
+  while (!fs::exists(disk) && disk.has_parent_path() && disk != disk.parent_path()) disk = disk.parent_path();
+  if (double(fs::space(disk).available) < 2 * ckpt_bytes)
     throw std::runtime_error(fmt::format("not enough free disk in {} for the checkpoints ({:.1f} MB each)",
-                                         store.directory(), ckpt_bytes / 1e6));
+                                         disk.string(), ckpt_bytes / 1e6));
+  folder.claim();
+  if (overwrite) folder.remove(run_results());
+  RunOutput<Dim> out(sim, stderr, restart);
+  CheckpointStore store((fs::path(out.directory()) / "checkpoints").string());
   fmt::print(stderr, "sloshsph: {} ({}D, N = {}, {} fluid particles, {} threads) -> {}{}\n", cfg.name, Dim, cfg.N,
              sim.particles().n_owned, omp_get_max_threads(), out.directory(),
              restart ? fmt::format(" (restarted at t = {:.6g} s, step {})", sim.time(), sim.steps()) : "");
@@ -79,7 +91,8 @@ template <int Dim> int run_case(const Config& cfg, long max_steps, const Checkpo
       last_row = obs.budget;
     }, max_steps, after_step);
   } catch (const NonFiniteError& e) {
-    fmt::print(stderr, "\nerror: at step {} (t = {:.6g} s): {}\n", sim.steps(), sim.time(), e.what());
+    out.end_progress();
+    fmt::print(stderr, "error: at step {} (t = {:.6g} s): {}\n", sim.steps(), sim.time(), e.what());
     // Keep what is needed to inspect it: the offending state as a last snapshot, and the summary.
     const StageReport rep;
     const TankState tank = sim.tank();
@@ -90,10 +103,14 @@ template <int Dim> int run_case(const Config& cfg, long max_steps, const Checkpo
     out.finish(obs, fmt::format("failed at step {}: {}", sim.steps(), e.what()));
     fmt::print(stderr, "the state at failure is the last snapshot in {}/snapshots\n", out.directory());
     return 3;
+  } catch (...) {
+    out.end_progress();
+    throw;
   }
   if (g_stop) {
+    out.end_progress();
     out.flush();
-    fmt::print(stderr, "\nstopped by a signal at t = {:.6g} s, step {}: checkpoint {}\ncontinue with: sloshsph restart {}\n",
+    fmt::print(stderr, "stopped by a signal at t = {:.6g} s, step {}: checkpoint {}\ncontinue with: sloshsph restart {}\n",
                sim.time(), sim.steps(), last_ckpt, out.directory());
     return exit_signal;
   }
@@ -143,6 +160,15 @@ template <int Dim> int bench_case(const Config& cfg, long warmup, long steps) {
 } // namespace
 
 int main(int argc, char** argv) {
+  // OpenMP's wait policy: passive unless the user sets one. libgomp's idle threads spin for a
+  // while at the end of each parallel region; when the cores are busy with other work (another
+  // run, `ctest -j2`), a spinning thread holds a core that the thread it waits for needs: a
+  // 2-thread run made 11 steps in 10.7 s, against 242 in 1.0 s with a passive policy (issue 56).
+  // libgomp reads its environment when it is loaded, before main (a setenv here, or in the
+  // executable's constructors or preinit array, comes too late or is lost), so the process
+  // starts itself again with the variable set; if that fails it goes on with the default.
+  if (std::getenv("OMP_WAIT_POLICY") == nullptr && ::setenv("OMP_WAIT_POLICY", "passive", 1) == 0)
+    ::execv("/proc/self/exe", argv);
   CLI::App app{"sloshsph: δ-LES-SPH simulation of liquid in a vertically shaken rectangular tank"};
   app.require_subcommand(1);
   std::string case_path;
@@ -155,12 +181,14 @@ int main(int argc, char** argv) {
     auto* sub = app.add_subcommand(name, help);
     sub->add_option("case", case_path, "TOML case file")->required()->check(CLI::ExistingFile);
     sub->add_option("--set,-s", overrides, "override a case key, e.g. --set resolution.N=33 (repeatable)");
-    sub->add_option("--threads,-t", threads, "OpenMP threads (default: case file, else all cores)");
+    sub->add_option("--threads,-t", threads, "OpenMP threads, >= 0 (default 0: the case file's, else all cores)");
     return sub;
   };
   auto* run = case_command("run", "run a case");
   run->add_option("--max-steps", max_steps, "stop after this many steps (testing)");
   run->add_option("--output,-o", output, "output folder (default: output.directory of the case)");
+  bool overwrite = false;
+  run->add_flag("--overwrite", overwrite, "replace the results of an earlier run in the output folder");
   std::string restart_dir;
   auto* restart = app.add_subcommand("restart", "continue an interrupted run from its latest valid checkpoint");
   restart->add_option("directory", restart_dir, "the run's output folder")->required()->check(CLI::ExistingDirectory);
@@ -176,11 +204,22 @@ int main(int argc, char** argv) {
   bench->add_option("--warmup", warmup, "steps before timing (default 3)");
   bench->add_option("--steps", bench_steps, "timed steps (default 20)");
   CLI11_PARSE(app, argc, argv);
+  if (threads < 0) {
+    fmt::print(stderr, "error: --threads {}: must be >= 0 (0 = the case file's threads, else all cores)\n", threads);
+    return 1;
+  }
+  if (run->count("--output") > 0 && output.empty()) {
+    fmt::print(stderr, "error: --output \"\": the output folder must not be empty (leave --output out for the "
+                       "case's output.directory)\n");
+    return 1;
+  }
 
   Config cfg;
   CheckpointData checkpoint;
+  std::optional<RunFolder> folder;
   try {
     if (restart->parsed()) {
+      folder.emplace(restart_dir);  // refused while another process runs in it
       std::vector<std::string> warnings;
       const std::string dir = (std::filesystem::path(restart_dir) / "checkpoints").string();
       const std::string file = CheckpointStore(dir).latest_valid(checkpoint, warnings);
@@ -220,10 +259,34 @@ int main(int argc, char** argv) {
     }
     if (bench->parsed())
       return cfg.dim == 3 ? bench_case<3>(cfg, warmup, bench_steps) : bench_case<2>(cfg, warmup, bench_steps);
-    const CheckpointData* from = restart->parsed() ? &checkpoint : nullptr;
-    return cfg.dim == 3 ? run_case<3>(cfg, max_steps, from) : run_case<2>(cfg, max_steps, from);
   } catch (const std::exception& e) {
-    fmt::print(stderr, "\nerror: {}\n", e.what());
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+  // The output folder: refused while another run holds it, and, for a new run, when it holds an
+  // earlier run's results that --overwrite does not replace. Nothing is written before.
+  try {
+    if (!folder) folder.emplace(cfg.output.directory);
+    if (run->parsed()) {
+      const std::vector<std::string> old = folder->present(run_results());
+      if (!old.empty() && !overwrite)
+        throw FolderError(fmt::format("output folder '{}' holds the results of an earlier run ({}): pass --overwrite "
+                                      "to replace them, or --output DIR for another folder",
+                                      cfg.output.directory, fmt::join(old, ", ")));
+    }
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}; nothing was written\n", e.what());
+    return 1;
+  }
+  try {
+    const CheckpointData* from = restart->parsed() ? &checkpoint : nullptr;
+    return cfg.dim == 3 ? run_case<3>(cfg, max_steps, from, *folder, overwrite)
+                        : run_case<2>(cfg, max_steps, from, *folder, overwrite);
+  } catch (const FolderError& e) {  // another run took the folder since the check above
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
     return 2;
   }
 }

@@ -4,11 +4,13 @@
 
 #include "io/case_file.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fmt/os.h>
 #include <fstream>
 #include <stdexcept>
+#include <unistd.h>
 
 namespace sloshsph {
 
@@ -81,6 +83,12 @@ std::vector<Column> timeseries_columns() {
   };
 }
 
+const std::vector<std::string>& run_results() {
+  static const std::vector<std::string> names = {"timeseries.csv", "timeseries.columns.md", "summary.md", "case.toml",
+                                                 "derived.toml", "snapshots", "checkpoints"};
+  return names;
+}
+
 namespace {
 // Creates the folder (checking it is writable) and, for a restart, cuts the rows of the
 // interrupted run from the checkpoint's step on. Returns the series path.
@@ -118,7 +126,7 @@ RunOutput<Dim>::RunOutput(const Simulation<Dim>& sim, std::FILE* progress, const
     : sim_(sim), dir_(sim.config().output.directory),
       series_(prepare_series(dir_, restart), timeseries_columns(), restart != nullptr),
       snapshots_((fs::path(dir_) / "snapshots").string(), Dim), progress_(progress),
-      start_(std::chrono::steady_clock::now()), last_progress_(start_) {
+      terminal_(progress != nullptr && ::isatty(::fileno(progress))), start_(std::chrono::steady_clock::now()), last_progress_(start_) {
   if (restart) {
     const CheckpointData& d = *restart;
     next_series_ = d.scalar("out_next_series");
@@ -247,9 +255,11 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
   worst_closure_system_ = std::max(worst_closure_system_, std::abs(b.closure_system_rel));
   worst_volume_ = std::max(worst_volume_, std::abs(b.volume_error));
   min_wc_ratio_ = std::min(min_wc_ratio_, b.wc_ratio);
-  if (b.wc_ratio < 10 && !wc_warned_) {
+  if (b.wc_ratio < 10 && !wc_warned_ && progress_) {
     wc_warned_ = true;
-    fmt::print(progress_, "\nwarning: t = {:.5f} s: c0 = {} m/s is less than 10 max(U, sqrt(dp/rho0)) "
+    if (line_open_) std::fputc('\n', progress_);
+    line_open_ = false;
+    fmt::print(progress_, "warning: t = {:.5f} s: c0 = {} m/s is less than 10 max(U, sqrt(dp/rho0)) "
                           "(ratio {:.2f}): the weak-compressibility condition (4) is violated\n",
                obs.t, cfg.scheme.c0, b.wc_ratio);
   }
@@ -276,29 +286,45 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
     while (next_snapshot_ <= obs.t) next_snapshot_ += cfg.output.snapshot_interval;
   }
   const auto now = std::chrono::steady_clock::now();
-  if (std::chrono::duration<double>(now - last_progress_).count() >= cfg.output.progress_interval || last) {
+  now_ = {obs.t, obs.step_size.dt, obs.step, obs.step_size.bound, obs.particles.n_owned, obs.particles.n_ghost()};
+  rate_.add(std::chrono::duration<double>(now - start_).count(), obs.t);
+  const double every = terminal_ ? cfg.output.progress_interval : std::max(cfg.output.progress_interval, log_progress_interval);
+  if (std::chrono::duration<double>(now - last_progress_).count() >= every || last) {
     series_.flush();
-    progress_line(obs, last);
+    progress_line(last);
     last_progress_ = now;
   }
 }
 
-template <int Dim> void RunOutput<Dim>::progress_line(const Observation<Dim>& obs, bool final) {
+template <int Dim> void RunOutput<Dim>::end_progress() {
+  if (!progress_) return;
+  if (now_.step >= 0 && now_.step != printed_step_)
+    progress_line(true);
+  else if (line_open_)
+    std::fputc('\n', progress_);
+  line_open_ = false;
+  std::fflush(progress_);
+}
+
+template <int Dim> void RunOutput<Dim>::progress_line(bool final) {
   if (!progress_) return;
   const Config& cfg = sim_.config();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  const double frac = cfg.end_time > 0 ? obs.t / cfg.end_time : 1.0;
-  const double done = obs.t - t_start_;  // by this process (a restart started at t_start_)
-  const double eta = done > 0 ? wall * (cfg.end_time - obs.t) / done : 0.0;
+  const double frac = cfg.end_time > 0 ? now_.t / cfg.end_time : 1.0;
+  const double rate = rate_.rate(wall, now_.t);
+  const std::string eta = now_.t >= cfg.end_time * (1 - 1e-12) ? "0" : rate > 0 ? fmt::format("{:.0f}", (cfg.end_time - now_.t) / rate) : "?";
+  // On a terminal the line is rewritten in place; trailing blanks clear a longer previous one.
   fmt::print(progress_, "{}t = {:.5f} / {:.5f} s ({:5.1f}%)  step {}  dt = {:.3e} s ({})  particles {} + {} ghosts  "
-                        "wall {:.1f} s  ETA {:.0f} s   {}",
-             final ? "\r" : "\r", obs.t, cfg.end_time, 100 * frac, obs.step, obs.step_size.dt,
-             dt_bound_name(obs.step_size.bound), obs.particles.n_owned, obs.particles.n_ghost(), wall, eta,
-             final ? "\n" : "");
+                        "wall {:.1f} s  ETA {} s{}",
+             terminal_ ? "\r" : "", now_.t, cfg.end_time, 100 * frac, now_.step, now_.dt, dt_bound_name(now_.bound),
+             now_.n_owned, now_.n_ghost, wall, eta, terminal_ ? (final ? "   \n" : "   ") : "\n");
+  line_open_ = terminal_ && !final;
+  printed_step_ = now_.step;
   std::fflush(progress_);
 }
 
 template <int Dim> void RunOutput<Dim>::finish(const Observation<Dim>& last, const std::string& status) {
+  end_progress();
   series_.flush();
   const Config& cfg = sim_.config();
   const BudgetRow& b = last.budget;

@@ -3,17 +3,29 @@
 // parameters, the summary and the progress line. Reads Observations only; never the scheme.
 #include "io/snapshot.hpp"
 #include "io/timeseries.hpp"
+#include "run/progress.hpp"
 #include "run/simulation.hpp"
 
 #include <chrono>
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace sloshsph {
 
 // The time-series columns, in order (documented in docs/outputs.md).
 std::vector<Column> timeseries_columns();
+
+// Every entry a run writes in its output folder: what makes a folder another run's, and what
+// `run --overwrite` removes (a driver's files, such as run.log or validate.key, stay).
+const std::vector<std::string>& run_results();
+
+// Progress lines: on a terminal one line rewritten ('\r') every output.progress_interval; into
+// a file or a pipe (a log) whole lines, every log_progress_interval or progress_interval if longer.
+constexpr double log_progress_interval = 30.0;  // s of wall time
+// The ETA is the remaining simulated time at the rate of the last eta_window of wall time.
+constexpr double eta_window = 30.0;  // s
 
 template <int Dim> class RunOutput {
  public:
@@ -28,20 +40,34 @@ template <int Dim> class RunOutput {
   void observe(const Observation<Dim>& obs);
   // Writes a snapshot of the current state now (used for the final state and on failure).
   void snapshot(const Observation<Dim>& obs);
-  // summary.md + summary.toml at the end of the run.
+  // summary.md at the end of the run (its last progress line first).
   void finish(const Observation<Dim>& last, const std::string& status);
+  // Ends the progress: the last observed state on a whole line, unless it is already there. Before
+  // any message that follows the progress (warnings, errors, the end of the run).
+  void end_progress();
   const std::string& directory() const { return dir_; }
 
  private:
   // case.toml (the effective case) and derived.toml (the quantities derived at t = 0).
   void write_parameters() const;
-  void progress_line(const Observation<Dim>& obs, bool final);
+  void progress_line(bool final);
 
   const Simulation<Dim>& sim_;
   std::string dir_;
   TimeSeriesWriter series_;
   SnapshotWriter snapshots_;
   std::FILE* progress_;
+  bool terminal_ = false;   // progress_ is a terminal: '\r' lines
+  bool line_open_ = false;  // a '\r' line without its '\n' is on the terminal
+  // The last observed state, for the progress line.
+  struct Shown {
+    double t = 0, dt = 0;
+    long step = -1;
+    DtBound bound = DtBound::Sound;
+    std::size_t n_owned = 0, n_ghost = 0;
+  } now_;
+  long printed_step_ = -1;  // the step of the last progress line
+  RecentRate rate_{eta_window};
   double next_series_ = 0, next_snapshot_ = 0;
   int snapshot_index_ = 0;
   std::chrono::steady_clock::time_point start_, last_progress_;

@@ -1,10 +1,15 @@
 // The command line end to end: a tiny run leaves its documented outputs; bad input is refused
 // with exit code 1 and a message naming the file, line and key, before anything runs.
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -68,4 +73,157 @@ TEST(Cli, InfoDescribesTheCostAndTooBigIsRefused) {
   EXPECT_EQ(run("run " + paper + " --set resolution.N=3000 --output " + (dir / "out").string(), dir / "big.log"), 1);
   EXPECT_NE(slurp(dir / "big.log").find("--force"), std::string::npos) << slurp(dir / "big.log");
   EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+namespace {
+// Every file under `dir` with its content, the lock file aside: what a refused run must leave as it was.
+std::map<std::string, std::string> contents(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    const std::string rel = fs::relative(e.path(), dir).string();
+    if (rel != ".lock") out[rel] = e.is_regular_file() ? slurp(e.path()) : "<folder>";
+  }
+  return out;
+}
+const std::string lowres = std::string(SLOSHSPH_SOURCE_DIR) + "/cases/test/paper_2d_lowres.toml";
+} // namespace
+
+// A folder that holds a run's results is refused unless --overwrite is given, and a refused run
+// (whatever start-up check refuses it) leaves the folder byte for byte as it was; --overwrite
+// removes the earlier results, and only them, before the new run writes.
+TEST(Cli, ResultsAreNeverReplacedUnlessAsked) {
+  const fs::path dir = fs::temp_directory_path() / "sloshsph_cli_reuse";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path out = dir / "out", log = dir / "log";
+  const std::string first = "run " + lowres + " --max-steps 20 --set output.snapshot_interval=0.001 "
+                            "--set output.checkpoint_interval=0.001 --output " + out.string();
+  ASSERT_EQ(run(first, log), 0) << slurp(log);
+  ASSERT_TRUE(fs::exists(out / "snapshots/snap_000002.h5") && !fs::is_empty(out / "checkpoints"));
+  std::ofstream(out / "notes.txt") << "a driver's file (run.log, validate.key): not a result\n";
+  const auto before = contents(out);
+
+  EXPECT_EQ(run("run " + lowres + " --max-steps 5 --set resolution.N=10 --output " + out.string(), log), 1);
+  EXPECT_NE(slurp(log).find("--overwrite"), std::string::npos) << slurp(log);
+  EXPECT_NE(slurp(log).find("timeseries.csv"), std::string::npos) << slurp(log);
+  EXPECT_EQ(contents(out), before);
+  // Start-up checks that fail after the folder check in the code, or before it, with --overwrite.
+  EXPECT_EQ(run("run " + lowres + " --overwrite --set scheme.c0=-40 --output " + out.string(), log), 1) << slurp(log);
+  EXPECT_EQ(contents(out), before);
+  const std::string paper = std::string(SLOSHSPH_SOURCE_DIR) + "/cases/paper/oil_3d_N22.toml";
+  EXPECT_EQ(run("run " + paper + " --overwrite --set resolution.N=3000 --output " + out.string(), log), 1) << slurp(log);
+  EXPECT_EQ(contents(out), before);
+
+  // --overwrite: the folder then holds what a fresh run writes, and the driver's file.
+  const std::string second = " --max-steps 5 --set resolution.N=10 --set output.snapshot_interval=0.001 --output ";
+  ASSERT_EQ(run("run " + lowres + " --overwrite" + second + out.string(), log), 0) << slurp(log);
+  ASSERT_EQ(run("run " + lowres + second + (dir / "fresh").string(), log), 0) << slurp(log);
+  auto now = contents(out), fresh = contents(dir / "fresh");
+  EXPECT_EQ(now.erase("notes.txt"), 1u);
+  std::set<std::string> now_names, fresh_names;
+  for (const auto& kv : now) now_names.insert(kv.first);
+  for (const auto& kv : fresh) fresh_names.insert(kv.first);
+  EXPECT_EQ(now_names, fresh_names);
+  EXPECT_NE(slurp(out / "case.toml").find("N = 10"), std::string::npos);
+
+  // The case: a start-up failure (`checkpoints` is a file) truncated timeseries.csv.
+  const fs::path odd = dir / "odd";
+  fs::create_directories(odd);
+  std::ofstream(odd / "timeseries.csv") << "time,step\n0,0\n";
+  std::ofstream(odd / "checkpoints") << "not a folder\n";
+  EXPECT_EQ(run("run " + lowres + " --max-steps 5 --output " + odd.string(), log), 1);
+  EXPECT_EQ(slurp(odd / "timeseries.csv"), "time,step\n0,0\n");
+  // `--output ""` is refused, not taken for the case's folder.
+  EXPECT_EQ(run("run " + lowres + " --max-steps 5 --output \"\"", log), 1);
+  EXPECT_NE(slurp(log).find("--output"), std::string::npos) << slurp(log);
+}
+
+// A run holds an exclusive lock on its folder: while another process holds it (here the test,
+// with flock, writing what a run writes), `run` and `restart` are refused naming the holder, and
+// nothing is written; once it is released the run goes, and records itself in the lock file.
+TEST(Cli, ALockedFolderIsRefused) {
+  const fs::path dir = fs::temp_directory_path() / "sloshsph_cli_lock";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "out");
+  const fs::path out = dir / "out", log = dir / "log";
+  const int fd = ::open((out / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const std::string holder = "pid 4242 on host elsewhere\n";
+  ASSERT_EQ(::write(fd, holder.data(), holder.size()), ssize_t(holder.size()));
+  EXPECT_EQ(run("run " + lowres + " --max-steps 5 --overwrite --output " + out.string(), log), 1);
+  EXPECT_NE(slurp(log).find("in use by another run (pid 4242 on host elsewhere"), std::string::npos) << slurp(log);
+  EXPECT_EQ(run("restart " + out.string(), log), 1);
+  EXPECT_NE(slurp(log).find("pid 4242"), std::string::npos) << slurp(log);
+  EXPECT_TRUE(contents(out).empty());
+  EXPECT_EQ(slurp(out / ".lock"), holder);
+  ::close(fd);
+  ASSERT_EQ(run("run " + lowres + " --max-steps 5 --output " + out.string(), log), 0) << slurp(log);
+  const std::string mine = slurp(out / ".lock");
+  EXPECT_EQ(mine.rfind("pid ", 0), 0u) << mine;
+  EXPECT_EQ(mine.find("4242"), std::string::npos) << mine;
+}
+
+// --threads and the case file's threads: negative is refused, not taken for "all cores".
+TEST(Cli, NegativeThreadsAreRefused) {
+  const fs::path dir = fs::temp_directory_path() / "sloshsph_cli_threads";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path log = dir / "log";
+  EXPECT_EQ(run("run " + lowres + " --max-steps 5 --threads -3 --output " + (dir / "a").string(), log), 1);
+  EXPECT_NE(slurp(log).find("--threads -3"), std::string::npos) << slurp(log);
+  std::ofstream(dir / "neg.toml") << "dim = 2\nthreads = -1\nend_time = 0.1\n[fill]\nheight = 0.03\n[resolution]\nN = 12\n";
+  EXPECT_EQ(run("run " + (dir / "neg.toml").string() + " --output " + (dir / "b").string(), log), 1);
+  EXPECT_NE(slurp(log).find("neg.toml:2"), std::string::npos) << slurp(log);
+  EXPECT_NE(slurp(log).find("threads"), std::string::npos) << slurp(log);
+  EXPECT_FALSE(fs::exists(dir / "a") || fs::exists(dir / "b"));
+}
+
+// OpenMP waits passively unless the user chose a policy; libgomp's own report (OMP_DISPLAY_ENV)
+// says which it took: GOMP_SPINCOUNT 0 is the passive policy (300000 the default, 3e10 active).
+TEST(Cli, PassiveWaitPolicyUnlessTheUserSetsOne) {
+  const fs::path dir = fs::temp_directory_path() / "sloshsph_cli_wait";
+  fs::create_directories(dir);
+  auto last_spincount = [&](const std::string& env) {
+    const fs::path log = dir / "log";
+    const std::string cmd = "env -u OMP_WAIT_POLICY " + env + " OMP_DISPLAY_ENV=verbose " + SLOSHSPH_BINARY +
+                            " info " + lowres + " > " + log.string() + " 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0);
+    const std::string text = slurp(log), key = "GOMP_SPINCOUNT = '";
+    const auto at = text.rfind(key);
+    return at == std::string::npos ? std::string("none") : text.substr(at + key.size(), text.find('\'', at + key.size()) - at - key.size());
+  };
+  EXPECT_EQ(last_spincount(""), "0");
+  EXPECT_EQ(last_spincount("OMP_WAIT_POLICY=active"), "30000000000");
+}
+
+// Into a file (a log), the progress is whole lines, the last state included when the run stops
+// early; a warning is a line of its own. On a terminal (a pseudo-terminal from `script`) it is
+// rewritten in place.
+TEST(Cli, ProgressIntoAFileIsWholeLines) {
+  const fs::path dir = fs::temp_directory_path() / "sloshsph_cli_progress";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path log = dir / "log";
+  // c0 = 3 m/s violates eq. (4): a warning.
+  const std::string args = "run " + lowres + " --max-steps 30 --set scheme.c0=3 --set output.progress_interval=0.001 --output ";
+  ASSERT_EQ(run(args + (dir / "a").string(), log), 0) << slurp(log);
+  const std::string text = slurp(log);
+  EXPECT_EQ(text.find('\r'), std::string::npos) << text;
+  std::istringstream lines(text);
+  bool warned = false, last = false;
+  for (std::string l; std::getline(lines, l);) {
+    if (l.find("warning:") != std::string::npos) warned = l.rfind("warning:", 0) == 0;
+    if (l.find(" step ") != std::string::npos && l.find("ETA") != std::string::npos) {
+      EXPECT_EQ(l.rfind("t = ", 0), 0u) << l;
+      last = l.find(" step 30 ") != std::string::npos;
+    }
+  }
+  EXPECT_TRUE(warned) << text;
+  EXPECT_TRUE(last) << "the last line is the last step's\n" << text;
+  if (!fs::exists("/usr/bin/script")) GTEST_SKIP() << "no /usr/bin/script for a pseudo-terminal";
+  const std::string tty = "/usr/bin/script -qec '" + std::string(SLOSHSPH_BINARY) + " " + args + (dir / "b").string() +
+                          "' /dev/null > " + log.string() + " 2>&1";
+  ASSERT_EQ(std::system(tty.c_str()), 0) << slurp(log);
+  EXPECT_NE(slurp(log).find("\rt = "), std::string::npos) << slurp(log);
 }
