@@ -12,7 +12,8 @@ Runs `sloshsph run CASE` once per grid point, with the existing `--set` override
 
 plus the extra --set overrides given here (e.g. --set end_periods=6). At most JOBS runs (default 2)
 go at once, each with --threads 1. A run whose folder OUTDIR/<point>/summary.md says
-"status: completed" is skipped, so an interrupted sweep continues where it stopped. Then
+"status: completed" is skipped, so an interrupted sweep continues where it stopped; any other
+point is run again from its start (`--overwrite`: the unfinished run's results are replaced). Then
 tools/damping.py's per-cycle damping of every run goes into OUTDIR/sweep.csv (one row per run and
 cycle, with the grid parameters release_amplitude, fill_height, liquid first) and one plot, OUTDIR/sweep.png: zeta_liquid against the
 peak acceleration, one curve per run. A failed run is reported and left out of the table; the exit
@@ -45,7 +46,7 @@ def completed(folder):
 
 
 def run_point(binary, case, folder, overrides):
-    cmd = [binary, "run", case, "--threads", "1", "-o", folder]
+    cmd = [binary, "run", case, "--threads", "1", "--overwrite", "-o", folder]
     for o in overrides:
         cmd += ["--set", o]
     os.makedirs(folder, exist_ok=True)

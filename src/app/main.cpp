@@ -35,6 +35,15 @@ extern "C" void on_signal(int) {
   g_stop = 1;
 }
 
+// A new run refuses a folder that holds an earlier run's results, unless told to replace them.
+void check_no_results(const RunFolder& folder, bool overwrite) {
+  const std::vector<std::string> old = folder.present(run_results());
+  if (!old.empty() && !overwrite)
+    throw FolderError(fmt::format("output folder '{}' holds the results of an earlier run ({}): pass --overwrite to "
+                                  "replace them, or --output DIR for another folder",
+                                  folder.directory(), fmt::join(old, ", ")));
+}
+
 // `folder` is cfg.output.directory, checked; it is claimed (and with `overwrite` emptied of an
 // earlier run's results) only once every start-up check has passed.
 template <int Dim>
@@ -53,6 +62,7 @@ int run_case(const Config& cfg, long max_steps, const CheckpointData* restart, R
     throw std::runtime_error(fmt::format("not enough free disk in {} for the checkpoints ({:.1f} MB each)",
                                          disk.string(), ckpt_bytes / 1e6));
   folder.claim();
+  if (!restart) check_no_results(folder, overwrite);  // again: a run may have ended in it since
   if (overwrite) folder.remove(run_results());
   RunOutput<Dim> out(sim, stderr, restart);
   CheckpointStore store((fs::path(out.directory()) / "checkpoints").string());
@@ -267,13 +277,7 @@ int main(int argc, char** argv) {
   // earlier run's results that --overwrite does not replace. Nothing is written before.
   try {
     if (!folder) folder.emplace(cfg.output.directory);
-    if (run->parsed()) {
-      const std::vector<std::string> old = folder->present(run_results());
-      if (!old.empty() && !overwrite)
-        throw FolderError(fmt::format("output folder '{}' holds the results of an earlier run ({}): pass --overwrite "
-                                      "to replace them, or --output DIR for another folder",
-                                      cfg.output.directory, fmt::join(old, ", ")));
-    }
+    if (run->parsed()) check_no_results(*folder, overwrite);
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}; nothing was written\n", e.what());
     return 1;
@@ -282,7 +286,7 @@ int main(int argc, char** argv) {
     const CheckpointData* from = restart->parsed() ? &checkpoint : nullptr;
     return cfg.dim == 3 ? run_case<3>(cfg, max_steps, from, *folder, overwrite)
                         : run_case<2>(cfg, max_steps, from, *folder, overwrite);
-  } catch (const FolderError& e) {  // another run took the folder since the check above
+  } catch (const FolderError& e) {  // another run took the folder since the checks above
     fmt::print(stderr, "error: {}\n", e.what());
     return 1;
   } catch (const std::exception& e) {

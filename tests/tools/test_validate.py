@@ -112,6 +112,15 @@ with tempfile.TemporaryDirectory() as tmp:
         f.write("x" * 5000 + "t = 0.1 / 1 s  step 9  dt = 1e-3 s  wall 1.0 s  ETA 9 s\rt = 0.25 / 1 s  step 20  dt = 1e-3 s  wall 2.0 s  ETA 6 s\r")
     check(runner.percent("c", dict(id="r")) == "25.0%" and runner.percent("c", dict(id="none")) == "?",
           f"percent: {runner.percent('c', dict(id='r'))}")
+    # Into a log sloshsph writes whole lines (ETA "?" until a rate is known), warnings on lines of their own.
+    line = "t = {} / 1.00000 s ({:5.1f}%)  step {}  dt = 1.500e-04 s (sound)  particles 480 + 288 ghosts  wall {} s  ETA {} s\n"
+    with open(os.path.join(tmp, "c", "r", "run.log"), "w") as f:
+        f.write("$ sloshsph run c.toml --threads 2 --output x\n" + line.format("0.00000", 0.0, 0, "0.0", "?")
+                + "warning: t = 0.1 s: c0 = 3 m/s is less than 10 max(U, sqrt(dp/rho0))\n" + line.format("0.40000", 40.0, 9, "30.0", 45))
+    with open(os.path.join(tmp, "c", "r", "run.log")) as f:
+        sits = validate.sittings(f.read())
+    check(runner.percent("c", dict(id="r")) == "40.0%" and [(s["threads"], s["t"], s["step"], s["wall"], s["eta"]) for s in sits]
+          == [(2, 0.4, 9, 30.0, 45.0)], f"whole progress lines: {runner.percent('c', dict(id='r'))}, {sits}")
 
     # Convergence with N (paper's case): E_D / dE = s t with s = 1 (N = 22, to 26.25 T), 1.1
     # (N = 33, stopped at 5 T), 1.02 (N = 50, complete), 1 (N = 75, stopped at 1 T: before 2 T, left
