@@ -257,7 +257,7 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
   min_wc_ratio_ = std::min(min_wc_ratio_, b.wc_ratio);
   if (b.wc_ratio < 10 && !wc_warned_ && progress_) {
     wc_warned_ = true;
-    if (line_open_) std::fputc('\n', progress_);
+    if (line_open_) std::fputc('\n', progress_);  // a warning is a line of its own
     line_open_ = false;
     fmt::print(progress_, "warning: t = {:.5f} s: c0 = {} m/s is less than 10 max(U, sqrt(dp/rho0)) "
                           "(ratio {:.2f}): the weak-compressibility condition (4) is violated\n",

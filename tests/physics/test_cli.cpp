@@ -1,5 +1,6 @@
 // The command line end to end: a tiny run leaves its documented outputs; bad input is refused
-// with exit code 1 and a message naming the file, line and key, before anything runs.
+// with exit code 1 and a message naming the file, line and key, before anything runs; the
+// output folder (its lock, an earlier run's results), the threads and the progress lines.
 #include <gtest/gtest.h>
 #include <fcntl.h>
 #include <sys/file.h>
