@@ -120,7 +120,8 @@ int run_case(const Config& cfg, long max_steps, const CheckpointData* restart, R
   if (g_stop) {
     out.end_progress();
     out.flush();
-    fmt::print(stderr, "stopped by a signal at t = {:.6g} s, step {}: checkpoint {}\ncontinue with: sloshsph restart {}\n",
+    fmt::print(stderr,
+               "stopped by a signal at t = {:.6g} s, step {}: checkpoint {}\ncontinue with: sloshsph restart {}\n",
                sim.time(), sim.steps(), last_ckpt, out.directory());
     return exit_signal;
   }

@@ -126,7 +126,8 @@ RunOutput<Dim>::RunOutput(const Simulation<Dim>& sim, std::FILE* progress, const
     : sim_(sim), dir_(sim.config().output.directory),
       series_(prepare_series(dir_, restart), timeseries_columns(), restart != nullptr),
       snapshots_((fs::path(dir_) / "snapshots").string(), Dim), progress_(progress),
-      terminal_(progress != nullptr && ::isatty(::fileno(progress))), start_(std::chrono::steady_clock::now()), last_progress_(start_) {
+      terminal_(progress != nullptr && ::isatty(::fileno(progress))), start_(std::chrono::steady_clock::now()),
+      last_progress_(start_) {
   if (restart) {
     const CheckpointData& d = *restart;
     next_series_ = d.scalar("out_next_series");
@@ -140,7 +141,6 @@ RunOutput<Dim>::RunOutput(const Simulation<Dim>& sim, std::FILE* progress, const
     wc_warned_ = d.scalar("out_wc_warned") != 0;
     // Older checkpoints lack the wall time: the summary then counts this process only.
     wall_before_ = d.scalars.count("out_wall_time") ? d.scalar("out_wall_time") : 0.0;
-    t_start_ = d.scalar("t");
     step_start_ = long(d.scalar("step"));
   }
   // A restart leaves the run's case.toml and derived.toml as the run's start wrote them: the case
@@ -288,7 +288,8 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
   const auto now = std::chrono::steady_clock::now();
   now_ = {obs.t, obs.step_size.dt, obs.step, obs.step_size.bound, obs.particles.n_owned, obs.particles.n_ghost()};
   rate_.add(std::chrono::duration<double>(now - start_).count(), obs.t);
-  const double every = terminal_ ? cfg.output.progress_interval : std::max(cfg.output.progress_interval, log_progress_interval);
+  const double every =
+      terminal_ ? cfg.output.progress_interval : std::max(cfg.output.progress_interval, log_progress_interval);
   if (std::chrono::duration<double>(now - last_progress_).count() >= every || last) {
     series_.flush();
     progress_line(last);
@@ -312,7 +313,9 @@ template <int Dim> void RunOutput<Dim>::progress_line(bool final) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double frac = cfg.end_time > 0 ? now_.t / cfg.end_time : 1.0;
   const double rate = rate_.rate(wall, now_.t);
-  const std::string eta = now_.t >= cfg.end_time * (1 - 1e-12) ? "0" : rate > 0 ? fmt::format("{:.0f}", (cfg.end_time - now_.t) / rate) : "?";
+  const std::string eta = now_.t >= cfg.end_time * (1 - 1e-12) ? "0"
+                          : rate > 0                            ? fmt::format("{:.0f}", (cfg.end_time - now_.t) / rate)
+                                                                : "?";
   // On a terminal the line is rewritten in place; trailing blanks clear a longer previous one.
   fmt::print(progress_, "{}t = {:.5f} / {:.5f} s ({:5.1f}%)  step {}  dt = {:.3e} s ({})  particles {} + {} ghosts  "
                         "wall {:.1f} s  ETA {} s{}",

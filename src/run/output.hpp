@@ -72,8 +72,8 @@ template <int Dim> class RunOutput {
   int snapshot_index_ = 0;
   std::chrono::steady_clock::time_point start_, last_progress_;
   // A restarted run: the wall time of the earlier processes (from the checkpoint), and where this
-  // one started, so that the summary's wall time is the run's and the rates and ETA this process's.
-  double wall_before_ = 0, t_start_ = 0;
+  // one started, so that the summary's wall time is the run's and its rate this process's.
+  double wall_before_ = 0;
   long step_start_ = 0;
   double worst_closure_ = 0, worst_volume_ = 0, min_wc_ratio_ = INFINITY;
   double worst_closure_system_ = 0;  // spring_mass: largest |closure_system_rel|

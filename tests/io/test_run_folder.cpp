@@ -55,7 +55,8 @@ TEST(RunFolder, ASecondRunIsRefusedNamingTheHolder) {
     FAIL() << "no refusal";
   } catch (const FolderError& e) {
     const std::string msg = e.what();
-    EXPECT_NE(msg.find("in use by another run (pid " + std::to_string(::getpid()) + " on host "), std::string::npos) << msg;
+    const std::string holder = "in use by another run (pid " + std::to_string(::getpid()) + " on host ";
+    EXPECT_NE(msg.find(holder), std::string::npos) << msg;
     EXPECT_NE(msg.find(d.string()), std::string::npos) << msg;
   }
   first.reset();
@@ -72,7 +73,8 @@ TEST(RunFolder, RemoveTakesOnlyTheNamedEntries) {
   std::ofstream(d / "timeseries.csv") << "x";
   std::ofstream(d / "run.log") << "x";
   RunFolder f(d.string());
-  EXPECT_EQ(f.present({"timeseries.csv", "summary.md", "snapshots"}), (std::vector<std::string>{"timeseries.csv", "snapshots"}));
+  EXPECT_EQ(f.present({"timeseries.csv", "summary.md", "snapshots"}),
+            (std::vector<std::string>{"timeseries.csv", "snapshots"}));
   f.claim();
   f.remove({"timeseries.csv", "summary.md", "snapshots"});
   EXPECT_FALSE(fs::exists(d / "timeseries.csv") || fs::exists(d / "snapshots"));

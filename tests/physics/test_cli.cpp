@@ -112,7 +112,8 @@ TEST(Cli, ResultsAreNeverReplacedUnlessAsked) {
   EXPECT_EQ(run("run " + lowres + " --overwrite --set scheme.c0=-40 --output " + out.string(), log), 1) << slurp(log);
   EXPECT_EQ(contents(out), before);
   const std::string paper = std::string(SLOSHSPH_SOURCE_DIR) + "/cases/paper/oil_3d_N22.toml";
-  EXPECT_EQ(run("run " + paper + " --overwrite --set resolution.N=3000 --output " + out.string(), log), 1) << slurp(log);
+  EXPECT_EQ(run("run " + paper + " --overwrite --set resolution.N=3000 --output " + out.string(), log), 1)
+      << slurp(log);
   EXPECT_EQ(contents(out), before);
 
   // --overwrite: the folder then holds what a fresh run writes, and the driver's file.
@@ -173,7 +174,8 @@ TEST(Cli, NegativeThreadsAreRefused) {
   const fs::path log = dir / "log";
   EXPECT_EQ(run("run " + lowres + " --max-steps 5 --threads -3 --output " + (dir / "a").string(), log), 1);
   EXPECT_NE(slurp(log).find("--threads -3"), std::string::npos) << slurp(log);
-  std::ofstream(dir / "neg.toml") << "dim = 2\nthreads = -1\nend_time = 0.1\n[fill]\nheight = 0.03\n[resolution]\nN = 12\n";
+  std::ofstream(dir / "neg.toml") << "dim = 2\nthreads = -1\nend_time = 0.1\n[fill]\nheight = 0.03\n"
+                                     "[resolution]\nN = 12\n";
   EXPECT_EQ(run("run " + (dir / "neg.toml").string() + " --output " + (dir / "b").string(), log), 1);
   EXPECT_NE(slurp(log).find("neg.toml:2"), std::string::npos) << slurp(log);
   EXPECT_NE(slurp(log).find("threads"), std::string::npos) << slurp(log);
@@ -192,7 +194,9 @@ TEST(Cli, PassiveWaitPolicyUnlessTheUserSetsOne) {
     EXPECT_EQ(std::system(cmd.c_str()), 0);
     const std::string text = slurp(log), key = "GOMP_SPINCOUNT = '";
     const auto at = text.rfind(key);
-    return at == std::string::npos ? std::string("none") : text.substr(at + key.size(), text.find('\'', at + key.size()) - at - key.size());
+    if (at == std::string::npos) return std::string("none");
+    const auto from = at + key.size();
+    return text.substr(from, text.find('\'', from) - from);
   };
   EXPECT_EQ(last_spincount(""), "0");
   EXPECT_EQ(last_spincount("OMP_WAIT_POLICY=active"), "30000000000");
@@ -207,7 +211,8 @@ TEST(Cli, ProgressIntoAFileIsWholeLines) {
   fs::create_directories(dir);
   const fs::path log = dir / "log";
   // c0 = 3 m/s violates eq. (4): a warning.
-  const std::string args = "run " + lowres + " --max-steps 30 --set scheme.c0=3 --set output.progress_interval=0.001 --output ";
+  const std::string args =
+      "run " + lowres + " --max-steps 30 --set scheme.c0=3 --set output.progress_interval=0.001 --output ";
   ASSERT_EQ(run(args + (dir / "a").string(), log), 0) << slurp(log);
   const std::string text = slurp(log);
   EXPECT_EQ(text.find('\r'), std::string::npos) << text;
