@@ -20,15 +20,13 @@
 #include <string>
 #include <vector>
 
+#include "../support/read_text.hpp"
+
 namespace fs = std::filesystem;
+using sloshsph::test_support::read_text;
 using namespace sloshsph;
 
 namespace {
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 std::vector<std::string> read_lines(const fs::path& p) {
   std::ifstream in(p);

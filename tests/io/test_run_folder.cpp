@@ -10,7 +10,10 @@
 #include <sstream>
 #include <string>
 
+#include "../support/read_text.hpp"
+
 namespace fs = std::filesystem;
+using sloshsph::test_support::read_text;
 using namespace sloshsph;
 
 namespace {
@@ -18,12 +21,6 @@ fs::path fresh_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("sloshsph_run_folder_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(d);
   return d;
-}
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
 }
 } // namespace
 
@@ -36,7 +33,7 @@ TEST(RunFolder, NothingIsWrittenBeforeTheClaim) {
     EXPECT_FALSE(fs::exists(d));
     f.claim();
     EXPECT_TRUE(fs::exists(d / ".lock"));
-    EXPECT_EQ(slurp(d / ".lock").rfind("pid " + std::to_string(::getpid()) + " on host ", 0), 0u) << slurp(d / ".lock");
+    EXPECT_EQ(read_text(d / ".lock").rfind("pid " + std::to_string(::getpid()) + " on host ", 0), 0u) << read_text(d / ".lock");
   }
   fs::create_directories(d / "other");
   RunFolder f((d / "other").string());

@@ -14,19 +14,16 @@
 #include <sstream>
 #include <string>
 
+#include "../support/read_text.hpp"
+
 namespace fs = std::filesystem;
+using sloshsph::test_support::read_text;
 
 namespace {
 int run(const std::string& args, const fs::path& log) {
   const std::string cmd = std::string(SLOSHSPH_BINARY) + " " + args + " > " + log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
 }
 } // namespace
 
@@ -35,16 +32,16 @@ TEST(Cli, RunWritesTheDocumentedOutputs) {
   fs::remove_all(out);
   const std::string args = "run " + std::string(SLOSHSPH_SOURCE_DIR) + "/cases/test/paper_2d_lowres.toml --max-steps 20 " +
                            "--set output.snapshot_interval=0.001 --output " + out.string();
-  ASSERT_EQ(run(args, out.string() + ".log"), 0) << slurp(out.string() + ".log");
+  ASSERT_EQ(run(args, out.string() + ".log"), 0) << read_text(out.string() + ".log");
   for (const char* f : {"timeseries.csv", "timeseries.columns.md", "summary.md", "case.toml", "derived.toml",
                         "snapshots/snapshots.xdmf", "snapshots/snap_000000.h5"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
-  EXPECT_NE(slurp(out / "summary.md").find("status: completed"), std::string::npos);
+  EXPECT_NE(read_text(out / "summary.md").find("status: completed"), std::string::npos);
   // The effective case reads back and runs.
   ASSERT_EQ(run("run " + (out / "case.toml").string() + " --max-steps 2 --output " + (out / "again").string(),
                 out.string() + ".log2"),
             0)
-      << slurp(out.string() + ".log2");
+      << read_text(out.string() + ".log2");
 }
 
 TEST(Cli, BadCaseIsRefusedBeforeRunning) {
@@ -55,7 +52,7 @@ TEST(Cli, BadCaseIsRefusedBeforeRunning) {
                                      "[scheme]\nc0 = -40.0\n";
   const fs::path log = dir / "log";
   EXPECT_EQ(run("run " + (dir / "bad.toml").string() + " --output " + (dir / "out").string(), log), 1);
-  const std::string msg = slurp(log);
+  const std::string msg = read_text(log);
   EXPECT_NE(msg.find("bad.toml:8"), std::string::npos) << msg;
   EXPECT_NE(msg.find("scheme.c0"), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(dir / "out")) << "a refused case must not create its output folder";
@@ -66,13 +63,13 @@ TEST(Cli, InfoDescribesTheCostAndTooBigIsRefused) {
   fs::create_directories(dir);
   const std::string paper = std::string(SLOSHSPH_SOURCE_DIR) + "/cases/paper/oil_3d_N22.toml";
   ASSERT_EQ(run("info " + paper, dir / "info.log"), 0);
-  const std::string msg = slurp(dir / "info.log");
+  const std::string msg = read_text(dir / "info.log");
   EXPECT_NE(msg.find("70894 fluid"), std::string::npos) << msg;
   EXPECT_NE(msg.find("memory"), std::string::npos) << msg;
   EXPECT_NE(msg.find("wall time"), std::string::npos) << msg;
   // N = 3000 in 3D needs terabytes: refused before anything is built or written.
   EXPECT_EQ(run("run " + paper + " --set resolution.N=3000 --output " + (dir / "out").string(), dir / "big.log"), 1);
-  EXPECT_NE(slurp(dir / "big.log").find("--force"), std::string::npos) << slurp(dir / "big.log");
+  EXPECT_NE(read_text(dir / "big.log").find("--force"), std::string::npos) << read_text(dir / "big.log");
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
@@ -82,7 +79,7 @@ std::map<std::string, std::string> contents(const fs::path& dir) {
   std::map<std::string, std::string> out;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
     const std::string rel = fs::relative(e.path(), dir).string();
-    if (rel != ".lock") out[rel] = e.is_regular_file() ? slurp(e.path()) : "<folder>";
+    if (rel != ".lock") out[rel] = e.is_regular_file() ? read_text(e.path()) : "<folder>";
   }
   return out;
 }
@@ -99,34 +96,34 @@ TEST(Cli, ResultsAreNeverReplacedUnlessAsked) {
   const fs::path out = dir / "out", log = dir / "log";
   const std::string first = "run " + lowres + " --max-steps 20 --set output.snapshot_interval=0.001 "
                             "--set output.checkpoint_interval=0.001 --output " + out.string();
-  ASSERT_EQ(run(first, log), 0) << slurp(log);
+  ASSERT_EQ(run(first, log), 0) << read_text(log);
   ASSERT_TRUE(fs::exists(out / "snapshots/snap_000002.h5") && !fs::is_empty(out / "checkpoints"));
   std::ofstream(out / "notes.txt") << "a driver's file (run.log, validate.key): not a result\n";
   const auto before = contents(out);
 
   EXPECT_EQ(run("run " + lowres + " --max-steps 5 --set resolution.N=10 --output " + out.string(), log), 1);
-  EXPECT_NE(slurp(log).find("--overwrite"), std::string::npos) << slurp(log);
-  EXPECT_NE(slurp(log).find("timeseries.csv"), std::string::npos) << slurp(log);
+  EXPECT_NE(read_text(log).find("--overwrite"), std::string::npos) << read_text(log);
+  EXPECT_NE(read_text(log).find("timeseries.csv"), std::string::npos) << read_text(log);
   EXPECT_EQ(contents(out), before);
   // Start-up checks that fail after the folder check in the code, or before it, with --overwrite.
-  EXPECT_EQ(run("run " + lowres + " --overwrite --set scheme.c0=-40 --output " + out.string(), log), 1) << slurp(log);
+  EXPECT_EQ(run("run " + lowres + " --overwrite --set scheme.c0=-40 --output " + out.string(), log), 1) << read_text(log);
   EXPECT_EQ(contents(out), before);
   const std::string paper = std::string(SLOSHSPH_SOURCE_DIR) + "/cases/paper/oil_3d_N22.toml";
   EXPECT_EQ(run("run " + paper + " --overwrite --set resolution.N=3000 --output " + out.string(), log), 1)
-      << slurp(log);
+      << read_text(log);
   EXPECT_EQ(contents(out), before);
 
   // --overwrite: the folder then holds what a fresh run writes, and the driver's file.
   const std::string second = " --max-steps 5 --set resolution.N=10 --set output.snapshot_interval=0.001 --output ";
-  ASSERT_EQ(run("run " + lowres + " --overwrite" + second + out.string(), log), 0) << slurp(log);
-  ASSERT_EQ(run("run " + lowres + second + (dir / "fresh").string(), log), 0) << slurp(log);
+  ASSERT_EQ(run("run " + lowres + " --overwrite" + second + out.string(), log), 0) << read_text(log);
+  ASSERT_EQ(run("run " + lowres + second + (dir / "fresh").string(), log), 0) << read_text(log);
   auto now = contents(out), fresh = contents(dir / "fresh");
   EXPECT_EQ(now.erase("notes.txt"), 1u);
   std::set<std::string> now_names, fresh_names;
   for (const auto& kv : now) now_names.insert(kv.first);
   for (const auto& kv : fresh) fresh_names.insert(kv.first);
   EXPECT_EQ(now_names, fresh_names);
-  EXPECT_NE(slurp(out / "case.toml").find("N = 10"), std::string::npos);
+  EXPECT_NE(read_text(out / "case.toml").find("N = 10"), std::string::npos);
 
   // The case: a start-up failure (`checkpoints` is a file) truncated timeseries.csv.
   const fs::path odd = dir / "odd";
@@ -134,10 +131,10 @@ TEST(Cli, ResultsAreNeverReplacedUnlessAsked) {
   std::ofstream(odd / "timeseries.csv") << "time,step\n0,0\n";
   std::ofstream(odd / "checkpoints") << "not a folder\n";
   EXPECT_EQ(run("run " + lowres + " --max-steps 5 --output " + odd.string(), log), 1);
-  EXPECT_EQ(slurp(odd / "timeseries.csv"), "time,step\n0,0\n");
+  EXPECT_EQ(read_text(odd / "timeseries.csv"), "time,step\n0,0\n");
   // `--output ""` is refused, not taken for the case's folder.
   EXPECT_EQ(run("run " + lowres + " --max-steps 5 --output \"\"", log), 1);
-  EXPECT_NE(slurp(log).find("--output"), std::string::npos) << slurp(log);
+  EXPECT_NE(read_text(log).find("--output"), std::string::npos) << read_text(log);
 }
 
 // A run holds an exclusive lock on its folder: while another process holds it (here the test,
@@ -154,14 +151,14 @@ TEST(Cli, ALockedFolderIsRefused) {
   const std::string holder = "pid 4242 on host elsewhere\n";
   ASSERT_EQ(::write(fd, holder.data(), holder.size()), ssize_t(holder.size()));
   EXPECT_EQ(run("run " + lowres + " --max-steps 5 --overwrite --output " + out.string(), log), 1);
-  EXPECT_NE(slurp(log).find("in use by another run (pid 4242 on host elsewhere"), std::string::npos) << slurp(log);
+  EXPECT_NE(read_text(log).find("in use by another run (pid 4242 on host elsewhere"), std::string::npos) << read_text(log);
   EXPECT_EQ(run("restart " + out.string(), log), 1);
-  EXPECT_NE(slurp(log).find("pid 4242"), std::string::npos) << slurp(log);
+  EXPECT_NE(read_text(log).find("pid 4242"), std::string::npos) << read_text(log);
   EXPECT_TRUE(contents(out).empty());
-  EXPECT_EQ(slurp(out / ".lock"), holder);
+  EXPECT_EQ(read_text(out / ".lock"), holder);
   ::close(fd);
-  ASSERT_EQ(run("run " + lowres + " --max-steps 5 --output " + out.string(), log), 0) << slurp(log);
-  const std::string mine = slurp(out / ".lock");
+  ASSERT_EQ(run("run " + lowres + " --max-steps 5 --output " + out.string(), log), 0) << read_text(log);
+  const std::string mine = read_text(out / ".lock");
   EXPECT_EQ(mine.rfind("pid ", 0), 0u) << mine;
   EXPECT_EQ(mine.find("4242"), std::string::npos) << mine;
 }
@@ -173,12 +170,12 @@ TEST(Cli, NegativeThreadsAreRefused) {
   fs::create_directories(dir);
   const fs::path log = dir / "log";
   EXPECT_EQ(run("run " + lowres + " --max-steps 5 --threads -3 --output " + (dir / "a").string(), log), 1);
-  EXPECT_NE(slurp(log).find("--threads -3"), std::string::npos) << slurp(log);
+  EXPECT_NE(read_text(log).find("--threads -3"), std::string::npos) << read_text(log);
   std::ofstream(dir / "neg.toml") << "dim = 2\nthreads = -1\nend_time = 0.1\n[fill]\nheight = 0.03\n"
                                      "[resolution]\nN = 12\n";
   EXPECT_EQ(run("run " + (dir / "neg.toml").string() + " --output " + (dir / "b").string(), log), 1);
-  EXPECT_NE(slurp(log).find("neg.toml:2"), std::string::npos) << slurp(log);
-  EXPECT_NE(slurp(log).find("threads"), std::string::npos) << slurp(log);
+  EXPECT_NE(read_text(log).find("neg.toml:2"), std::string::npos) << read_text(log);
+  EXPECT_NE(read_text(log).find("threads"), std::string::npos) << read_text(log);
   EXPECT_FALSE(fs::exists(dir / "a") || fs::exists(dir / "b"));
 }
 
@@ -192,7 +189,7 @@ TEST(Cli, PassiveWaitPolicyUnlessTheUserSetsOne) {
     const std::string cmd = "env -u OMP_WAIT_POLICY " + env + " OMP_DISPLAY_ENV=verbose " + SLOSHSPH_BINARY +
                             " info " + lowres + " > " + log.string() + " 2>&1";
     EXPECT_EQ(std::system(cmd.c_str()), 0);
-    const std::string text = slurp(log), key = "GOMP_SPINCOUNT = '";
+    const std::string text = read_text(log), key = "GOMP_SPINCOUNT = '";
     const auto at = text.rfind(key);
     if (at == std::string::npos) return std::string("none");
     const auto from = at + key.size();
@@ -213,8 +210,8 @@ TEST(Cli, ProgressIntoAFileIsWholeLines) {
   // c0 = 3 m/s violates eq. (4): a warning.
   const std::string args =
       "run " + lowres + " --max-steps 30 --set scheme.c0=3 --set output.progress_interval=0.001 --output ";
-  ASSERT_EQ(run(args + (dir / "a").string(), log), 0) << slurp(log);
-  const std::string text = slurp(log);
+  ASSERT_EQ(run(args + (dir / "a").string(), log), 0) << read_text(log);
+  const std::string text = read_text(log);
   EXPECT_EQ(text.find('\r'), std::string::npos) << text;
   std::istringstream lines(text);
   bool warned = false, last = false;
@@ -230,6 +227,6 @@ TEST(Cli, ProgressIntoAFileIsWholeLines) {
   if (!fs::exists("/usr/bin/script")) GTEST_SKIP() << "no /usr/bin/script for a pseudo-terminal";
   const std::string tty = "/usr/bin/script -qec '" + std::string(SLOSHSPH_BINARY) + " " + args + (dir / "b").string() +
                           "' /dev/null > " + log.string() + " 2>&1";
-  ASSERT_EQ(std::system(tty.c_str()), 0) << slurp(log);
-  EXPECT_NE(slurp(log).find("\rt = "), std::string::npos) << slurp(log);
+  ASSERT_EQ(std::system(tty.c_str()), 0) << read_text(log);
+  EXPECT_NE(read_text(log).find("\rt = "), std::string::npos) << read_text(log);
 }
