@@ -868,7 +868,7 @@ SHIFT_HEADER = ["run", "t_end / T", "E_D_shift / dE (RK4)", "-integral P_shift d
 
 
 def shifting_channels(finals):
-    """Where the shifting term (P(du) of scheme.md section 6) takes its energy from: its ALE
+    """Where the shifting term (P(du) of docs/scheme.md, section 6) takes its energy from: its ALE
     continuity part (p/rho times the ALE density change, an exchange with E_C: P_shift_mass),
     its potential part (P_shift_pot) and the rest (the ALE momentum part, an exchange with E_K),
     each as -integral dt / dE (positive = dissipated). The time series holds the powers at the

@@ -1,5 +1,5 @@
 #pragma once
-// Wall treatment behind one interface (scheme.md section 5). The fluid scheme only sees neighbour
+// Wall treatment behind one interface (docs/scheme.md, section 5). The fluid scheme only sees neighbour
 // particles in the range [n_owned, size()) with the same fields as fluid particles; how a wall
 // method creates and fills them is its own business. A general-geometry method (fixed ghosts with
 // interpolation, dummy particles) implements the same three calls.
@@ -129,7 +129,7 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
       // For a free-surface source (flag of the last surface pass) the correction is kept only
       // where it raises the ghost pressure: liquid in contact with air holds on to no wall, and
       // extrapolating its p ~ 0 into a hydrostatic tension behind the wall would pull splashes
-      // onto the walls (scheme.md section 5 leaves this open; see docs/verification.md).
+      // onto the walls (docs/scheme.md, section 5; docs/verification.md).
       // Only the mirrored axes count: a periodic shift carries the state unchanged.
       double dp = 0;
       for (int a = 0; a < Dim; ++a)

@@ -92,7 +92,7 @@ struct SchemeConfig {
   // t_f (2.7% of dE for water at 3 T); at 0.5, to 1.3e-5 dE at 3 T in 2.9 times the steps
   // (docs/notes/free_surface_shifting.md).
   double cfl_diffusion = 0.5;
-  // Not in the paper (scheme.md section 5 leaves it open): false = the hydrostatic correction of a
+  // Not in the paper (docs/scheme.md, section 5): false = the hydrostatic correction of a
   // wall ghost whose source is a free-surface particle is applied only where it raises the ghost
   // pressure, so no wall pulls a splash onto itself; true = always applied.
   bool ghost_tension_at_surface = false;
@@ -120,14 +120,14 @@ struct SchemeConfig {
   // Not in the paper: true = the shifting velocity du (9), the free-surface flags and normals are
   // computed at the first stage of each RK4 step and kept through its other stages, so that the
   // right-hand side is smooth within a step and the energy budget closes; false = recomputed at
-  // every stage (scheme.md section 4).
+  // every stage (docs/scheme.md, section 4.1).
   bool shifting_per_step = true;
   double dt_max = 0.0;          // s, optional extra upper bound on dt (0 = none)
   // Not physics: the neighbour list reaches l (1 + neighbour_skin) and is reused over RK stages and
   // steps until a particle has moved half the skin; results do not depend on it (bitwise).
   double neighbour_skin = 0.1;
   double gravity = 9.81;        // m/s^2
-  // Free-surface detection and shifting treatment (scheme.md section 3).
+  // Free-surface detection and shifting treatment (docs/scheme.md, section 3.2).
   double fs_lambda_surface = 0.2;
   double fs_lambda_interior = 0.75;
   double fs_lambda_freeze = 0.55;

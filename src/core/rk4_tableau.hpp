@@ -1,5 +1,5 @@
 #pragma once
-// The classical four-stage Runge-Kutta tableau (scheme.md section 4), in one place for every state
+// The classical four-stage Runge-Kutta tableau (docs/scheme.md, section 4.1), in one place for every state
 // the code integrates: the particles (time/rk4.hpp) and the spring-mounted tank
 // (tank/spring_mass.hpp). Stage s + 1 is evaluated at y0 + advance[s] dt k_s (time t + advance[s] dt);
 // the step is y0 + dt sum_s weight[s] k_s.

@@ -1,5 +1,5 @@
 #pragma once
-// Energy budget and tank loads (paper section V, eqs. 11-19; scheme.md section 6), built from
+// Energy budget and tank loads (paper section V, eqs. 11-19; docs/scheme.md, section 6), built from
 // the state, the first-stage report and the RK4-integrated powers. No neighbour loop here.
 #include "core/config.hpp"
 #include "diagnostics/powers.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 // The quantities the scheme evaluates at every RK stage from the same numbers as the rates
-// (scheme.md section 6), and which the integrator integrates with the RK4 weights of the state.
+// (docs/scheme.md, section 6), and which the integrator integrates with the RK4 weights of the state.
 // Sign convention: a power is the rate of change of E_K + E_P + E_C that the term causes (W);
 // dissipation powers are <= 0.
 #include <array>
@@ -21,7 +21,7 @@ enum Power : std::size_t {
   P_shift_potential, // the potential-energy part sum m g dw of P_shifting (already in it)
   P_non_inertial,   // P_NI = sum_i m_i u_i . f_NI = -a_tank sum_i m_i w_i
   P_wall_clip,      // energy change (J, booked directly, not a rate) of particles put back inside
-                    // the tank after crossing a wall: the safety net of scheme.md section 5
+                    // the tank after crossing a wall: the safety net of docs/scheme.md, section 5
   P_load_work,      // F_z v_tank (W_ext = -integral of this)
   P_load_work_dyn,  // F_z^dyn v_tank (W_ext^dyn = -integral of this)
   // The spring-mounted tank (tank/spring_mass.hpp; zero for a prescribed motion): rates of change

@@ -1,5 +1,5 @@
 #pragma once
-// Wendland C2 kernel (scheme.md section 1). Support radius l, h = l/2, q = r/h:
+// Wendland C2 kernel (docs/scheme.md, section 1.2). Support radius l, h = l/2, q = r/h:
 //   W(r) = a_n (1 - q/2)^4 (2q + 1),  a_2 = 7/(4 pi h^2),  a_3 = 21/(16 pi h^3).
 // The gradient is grad_i W_ij = F(r) r_ji with F(r) = -W'(r)/r >= 0, so it points from i towards j.
 // F is finite at r = 0, which keeps coincident particles harmless.

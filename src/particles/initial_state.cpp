@@ -22,7 +22,7 @@ template <int Dim> double initial_surface(const Config& cfg, const Vec<Dim>& x) 
   if (cfg.fill.block) return cfg.fill.block_max[Dim - 1];
   double rise = 0.0;
   if (cfg.fill.meniscus) {
-    // Near an edge the higher of the two walls' profiles (scheme.md section 7).
+    // Near an edge the higher of the two walls' profiles (docs/scheme.md, section 7.3).
     const Meniscus men{cfg.fluid.surface_tension, cfg.fluid.rho0, cfg.scheme.gravity, cfg.fill.contact_angle};
     const Vec<Dim> box = tank_box<Dim>(cfg);
     for (int a = 0; a < Dim - 1; ++a) rise = std::max({rise, men.rise(x[a]), men.rise(box[a] - x[a])});

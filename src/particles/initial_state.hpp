@@ -1,5 +1,5 @@
 #pragma once
-// The liquid at t = 0 (scheme.md section 7): particles on a Cartesian lattice fitted to the box
+// The liquid at t = 0 (docs/scheme.md, section 7.3): particles on a Cartesian lattice fitted to the box
 // (fill_lattice: spacing dr vertically, L / round(L / dr) along the other axes, so that every
 // wall is half a spacing from the first layer and no gap is left where L / dr is not whole),
 // filling the layer below the free surface (flat at H, with the static meniscus at every lateral

@@ -34,7 +34,7 @@ template <int Dim> struct Particles {
   std::vector<double> normD;   // 1/s, ||D|| = sqrt(2 D:D)
   std::vector<double> lambda;  // smallest eigenvalue of L, eq. (7)
   std::vector<Vec<Dim>> normal; // outward free-surface normal (0 where undefined)
-  std::vector<char> free_surface; // 1 on the free surface (scheme.md section 3)
+  std::vector<char> free_surface; // 1 on the free surface (docs/scheme.md, section 3)
   std::vector<Vec<Dim>> du;    // m/s, shifting velocity, eq. (9)
   std::vector<Vec<Dim>> u_slip; // m/s, ghost range only: the free-slip velocity of a wall image,
                                 // which the inviscid terms see (= u at free-slip walls)

@@ -1,6 +1,6 @@
 #pragma once
 // The per-pair formulas of the δ-LES-SPH scheme: pure functions, no loops, no I/O.
-// Notation (scheme.md section 1): i is updated, j is the neighbour, x_ji = x_j - x_i,
+// Notation (docs/scheme.md, section 1): i is updated, j is the neighbour, x_ji = x_j - x_i,
 // gradW = grad_i W_ij (points from i towards j), V_j = m_j / rho_j.
 // Each function returns the pair's contribution to a sum over j; the caller multiplies by V_i
 // (or m_i / rho_i) to form powers from the same numbers.

@@ -14,7 +14,7 @@ namespace sloshsph {
 namespace {
 
 // Below this smallest eigenvalue of L_i the renormalisation is ill-conditioned (drops, jets,
-// isolated particles): the particle falls back to the plain SPH gradient (scheme.md section 1).
+// isolated particles): the particle falls back to the plain SPH gradient (docs/scheme.md, section 1.3).
 constexpr double lambda_renormalise_min = 0.05;
 
 
@@ -99,7 +99,7 @@ void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const WallModel<Dim>& walls, 
   gradient_pass(P);               // L, lambda, <grad rho>^L, <grad u>^L, ||D||, shifting sums
   walls.update_gradients(P, g);
   timer_.mark(S_surface);
-  if (!hold_shifting_) surface_pass(P, walls);  // normals, free surface, du (eq. 9 + scheme.md section 3)
+  if (!hold_shifting_) surface_pass(P, walls);  // normals, free surface, du (eq. 9, docs/scheme.md section 3)
   else walls.update_surface(P);   // held: ghosts made since get their sources' flags and normals
   walls.update_shifting(P);
   timer_.mark(S_rates);
@@ -172,7 +172,7 @@ template <int Dim> void DeltaLesSph<Dim>::gradient_pass(Particles<Dim>& P) {
   pair_count_ += static_cast<double>(pairs);
 }
 
-// Free-surface detection (scheme.md section 3, after Marrone et al. 2010 and Sun et al. 2019)
+// Free-surface detection (docs/scheme.md, section 3.2, after Marrone et al. 2010 and Sun et al. 2019)
 // and the shifting velocity (9) with its free-surface treatment.
 template <int Dim> void DeltaLesSph<Dim>::surface_pass(Particles<Dim>& P, const WallModel<Dim>& walls) {
   const std::size_t n = P.n_owned;
@@ -242,7 +242,7 @@ template <int Dim> void DeltaLesSph<Dim>::surface_pass(Particles<Dim>& P, const 
 }
 
 // Continuity and momentum (5) with density diffusion (6) and viscosity (8); the powers of
-// scheme.md section 6 and the wall loads from the same numbers.
+// docs/scheme.md section 6 and the wall loads from the same numbers.
 template <int Dim>
 void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<Dim>& rates,
                                   StageReport& report) const {

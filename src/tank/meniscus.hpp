@@ -1,5 +1,5 @@
 #pragma once
-// Static meniscus against one vertical wall (Laplace-Young), scheme.md section 7. Used only to
+// Static meniscus against one vertical wall (Laplace-Young), docs/scheme.md, section 7.3. Used only to
 // shape the initial free surface: surface tension is not modelled after t = 0.
 //
 //   capillary length   l_c = sqrt(sigma / (rho0 g))

@@ -1,6 +1,6 @@
 #pragma once
-// Prescribed vertical motion of the tank: z_tank(t), v_tank(t), a_tank(t) (scheme.md sections 2
-// and 7, docs/motion_laws.md). The solver works in the tank frame, where every particle feels
+// Prescribed vertical motion of the tank: z_tank(t), v_tank(t), a_tank(t) (docs/scheme.md,
+// sections 1.1 and 7.1; docs/motion_laws.md). The solver works in the tank frame, where every particle feels
 // g_eff = -(g + a_tank) e_z; the energy budget needs v_tank for W_ext (eq. 16, 18).
 #include <memory>
 #include <string>

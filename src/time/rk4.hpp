@@ -1,7 +1,7 @@
 #pragma once
 // Classical four-stage Runge-Kutta on (r, u, rho) of the owned particles, with the stage powers
 // integrated by the same weights, so running energies are consistent with the state to the
-// order of the scheme (scheme.md sections 4 and 6). The first stage is evaluated by the caller
+// order of the scheme (docs/scheme.md, sections 4 and 6). The first stage is evaluated by the caller
 // (its rates also fix dt, eq. 10, and feed the observers); step() does stages 2 to 4. Each
 // stage's rates are folded into the running sum as soon as they are known, so one rates buffer
 // serves all four stages: the caller's k1 is overwritten.

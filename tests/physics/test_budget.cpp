@@ -1,4 +1,4 @@
-// Energy budget and tank loads (paper eqs. 11-19, scheme.md section 6) on short runs.
+// Energy budget and tank loads (paper eqs. 11-19, docs/scheme.md, section 6) on short runs.
 #include "support/run_case.hpp"
 
 #include <gtest/gtest.h>

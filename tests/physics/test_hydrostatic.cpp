@@ -1,4 +1,4 @@
-// Hydrostatic and uniformly accelerated tanks (scheme.md section 8): after the acoustic
+// Hydrostatic and uniformly accelerated tanks (docs/scheme.md, section 8): after the acoustic
 // transient the bottom pressure is rho0 (g + a) H within 1%, the kinetic energy stays below
 // 1e-5 rho0 g H^2 L (per unit width in 2D, times W in 3D) and does not grow, and the volume
 // error stays below 0.1%.

@@ -1,6 +1,6 @@
 // The paper's 2D case at low resolution through the first impacts (to t = 3 T): no NaN, volume
 // error below 5%, and at t = T the bottom pressure within 10% of rho0 (g + a_tank) H, i.e. no
-// tensile-instability detachment (scheme.md section 8).
+// tensile-instability detachment (docs/scheme.md, section 8).
 //
 // The analytic release law switches the tank acceleration from 0 to +10 g at t_r, which sets the
 // weakly compressible column ringing at its acoustic period 4 H / c0 (3 ms) with an amplitude of

@@ -1,4 +1,4 @@
-// Static Laplace-Young meniscus against a vertical wall (src/tank/meniscus, scheme.md section 7).
+// Static Laplace-Young meniscus against a vertical wall (src/tank/meniscus, docs/scheme.md, section 7.3).
 #include "tank/meniscus.hpp"
 
 #include <gtest/gtest.h>
@@ -10,7 +10,7 @@
 namespace sloshsph {
 namespace {
 
-// The implicit profile of scheme.md section 7, written out independently of the library.
+// The implicit profile of docs/scheme.md, section 7.3, written out independently of the library.
 double implicit_x(double z, double l, double h0) {
   return l * (std::acosh(2 * l / z) - std::acosh(2 * l / h0)) - std::sqrt(4 * l * l - z * z) +
          std::sqrt(4 * l * l - h0 * h0);
@@ -22,7 +22,7 @@ TEST(Meniscus, WaterAt45Degrees) {
   const double l = kWater.capillary_length(), h0 = kWater.wall_rise();
   EXPECT_NEAR(l, 2.71e-3, 0.005e-3);
   EXPECT_NEAR(h0, 2.07e-3, 0.005e-3);
-  EXPECT_NEAR(l, 2.7e-3, 0.05e-3);  // scheme.md's rounded values
+  EXPECT_NEAR(l, 2.7e-3, 0.05e-3);  // docs/scheme.md's rounded values
   EXPECT_NEAR(h0, 2.1e-3, 0.05e-3);
   EXPECT_DOUBLE_EQ(kWater.rise(0.0), h0);
   std::printf("water, 45 deg: l_c = %.6g mm, h0 = %.6g mm, z(1 mm) = %.6g mm, z(5 mm) = %.6g mm, "

@@ -259,7 +259,7 @@ TYPED_TEST(ConservationTest, TankLoadsAgreeWithMirrorWalls) {
   }
 }
 
-// The powers account for the whole rate of change of E_K + E_P + E_C (scheme.md section 6),
+// The powers account for the whole rate of change of E_K + E_P + E_C (docs/scheme.md, section 6),
 // computed here from the rates themselves:
 //   dE_K/dt = sum m u . du/dt,  dE_P/dt = sum m g dz/dt (dz/dt = w + dw_shift),
 //   dE_C/dt = sum m p / rho^2 drho/dt,

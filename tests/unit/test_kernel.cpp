@@ -1,4 +1,4 @@
-// Wendland C2 kernel (src/kernel/wendland.hpp, scheme.md section 1): normalisation, derivative,
+// Wendland C2 kernel (src/kernel/wendland.hpp, docs/scheme.md, section 1.2): normalisation, derivative,
 // F(r) = -W'(r)/r, direction of the gradient, compact support.
 #include "kernel/wendland.hpp"
 #include "support/sph_fixtures.hpp"

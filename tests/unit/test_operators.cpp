@@ -1,5 +1,5 @@
 // The renormalised SPH operators of the gradient and surface passes (src/scheme/delta_les_sph.cpp,
-// scheme.md sections 1-3) on lattice patches without walls: exactness for linear fields,
+// docs/scheme.md, sections 1-3) on lattice patches without walls: exactness for linear fields,
 // L = I on a regular lattice, density diffusion vanishing for a linear density, no shifting in
 // the interior of a regular lattice, free-surface detection on the patch edges.
 #include "boundary/walls.hpp"

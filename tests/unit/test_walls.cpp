@@ -1,4 +1,4 @@
-// Mirror ghosts of the rectangular tank (src/boundary/walls.hpp, scheme.md section 5): counts
+// Mirror ghosts of the rectangular tank (src/boundary/walls.hpp, docs/scheme.md, section 5): counts
 // and positions of the images near walls, edges and corners; velocity, pressure, density,
 // gradient and shifting images; and the scheme near walls (no spurious free surface, exact
 // gradients of the hydrostatic field, free-slip vs no-slip wall friction).
