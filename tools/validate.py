@@ -157,6 +157,7 @@ class Runner:
         self.runs_dir = os.path.abspath(args.runs)
         # Digests of the runs of the paper's cases (run_archive), committed; not for the ctest versions.
         self.results = None if args.quick else os.path.abspath(args.results)
+        self._effective = {}  # (case, sets) -> sha256 of the effective case (effective())
 
     def folder(self, case, run):
         return os.path.join(self.runs_dir, case, run["id"])
@@ -173,7 +174,7 @@ class Runner:
     def effective(self, run):
         """sha256 of `sloshsph info --effective` for the run (output.directory aside), cached; None
         without a solver in --build (then no run folder counts as made by it)."""
-        cache = self.__dict__.setdefault("_effective", {})
+        cache = self._effective
         name = (run["case"], tuple(run["sets"]))
         if name not in cache:
             exe = os.path.join(self.build, "sloshsph")

@@ -60,6 +60,7 @@ template <int Dim> Lattice<Dim> fill_lattice(const Config& cfg) {
   const double dr = cfg.dr();
   const Vec<Dim> box = tank_box<Dim>(cfg);
   Lattice<Dim> lat;
+  lat.cell_volume = std::pow(dr, Dim);
   for (int a = 0; a < Dim; ++a) {
     // The vertical spacing stays dr, so that N layers fill H exactly; a horizontal axis (and a
     // periodic vertical one) gets the whole number of columns nearest to L / dr, spread over L.
@@ -69,17 +70,16 @@ template <int Dim> Lattice<Dim> fill_lattice(const Config& cfg) {
     // A whole L / dr keeps dr itself, bit for bit.
     lat.spacing[a] = fit && std::abs(box[a] / dr - n) > 1e-9 ? box[a] / n : dr;
   }
+  if (lat.spacing != Vec<Dim>::Constant(dr)) {  // else dr^n, the earlier lattice's, bit for bit
+    lat.cell_volume = 1;
+    for (int a = 0; a < Dim; ++a) lat.cell_volume *= lat.spacing[a];
+  }
   return lat;
 }
 
 template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank0) {
   const Vec<Dim> box = tank_box<Dim>(cfg);
   const Lattice<Dim> lat = fill_lattice<Dim>(cfg);
-  double cell_volume = std::pow(cfg.dr(), Dim);  // the earlier lattice's, bit for bit, where it fits
-  if (lat.spacing != Vec<Dim>::Constant(cfg.dr())) {
-    cell_volume = 1;
-    for (int a = 0; a < Dim; ++a) cell_volume *= lat.spacing[a];
-  }
   Vec<Dim> lo = Vec<Dim>::Zero(), hi = box;
   if (cfg.fill.block) {
     for (int a = 0; a < Dim; ++a) {
@@ -87,16 +87,14 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank
       hi[a] = cfg.fill.block_max[a];
     }
   }
-  int count[3] = {1, 1, 1};
-  for (int a = 0; a < Dim; ++a) count[a] = lat.count[a];
   const double g = cfg.scheme.gravity + a_tank0;  // |g_eff| at t = 0
   const double rho0 = cfg.fluid.rho0, c0 = cfg.scheme.c0;
   Particles<Dim> P;
   Vec<Dim> x;
   int k[3] = {0, 0, 0};
-  for (k[0] = 0; k[0] < count[0]; ++k[0])
-    for (k[1] = 0; k[1] < count[1]; ++k[1])
-      for (k[2] = 0; k[2] < (Dim == 3 ? count[2] : 1); ++k[2]) {
+  for (k[0] = 0; k[0] < lat.count[0]; ++k[0])
+    for (k[1] = 0; k[1] < lat.count[1]; ++k[1])
+      for (k[2] = 0; k[2] < lat.count[2]; ++k[2]) {
         for (int a = 0; a < Dim; ++a) x[a] = (k[a] + 0.5) * lat.spacing[a];
         bool inside = true;
         for (int a = 0; a < Dim; ++a) inside = inside && x[a] > lo[a] && x[a] < hi[a];
@@ -109,7 +107,7 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank
         P.r.push_back(x);
         P.u.push_back(flow.u);
         P.rho.push_back(rho);
-        P.m.push_back(rho * cell_volume);
+        P.m.push_back(rho * lat.cell_volume);
       }
   if (P.id.empty()) throw std::runtime_error("initial state: the fill holds no particle at this resolution");
   P.n_owned = P.id.size();

@@ -31,11 +31,13 @@ template <int Dim> struct InitialFlowValue {
 };
 template <int Dim> InitialFlowValue<Dim> initial_flow(const Config& cfg, const Vec<Dim>& x);
 
-// The fill lattice: particles per axis over the whole box, and their spacing (m); particle k of
-// axis a sits at (k + 1/2) spacing[a].
+// The fill lattice: particles per axis over the whole box (1 on the unused third axis in 2D),
+// their spacing (m) and the volume of one lattice cell (m^n); particle k of axis a sits at
+// (k + 1/2) spacing[a].
 template <int Dim> struct Lattice {
   int count[3] = {1, 1, 1};
   Vec<Dim> spacing;
+  double cell_volume;
 };
 template <int Dim> Lattice<Dim> fill_lattice(const Config& cfg);
 
