@@ -22,6 +22,8 @@ template <int Dim> class WallModel {
   // Creates the ghost range from the owned positions (when the neighbour list is rebuilt): the
   // images of every particle within `reach` of a boundary.
   virtual void make_ghosts(Particles<Dim>& P, double reach) const = 0;
+  // The number of ghosts make_ghosts would create at `reach` from the owned positions now.
+  virtual std::size_t count_images(const Particles<Dim>& P, double reach) const = 0;
   // Moves the existing ghosts with their sources (while the neighbour list is reused): the same
   // ghosts, in the same order, at the positions make_ghosts would give them, bit for bit.
   virtual void move_ghosts(Particles<Dim>& P) const = 0;
@@ -42,6 +44,7 @@ template <int Dim> class WallModel {
 template <int Dim> class NoWalls final : public WallModel<Dim> {
  public:
   void make_ghosts(Particles<Dim>& P, double) const override { P.resize(P.n_owned); }
+  std::size_t count_images(const Particles<Dim>&, double) const override { return 0; }
   void move_ghosts(Particles<Dim>&) const override {}
   void update_state(Particles<Dim>&, const Vec<Dim>&) const override {}
   void update_gradients(Particles<Dim>&, const Vec<Dim>&) const override {}
@@ -62,12 +65,16 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
       : box_(box), no_slip_(type == WallType::NoSlip), rho0_(rho0), c0_(c0), p_min_(min_pressure),
         surface_tension_(ghost_tension_at_surface), suction_(wall_suction), periodic_(periodic) {}
 
+  std::size_t count_images(const Particles<Dim>& P, double reach) const override {
+    std::size_t n_ghost = 0;
+    for (std::size_t i = 0; i < P.n_owned; ++i) n_ghost += (std::size_t{1} << near_walls(P.r[i], reach).count) - 1;
+    return n_ghost;
+  }
+
   void make_ghosts(Particles<Dim>& P, double reach) const override {
     const std::size_t n = P.n_owned;
     // Count first so the ghost range is allocated once, then fill in source order (deterministic).
-    std::size_t n_ghost = 0;
-    for (std::size_t i = 0; i < n; ++i) n_ghost += (std::size_t{1} << near_walls(P.r[i], reach).count) - 1;
-    P.resize(n + n_ghost);
+    P.resize(n + count_images(P, reach));
     std::size_t g = n;
     for (std::size_t i = 0; i < n; ++i) {
       const Near nw = near_walls(P.r[i], reach);

@@ -61,6 +61,10 @@ template <int Dim> class Simulation {
   long steps() const { return step_; }
   const Particles<Dim>& particles() const { return P_; }
   Particles<Dim>& particles() { return P_; }
+  // The wall images that can interact now: those of the owned particles within l of a wall. The
+  // ghost range holds more (within l + skin at the last list build), a number that depends on when
+  // the list was built, so a restarted run would report another; this one depends on the state alone.
+  std::size_t interacting_ghosts() const { return walls_->count_images(P_, cfg_.l()); }
   const Config& config() const { return cfg_; }
   const DeltaLesSph<Dim>& scheme() const { return scheme_; }
   // The tank motion: a prescribed law, or the spring-mounted tank (coupled; then spring() is set).

@@ -34,9 +34,19 @@ template <int Dim> void expect_same_state(const Simulation<Dim>& a, const Simula
   ASSERT_EQ(std::memcmp(&sa.a, &sb.a, sizeof(double)), 0) << "tank a";
 }
 
+// The ghost count the time series writes is compared step by step too (issue 56, item 8): the
+// restart builds its neighbour list at the checkpoint's step, the uninterrupted run at the last
+// reordering (every 25 steps) or when a particle moved half the skin, so their ghost ranges (made
+// within l + skin) can differ; the count of the images within l depends on the state alone.
 template <int Dim> void check_restart(const Config& cfg, long at, long end) {
+  std::vector<std::size_t> ghosts_whole, ghosts_second;
+  auto record = [](const Simulation<Dim>& sim, long from, std::vector<std::size_t>& n) {
+    return [&sim, from, &n](const Observation<Dim>& o) {
+      if (o.step >= from) n.push_back(sim.interacting_ghosts());
+    };
+  };
   Simulation<Dim> whole(cfg);
-  whole.run(nullptr, end);
+  whole.run(record(whole, at, ghosts_whole), end);
   CheckpointData d;
   {
     Simulation<Dim> first(cfg);
@@ -50,14 +60,17 @@ template <int Dim> void check_restart(const Config& cfg, long at, long end) {
   Simulation<Dim> second(cfg);
   EXPECT_TRUE(second.restore(read_checkpoint((std::filesystem::temp_directory_path() / "sloshsph_restart.h5").string()))
                   .empty());
-  second.run(nullptr, end);
+  second.run(record(second, at, ghosts_second), end);
   expect_same_state(whole, second);
+  ASSERT_EQ(ghosts_whole.size(), std::size_t(end - at + 1));
+  EXPECT_EQ(ghosts_whole, ghosts_second);
 }
 } // namespace
 
-// Steps 2000 -> 2300 of the paper's 2D case are past the first impacts (t = 0.30 .. 0.35 s).
+// Steps 2620 -> 2700 of the paper's 2D case are past the first impacts; at step 2620 the ghost
+// ranges of the two runs differ (the previous list build was at step 2600).
 TEST(Restart, Bitwise2DThroughImpacts) {
-  check_restart<2>(test_support::test_case("cases/test/paper_2d_lowres.toml"), 2000, 2300);
+  check_restart<2>(test_support::test_case("cases/test/paper_2d_lowres.toml"), 2620, 2700);
 }
 
 // The tank on springs, with viscous damping and Coulomb friction: its state (z, w) and the
