@@ -52,6 +52,14 @@ target_compile_definitions(sloshsph_core PUBLIC EIGEN_DONT_PARALLELIZE)
 add_executable(sloshsph src/app/main.cpp)
 target_compile_options(sloshsph PRIVATE ${SLOSHSPH_FLAGS})
 target_link_libraries(sloshsph PRIVATE sloshsph_core CLI11::CLI11)
+# `sloshsph --version` names the commit: the header is rewritten at every build when it changes.
+set(SLOSHSPH_VERSION_HEADER ${PROJECT_BINARY_DIR}/generated/version.hpp)
+add_custom_target(sloshsph_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${SLOSHSPH_VERSION_HEADER} -DVERSION=${PROJECT_VERSION}
+          -P ${PROJECT_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${SLOSHSPH_VERSION_HEADER})
+add_dependencies(sloshsph sloshsph_version)
+target_include_directories(sloshsph PRIVATE ${PROJECT_BINARY_DIR}/generated)
 
 enable_testing()
 add_subdirectory(tests)

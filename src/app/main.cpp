@@ -1,15 +1,18 @@
 // sloshsph command line: run a case, or describe it without running.
+#include "io/atomic_file.hpp"
 #include "io/case_file.hpp"
 #include "io/run_folder.hpp"
 #include "run/estimate.hpp"
 #include "run/output.hpp"
 #include "run/simulation.hpp"
+#include "version.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -24,8 +27,8 @@ namespace {
 
 using namespace sloshsph;
 
-// Exit codes: 0 done, 1 bad input, 2 runtime failure, 3 non-finite value, 75 stopped by a signal
-// after writing a checkpoint (continue with `sloshsph restart DIR`).
+// Exit codes: 0 done, 1 bad input (the command line included), 2 runtime failure, 3 non-finite
+// value, 75 stopped by a signal after writing a checkpoint (continue with `sloshsph restart DIR`).
 constexpr int exit_signal = 75;
 
 volatile std::sig_atomic_t g_stop = 0;
@@ -47,7 +50,8 @@ void check_no_results(const RunFolder& folder, bool overwrite) {
 // `folder` is cfg.output.directory, checked; it is claimed (and with `overwrite` emptied of an
 // earlier run's results) only once every start-up check has passed.
 template <int Dim>
-int run_case(const Config& cfg, long max_steps, const CheckpointData* restart, RunFolder& folder, bool overwrite) {
+int run_case(const Config& cfg, long max_steps, const CheckpointData* restart, RunFolder& folder, bool overwrite,
+             bool extended) {
   namespace fs = std::filesystem;
   Simulation<Dim> sim(cfg);
   if (restart)
@@ -64,6 +68,8 @@ int run_case(const Config& cfg, long max_steps, const CheckpointData* restart, R
   folder.claim();
   if (!restart) check_no_results(folder, overwrite);  // again: a run may have ended in it since
   if (overwrite) folder.remove(run_results());
+  if (extended)  // the folder's case.toml says where the run now ends
+    fileutil::write_file_atomically((fs::path(folder.directory()) / "case.toml").string(), case_file_text(cfg));
   RunOutput<Dim> out(sim, stderr, restart);
   CheckpointStore store((fs::path(out.directory()) / "checkpoints").string());
   fmt::print(stderr, "sloshsph: {} ({}D, N = {}, {} fluid particles, {} threads) -> {}{}\n", cfg.name, Dim, cfg.N,
@@ -76,6 +82,7 @@ int run_case(const Config& cfg, long max_steps, const CheckpointData* restart, R
   double next_ckpt = next_multiple(sim.time(), oc.checkpoint_interval);
   auto last_ckpt_wall = std::chrono::steady_clock::now();
   std::string last_ckpt;
+  long last_ckpt_step = -1;
   auto checkpoint = [&] {
     CheckpointData d;
     d.text = to_toml(cfg);
@@ -83,6 +90,7 @@ int run_case(const Config& cfg, long max_steps, const CheckpointData* restart, R
     out.save(d);
     out.flush();
     last_ckpt = store.write(d);
+    last_ckpt_step = sim.steps();
     last_ckpt_wall = std::chrono::steady_clock::now();
   };
   auto after_step = [&] {
@@ -125,6 +133,9 @@ int run_case(const Config& cfg, long max_steps, const CheckpointData* restart, R
                sim.time(), sim.steps(), last_ckpt, out.directory());
     return exit_signal;
   }
+  // A last checkpoint where the run ends, for `restart --set end_time=...` to extend it from there
+  // (only where the case writes checkpoints at all).
+  if ((oc.checkpoint_interval > 0 || oc.checkpoint_wall_interval > 0) && last_ckpt_step != sim.steps()) checkpoint();
   const TankState tank = sim.tank();
   const StepSize st = sim.step_size();
   out.finish(Observation<Dim>{sim.time(), sim.steps(), sim.particles(), sim.report(), tank, st, *last_row}, "completed");
@@ -186,6 +197,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   int threads = 0;
   long max_steps = 0;
+  const CLI::Validator non_negative(
+      [](std::string& v) { return v.rfind('-', 0) == 0 ? std::string("must be >= 0 (0 = no limit)") : std::string(); },
+      ">= 0");  // a number CLI11 then cannot read is its own error
   std::string output;
   // The options every subcommand that reads a case file has.
   auto case_command = [&](const char* name, const char* help) {
@@ -196,7 +210,7 @@ int main(int argc, char** argv) {
     return sub;
   };
   auto* run = case_command("run", "run a case");
-  run->add_option("--max-steps", max_steps, "stop after this many steps (testing)");
+  run->add_option("--max-steps", max_steps, "stop after this many steps (testing)")->check(non_negative);
   run->add_option("--output,-o", output, "output folder (default: output.directory of the case)");
   bool overwrite = false;
   run->add_flag("--overwrite", overwrite, "replace the results of an earlier run in the output folder");
@@ -204,7 +218,9 @@ int main(int argc, char** argv) {
   auto* restart = app.add_subcommand("restart", "continue an interrupted run from its latest valid checkpoint");
   restart->add_option("directory", restart_dir, "the run's output folder")->required()->check(CLI::ExistingDirectory);
   restart->add_option("--threads,-t", threads, "OpenMP threads");
-  restart->add_option("--max-steps", max_steps, "stop after this many steps in all (testing)");
+  restart->add_option("--max-steps", max_steps, "stop after this many steps in all (testing)")->check(non_negative);
+  std::vector<std::string> extend;
+  restart->add_option("--set,-s", extend, "extend the run: end_time=S or end_periods=P (nothing else may change)");
   bool force = false;
   run->add_flag("--force", force, "run even if the memory estimate exceeds the available memory");
   auto* info = case_command("info", "describe what a case will cost, without running it");
@@ -214,7 +230,22 @@ int main(int argc, char** argv) {
   auto* bench = case_command("bench", "time full RK4 steps of a case (no output files); prints one JSON line");
   bench->add_option("--warmup", warmup, "steps before timing (default 3)");
   bench->add_option("--steps", bench_steps, "timed steps (default 20)");
-  CLI11_PARSE(app, argc, argv);
+  app.set_version_flag("--version", fmt::format("sloshsph {} (commit {})", SLOSHSPH_VERSION, SLOSHSPH_COMMIT));
+  // CLI11 says "A subcommand is required" for a misspelt one: name it, and the ones there are.
+  if (argc > 1 && argv[1][0] != '-') {
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      fmt::print(stderr, "error: unknown subcommand '{}' (the subcommands are {}; see --help)\n", argv[1],
+                 fmt::join(names, ", "));
+      return 1;
+    }
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 1;  // --help and --version are 0; any bad command line is bad input
+  }
   if (threads < 0) {
     fmt::print(stderr, "error: --threads {}: must be >= 0 (0 = the case file's threads, else all cores)\n", threads);
     return 1;
@@ -227,6 +258,7 @@ int main(int argc, char** argv) {
 
   Config cfg;
   CheckpointData checkpoint;
+  bool extended = false;  // restart --set end_time=...: case.toml is rewritten with the new end
   std::optional<RunFolder> folder;
   try {
     if (restart->parsed()) {
@@ -237,8 +269,28 @@ int main(int argc, char** argv) {
       for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
       if (file.empty()) throw std::runtime_error("no usable checkpoint in " + dir);
       fmt::print(stderr, "restarting from {}\n", file);
-      cfg = parse_case(checkpoint.text, (std::filesystem::path(restart_dir) / "case.toml").string(),
-                       {"output.directory=\"" + restart_dir + "\""});
+      // Only the end may change: any other key would change the physics of a run under way.
+      for (const auto& kv : extend) {
+        const std::string key = kv.substr(0, kv.find('='));
+        if (key != "end_time" && key != "end_periods")
+          throw std::runtime_error(fmt::format("restart --set '{}': a restart may change end_time or end_periods "
+                                               "only (start a new run to change anything else)", kv));
+      }
+      std::vector<std::string> restart_overrides = extend;
+      restart_overrides.push_back("output.directory=\"" + restart_dir + "\"");
+      const double end_before = parse_case(checkpoint.text, "", {}).end_time;
+      cfg = parse_case(checkpoint.text, (std::filesystem::path(restart_dir) / "case.toml").string(), restart_overrides);
+      const double t = checkpoint.scalar("t");
+      const bool complete = t >= cfg.end_time * (1 - 1e-12);
+      if (complete && extend.empty())
+        throw std::runtime_error(fmt::format("the run in {} is complete (t = {:.6g} s = end_time): nothing to "
+                                             "continue; extend it with --set end_time=S or --set end_periods=P",
+                                             restart_dir, t));
+      if (complete)
+        throw std::runtime_error(fmt::format("restart --set {}: the new end, t = {:.6g} s, is not after the "
+                                             "checkpoint's t = {:.6g} s", extend.back(), cfg.end_time, t));
+      extended = cfg.end_time != end_before;
+      if (extended) fmt::print(stderr, "extending the run: end_time {:.6g} s -> {:.6g} s\n", end_before, cfg.end_time);
     } else {
       if (!output.empty()) overrides.push_back("output.directory=\"" + output + "\"");
       cfg = load_case(case_path, overrides);
@@ -285,8 +337,8 @@ int main(int argc, char** argv) {
   }
   try {
     const CheckpointData* from = restart->parsed() ? &checkpoint : nullptr;
-    return cfg.dim == 3 ? run_case<3>(cfg, max_steps, from, *folder, overwrite)
-                        : run_case<2>(cfg, max_steps, from, *folder, overwrite);
+    return cfg.dim == 3 ? run_case<3>(cfg, max_steps, from, *folder, overwrite, extended)
+                        : run_case<2>(cfg, max_steps, from, *folder, overwrite, extended);
   } catch (const FolderError& e) {  // another run took the folder since the checks above
     fmt::print(stderr, "error: {}\n", e.what());
     return 1;

@@ -89,6 +89,10 @@ const std::vector<std::string>& run_results() {
   return names;
 }
 
+std::string case_file_text(const Config& cfg) {
+  return "# Effective case of this run (defaults and overrides applied); sloshsph run reads it as is.\n" + to_toml(cfg);
+}
+
 namespace {
 // Creates the folder (checking it is writable) and, for a restart, cuts the rows of the
 // interrupted run from the checkpoint's step on. Returns the series path.
@@ -154,8 +158,7 @@ template <int Dim> void RunOutput<Dim>::write_parameters() const {
   const Config& cfg = sim_.config();
   {
     std::ofstream f(fs::path(dir_) / "case.toml");
-    f << "# Effective case of this run (defaults and overrides applied); sloshsph run reads it as is.\n"
-      << to_toml(cfg);
+    f << case_file_text(cfg);
     if (!f) throw std::runtime_error("cannot write " + (fs::path(dir_) / "case.toml").string());
   }
   const StepSize st = sim_.step_size();

@@ -20,6 +20,8 @@ std::vector<Column> timeseries_columns();
 // Every entry a run writes in its output folder: what makes a folder another run's, and what
 // `run --overwrite` removes (a driver's files, such as run.log or validate.key, stay).
 const std::vector<std::string>& run_results();
+// The text of a run's case.toml: the effective case, which `sloshsph run` reads as is.
+std::string case_file_text(const Config& cfg);
 
 // Progress lines: on a terminal one line rewritten ('\r') every output.progress_interval; into
 // a file or a pipe (a log) whole lines, every log_progress_interval or progress_interval if longer.

@@ -230,3 +230,71 @@ TEST(Cli, ProgressIntoAFileIsWholeLines) {
   ASSERT_EQ(std::system(tty.c_str()), 0) << read_text(log);
   EXPECT_NE(read_text(log).find("\rt = "), std::string::npos) << read_text(log);
 }
+
+// Command-line mistakes are bad input (exit 1) with a message naming them (issue 56, item 11);
+// --version names the commit the binary is built from.
+TEST(Cli, CommandLineMistakesAreNamed) {
+  const fs::path dir = fs::temp_directory_path() / "sloshsph_cli_mistakes";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string cs = std::string(SLOSHSPH_SOURCE_DIR) + "/cases/test/paper_2d_lowres.toml";
+  EXPECT_EQ(run("fo " + cs, dir / "sub.log"), 1);
+  EXPECT_NE(read_text(dir / "sub.log").find("unknown subcommand 'fo' (the subcommands are run, restart, info, bench"),
+            std::string::npos)
+      << read_text(dir / "sub.log");
+  EXPECT_EQ(run("--version", dir / "version.log"), 0);
+  EXPECT_EQ(read_text(dir / "version.log").rfind("sloshsph 0.1.0 (commit ", 0), 0u) << read_text(dir / "version.log");
+  EXPECT_EQ(run("run " + cs + " --max-steps -5 -o " + (dir / "out").string(), dir / "steps.log"), 1);
+  EXPECT_NE(read_text(dir / "steps.log").find("--max-steps: must be >= 0"), std::string::npos) << read_text(dir / "steps.log");
+  EXPECT_EQ(run("run " + cs + " --bogus", dir / "option.log"), 1);
+  EXPECT_NE(read_text(dir / "option.log").find("--bogus"), std::string::npos) << read_text(dir / "option.log");
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+// `restart --set end_time=` (or end_periods=) extends a finished run from its last checkpoint,
+// which a run writes where it ends; any other key, an end not after the checkpoint, or a
+// restart of a complete run without a new end is refused with exit 1 and the folder untouched.
+TEST(Cli, RestartExtendsAFinishedRun) {
+  const fs::path dir = fs::temp_directory_path() / "sloshsph_cli_extend";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string cs = std::string(SLOSHSPH_SOURCE_DIR) + "/cases/test/paper_2d_lowres.toml";
+  const fs::path out = dir / "run";
+  ASSERT_EQ(run("run " + cs + " --threads 1 --set end_time=0.03 --set output.snapshot_interval=0 -o " + out.string(),
+                dir / "run.log"),
+            0)
+      << read_text(dir / "run.log");
+  const std::string series = read_text(out / "timeseries.csv"), summary = read_text(out / "summary.md");
+  for (const std::string& bad : {std::string(""), std::string(" --set scheme.c0=30"), std::string(" --set end_time=0.02")}) {
+    EXPECT_EQ(run("restart " + out.string() + bad, dir / "bad.log"), 1) << bad;
+    EXPECT_EQ(read_text(out / "timeseries.csv"), series) << bad;
+    EXPECT_EQ(read_text(out / "summary.md"), summary) << bad;
+  }
+  EXPECT_NE(read_text(dir / "bad.log").find("is not after the checkpoint's t = 0.03 s"), std::string::npos)
+      << read_text(dir / "bad.log");
+  EXPECT_EQ(run("restart " + out.string() + " --set scheme.c0=30", dir / "bad.log"), 1);
+  EXPECT_NE(read_text(dir / "bad.log").find("may change end_time or end_periods only"), std::string::npos);
+  EXPECT_EQ(run("restart " + out.string(), dir / "bad.log"), 1);
+  EXPECT_NE(read_text(dir / "bad.log").find("is complete (t = 0.03 s = end_time)"), std::string::npos);
+
+  ASSERT_EQ(run("restart " + out.string() + " --threads 1 --set end_time=0.05", dir / "extend.log"), 0)
+      << read_text(dir / "extend.log");
+  EXPECT_NE(read_text(dir / "extend.log").find("extending the run: end_time 0.03 s -> 0.05 s"), std::string::npos);
+  EXPECT_NE(read_text(out / "case.toml").find("end_time = 0.05 "), std::string::npos);
+  EXPECT_NE(read_text(out / "summary.md").find("| simulated time | 0.05 | s |"), std::string::npos);
+  // The rows before the old end are kept as they were; the steps go on from there, each once.
+  const std::string extended = read_text(out / "timeseries.csv");
+  const std::size_t last_row = series.rfind('\n', series.size() - 2) + 1;
+  EXPECT_EQ(extended.compare(0, last_row, series, 0, last_row), 0);
+  std::istringstream rows(extended);
+  std::string line;
+  long previous = -1, n = 0;
+  while (std::getline(rows, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == 't') continue;
+    const long step = std::stol(line.substr(line.find(',') + 1));
+    EXPECT_EQ(step, previous + 1) << line.substr(0, 40);
+    previous = step;
+    ++n;
+  }
+  EXPECT_GT(n, 0);
+}
