@@ -27,6 +27,7 @@ the suite: each running run is passed one signal, writes a checkpoint and exits.
 Needs Debian's python3-numpy, python3-matplotlib and python3-h5py.
 """
 import argparse
+import fcntl
 import glob
 import hashlib
 import json
@@ -133,6 +134,24 @@ SUITE = {
 # Case files: validation metadata in comment lines "#validation key = value" (TOML), because the
 # solver refuses unknown keys. read_meta(path) gives them as a dict.
 # --------------------------------------------------------------------------------------------
+def in_use(folder):
+    """Who holds the run folder's lock (sloshsph's flock on <folder>/.lock, the line it wrote), or
+    None when no process does: a folder in use must not be removed."""
+    path = os.path.join(folder, ".lock")
+    try:
+        fd = os.open(path, os.O_RDONLY)
+    except OSError:
+        return None
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        return None  # closing the descriptor releases it
+    except BlockingIOError:
+        with open(path) as f:
+            return f.read().strip() or "a process"
+    finally:
+        os.close(fd)
+
+
 def read_meta(path):
     lines = []
     with open(path) as f:
@@ -244,6 +263,10 @@ class Runner:
             cmd = [os.path.join(self.build, "sloshsph"), "restart", out, "--threads", str(self.args.threads)]
         else:
             if os.path.isdir(out):
+                holder = in_use(out)
+                if holder:
+                    raise SystemExit(f"validate: {out} is in use by another run ({holder}): not removed; wait for "
+                                     "it to end or stop it")
                 subprocess.run(["rm", "-rf", out], check=True)
             os.makedirs(out)
             with open(os.path.join(out, "validate.key"), "w") as f:

@@ -25,6 +25,20 @@ with tempfile.TemporaryDirectory() as tmp:
     meta = validate.read_meta(case)
     check(meta == {"L": 2.5, "init": "taylor_green"}, f"read_meta: {meta}")
 
+    # A run folder whose lock another process holds is in use (validate.py must not remove it).
+    busy = os.path.join(tmp, "busy")
+    os.makedirs(busy)
+    check(validate.in_use(busy) is None, "in_use: no lock file")
+    with open(os.path.join(busy, ".lock"), "w") as f:
+        f.write("pid 1 on host h\n")
+    check(validate.in_use(busy) is None, "in_use: a lock file nobody holds")
+    import fcntl
+    held = os.open(os.path.join(busy, ".lock"), os.O_RDWR)
+    fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    check(validate.in_use(busy) == "pid 1 on host h", f"in_use: held: {validate.in_use(busy)}")
+    os.close(held)
+    check(validate.in_use(busy) is None, "in_use: released")
+
     # Dam-break front: a 20 x 40 lattice (dr = 1) and one drop far ahead: the front is the
     # lattice's last column + dr/2, the height its top row + dr/2.
     dr = 1.0
