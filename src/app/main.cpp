@@ -4,6 +4,7 @@
 #include "run/estimate.hpp"
 #include "run/output.hpp"
 #include "run/simulation.hpp"
+#include "tank/motion.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -238,11 +239,14 @@ int main(int argc, char** argv) {
       if (file.empty()) throw std::runtime_error("no usable checkpoint in " + dir);
       fmt::print(stderr, "restarting from {}\n", file);
       cfg = parse_case(checkpoint.text, (std::filesystem::path(restart_dir) / "case.toml").string(),
-                       {"output.directory=\"" + restart_dir + "\""});
+                       {"output.directory=" + toml_string(restart_dir)});
     } else {
-      if (!output.empty()) overrides.push_back("output.directory=\"" + output + "\"");
+      if (!output.empty()) overrides.push_back("output.directory=" + toml_string(output));
       cfg = load_case(case_path, overrides);
     }
+    // A broken motion table, or one that ends before end_time, is bad input like a bad key: every
+    // command refuses it here (exit 1), before anything is estimated or written.
+    if (cfg.motion.law != MotionLawKind::SpringMass) make_motion_law(cfg);
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 1;

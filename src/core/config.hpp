@@ -13,6 +13,8 @@ enum class AleDivergence { Sum, Difference };
 enum class MotionLawKind { Rest, Constant, Release, Table, SpringMass };
 enum class EnvelopeKind { Exponential, Linear };
 enum class TableColumn { Displacement, Acceleration };
+// What a table law does after its last time, when end_time is later (motion.after_table).
+enum class TableEnd { Error, Hold };
 enum class InitialFlow { Rest, TaylorGreen, Shear, StandingWave };
 
 struct FluidConfig {
@@ -58,6 +60,9 @@ struct MotionConfig {
   // Table law: CSV with a time column (s) and a displacement (m) or acceleration (m/s^2) column.
   std::string table_file;         // path, relative to the case file
   TableColumn table_column = TableColumn::Displacement;
+  // A table that ends before end_time: Error = refused (the tank would stop dead, v jumping to
+  // 0); Hold = held at rest at its last z, as asked for.
+  TableEnd after_table = TableEnd::Error;
   // Spring-mass law (coupled, tank/spring_mass.hpp): released at t_release from `amplitude` below
   // the static equilibrium, natural frequency `frequency` with the liquid moving rigidly. The
   // experiment's values are not public: docs/motion_laws.md gives the assumptions behind these.

@@ -2,6 +2,8 @@
 // write the effective parameters back.
 #include "io/case_file.hpp"
 
+#include "core/printable.hpp"
+
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -44,7 +46,7 @@ const std::vector<Section>& sections() {
       {"resolution", {"N"}},
       {"motion",
        {"law", "acceleration", "frequency", "t_release", "amplitude", "envelope", "decay_time", "file",
-        "column", "mass", "mass_ratio", "stiffness", "damping_ratio", "friction"}},
+        "column", "after_table", "mass", "mass_ratio", "stiffness", "damping_ratio", "friction"}},
       {"walls", {"type", "periodic"}},
       {"initial", {"flow", "amplitude"}},
       {"scheme",
@@ -86,6 +88,7 @@ constexpr Named<InitialFlow> kFlows[] = {{"rest", InitialFlow::Rest},
                                          {"shear", InitialFlow::Shear},
                                          {"standing_wave", InitialFlow::StandingWave}};
 constexpr Named<WallType> kWalls[] = {{"free_slip", WallType::FreeSlip}, {"no_slip", WallType::NoSlip}};
+constexpr Named<TableEnd> kTableEnds[] = {{"error", TableEnd::Error}, {"hold", TableEnd::Hold}};
 constexpr Named<AleDivergence> kAleDivergences[] = {{"sum", AleDivergence::Sum}, {"difference", AleDivergence::Difference}};
 constexpr std::string_view kPresets[] = {"water", "oil", "custom"};
 
@@ -273,12 +276,12 @@ class Reader {
   std::string where(const std::string& key, toml::source_position p) const {
     const std::string base = key.substr(0, key.find('['));
     if (auto o = override_of_.find(base); o != override_of_.end())
-      return "command-line override '" + o->second + "': ";
+      return "command-line override '" + printable(o->second) + "': ";
     // A key inside a table that an override created.
     for (std::size_t d = 0; d != std::string::npos;) {
       d = base.find('.', d + 1);
       if (auto c = created_by_.find(base.substr(0, d)); c != created_by_.end())
-        return "command-line override '" + c->second + "': ";
+        return "command-line override '" + printable(c->second) + "': ";
     }
     return at(p);
   }
@@ -311,7 +314,7 @@ class Reader {
     throw CaseError(at(p) + "missing required key '" + dotted + "'" + note);
   }
   [[noreturn]] static void fail_override(const std::string& o, const std::string& what) {
-    throw CaseError("command-line override '" + o + "': " + what);
+    throw CaseError("command-line override '" + printable(o) + "': " + what);
   }
 
   // ---- overrides ----
@@ -475,15 +478,18 @@ class Reader {
     if (!it) return false;
     if (const auto* s = it.node->as_string()) {
       out = s->get();
-      return true;
+    } else if (auto r = override_raw_.find(it.key);
+               r != override_raw_.end() && !it.node->is_table() && !it.node->is_array()) {
+      out = r->second;  // name=123 on the command line: a string key takes the text as given
+    } else {
+      fail_type(it, "a string");
     }
-    // name=123 on the command line: a string key takes the text as given.
-    if (auto r = override_raw_.find(it.key);
-        r != override_raw_.end() && !it.node->is_table() && !it.node->is_array()) {
-      out = r->second;
-      return true;
-    }
-    fail_type(it, "a string");
+    // Every string is written back by to_toml (case.toml, checkpoints) and must read back equal:
+    // TOML strings are UTF-8; a NUL would cut a file name or a message short.
+    if (!is_utf8(out)) fail_value(it, "\"" + printable(out) + "\"", "is not valid UTF-8");
+    if (out.find('\0') != std::string::npos)
+      fail_value(it, "\"" + printable(out) + "\"", "must not contain a NUL character");
+    return true;
   }
 
   template <class E, std::size_t K> bool get_enum(const Item& it, const Named<E> (&names)[K], E& out) const {
@@ -707,6 +713,7 @@ Config Reader::read() {
   get_enum(item("motion", "envelope"), kEnvelopes, m.envelope);
   pos_key("motion", "decay_time", m.decay_time);
   get_enum(item("motion", "column"), kColumns, m.table_column);
+  get_enum(item("motion", "after_table"), kTableEnds, m.after_table);
   const Item mass = item("motion", "mass"), stiffness = item("motion", "stiffness");
   if (get(mass, m.mass)) non_negative(mass, m.mass);
   if (get(stiffness, m.stiffness)) non_negative(stiffness, m.stiffness);
@@ -731,9 +738,14 @@ Config Reader::read() {
   if (m.law == MotionLawKind::Table) {
     if (m.table_file.empty()) fail_missing("motion", "file", " (required when motion.law = \"table\")");
     std::error_code ec;
-    if (!fs::is_regular_file(m.table_file, ec))
+    const fs::file_type type = fs::status(m.table_file, ec).type();
+    if (type != fs::file_type::regular)
       fail_value(file, quote(file_text),
-                 "no such file '" + m.table_file + "' (relative paths are read from the case file's folder)");
+                 (type == fs::file_type::not_found || ec
+                      ? "no such file '" + printable(m.table_file) + "' (relative paths are read from the case file's folder)"
+                      : "'" + printable(m.table_file) + "' is not a regular file (a device, a FIFO, a socket or a folder)"));
+    if (!is_utf8(m.table_file))  // the case file's folder may not be UTF-8
+      fail_value(file, quote(file_text), "the path '" + printable(m.table_file) + "' is not valid UTF-8");
   }
 
   // ---- end time ----
@@ -842,7 +854,8 @@ Config Reader::read() {
 
 class Writer {
  public:
-  void comment(std::string_view text) { os_ << "# " << text << '\n'; }
+  // A name or path in a comment must not end the line (a newline) or leave the document invalid.
+  void comment(std::string_view text) { os_ << "# " << printable(text) << '\n'; }
   void section(std::string_view name) { os_ << "\n[" << name << "]\n"; }
   void kv(std::string_view key, const std::string& value, std::string_view note = {}) {
     std::string line = std::string(key) + " = " + value;
@@ -876,19 +889,28 @@ Config parse_case(std::string_view toml_text, const std::string& source_name,
 }
 
 Config load_case(const std::string& path, const std::vector<std::string>& overrides) {
-  std::error_code dir_ec;
-  if (fs::is_directory(path, dir_ec)) throw CaseError(path + ": is a folder, not a case file");
+  const std::string shown = printable(path);
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (fs::is_directory(st)) throw CaseError(shown + ": is a folder, not a case file");
+  // Only regular files: /dev/zero never ends, and opening a FIFO waits for a writer forever.
+  if (fs::exists(st) && !fs::is_regular_file(st))
+    throw CaseError(shown + ": is not a regular file (a device, a FIFO or a socket); give the case file itself");
   std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    std::error_code ec;
-    const bool exists = fs::exists(path, ec);
-    throw CaseError(path + ": cannot read the case file" + (exists ? "" : " (no such file)"));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw CaseError(path + ": error while reading the case file");
-  return parse_case(text.str(), path, overrides);
+  if (!in)
+    throw CaseError(shown + ": cannot read the case file" + (fs::exists(st) ? "" : " (no such file)"));
+  // A case file is a few KB; the limit keeps a wrong file (a log, a data file) from being read whole.
+  std::string text(max_case_file_bytes + 1, '\0');
+  in.read(text.data(), std::streamsize(text.size()));
+  text.resize(std::size_t(in.gcount()));
+  if (in.bad()) throw CaseError(shown + ": error while reading the case file");
+  if (text.size() > max_case_file_bytes)
+    throw CaseError(shown + ": larger than " + std::to_string(max_case_file_bytes >> 20) +
+                    " MiB, too large for a case file (a case file is a few KB)");
+  return parse_case(text, path, overrides);
 }
+
+std::string toml_string(std::string_view s) { return quote(s); }
 
 std::string to_toml(const Config& c) {
   Writer w;
@@ -933,6 +955,7 @@ std::string to_toml(const Config& c) {
   w.kv("decay_time", m.decay_time, "s (release law)");
   w.kv("file", quote(m.table_file), "table law");
   w.kv("column", quote(name_of(kColumns, m.table_column)), "\"displacement\" or \"acceleration\"");
+  w.kv("after_table", quote(name_of(kTableEnds, m.after_table)), "table ending before end_time: \"error\" or \"hold\" (at rest)");
   w.kv("mass", m.mass, "kg (kg/m in 2D), spring_mass: total moving mass, 0 = derived");
   w.kv("mass_ratio", m.mass_ratio, "spring_mass: total moving mass / liquid mass");
   w.kv("stiffness", m.stiffness, "N/m (per m in 2D), spring_mass, 0 = M (2 pi f0)^2");

@@ -36,4 +36,11 @@ Config parse_case(std::string_view toml_text, const std::string& source_name,
 // equal Config (all fields but case_file).
 std::string to_toml(const Config& cfg);
 
+// `s` as a TOML basic string, quotes included: what an override "key=" + toml_string(s) needs
+// for the key to read back as `s` whatever it holds (quotes, backslashes, newlines).
+std::string toml_string(std::string_view s);
+
+// load_case refuses larger files (and any file that is not a regular file: a FIFO, /dev/zero).
+constexpr std::size_t max_case_file_bytes = std::size_t(4) << 20;
+
 } // namespace sloshsph

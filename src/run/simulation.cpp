@@ -48,7 +48,7 @@ double initial_acceleration(const MotionLaw* law, const Config& cfg) {
 
 template <int Dim>
 Simulation<Dim>::Simulation(const Config& cfg)
-    : cfg_(cfg), motion_(coupled(cfg) ? nullptr : make_motion_law(cfg.motion)),
+    : cfg_(cfg), motion_(coupled(cfg) ? nullptr : make_motion_law(cfg)),
       walls_(std::make_unique<MirrorWalls<Dim>>(tank_box<Dim>(cfg), cfg.walls, cfg.fluid.rho0,
                                                 cfg.scheme.c0, cfg.scheme.ghost_tension_at_surface,
                                                 cfg.periodic, cfg.scheme.wall_suction,

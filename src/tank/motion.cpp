@@ -1,8 +1,11 @@
 #include "tank/motion.hpp"
 
+#include "core/printable.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <stdexcept>
@@ -139,8 +142,15 @@ const char* column_name(TableColumn c) {
 
 } // namespace
 
-TableLaw TableLaw::from_file(const std::string& path, TableColumn column) {
-  std::ifstream in(path);
+TableLaw TableLaw::from_file(const std::string& file, TableColumn column) {
+  // Names and cells are printed escaped: a NUL byte would end the message there.
+  const std::string path = printable(file);
+  std::error_code ec;
+  const auto type = std::filesystem::status(file, ec).type();
+  // Opening a FIFO waits for a writer forever and /dev/zero never ends: only regular files.
+  if (type != std::filesystem::file_type::regular && type != std::filesystem::file_type::not_found && !ec)
+    fail(fmt::format("motion table '{}': not a regular file (a device, a FIFO, a socket or a folder)", path));
+  std::ifstream in(file);
   if (!in) fail(fmt::format("motion table '{}': cannot open the file", path));
   std::vector<double> times, values;
   std::string line;
@@ -168,10 +178,10 @@ TableLaw TableLaw::from_file(const std::string& path, TableColumn column) {
                        path, lineno, column_name(column), cells.size()));
     if (!t_ok)
       fail(fmt::format("motion table '{}', line {}: time cell '{}' is not a finite number", path,
-                       lineno, cells[0]));
+                       lineno, printable(cells[0])));
     if (!x_ok)
       fail(fmt::format("motion table '{}', line {}: {} cell '{}' is not a finite number", path,
-                       lineno, column_name(column), cells[1]));
+                       lineno, column_name(column), printable(cells[1])));
     if (!times.empty() && !(t > times.back()))
       fail(fmt::format("motion table '{}', line {}: time {:g} s does not increase strictly "
                        "(previous row, line {}: {:g} s)",
@@ -185,7 +195,7 @@ TableLaw TableLaw::from_file(const std::string& path, TableColumn column) {
     fail(fmt::format("motion table '{}', line {}: only {} data rows at the end of the file; at "
                      "least 4 are needed",
                      path, lineno, times.size()));
-  return TableLaw(std::move(times), std::move(values), column, path);
+  return TableLaw(std::move(times), std::move(values), column, file);
 }
 
 TableLaw::TableLaw(std::vector<double> times, std::vector<double> values, TableColumn column,
@@ -193,15 +203,15 @@ TableLaw::TableLaw(std::vector<double> times, std::vector<double> values, TableC
     : t_(std::move(times)), column_(column), source_(std::move(source)) {
   const std::size_t n = t_.size();
   if (values.size() != n)
-    fail(fmt::format("motion table '{}': {} times but {} values", source_, n, values.size()));
+    fail(fmt::format("motion table '{}': {} times but {} values", printable(source_), n, values.size()));
   if (n < 4)
-    fail(fmt::format("motion table '{}': only {} samples; at least 4 are needed", source_, n));
+    fail(fmt::format("motion table '{}': only {} samples; at least 4 are needed", printable(source_), n));
   for (std::size_t k = 0; k < n; ++k) {
     if (!std::isfinite(t_[k]) || !std::isfinite(values[k]))
-      fail(fmt::format("motion table '{}': sample {} is not finite", source_, k));
+      fail(fmt::format("motion table '{}': sample {} is not finite", printable(source_), k));
     if (k > 0 && !(t_[k] > t_[k - 1]))
       fail(fmt::format("motion table '{}': time of sample {} ({:g} s) does not increase strictly",
-                       source_, k, t_[k]));
+                       printable(source_), k, t_[k]));
   }
 
   if (column_ == TableColumn::Displacement) {
@@ -280,9 +290,10 @@ TableLaw::TableLaw(std::vector<double> times, std::vector<double> values, TableC
 TankState TableLaw::at(double t) const {
   const std::size_t n = t_.size();
   if (t <= t_[0]) return {z_[0], 0.0, 0.0};
-  if (t >= t_[n - 1]) return {z_[n - 1], 0.0, 0.0};
-  const std::size_t k =
-      static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1;
+  if (t > t_[n - 1]) return {z_[n - 1], 0.0, 0.0};
+  // t = t_n-1 (a run that ends with its table) is the end of the last interval, not the hold.
+  const std::size_t k = std::min(
+      static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1, n - 2);
   const double h = t_[k + 1] - t_[k];
   if (column_ == TableColumn::Displacement) {
     const double A = (t_[k + 1] - t) / h, B = 1 - A;
@@ -300,8 +311,7 @@ TankState TableLaw::at(double t) const {
 
 std::string TableLaw::describe() const {
   const std::size_t n = t_.size();
-  const double v_end = column_ == TableColumn::Displacement ? at(std::nextafter(t_[n - 1], t_[0])).v
-                                                            : v_[n - 1];
+  const double v_end = at(t_[n - 1]).v;
   std::string how = column_ == TableColumn::Displacement
                         ? std::string("displacement column, natural cubic spline (v = z', a = z'')")
                         : fmt::format("acceleration column, a linear between samples, integrated "
@@ -312,7 +322,7 @@ std::string TableLaw::describe() const {
   return fmt::format("table '{}': {} rows, t = {:g} .. {:g} s, {}; before t = {:g} s at rest at "
                      "z = {:.6g} m; after t = {:g} s held at rest at z = {:.6g} m (v jumps from "
                      "{:.3g} m/s to 0)",
-                     source_, n, t_[0], t_[n - 1], how, t_[0], z_[0], t_[n - 1], z_[n - 1], v_end);
+                     printable(source_), n, t_[0], t_[n - 1], how, t_[0], z_[0], t_[n - 1], z_[n - 1], v_end);
 }
 
 // ---- Factory ----------------------------------------------------------------------------------
@@ -334,6 +344,20 @@ std::unique_ptr<MotionLaw> make_motion_law(const MotionConfig& cfg) {
            "(tank/spring_mass.hpp)");
   }
   fail("motion law: unknown law kind");
+}
+
+std::unique_ptr<MotionLaw> make_motion_law(const Config& cfg) {
+  auto law = make_motion_law(cfg.motion);
+  const auto* table = dynamic_cast<const TableLaw*>(law.get());
+  // The run ends at end_time - eps (run/simulation.cpp): a table reaching that far covers it.
+  const double eps = 1e-12 * std::max(1.0, cfg.end_time);
+  if (table && cfg.motion.after_table == TableEnd::Error && table->last_time() < cfg.end_time - eps)
+    fail(fmt::format("motion table '{}' ends at t = {:.6g} s, before end_time = {:.6g} s: from there the "
+                     "tank would be held at rest (v jumps from {:.3g} m/s to 0); extend the table, "
+                     "shorten end_time, or set motion.after_table = \"hold\" to hold it on purpose",
+                     printable(table->source()), table->last_time(), cfg.end_time,
+                     table->at(table->last_time()).v));
+  return law;
 }
 
 } // namespace sloshsph

@@ -29,6 +29,11 @@ class MotionLaw {
 // (io/case_file) resolves it relative to the case file.
 std::unique_ptr<MotionLaw> make_motion_law(const MotionConfig& cfg);
 
+// The same, checked against the run: a table that ends before cfg.end_time is refused (naming
+// the file, its last time and end_time) unless cfg.motion.after_table = Hold. What `run`,
+// `info` and `restart` check before anything else, and what a Simulation builds.
+std::unique_ptr<MotionLaw> make_motion_law(const Config& cfg);
+
 // ---- The laws themselves (make_motion_law is the usual entry point) ----------------------------
 
 // The tank never moves.
@@ -70,14 +75,16 @@ class ReleaseLaw final : public MotionLaw {
 //   Acceleration: a linear between samples, integrated exactly (trapezoidal rule for v, the
 //     matching cubic for z) from rest at z = 0 at t_0, then the least-squares linear trend of v
 //     over [t_0, t_n-1] is removed (see motion.cpp and docs/motion_laws.md).
-// Before t_0: z = z(t_0), at rest. After t_n-1: z = z(t_n-1), at rest (describe() says so).
+// Before t_0: z = z(t_0), at rest. At t_n-1 the law's own z, v, a; after it z = z(t_n-1), at
+// rest (describe() says so; make_motion_law(Config) refuses it unless asked).
 class TableLaw final : public MotionLaw {
  public:
   // `source` names the data in messages (the file path). Throws std::runtime_error if there are
   // fewer than 4 samples, sizes differ, a value is not finite or times do not strictly increase.
   TableLaw(std::vector<double> times, std::vector<double> values, TableColumn column,
            std::string source);
-  // Reads the CSV file (see docs/motion_laws.md for the format).
+  // Reads the CSV file (see docs/motion_laws.md for the format); refuses what is not a regular
+  // file (a FIFO or /dev/zero would never end).
   static TableLaw from_file(const std::string& path, TableColumn column);
 
   TankState at(double t) const override;
@@ -87,6 +94,8 @@ class TableLaw final : public MotionLaw {
   // m/s^2). Both zero for a displacement table.
   double drift_c0() const { return c0_; }
   double drift_c1() const { return c1_; }
+  double last_time() const { return t_.back(); }  // s
+  const std::string& source() const { return source_; }
 
  private:
   std::vector<double> t_;  // s

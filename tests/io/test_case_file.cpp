@@ -3,6 +3,7 @@
 #include "io/case_file.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -71,6 +72,7 @@ amplitude = 0.02
 envelope = "linear"
 decay_time = 2.0
 column = "acceleration"
+after_table = "hold"
 mass_ratio = 12.0
 stiffness = 900.0
 damping_ratio = 0.02
@@ -171,6 +173,7 @@ void expect_same(const Config& a, const Config& b) {
   EXPECT_EQ(a.motion.decay_time, b.motion.decay_time);
   EXPECT_EQ(a.motion.table_file, b.motion.table_file);
   EXPECT_EQ(a.motion.table_column, b.motion.table_column);
+  EXPECT_EQ(a.motion.after_table, b.motion.after_table);
   EXPECT_EQ(a.motion.mass, b.motion.mass);
   EXPECT_EQ(a.motion.mass_ratio, b.motion.mass_ratio);
   EXPECT_EQ(a.motion.stiffness, b.motion.stiffness);
@@ -275,6 +278,7 @@ TEST(CaseFile, FullFileSetsEveryField) {
   EXPECT_EQ(c.motion.decay_time, 2.0);
   EXPECT_EQ(c.motion.table_file, "");
   EXPECT_EQ(c.motion.table_column, TableColumn::Acceleration);
+  EXPECT_EQ(c.motion.after_table, TableEnd::Hold);
   EXPECT_EQ(c.motion.mass, 0.0);  // follows from stiffness and frequency (both may not be given)
   EXPECT_EQ(c.motion.mass_ratio, 12.0);
   EXPECT_EQ(c.motion.stiffness, 900.0);
@@ -526,6 +530,73 @@ TEST(CaseFile, ToTomlRoundTripsDefaultsAndCodeBuiltConfigs) {
   expect_same(parse_case(to_toml(no_suction), "no_suction.toml"), no_suction);
 }
 
+// Issue 56, item 7: a name with a newline was written into a comment line of case.toml, which
+// then did not parse back (nor did the checkpoints, so restart failed). Every string key, and the
+// case file's path (a comment), written by to_toml reads back equal whatever it holds.
+TEST(CaseFile, ToTomlRoundTripsEveryStringWhateverItHolds) {
+  const std::vector<std::string> nasty = {
+      "two\nlines", "cr\rlf\r\n", "quote \" and ' and \"\"\" and '''", "back\\slash \\n \\u0041 \\",
+      "tab\there", "# not a comment", "] [x] = 1", "unicode: \u00e9 \u2202 \u65e5\u672c \U0001F600",
+      "control \x01\x1f\x7f", "trailing newline\n", "=", " spaced "};
+  for (const std::string& s : nasty) {
+    Config c;
+    c.name = s;
+    c.case_file = "cases/" + s + ".toml";
+    c.output.directory = "runs/" + s;
+    c.motion.table_file = "/data/" + s + ".csv";
+    const std::string text = to_toml(c);
+    Config back;
+    try {
+      back = parse_case(text, "written.toml");
+    } catch (const CaseError& e) {
+      ADD_FAILURE() << "'" << s << "': " << e.what() << "\n" << text.substr(0, 300);
+      continue;
+    }
+    expect_same(back, c);
+    // Through a command-line override, as main builds --output and restart's folder.
+    const Config over =
+        parse_case(kMinimal, "o.toml", {"output.directory=" + toml_string(s), "name=" + toml_string(s)});
+    EXPECT_EQ(over.output.directory, s);
+    EXPECT_EQ(over.name, s);
+  }
+}
+
+// A string TOML cannot hold (not UTF-8: from an override, as a TOML file is checked by its
+// parser) or that a file name or message would cut short (a NUL) is refused where it is given.
+TEST(CaseFileErrors, StringsMustBeUtf8WithoutNul) {
+  std::string m = error_of(kMinimal, {"name=caf\xe9"});
+  EXPECT_HAS(m, "command-line override 'name=caf\\xE9': key 'name' = \"caf\\xE9\": is not valid UTF-8");
+  m = error_of(minimal_plus("[output]\ndirectory = \"runs/a\\u0000b\"\n"));
+  EXPECT_HAS(m, "cases/bad.toml:10:1: key 'output.directory' = \"runs/a\\x00b\": must not contain a NUL character");
+  EXPECT_EQ(m.find('\0'), std::string::npos);
+}
+
+// Issue 56, item 10: /dev/zero as the case file was read for ever; a FIFO without a writer
+// blocks in open(). Neither is opened; a regular file over the limit is not read whole.
+TEST(CaseFileErrors, LoadCaseRefusesWhatIsNotARegularFileOrTooLarge) {
+  TempDir dir;
+  const fs::path fifo = dir.path() / "fifo.toml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::string& path : {std::string("/dev/zero"), fifo.string()}) {
+    try {
+      load_case(path);
+      ADD_FAILURE() << path << ": no error";
+    } catch (const CaseError& e) {
+      EXPECT_HAS(e.what(), path + ": is not a regular file (a device, a FIFO or a socket)");
+    }
+  }
+  const fs::path big = dir.write("big.toml", std::string(kMinimal) + "#" + std::string(max_case_file_bytes, 'x') + "\n");
+  try {
+    load_case(big.string());
+    ADD_FAILURE() << "no error for a file of " << fs::file_size(big) << " bytes";
+  } catch (const CaseError& e) {
+    EXPECT_HAS(e.what(), big.string() + ": larger than 4 MiB, too large for a case file");
+  }
+  // A motion table that is not a regular file is named for what it is, not "no such file".
+  const std::string m = error_of(minimal_plus("[motion]\nlaw = \"table\"\nfile = \"/dev/zero\"\n"));
+  EXPECT_HAS(m, "cases/bad.toml:11:1: key 'motion.file' = \"/dev/zero\": '/dev/zero' is not a regular file");
+}
+
 TEST(CaseFile, ToTomlOfWaterKeepsItsWalls) {
   const Config c =
       parse_case(minimal_plus("[fluid]\npreset = \"water\"\n[walls]\ntype = \"no_slip\"\n"), "w.toml");
@@ -602,6 +673,9 @@ TEST(CaseFileErrors, WrongType) {
 TEST(CaseFileErrors, OutOfRange) {
   std::string m = error_of(minimal_plus("[scheme]\nc0 = -1\n"));
   EXPECT_HAS(m, "cases/bad.toml:10:1: key 'scheme.c0' = -1: must be > 0");
+
+  m = error_of(minimal_plus("[motion]\nafter_table = \"extrapolate\"\n"));
+  EXPECT_HAS(m, "cases/bad.toml:10:1: key 'motion.after_table' = \"extrapolate\": must be one of \"error\", \"hold\"");
 
   m = error_of(minimal_plus("[motion]\nlaw = \"swing\"\n"));
   EXPECT_HAS(m, "cases/bad.toml:10:1: key 'motion.law' = \"swing\": must be one of \"rest\", \"constant\"");

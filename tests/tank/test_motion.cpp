@@ -15,6 +15,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <sys/stat.h>
+
 namespace sloshsph {
 namespace {
 
@@ -364,6 +366,63 @@ TEST(MotionTable, BadFilesAreRejectedWithFileAndLine) {
   MotionConfig cfg;
   cfg.law = MotionLawKind::Table;
   EXPECT_NE(error_of([&] { make_motion_law(cfg); }).find("table_file"), std::string::npos);
+}
+
+// Issue 56, item 9: a table that ends before the run would stop the tank dead (v jumping to 0).
+TEST(MotionTable, ATableShorterThanTheRunIsRefusedUnlessHoldIsAsked) {
+  // z = 0.02 t^2 / 2 + ...: a spline that moves at its last sample (v = 0.0148 m/s there).
+  TempFile file("t,z\n0,0\n0.1,0.0001\n0.2,0.0004\n0.3,0.0009\n0.4,0.0016\n");
+  Config cfg;
+  cfg.motion = table_config(file.path(), TableColumn::Displacement);
+  cfg.end_time = 0.5;
+  const std::string msg = error_of([&] { make_motion_law(cfg); });
+  EXPECT_NE(msg.find("motion table '" + file.path() + "' ends at t = 0.4 s, before end_time = 0.5 s"),
+            std::string::npos) << msg;
+  EXPECT_NE(msg.find("motion.after_table = \"hold\""), std::string::npos) << msg;
+  cfg.motion.after_table = TableEnd::Hold;  // asked for: the old behaviour, said by describe()
+  const auto held = make_motion_law(cfg);
+  EXPECT_NE(held->describe().find("after t = 0.4 s held at rest"), std::string::npos) << held->describe();
+  cfg.motion.after_table = TableEnd::Error;
+  cfg.end_time = 0.4;  // a table that reaches end_time covers the run
+  EXPECT_NO_THROW(make_motion_law(cfg));
+  // Only tables: the analytic laws hold for any time.
+  Config release;
+  release.end_time = 100.0;
+  EXPECT_NO_THROW(make_motion_law(release));
+}
+
+// The last sample belongs to the law: a run that ends with its table sees no jump at t_n-1.
+TEST(MotionTable, TheLastSampleIsTheLawNotTheHold) {
+  TempFile file("t,z\n0,0\n0.1,0.0001\n0.2,0.0004\n0.3,0.0009\n0.4,0.0016\n");
+  for (TableColumn column : {TableColumn::Displacement, TableColumn::Acceleration}) {
+    const auto law = make_motion_law(table_config(file.path(), column));
+    const TankState end = law->at(0.4), just_before = law->at(std::nextafter(0.4, 0.0));
+    EXPECT_NE(end.v, 0.0);
+    EXPECT_NEAR(end.v, just_before.v, 1e-12);
+    EXPECT_NEAR(end.z, just_before.z, 1e-12);
+    EXPECT_EQ(law->at(0.5).v, 0.0);  // after it, held
+  }
+}
+
+// Item 9: a NUL byte in a cell cut the message there (what() is a C string); it is escaped.
+TEST(MotionTable, AMessageKeepsWhatFollowsANulByte) {
+  TempFile file(std::string("t,z\n0,0\n0.1,0\n0.2\0tail,0\n0.3,0\n0.4,0\n", 37));
+  const std::string msg = error_of([&] { make_motion_law(table_config(file.path(), TableColumn::Displacement)); });
+  EXPECT_EQ(msg.find('\0'), std::string::npos);
+  EXPECT_NE(msg.find("line 4: time cell '0.2\\x00tail' is not a finite number"), std::string::npos) << msg;
+}
+
+// Issue 56, item 10: a FIFO (no writer: open() waits forever) or a device (/dev/zero never ends)
+// is refused before it is opened.
+TEST(MotionTable, WhatIsNotARegularFileIsRefused) {
+  const std::filesystem::path fifo = std::filesystem::path(::testing::TempDir()) / "sloshsph_motion_fifo.csv";
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::string& path : {fifo.string(), std::string("/dev/zero")}) {
+    const std::string msg = error_of([&] { make_motion_law(table_config(path, TableColumn::Displacement)); });
+    EXPECT_NE(msg.find("motion table '" + path + "': not a regular file"), std::string::npos) << msg;
+  }
+  std::filesystem::remove(fifo);
 }
 
 } // namespace
