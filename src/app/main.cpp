@@ -238,8 +238,10 @@ int main(int argc, char** argv) {
       for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
       if (file.empty()) throw std::runtime_error("no usable checkpoint in " + dir);
       fmt::print(stderr, "restarting from {}\n", file);
-      cfg = parse_case(checkpoint.text, (std::filesystem::path(restart_dir) / "case.toml").string(),
-                       {"output.directory=" + toml_string(restart_dir)});
+      std::vector<std::string> keep = {"output.directory=" + toml_string(restart_dir)};
+      // A run begun before motion.after_table existed held a short table: it goes on as it began.
+      if (checkpoint.text.find("\nafter_table = ") == std::string::npos) keep.push_back("motion.after_table=\"hold\"");
+      cfg = parse_case(checkpoint.text, (std::filesystem::path(restart_dir) / "case.toml").string(), keep);
     } else {
       if (!output.empty()) overrides.push_back("output.directory=" + toml_string(output));
       cfg = load_case(case_path, overrides);

@@ -8,8 +8,10 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "../support/read_text.hpp"
+#include "io/checkpoint.hpp"
 
 namespace fs = std::filesystem;
 using sloshsph::test_support::read_text;
@@ -94,6 +96,30 @@ TEST(CliInput, ATableShorterThanTheRunIsRefused) {
             0)
       << read_text(dir / "hold.log");
   EXPECT_HAS(read_text(dir / "hold.log"), "after t = 0.01 s held at rest");
+}
+
+// A checkpoint written before motion.after_table existed (its case text has no such key) held a
+// short table: restart continues it as it began rather than refusing a run it cannot be told about.
+TEST(CliInput, ACheckpointOfAnOlderVersionKeepsItsHold) {
+  const fs::path dir = fresh_dir();
+  std::ofstream(dir / "case.toml") << kTableCase;
+  std::ofstream(dir / "law.csv") << "t,z\n0,0\n0.004,0.0001\n0.008,0.0002\n0.01,0.0004\n";
+  const fs::path out = dir / "out";
+  ASSERT_EQ(run("run " + (dir / "case.toml").string() + " --set motion.after_table=hold --max-steps 3 "
+                "--set output.checkpoint_interval=0.0001 -o " + out.string(), dir / "run.log"),
+            0)
+      << read_text(dir / "run.log");
+  // The newest checkpoint again, its case text as an older version wrote it.
+  sloshsph::CheckpointStore store((out / "checkpoints").string());
+  sloshsph::CheckpointData d;
+  std::vector<std::string> warnings;
+  ASSERT_FALSE(store.latest_valid(d, warnings).empty());
+  const auto at = d.text.find("\nafter_table = ");
+  ASSERT_NE(at, std::string::npos);
+  d.text.erase(at, d.text.find('\n', at + 1) - at);
+  store.write(d);
+  EXPECT_EQ(run("restart " + out.string() + " --max-steps 5", dir / "restart.log"), 0) << read_text(dir / "restart.log");
+  EXPECT_HAS(read_text(dir / "restart.log"), "held at rest");
 }
 
 // Item 9: a broken table was found only when the run built it (exit 2, the code of a failure
