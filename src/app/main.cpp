@@ -5,6 +5,7 @@
 #include "run/estimate.hpp"
 #include "run/output.hpp"
 #include "run/simulation.hpp"
+#include "tank/motion.hpp"
 #include "version.hpp"
 
 #include <CLI/CLI.hpp>
@@ -276,10 +277,13 @@ int main(int argc, char** argv) {
           throw std::runtime_error(fmt::format("restart --set '{}': a restart may change end_time or end_periods "
                                                "only (start a new run to change anything else)", kv));
       }
-      std::vector<std::string> restart_overrides = extend;
-      restart_overrides.push_back("output.directory=\"" + restart_dir + "\"");
-      const double end_before = parse_case(checkpoint.text, "", {}).end_time;
-      cfg = parse_case(checkpoint.text, (std::filesystem::path(restart_dir) / "case.toml").string(), restart_overrides);
+      std::vector<std::string> keep = {"output.directory=" + toml_string(restart_dir)};
+      // A run begun before motion.after_table existed held a short table: it goes on as it began.
+      if (checkpoint.text.find("\nafter_table = ") == std::string::npos) keep.push_back("motion.after_table=\"hold\"");
+      const std::string case_toml = (std::filesystem::path(restart_dir) / "case.toml").string();
+      const double end_before = parse_case(checkpoint.text, case_toml, keep).end_time;
+      keep.insert(keep.end(), extend.begin(), extend.end());
+      cfg = parse_case(checkpoint.text, case_toml, keep);
       const double t = checkpoint.scalar("t");
       const bool complete = t >= cfg.end_time * (1 - 1e-12);
       if (complete && extend.empty())
@@ -292,9 +296,12 @@ int main(int argc, char** argv) {
       extended = cfg.end_time != end_before;
       if (extended) fmt::print(stderr, "extending the run: end_time {:.6g} s -> {:.6g} s\n", end_before, cfg.end_time);
     } else {
-      if (!output.empty()) overrides.push_back("output.directory=\"" + output + "\"");
+      if (!output.empty()) overrides.push_back("output.directory=" + toml_string(output));
       cfg = load_case(case_path, overrides);
     }
+    // A broken motion table, or one that ends before end_time, is bad input like a bad key: every
+    // command refuses it here (exit 1), before anything is estimated or written.
+    if (cfg.motion.law != MotionLawKind::SpringMass) make_motion_law(cfg);
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 1;
