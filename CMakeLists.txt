@@ -26,6 +26,14 @@ endif()
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   list(APPEND SLOSHSPH_FLAGS -O3 -march=x86-64-v2)
 endif()
+# The checking build of CI (tools/check_build.sh): AddressSanitizer, UndefinedBehaviorSanitizer and
+# libstdc++'s bounds assertions, on every target including the tests.
+option(SLOSHSPH_SANITIZE "Build with ASan, UBSan and _GLIBCXX_ASSERTIONS" OFF)
+if(SLOSHSPH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_definitions(_GLIBCXX_ASSERTIONS)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # One static library per layer, so that io and tank build (and their tests run) on their own.
 function(sloshsph_library name)

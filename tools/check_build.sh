@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# The checking build of CI, beside the README's release build: a second compiler (clang) with
+# AddressSanitizer, UndefinedBehaviorSanitizer and libstdc++'s assertions, in build-check/, running
+# the fast tests (labels unit, io, tank). -O1 keeps them within minutes; any report fails the job.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+packages=(clang libomp-dev)
+missing=()
+for p in "${packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "check_build: installing ${missing[*]}"
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+CC=clang CXX=clang++ cmake -S . -B build-check -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+  -DSLOSHSPH_SANITIZE=ON
+cmake --build build-check -j"$(nproc)"
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+ctest --test-dir build-check -L '^(unit|io|tank)$' -j"$(nproc)" --output-on-failure
