@@ -34,6 +34,9 @@ constexpr int exit_signal = 75;
 
 volatile std::sig_atomic_t g_stop = 0;
 // First SIGTERM/SIGINT/SIGUSR1: checkpoint at the end of the current step and exit; second: now.
+// `--signal-at-step N` (testing): the run behaves as if the first signal came during step N, so
+// that the checkpoint-and-exit path is tested at a known step rather than after a sleep.
+long g_signal_at_step = 0;
 extern "C" void on_signal(int) {
   if (g_stop) std::_Exit(130);
   g_stop = 1;
@@ -71,13 +74,13 @@ int run_case(const Config& cfg, long max_steps, const CheckpointData* restart, R
   if (overwrite) folder.remove(run_results());
   if (extended)  // the folder's case.toml says where the run now ends
     fileutil::write_file_atomically((fs::path(folder.directory()) / "case.toml").string(), case_file_text(cfg));
+  for (int s : {SIGTERM, SIGINT, SIGUSR1}) std::signal(s, on_signal);
   RunOutput<Dim> out(sim, stderr, restart);
   CheckpointStore store((fs::path(out.directory()) / "checkpoints").string());
   fmt::print(stderr, "sloshsph: {} ({}D, N = {}, {} fluid particles, {} threads) -> {}{}\n", cfg.name, Dim, cfg.N,
              sim.particles().n_owned, omp_get_max_threads(), out.directory(),
              restart ? fmt::format(" (restarted at t = {:.6g} s, step {})", sim.time(), sim.steps()) : "");
-  fmt::print(stderr, "motion: {}\n", sim.describe_motion());
-  for (int s : {SIGTERM, SIGINT, SIGUSR1}) std::signal(s, on_signal);
+  fmt::print(stderr, "motion: {}\n", sim.describe_motion());  // after the handlers: from here a signal checkpoints
   const OutputConfig& oc = cfg.output;
   auto next_multiple = [](double t, double every) { return every > 0 ? (std::floor(t / every + 1e-9) + 1) * every : INFINITY; };
   double next_ckpt = next_multiple(sim.time(), oc.checkpoint_interval);
@@ -95,6 +98,7 @@ int run_case(const Config& cfg, long max_steps, const CheckpointData* restart, R
     last_ckpt_wall = std::chrono::steady_clock::now();
   };
   auto after_step = [&] {
+    if (g_signal_at_step > 0 && sim.steps() >= g_signal_at_step) g_stop = 1;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_ckpt_wall).count();
     if (sim.time() >= next_ckpt - 1e-12 || (oc.checkpoint_wall_interval > 0 && wall >= oc.checkpoint_wall_interval) ||
         g_stop) {
@@ -212,6 +216,8 @@ int main(int argc, char** argv) {
   };
   auto* run = case_command("run", "run a case");
   run->add_option("--max-steps", max_steps, "stop after this many steps (testing)")->check(non_negative);
+  run->add_option("--signal-at-step", g_signal_at_step, "act as if SIGTERM came during this step: checkpoint, exit 75 (testing)")
+      ->check(non_negative);
   run->add_option("--output,-o", output, "output folder (default: output.directory of the case)");
   bool overwrite = false;
   run->add_flag("--overwrite", overwrite, "replace the results of an earlier run in the output folder");

@@ -108,7 +108,7 @@ TEST(Restart, MissingKeysAreNamed) {
   EXPECT_EQ(second.budget().integrals()[0], 0.0);
 }
 
-// The command line: SIGTERM mid-run writes a checkpoint and exits with 75; `restart` finishes
+// The command line: a signal mid-run writes a checkpoint and exits with 75; `restart` finishes
 // the run, and its time series is byte for byte that of an uninterrupted run; its summary
 // counts the wall time of both processes; its case.toml and derived.toml are those of the start.
 TEST(Restart, SignalThenRestartFromTheCommandLine) {
@@ -119,14 +119,23 @@ TEST(Restart, SignalThenRestartFromTheCommandLine) {
   const std::string bin = SLOSHSPH_BINARY, cs = std::string(SLOSHSPH_SOURCE_DIR) + "/cases/test/paper_2d_lowres.toml";
   const std::string common = " --threads 1 --max-steps 1500 --set output.snapshot_interval=0 ";
   ASSERT_EQ(std::system((bin + " run " + cs + common + "-o " + (base / "whole").string() + " 2>/dev/null").c_str()), 0);
-  const std::string script = bin + " run " + cs + common + "-o " + (base / "cut").string() +
-                             " 2>/dev/null & pid=$!; sleep 2; kill -TERM $pid; wait $pid; echo $? > " +
-                             (base / "rc").string();
+  // The signal path at a known step (--signal-at-step), then a real SIGTERM to a run that cannot
+  // end before it comes (end_time = 1000 s).
+  const int status = std::system((bin + " run " + cs + common + "--signal-at-step 700 -o " + (base / "cut").string() +
+                                  " 2>/dev/null").c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 75);
+  // It prints "motion:" once its handlers are in place.
+  const std::string log = (base / "term.log").string();
+  const std::string script = bin + " run " + cs + " --threads 1 --set end_time=1000 -o " + (base / "term").string() +
+                             " 2>" + log + " & pid=$!; until grep -q ^motion: " + log +
+                             "; do sleep 0.05; done; kill -TERM $pid; wait $pid; echo $? > " + (base / "rc").string();
   ASSERT_EQ(std::system(("bash -c '" + script + "'").c_str()), 0);
   std::ifstream rc(base / "rc");
   int code = -1;
   rc >> code;
-  ASSERT_EQ(code, 75) << "the run should have been stopped by the signal (is it too fast?)";
+  ASSERT_EQ(code, 75);
+  ASSERT_FALSE(CheckpointStore((base / "term" / "checkpoints").string()).files().empty());
   ASSERT_FALSE(CheckpointStore((base / "cut" / "checkpoints").string()).files().empty());
   auto slurp = [](const fs::path& p) {
     std::ifstream f(p);
