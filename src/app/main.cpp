@@ -59,8 +59,8 @@ int run_case(const Config& cfg, long max_steps, const CheckpointData* restart, R
   fs::path disk = fs::absolute(folder.directory());
   while (!fs::exists(disk) && disk.has_parent_path() && disk != disk.parent_path()) disk = disk.parent_path();
   if (double(fs::space(disk).available) < 2 * ckpt_bytes)
-    throw std::runtime_error(fmt::format("not enough free disk in {} for the checkpoints ({:.1f} MB each)",
-                                         disk.string(), ckpt_bytes / 1e6));
+    throw FolderError(fmt::format("not enough free disk in {} for the checkpoints ({:.1f} MB each); nothing was written",
+                                  disk.string(), ckpt_bytes / 1e6));
   folder.claim();
   if (!restart) check_no_results(folder, overwrite);  // again: a run may have ended in it since
   if (overwrite) folder.remove(run_results());

@@ -101,7 +101,7 @@ void fsync_path(const std::string& path) {
 
 void write_checkpoint(const std::string& path, const CheckpointData& d) {
   const std::string tmp = path + ".tmp";
-  {
+  try {
     H5Quiet quiet;
     const H5Check c{tmp};
     H5Id file(c.id(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "creating", ""), H5Fclose);
@@ -119,11 +119,21 @@ void write_checkpoint(const std::string& path, const CheckpointData& d) {
     const std::uint64_t sum = checksum(d);
     write_scalar_attribute(c, file.get(), "checksum", H5T_STD_U64LE, H5T_NATIVE_UINT64, &sum);
     c.ok(file.close(), "closing", "");
+    fsync_path(tmp);
+  } catch (...) {
+    // A failed write (a full disk) leaves no partial file behind to take the space of the next one;
+    // the previous checkpoints are untouched.
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw;
   }
-  fsync_path(tmp);
   std::error_code ec;
   fs::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, ec.message()));
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw std::runtime_error(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, ec.message()));
+  }
 }
 
 CheckpointData read_checkpoint(const std::string& path) {

@@ -49,11 +49,23 @@ class H5Id {
   Closer closer_;
 };
 
+// HDF5 1.10 frees a file's structures when the flush inside H5Fclose fails (a full disk) but keeps
+// its identifier; the library's atexit handler (H5_term_library) then closes that identifier again
+// and dereferences freed memory: the segfault in H5F__close_cb of issue 56. Every file this
+// program opens is closed by H5Id before exit, so the handler has nothing else to do: it is not
+// installed. H5dont_atexit only works before the library initialises, so it is called before
+// the first HDF5 call (H5Quiet precedes every one here).
+inline void h5_no_atexit() {
+  static const bool done = (H5dont_atexit(), true);
+  (void)done;
+}
+
 // Turns HDF5's automatic error printing off for its lifetime: failures become exceptions that carry the
 // innermost messages of the error stack instead.
 class H5Quiet {
  public:
   H5Quiet() {
+    h5_no_atexit();
     if (H5Eget_auto2(H5E_DEFAULT, &func_, &data_) < 0) func_ = nullptr;
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   }
@@ -89,8 +101,13 @@ inline std::string h5_error_stack() {
 struct H5Check {
   std::string file;
   [[noreturn]] void fail(std::string_view what, std::string_view object) const {
+    const std::string stack = h5_error_stack();
+    // A full disk, said first: HDF5's own text buries it in the driver's write report.
+    if (stack.find("errno = 28,") != std::string::npos || stack.find(std::strerror(ENOSPC)) != std::string::npos)
+      throw std::runtime_error(fmt::format("cannot write '{}': {} ({}{}{} failed; HDF5: {})", file,
+                                           std::strerror(ENOSPC), object, object.empty() ? "" : ": ", what, stack));
     throw std::runtime_error(fmt::format("HDF5 error in '{}'{}{}: {} failed: {}", file, object.empty() ? "" : ", ",
-                                         object, what, h5_error_stack()));
+                                         object, what, stack));
   }
   hid_t id(hid_t v, std::string_view what, std::string_view object) const {
     if (v < 0) fail(what, object);

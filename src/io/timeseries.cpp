@@ -7,12 +7,14 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iterator>
 #include <set>
 #include <stdexcept>
 #include <utility>
 
 #include <fmt/format.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 namespace sloshsph {
@@ -138,10 +140,12 @@ TimeSeriesWriter::TimeSeriesWriter(const std::string& path, std::vector<Column> 
   }
 
   errno = 0;
-  out_.open(path_, std::ios::binary | std::ios::out | (resume ? std::ios::app : std::ios::trunc));
-  if (!out_.is_open())
+  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC | (resume ? 0 : O_TRUNC), 0644);
+  if (fd_ < 0)
     throw std::runtime_error(fmt::format("cannot open time series '{}' for writing: {}", path_, os_error(errno)));
   open_ = true;
+  std::error_code size_ec;
+  size_ = resume ? fs::file_size(path_, size_ec) : 0;
 
   std::string text;
   if (resume) {
@@ -151,10 +155,11 @@ TimeSeriesWriter::TimeSeriesWriter(const std::string& path, std::vector<Column> 
     for (const Column& c : columns_)
       text += fmt::format("# {} [{}]: {}\n", c.name, unit_text(c.unit), c.description);
   }
-  if (!text.empty()) {
-    out_.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out_.flush();
-    check_stream("writing the header");
+  try {
+    if (!text.empty()) write_text(text, "writing the header");
+  } catch (...) {
+    close_quietly();
+    throw;
   }
   write_sidecar();
 }
@@ -162,18 +167,22 @@ TimeSeriesWriter::TimeSeriesWriter(const std::string& path, std::vector<Column> 
 TimeSeriesWriter::TimeSeriesWriter(TimeSeriesWriter&& other)
     : path_(std::move(other.path_)),
       columns_(std::move(other.columns_)),
-      out_(std::move(other.out_)),
+      fd_(std::exchange(other.fd_, -1)),
       open_(std::exchange(other.open_, false)),
-      row_(std::move(other.row_)) {}
+      failed_(other.failed_),
+      size_(other.size_),
+      pending_(std::move(other.pending_)) {}
 
 TimeSeriesWriter& TimeSeriesWriter::operator=(TimeSeriesWriter&& other) {
   if (this != &other) {
     close_quietly();
     path_ = std::move(other.path_);
     columns_ = std::move(other.columns_);
-    out_ = std::move(other.out_);
+    fd_ = std::exchange(other.fd_, -1);
     open_ = std::exchange(other.open_, false);
-    row_ = std::move(other.row_);
+    failed_ = other.failed_;
+    size_ = other.size_;
+    pending_ = std::move(other.pending_);
   }
   return *this;
 }
@@ -198,11 +207,26 @@ void TimeSeriesWriter::write_sidecar() const {
   write_file_atomically(sidecar_path(), md);
 }
 
-void TimeSeriesWriter::check_stream(const char* what) {
-  if (!out_) {
-    const int err = errno;
-    throw std::runtime_error(fmt::format("time series '{}': {} failed: {}", path_, what, os_error(err)));
+// Writes `text` (whole rows) at the end of the file. A partial write is cut back off: a full disk
+// must not leave a torn row that a reader (or a restart) takes for data.
+void TimeSeriesWriter::write_text(const std::string& text, const char* what) {
+  if (failed_) throw std::runtime_error(fmt::format("time series '{}': an earlier write failed", path_));
+  std::size_t done = 0;
+  while (done < text.size()) {
+    errno = 0;
+    const ssize_t w = ::write(fd_, text.data() + done, text.size() - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) {
+      const int err = w < 0 ? errno : EIO;
+      failed_ = true;
+      pending_.clear();
+      const bool cut = ::ftruncate(fd_, static_cast<off_t>(size_)) == 0;
+      throw std::runtime_error(fmt::format("time series '{}': {} failed: {}{}", path_, what, os_error(err),
+                                           cut ? " (the file ends on its last whole row)" : ""));
+    }
+    done += static_cast<std::size_t>(w);
   }
+  size_ += text.size();
 }
 
 void TimeSeriesWriter::write_row(const std::vector<double>& values) {
@@ -210,36 +234,45 @@ void TimeSeriesWriter::write_row(const std::vector<double>& values) {
   if (values.size() != columns_.size())
     throw std::invalid_argument(fmt::format("time series '{}': row has {} values, the file has {} columns ({})",
                                             path_, values.size(), columns_.size(), header_line(columns_)));
-  row_.clear();
-  auto it = std::back_inserter(row_);
+  if (failed_) throw std::runtime_error(fmt::format("time series '{}': an earlier write failed", path_));
+  auto it = std::back_inserter(pending_);
   for (std::size_t i = 0; i < values.size(); ++i) {
-    if (i > 0) row_ += ',';
+    if (i > 0) pending_ += ',';
     fmt::format_to(it, "{:.17g}", values[i]);
   }
-  row_ += '\n';
-  errno = 0;
-  out_.write(row_.data(), static_cast<std::streamsize>(row_.size()));
-  check_stream("writing a row");
+  pending_ += '\n';
+  if (pending_.size() >= (std::size_t{1} << 16)) {
+    const std::string rows = std::move(pending_);
+    pending_.clear();
+    write_text(rows, "writing rows");
+  }
 }
 
 void TimeSeriesWriter::flush() {
   if (!open_) throw std::logic_error(fmt::format("time series '{}': flush after close()", path_));
-  errno = 0;
-  out_.flush();
-  check_stream("flush");
+  if (pending_.empty()) return;
+  const std::string rows = std::move(pending_);
+  pending_.clear();
+  write_text(rows, "flush");
 }
 
 void TimeSeriesWriter::close() {
   if (!open_) return;
   open_ = false;
-  errno = 0;
-  out_.flush();
-  const bool flushed = static_cast<bool>(out_);
-  const int err = errno;
-  out_.close();
-  if (!flushed || out_.fail())
-    throw std::runtime_error(fmt::format("time series '{}': writing the last rows failed: {}", path_,
-                                         os_error(err != 0 ? err : errno)));
+  std::string rows;
+  rows.swap(pending_);
+  std::string error;
+  if (!failed_ && !rows.empty()) {
+    try {
+      write_text(rows, "writing the last rows");
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  if (::close(fd_) != 0 && error.empty() && !failed_)
+    error = fmt::format("time series '{}': closing failed: {}", path_, os_error(errno));
+  fd_ = -1;
+  if (!error.empty()) throw std::runtime_error(error);
 }
 
 } // namespace sloshsph

@@ -8,7 +8,6 @@
 // line it meets, comment or not, as the names; comments after it are skipped by genfromtxt and by
 // pandas.read_csv(..., comment='#').
 // A sidecar <path without .csv>.columns.md holds the same column list as a Markdown table.
-#include <fstream>
 #include <string>
 #include <vector>
 
@@ -37,6 +36,8 @@ class TimeSeriesWriter {
 
   // One row; values.size() must equal columns().size(), else std::invalid_argument. Rows are buffered:
   // call flush() at the rate the data should become visible (a failed buffered write throws here or there).
+  // The file always ends on a whole row: a write that fails (disk full, I/O error) is cut back off the
+  // file, the error names the file, and the writer then refuses further rows (std::runtime_error).
   void write_row(const std::vector<double>& values);
   void flush();  // std::runtime_error when the data cannot be written (disk full, I/O error)
   void close();  // flush and close; later write_row/flush calls throw std::logic_error
@@ -50,15 +51,17 @@ class TimeSeriesWriter {
   static std::string header_line(const std::vector<Column>& columns);
 
  private:
-  void check_stream(const char* what);
+  void write_text(const std::string& text, const char* what);
   void close_quietly() noexcept; // destructor and move assignment: report a failure on stderr
   void write_sidecar() const;
 
   std::string path_;
   std::vector<Column> columns_;
-  std::ofstream out_;
+  int fd_ = -1;
   bool open_ = false;
-  std::string row_; // reused row buffer
+  bool failed_ = false;    // a write failed: the file was cut back to its last whole row
+  unsigned long long size_ = 0; // bytes of whole rows (and the header) in the file
+  std::string pending_;    // whole rows not written yet
 };
 
 } // namespace sloshsph
