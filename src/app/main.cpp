@@ -206,7 +206,8 @@ int main(int argc, char** argv) {
   restart->add_option("--threads,-t", threads, "OpenMP threads");
   restart->add_option("--max-steps", max_steps, "stop after this many steps in all (testing)");
   bool force = false;
-  run->add_flag("--force", force, "run even if the memory estimate exceeds the available memory");
+  run->add_flag("--force", force, "run even if the memory estimate exceeds the available memory, or the predicted "
+                                  "cost is absurd (sloshsph info says why)");
   auto* info = case_command("info", "describe what a case will cost, without running it");
   bool effective = false;
   info->add_flag("--effective", effective, "print the case as the solver reads it, every default filled in (TOML), and exit");
@@ -265,6 +266,10 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "error: the case needs about {:.1f} GiB and {:.1f} GiB are available; "
                            "reduce resolution.N or pass --force\n",
                    e.memory_bytes / 1073741824.0, e.machine_memory / 1073741824.0);
+        return 1;
+      }
+      if (const std::string absurd = absurd_cost(e, cfg); !absurd.empty() && !force) {
+        fmt::print(stderr, "error: {}; pass --force to run it anyway; nothing was written\n", absurd);
         return 1;
       }
     }

@@ -66,7 +66,7 @@ template <int Dim> Lattice<Dim> fill_lattice(const Config& cfg) {
     // periodic vertical one) gets the whole number of columns nearest to L / dr, spread over L.
     const bool fit = a != z_axis<Dim> || ((cfg.periodic >> a) & 1u);
     const double n = std::max(1.0, std::round(box[a] / dr));
-    lat.count[a] = static_cast<int>(fit ? n : std::floor(box[a] / dr + 1e-9));
+    lat.count[a] = static_cast<std::int64_t>(fit ? n : std::floor(box[a] / dr + 1e-9));
     // A whole L / dr keeps dr itself, bit for bit.
     lat.spacing[a] = fit && std::abs(box[a] / dr - n) > 1e-9 ? box[a] / n : dr;
   }
@@ -91,7 +91,7 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank
   const double rho0 = cfg.fluid.rho0, c0 = cfg.scheme.c0;
   Particles<Dim> P;
   Vec<Dim> x;
-  int k[3] = {0, 0, 0};
+  std::int64_t k[3] = {0, 0, 0};
   for (k[0] = 0; k[0] < lat.count[0]; ++k[0])
     for (k[1] = 0; k[1] < lat.count[1]; ++k[1])
       for (k[2] = 0; k[2] < lat.count[2]; ++k[2]) {

@@ -9,6 +9,8 @@
 #include "core/config.hpp"
 #include "particles/particles.hpp"
 
+#include <cstdint>
+
 namespace sloshsph {
 
 // The tank box in the solver's axes: (L, D) in 2D, (L, W, D) in 3D.
@@ -35,7 +37,7 @@ template <int Dim> InitialFlowValue<Dim> initial_flow(const Config& cfg, const V
 // their spacing (m) and the volume of one lattice cell (m^n); particle k of axis a sits at
 // (k + 1/2) spacing[a].
 template <int Dim> struct Lattice {
-  int count[3] = {1, 1, 1};
+  std::int64_t count[3] = {1, 1, 1};  // 64-bit: a huge resolution.N must not wrap (issue 56)
   Vec<Dim> spacing;
   double cell_volume;
 };

@@ -1,8 +1,7 @@
 #include "run/estimate.hpp"
 
-#include "boundary/walls.hpp"
 #include "kernel/wendland.hpp"
-#include "particles/initial_state.hpp"
+#include "run/fill_count.hpp"
 #include "run/output.hpp"
 
 #include <algorithm>
@@ -10,6 +9,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <fstream>
+#include <numbers>
 #include <string>
 
 namespace sloshsph {
@@ -22,6 +22,18 @@ constexpr double bytes_per_particle_3d = 1100, bytes_per_particle_2d = 1000, byt
 // One snapshot row: position (3) + 19 double components + 3 int64 (id, flag, connectivity).
 constexpr double snapshot_bytes_per_particle = (3 + 19 + 3) * 8.0;
 constexpr double csv_bytes_per_value = 24;
+
+// The leading term of the peak tank acceleration: A w^2 at the release (release and spring-mass
+// laws), a0 for the constant law; a table is not read here.
+double peak_tank_acceleration(const MotionConfig& m) {
+  const double w = 2 * std::numbers::pi * m.frequency;
+  switch (m.law) {
+    case MotionLawKind::Release:
+    case MotionLawKind::SpringMass: return std::abs(m.amplitude) * w * w;
+    case MotionLawKind::Constant: return std::abs(m.acceleration);
+    default: return 0.0;
+  }
+}
 
 double mem_available() {
   std::ifstream f("/proc/meminfo");
@@ -37,22 +49,13 @@ double mem_available() {
 template <int Dim> RunEstimate estimate_run(const Config& cfg, int threads) {
   RunEstimate e;
   e.machine_memory = mem_available();
-  // Upper bound first (the whole box), so that an absurd case is refused without building it.
-  const Lattice<Dim> lat = fill_lattice<Dim>(cfg);
-  double n_box = 1;
-  for (int a = 0; a < Dim; ++a) n_box *= lat.count[a];
+  // Counted from the lattice formula, not built: the memory check must come first, at any N.
+  const FillCount fc = count_fill<Dim>(cfg, cfg.l() * (1 + cfg.scheme.neighbour_skin));
+  e.n_fluid = fc.fluid;
+  e.n_ghost = fc.ghosts;
+  e.counts_exact = fc.exact;
   const double per_particle = Dim == 3 ? bytes_per_particle_3d : bytes_per_particle_2d;
-  if (e.machine_memory > 0 && n_box * per_particle > 4 * e.machine_memory) {
-    e.n_fluid = static_cast<std::size_t>(n_box);
-    e.memory_bytes = bytes_base + n_box * per_particle;
-    return e;
-  }
-  Particles<Dim> P = initial_state<Dim>(cfg, 0.0);
-  MirrorWalls<Dim>(tank_box<Dim>(cfg), cfg.walls, cfg.fluid.rho0, cfg.scheme.c0)
-      .make_ghosts(P, cfg.l() * (1 + cfg.scheme.neighbour_skin));
-  e.n_fluid = P.n_owned;
-  e.n_ghost = P.n_ghost();
-  const double n = double(e.n_fluid);
+  const double n = e.n_fluid;
   e.memory_bytes = bytes_base + n * per_particle;
   const SchemeConfig& s = cfg.scheme;
   e.dt0 = s.cfl_sound * cfg.l() / s.c0;
@@ -90,6 +93,8 @@ template <int Dim> RunEstimate estimate_run(const Config& cfg, int threads) {
   e.snapshot_bytes = double(e.snapshots) * n * snapshot_bytes_per_particle;
   const double rows = cfg.output.timeseries_interval > 0 ? cfg.end_time / cfg.output.timeseries_interval : e.steps_min;
   e.timeseries_bytes = rows * double(timeseries_columns().size()) * csv_bytes_per_value;
+  e.peak_tank_acceleration = peak_tank_acceleration(cfg.motion);
+  e.compression = (cfg.scheme.gravity + e.peak_tank_acceleration) * cfg.fill.height / (s.c0 * s.c0);
   return e;
 }
 
@@ -97,7 +102,8 @@ std::string describe(const RunEstimate& e, const Config& cfg) {
   auto gib = [](double b) { return b / (1024.0 * 1024.0 * 1024.0); };
   std::string s;
   s += fmt::format("case {}: {}D, N = {}, dr = {:.4g} m, l = {:.4g} m\n", cfg.name, cfg.dim, cfg.N, cfg.dr(), cfg.l());
-  s += fmt::format("particles: {} fluid, {} wall ghosts at t = 0\n", e.n_fluid, e.n_ghost);
+  s += fmt::format("particles: {:.0f} fluid, {:.0f} wall ghosts at t = 0{}\n", e.n_fluid, e.n_ghost,
+                   e.counts_exact ? "" : " (about: the wall bands of the lattice were sampled)");
   s += fmt::format("memory: about {:.2f} GiB (machine: {:.1f} GiB available)\n", gib(e.memory_bytes),
                    gib(e.machine_memory));
   s += fmt::format("dt at t = 0: {:.3e} s ({} bound of eq. 10); steps to t = {} s: at least {:.0f} (impacts shrink dt: the paper "
@@ -115,7 +121,27 @@ std::string describe(const RunEstimate& e, const Config& cfg) {
   s += fmt::format(", on {} thread(s) at {:.0f} particle-steps per core-second (docs/performance.md)\n", e.threads, e.throughput);
   s += fmt::format("output: {} snapshots, {:.2f} GiB; time series {:.3f} GiB\n", e.snapshots, gib(e.snapshot_bytes),
                    gib(e.timeseries_bytes));
+  const std::string absurd = absurd_cost(e, cfg);
+  if (!absurd.empty()) s += "warning: " + absurd + ": `run` refuses it unless --force\n";
   return s;
+}
+
+std::string absurd_cost(const RunEstimate& e, const Config& cfg) {
+  if (!(e.steps_min <= absurd_steps))
+    return fmt::format("the run needs at least {:.3g} steps (end_time = {} s at dt = {:.3g} s, the {} bound at t = 0); "
+                       "more than {:.0e} is taken for a mistake",
+                       e.steps_min, cfg.end_time, e.dt0, e.dt0_bound, absurd_steps);
+  if (!(e.wall_s_min <= absurd_wall_s))
+    return fmt::format("the run needs at least {:.3g} s ({:.3g} days) of wall time on {} thread(s) at the sound bound; "
+                       "more than {:.0f} days is taken for a mistake",
+                       e.wall_s_min, e.wall_s_min / 86400, e.threads, absurd_wall_s / 86400);
+  if (!(e.compression <= absurd_compression))
+    return fmt::format("the motion's peak tank acceleration, about {:.3g} m/s^2 ({:.3g} g), compresses the liquid at rest "
+                       "by {:.3g}% ((g + a) H / c0^2 with c0 = {} m/s); more than {:.0f}% is taken for a mistake "
+                       "(a weakly compressible run needs < 1%)",
+                       e.peak_tank_acceleration, e.peak_tank_acceleration / cfg.scheme.gravity, 100 * e.compression,
+                       cfg.scheme.c0, 100 * absurd_compression);
+  return {};
 }
 
 template RunEstimate estimate_run<2>(const Config&, int);

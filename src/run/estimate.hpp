@@ -9,7 +9,10 @@
 namespace sloshsph {
 
 struct RunEstimate {
-  std::size_t n_fluid = 0, n_ghost = 0;
+  // From the lattice formula (run/fill_count.hpp), never by building the particles; double, so
+  // that no resolution wraps around. counts_exact: false where the wall bands were sampled.
+  double n_fluid = 0, n_ghost = 0;
+  bool counts_exact = true;
   double memory_bytes = 0;      // peak resident memory of the run, estimated
   double machine_memory = 0;    // bytes available on this machine (MemAvailable), 0 if unknown
   double dt0 = 0;               // s, step size at t = 0 (the liquid at rest: acoustic bound)
@@ -26,7 +29,19 @@ struct RunEstimate {
   double wall_s_max = 0;        // s, the same for steps_max
   long snapshots = 0;
   double snapshot_bytes = 0, timeseries_bytes = 0;
+  // The tank's peak acceleration from the motion law's parameters (m/s^2; 0 for a table, unknown
+  // before it is read) and the density change it gives the liquid at rest, (g + a) H / c0^2.
+  double peak_tank_acceleration = 0;
+  double compression = 0;
 };
+
+// What makes a run absurd (issue 56, item 10): refused by `run` unless --force, said by `info`.
+inline constexpr double absurd_steps = 1e9;             // steps at the t = 0 bound (the paper's runs: < 2e6)
+inline constexpr double absurd_wall_s = 365 * 86400.0;  // a year at the sound bound on the run's threads
+inline constexpr double absurd_compression = 0.1;       // 10 times the 1% a weakly compressible run allows
+
+// Why the run is absurd, with its numbers; empty when it is not.
+std::string absurd_cost(const RunEstimate& e, const Config& cfg);
 
 template <int Dim> RunEstimate estimate_run(const Config& cfg, int threads);
 

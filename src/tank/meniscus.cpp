@@ -43,6 +43,13 @@ double Meniscus::wall_rise() const {
   return theta_deg < 90 ? h0 : -h0;
 }
 
+double Meniscus::extent() const {
+  const double h0 = std::abs(wall_rise());
+  const double l = capillary_length();
+  if (h0 == 0 || l == 0 || h0 <= kMinRelHeight * l) return 0.0;
+  return distance_of_height(kMinRelHeight * l, l, h0);  // the cut-off of rise()
+}
+
 double Meniscus::rise(double x) const {
   const double h0_signed = wall_rise();
   const double l = capillary_length();

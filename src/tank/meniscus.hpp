@@ -26,6 +26,8 @@ struct Meniscus {
   // m, z(x) for x >= 0 (m) from the wall: h0 at x = 0 (and for x < 0), monotone towards 0, and
   // exactly 0 for theta = 90 deg and beyond the distance where |z| < 1e-12 l_c.
   double rise(double x_from_wall) const;
+  // m: rise(x) is exactly 0 for every x > 0 with x >= extent() (0 when there is no meniscus).
+  double extent() const;
 };
 
 } // namespace sloshsph

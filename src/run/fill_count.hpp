@@ -1,0 +1,22 @@
+#pragma once
+// The particles of t = 0 counted from the lattice formula, without building them (sloshsph info
+// and the memory pre-flight, issue 56: building them took minutes and gigabytes at N = 3000).
+// The count follows initial_state (particles/initial_state.cpp) and MirrorWalls::make_ghosts
+// (boundary/walls.hpp) test for test: a lateral lattice axis is cut into runs of columns alike
+// (same meniscus rise, same walls within reach), the columns' heights come from the vertical
+// axis by bisection, so the cost grows with the width of the wall bands only. Where a band holds
+// more than `max_explicit` columns (a huge N with a meniscus) every few columns stand for their
+// neighbours and the count is approximate.
+#include "core/config.hpp"
+
+namespace sloshsph {
+
+struct FillCount {
+  double fluid = 0;    // owned fluid particles (double: no wrap-around at any size)
+  double ghosts = 0;   // wall ghosts of make_ghosts at `reach`
+  bool exact = true;   // false where wall bands were sampled
+};
+
+template <int Dim> FillCount count_fill(const Config& cfg, double reach, long max_explicit = 1L << 15);
+
+} // namespace sloshsph
