@@ -3,10 +3,15 @@
 // the stiffness of the rates pass is that sum times K nu for every particle with a full kernel
 // (wall ghosts complete it), so the estimate must give the run's first dt_d. What is left is the
 // hydrostatic density (rho/rho0 - 1 < 2e-4 here) in V_j and mu/rho_i: measured 5e-5.
+#include "boundary/walls.hpp"
+#include "particles/initial_state.hpp"
 #include "run/estimate.hpp"
+#include "run/fill_count.hpp"
 #include "support/run_case.hpp"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 using namespace sloshsph;
 
@@ -46,4 +51,53 @@ TEST(Estimate, DiffusionBoundOff) {
   EXPECT_EQ(e.steps_max, e.steps_min);
   EXPECT_EQ(describe(e, c).find("capped diffusion bound"), std::string::npos);
   EXPECT_NE(describe(e, c).find("diffusion bound is off"), std::string::npos);
+}
+
+// The counts of `info` and of the memory pre-flight come from the lattice formula
+// (run/fill_count.cpp), not from building the particles (issue 56: minutes and gigabytes at
+// N = 3000); where the wall bands are not sampled they are those of the built state, exactly:
+// meniscus or flat, a block, periodic axes, 2D and 3D, a narrow tank and a full one.
+namespace {
+template <int Dim> void check_counts(const std::string& case_file, const std::vector<std::string>& overrides) {
+  const Config cfg = test_support::test_case(case_file, overrides);
+  const double reach = cfg.l() * (1 + cfg.scheme.neighbour_skin);
+  Particles<Dim> P = initial_state<Dim>(cfg, 0.0);
+  MirrorWalls<Dim>(tank_box<Dim>(cfg), cfg.walls, cfg.fluid.rho0, cfg.scheme.c0).make_ghosts(P, reach);
+  const FillCount c = count_fill<Dim>(cfg, reach);
+  EXPECT_TRUE(c.exact) << case_file;
+  EXPECT_EQ(c.fluid, double(P.n_owned)) << case_file << " " << ::testing::PrintToString(overrides);
+  EXPECT_EQ(c.ghosts, double(P.n_ghost())) << case_file << " " << ::testing::PrintToString(overrides);
+  // Sampling the bands (a huge N) gives nearly the same.
+  const FillCount s = count_fill<Dim>(cfg, reach, 3);
+  EXPECT_NEAR(s.fluid / double(P.n_owned), 1.0, 0.05) << case_file;
+}
+} // namespace
+
+TEST(Estimate, CountsFromTheLatticeAreThoseOfTheBuiltState) {
+  check_counts<2>("cases/test/paper_2d_lowres.toml", {});
+  check_counts<2>("cases/test/paper_2d_lowres.toml", {"resolution.N=31", "fill.contact_angle=20"});
+  check_counts<2>("cases/test/paper_2d_lowres.toml", {"fill.meniscus=false", "fill.height=0.059"});
+  check_counts<2>("cases/test/lid_slab_2d.toml", {});
+  check_counts<2>("cases/validation/dam_break.toml", {});
+  check_counts<2>("cases/validation/taylor_green.toml", {});
+  check_counts<2>("cases/paper/oil_2d_N50.toml", {});
+  check_counts<3>("cases/test/hydrostatic_3d.toml", {});
+  check_counts<3>("cases/paper/oil_3d_N22.toml", {"resolution.N=10"});
+  check_counts<3>("cases/paper/water_3d_N22.toml", {"resolution.N=13", "tank.width=0.02"});
+}
+
+// `info` at a resolution far beyond any machine: counts, dt and steps from the case alone,
+// finite and non-zero (it printed 0 ghosts, dt 0 and 0 steps).
+TEST(Estimate, AHugeResolutionIsEstimatedNotBuilt) {
+  for (const char* n : {"resolution.N=200000", "resolution.N=2000000000"}) {
+    const Config c2 = test_support::test_case("cases/test/paper_2d_lowres.toml", {n});
+    const Config c3 = test_support::test_case("cases/paper/oil_3d_N22.toml", {n});
+    for (const RunEstimate& e : {estimate_run<2>(c2, 1), estimate_run<3>(c3, 1)}) {
+      EXPECT_GT(e.n_fluid, 1e10) << n;
+      EXPECT_GT(e.n_ghost, 0) << n;
+      EXPECT_GT(e.dt0, 0) << n;
+      EXPECT_GT(e.steps_min, 1e5) << n;
+      EXPECT_TRUE(std::isfinite(e.memory_bytes) && e.memory_bytes > 1e12) << n;
+    }
+  }
 }
