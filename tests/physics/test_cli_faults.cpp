@@ -195,7 +195,9 @@ TEST(CliFaults, AnAbsurdCostIsRefusedUnlessForced) {
   for (const Absurd a : {Absurd{"scheme.dt_max=1e-30", "the run needs at least 4.61e+29 steps"},
                          Absurd{"motion.amplitude=1000", "compresses the liquid at rest by 3.14e+03%"}}) {
     SCOPED_TRACE(a.set);
-    EXPECT_EQ(run("run " + kCase + " --set " + a.set + " --output " + out.string(), log), 1) << read_text(log);
+    // --max-steps: were it not refused, the test would stop after 1000 steps rather than hang.
+    EXPECT_EQ(run("run " + kCase + " --set " + a.set + " --max-steps 1000 --output " + out.string(), log), 1)
+        << read_text(log);
     EXPECT_NE(read_text(log).find(a.says), std::string::npos) << read_text(log);
     EXPECT_NE(read_text(log).find("pass --force"), std::string::npos) << read_text(log);
     EXPECT_FALSE(fs::exists(out));
