@@ -38,7 +38,7 @@ struct RunEstimate {
 // What makes a run absurd (issue 56, item 10): refused by `run` unless --force, said by `info`.
 inline constexpr double absurd_steps = 1e9;             // steps at the t = 0 bound (the paper's runs: < 2e6)
 inline constexpr double absurd_wall_s = 365 * 86400.0;  // a year at the sound bound on the run's threads
-inline constexpr double absurd_compression = 0.1;       // 10 times the 1% a weakly compressible run allows
+inline constexpr double absurd_compression = 1.0;       // the density doubled: 100 times what a weakly compressible run allows
 
 // Why the run is absurd, with its numbers; empty when it is not.
 std::string absurd_cost(const RunEstimate& e, const Config& cfg);
