@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -38,27 +39,33 @@ std::vector<Run> lateral_runs(const Config& cfg, std::int64_t n, double s, doubl
   const double lo = cfg.fill.block ? cfg.fill.block_min[a] : 0.0, hi = cfg.fill.block ? cfg.fill.block_max[a] : L;
   const std::int64_t ka = first_true(n, [&](std::int64_t k) { return coord(k, s) > lo; });
   const std::int64_t kb = std::max(ka, first_true(n, [&](std::int64_t k) { return !(coord(k, s) < hi); }));
-  // Beyond T from both walls a column has no rise (Meniscus::extent) and no wall within reach.
+  // The columns with a wall within reach, [ka, r0) and [r1, kb), are few (l / dr): one by one.
+  // Beyond T from both walls, [p0, p1), a column has no rise (Meniscus::extent) either.
+  const std::int64_t r0 = std::clamp(first_true(n, [&](std::int64_t k) { return coord(k, s) >= reach; }), ka, kb);
+  const std::int64_t r1 = std::clamp(first_true(n, [&](std::int64_t k) { return L - coord(k, s) < reach; }), r0, kb);
   const double T = std::max(reach, men ? men->extent() : 0.0);
-  const std::int64_t p0 = std::clamp(first_true(n, [&](std::int64_t k) { return coord(k, s) >= T; }), ka, kb);
-  const std::int64_t p1 = std::clamp(first_true(n, [&](std::int64_t k) { return L - coord(k, s) < T; }), p0, kb);
+  const std::int64_t p0 = std::clamp(first_true(n, [&](std::int64_t k) { return coord(k, s) >= T; }), r0, r1);
+  const std::int64_t p1 = std::clamp(first_true(n, [&](std::int64_t k) { return L - coord(k, s) < T; }), p0, r1);
   auto column = [&](std::int64_t k, double columns) {
     const double x = coord(k, s);
     const double rise = men ? std::max({0.0, men->rise(x), men->rise(L - x)}) : 0.0;
     return Run{rise, x < reach || L - x < reach ? 2.0 : 1.0, columns};
   };
   std::vector<Run> runs;
-  auto band = [&](std::int64_t b, std::int64_t e) {
-    const std::int64_t stride = std::max<std::int64_t>(1, (e - b + max_explicit - 1) / max_explicit);
+  auto band = [&](std::int64_t b, std::int64_t e, std::int64_t most) {
+    const std::int64_t len = e - b, stride = len > most ? (len + most - 1) / most : 1;
     if (stride > 1) exact = false;
     for (std::int64_t k = b; k < e; k += stride) {
       const std::int64_t m = std::min(stride, e - k);
       runs.push_back(column(k + m / 2, double(m)));
     }
   };
-  band(ka, p0);
+  const std::int64_t all = std::numeric_limits<std::int64_t>::max();
+  band(ka, r0, all);
+  band(r0, p0, max_explicit);
   if (p1 > p0) runs.push_back(Run{0.0, 1.0, double(p1 - p0)});
-  band(p1, kb);
+  band(p1, r1, max_explicit);
+  band(r1, kb, all);
   return runs;
 }
 

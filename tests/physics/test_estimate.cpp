@@ -70,6 +70,7 @@ template <int Dim> void check_counts(const std::string& case_file, const std::ve
   // Sampling the bands (a huge N) gives nearly the same.
   const FillCount s = count_fill<Dim>(cfg, reach, 3);
   EXPECT_NEAR(s.fluid / double(P.n_owned), 1.0, 0.05) << case_file;
+  EXPECT_NEAR(s.ghosts / double(P.n_ghost()), 1.0, 0.05) << case_file;
 }
 } // namespace
 
