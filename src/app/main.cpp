@@ -67,8 +67,8 @@ int run_case(const Config& cfg, long max_steps, const CheckpointData* restart, R
   fs::path disk = fs::absolute(folder.directory());
   while (!fs::exists(disk) && disk.has_parent_path() && disk != disk.parent_path()) disk = disk.parent_path();
   if (double(fs::space(disk).available) < 2 * ckpt_bytes)
-    throw std::runtime_error(fmt::format("not enough free disk in {} for the checkpoints ({:.1f} MB each)",
-                                         disk.string(), ckpt_bytes / 1e6));
+    throw FolderError(fmt::format("not enough free disk in {} for the checkpoints ({:.1f} MB each); nothing was written",
+                                  disk.string(), ckpt_bytes / 1e6));
   folder.claim();
   if (!restart) check_no_results(folder, overwrite);  // again: a run may have ended in it since
   if (overwrite) folder.remove(run_results());
@@ -229,7 +229,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> extend;
   restart->add_option("--set,-s", extend, "extend the run: end_time=S or end_periods=P (nothing else may change)");
   bool force = false;
-  run->add_flag("--force", force, "run even if the memory estimate exceeds the available memory");
+  run->add_flag("--force", force, "run even if the memory estimate exceeds the available memory, or the predicted "
+                                  "cost is absurd (sloshsph info says why)");
   auto* info = case_command("info", "describe what a case will cost, without running it");
   bool effective = false;
   info->add_flag("--effective", effective, "print the case as the solver reads it, every default filled in (TOML), and exit");
@@ -330,6 +331,10 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "error: the case needs about {:.1f} GiB and {:.1f} GiB are available; "
                            "reduce resolution.N or pass --force\n",
                    e.memory_bytes / 1073741824.0, e.machine_memory / 1073741824.0);
+        return 1;
+      }
+      if (const std::string absurd = absurd_cost(e, cfg); !absurd.empty() && !force) {
+        fmt::print(stderr, "error: {}; pass --force to run it anyway; nothing was written\n", absurd);
         return 1;
       }
     }
