@@ -17,6 +17,7 @@ find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(nlohmann_json 3.10 REQUIRED)
 
 # -fno-math-errno lets GCC vectorise sqrt; no -ffast-math: results must stay IEEE-reproducible.
 set(SLOSHSPH_FLAGS -Wall -Wextra -Wpedantic -fno-math-errno)
@@ -54,7 +55,7 @@ target_include_directories(sloshsph_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 sloshsph_library(sloshsph_tank DIRS tank DEPS fmt::fmt)
 sloshsph_library(sloshsph_core
   DIRS core kernel particles neighbours physics boundary scheme time diagnostics run
-  DEPS sloshsph_io sloshsph_tank Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX)
+  DEPS sloshsph_io sloshsph_tank Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 target_compile_definitions(sloshsph_core PUBLIC EIGEN_DONT_PARALLELIZE)
 
 add_executable(sloshsph src/app/main.cpp)

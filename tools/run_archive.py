@@ -6,7 +6,7 @@ A run folder (runs/validation/...) is not committed: it holds every step's time 
 machine without it could neither regenerate docs/validation.md nor continue an unfinished run.
 The digest keeps what the report and a restart need, in a few MB:
 
-- case.toml, derived.toml, validate.key, summary.md: copied;
+- case.toml, derived.toml, validate.key, summary.md, summary.json: copied;
 - run.log: the `$ command` line, the last progress line and the messages of each sitting (the
   cost over sittings, validate.cost, needs no more);
 - timeseries.blocks.csv.gz: the time series in blocks of T/50 (the plots' bin width): state columns
@@ -35,7 +35,7 @@ BLOCKS_PER_PERIOD = 50
 EXTREMA = dict(closure_rel="absmax", dt="min", wc_ratio="min", max_speed="max", dt_lambda_d="max")
 INTEGRALS = ("P_shift", "P_shift_mass", "P_shift_pot")
 SNAPSHOT_FIELDS = ("position", "mass", "muT_over_mu")
-COPIED = ("case.toml", "derived.toml", "validate.key", "summary.md", "timeseries.columns.md")
+COPIED = ("case.toml", "derived.toml", "validate.key", "summary.md", "summary.json", "timeseries.columns.md")
 BLOCKS = "timeseries.blocks.csv"
 
 

@@ -29,6 +29,7 @@ import tomllib
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import damping  # noqa: E402
+import run_summary  # noqa: E402
 
 WALLS = {"oil": "no_slip", "water": "free_slip"}
 
@@ -37,12 +38,6 @@ def point_name(A, H, liquid):
     return f"A{A:g}_H{H:g}_{liquid}"
 
 
-def completed(folder):
-    try:
-        with open(os.path.join(folder, "summary.md")) as f:
-            return "status: completed" in f.read()
-    except OSError:
-        return False
 
 
 def run_point(binary, case, folder, overrides):
@@ -84,7 +79,7 @@ def main(argv=None):
                      f'fluid.preset="{liquid}"', f'walls.type="{WALLS[liquid]}"'] + args.sets
         points.append(({"release_amplitude": A, "fill_height": H, "liquid": liquid}, folder, overrides))
 
-    todo = [p for p in points if not completed(p[1])]
+    todo = [p for p in points if not run_summary.completed(p[1])]
     for params, folder, _ in points:
         if not any(folder == q[1] for q in todo):
             print(f"skip {folder} (completed)")
@@ -100,7 +95,7 @@ def main(argv=None):
 
     table, series = [], []
     for params, folder, _ in points:
-        if not completed(folder):
+        if not run_summary.completed(folder):
             continue
         c, derived, ts = damping.load_run(folder)
         rows = damping.cycles(ts, damping.moving_mass(derived, args.mass_ratio),

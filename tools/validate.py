@@ -19,7 +19,7 @@ them with their references, and regenerates docs/validation.md and docs/figures/
                  (from the run folders, else the committed digests); writes nothing
   --jobs J       runs at a time (default 1), each with --threads threads (default 1)
 
-A run whose folder holds a completed summary.md and the same run key (parsed case file and
+A run whose folder holds a completed summary (summary.json, or summary.md) and the same run key (parsed case file and
 overrides) is not run again: an interrupted suite resumes where it stopped. An interrupted run with a
 checkpoint is continued with `sloshsph restart`; one without is started again. Ctrl-C or SIGTERM stops
 the suite: each running run is passed one signal, writes a checkpoint and exits.
@@ -46,6 +46,7 @@ import matplotlib.ticker
 matplotlib.use("Agg")
 import h5py  # noqa: E402
 import run_archive  # noqa: E402
+import run_summary  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
@@ -222,13 +223,7 @@ class Runner:
             return False
 
     def complete(self, case, run, folder=None):
-        try:
-            with open(os.path.join(folder or self.folder(case, run), "summary.md")) as f:
-                if "status: completed" not in f.read():
-                    return False
-        except OSError:
-            return False
-        return self.key_ok(case, run, folder)
+        return run_summary.completed(folder or self.folder(case, run)) and self.key_ok(case, run, folder)
 
     def digest(self, case, run):
         """The committed digest of a run of the paper's cases (those reported up to where an
@@ -357,7 +352,7 @@ class RunData:
         self.ts, blocks, full = run_archive.read_series(folder)
         self.reduced = run_archive.reductions(full, blocks)
         self.from_blocks = blocks is not None
-        self.summary = summary_values(os.path.join(folder, "summary.md"))
+        self.summary = run_summary.read(folder)
         self.N = int(self.case["resolution"]["N"])
         self.dr = float(self.derived["dr"])
         self.n = int(self.derived["n_fluid"])
@@ -405,21 +400,6 @@ def integral(rd, col):
         raise ValueError(f"{rd.folder}: its digest keeps no integral of {col} (run_archive.INTEGRALS)")
     v, t = np.asarray(rd.ts[col], float), np.asarray(rd.ts["time"], float)
     return float(np.sum(0.5 * (v[1:] + v[:-1]) * np.diff(t)))
-
-
-def summary_values(path):
-    vals = {}
-    try:
-        with open(path) as f:
-            for line in f:
-                m = re.match(r"\|\s*([^|]+?)\s*\|\s*([-+]?[0-9.]+(?:[eE][-+]?[0-9]+)?|inf|nan)\s*\|", line)
-                if m:
-                    vals[m.group(1)] = float(m.group(2))
-                if line.startswith("status:"):
-                    vals["status"] = line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return vals
 
 
 COST_HEADER = "wall time (all sittings) / particle-steps per core-second"
@@ -1100,7 +1080,7 @@ def sibling_runs(folders, spec):
     for case, rid in spec:
         f = os.path.join(root, case, rid)
         if run_archive.has_series(f):
-            done = summary_values(os.path.join(f, "summary.md")).get("status", "").startswith("completed")
+            done = run_summary.completed(f)
             out.append((f"{rid} ({case})", f if done else "partial:" + f))
     return out
 

@@ -148,6 +148,44 @@ int run_case(const Config& cfg, long max_steps, const CheckpointData* restart, R
   return 0;
 }
 
+// The case of `restart DIR` from its newest valid checkpoint (filled in), with `extend` (end_time=
+// or end_periods= only) applied; `extended` says whether the end moved.
+Config restart_case(const std::string& dir, const std::vector<std::string>& extend, CheckpointData& checkpoint,
+                    bool& extended) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> warnings;
+  const std::string ckpts = (fs::path(dir) / "checkpoints").string();
+  const std::string file = CheckpointStore(ckpts).latest_valid(checkpoint, warnings);
+  for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
+  if (file.empty()) throw std::runtime_error("no usable checkpoint in " + ckpts);
+  fmt::print(stderr, "restarting from {}\n", file);
+  // Only the end may change: any other key would change the physics of a run under way.
+  for (const auto& kv : extend) {
+    const std::string key = kv.substr(0, kv.find('='));
+    if (key != "end_time" && key != "end_periods")
+      throw std::runtime_error(fmt::format("restart --set '{}': a restart may change end_time or end_periods "
+                                           "only (start a new run to change anything else)", kv));
+  }
+  std::vector<std::string> keep = {"output.directory=" + toml_string(dir)};
+  // A run begun before motion.after_table existed held a short table: it goes on as it began.
+  if (checkpoint.text.find("\nafter_table = ") == std::string::npos) keep.push_back("motion.after_table=\"hold\"");
+  const std::string case_toml = (fs::path(dir) / "case.toml").string();
+  const double end_before = parse_case(checkpoint.text, case_toml, keep).end_time;
+  keep.insert(keep.end(), extend.begin(), extend.end());
+  Config cfg = parse_case(checkpoint.text, case_toml, keep);
+  const double t = checkpoint.scalar("t");
+  if (t >= cfg.end_time * (1 - 1e-12)) {
+    if (extend.empty())
+      throw std::runtime_error(fmt::format("the run in {} is complete (t = {:.6g} s = end_time): nothing to "
+                                           "continue; extend it with --set end_time=S or --set end_periods=P", dir, t));
+    throw std::runtime_error(fmt::format("restart --set {}: the new end, t = {:.6g} s, is not after the "
+                                         "checkpoint's t = {:.6g} s", extend.back(), cfg.end_time, t));
+  }
+  extended = cfg.end_time != end_before;
+  if (extended) fmt::print(stderr, "extending the run: end_time {:.6g} s -> {:.6g} s\n", end_before, cfg.end_time);
+  return cfg;
+}
+
 // Benchmark: `steps` full RK4 steps after `warmup` steps, no output files; one JSON line on stdout.
 template <int Dim> int bench_case(const Config& cfg, long warmup, long steps) {
   Simulation<Dim> sim(cfg);
@@ -271,37 +309,7 @@ int main(int argc, char** argv) {
   try {
     if (restart->parsed()) {
       folder.emplace(restart_dir);  // refused while another process runs in it
-      std::vector<std::string> warnings;
-      const std::string dir = (std::filesystem::path(restart_dir) / "checkpoints").string();
-      const std::string file = CheckpointStore(dir).latest_valid(checkpoint, warnings);
-      for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
-      if (file.empty()) throw std::runtime_error("no usable checkpoint in " + dir);
-      fmt::print(stderr, "restarting from {}\n", file);
-      // Only the end may change: any other key would change the physics of a run under way.
-      for (const auto& kv : extend) {
-        const std::string key = kv.substr(0, kv.find('='));
-        if (key != "end_time" && key != "end_periods")
-          throw std::runtime_error(fmt::format("restart --set '{}': a restart may change end_time or end_periods "
-                                               "only (start a new run to change anything else)", kv));
-      }
-      std::vector<std::string> keep = {"output.directory=" + toml_string(restart_dir)};
-      // A run begun before motion.after_table existed held a short table: it goes on as it began.
-      if (checkpoint.text.find("\nafter_table = ") == std::string::npos) keep.push_back("motion.after_table=\"hold\"");
-      const std::string case_toml = (std::filesystem::path(restart_dir) / "case.toml").string();
-      const double end_before = parse_case(checkpoint.text, case_toml, keep).end_time;
-      keep.insert(keep.end(), extend.begin(), extend.end());
-      cfg = parse_case(checkpoint.text, case_toml, keep);
-      const double t = checkpoint.scalar("t");
-      const bool complete = t >= cfg.end_time * (1 - 1e-12);
-      if (complete && extend.empty())
-        throw std::runtime_error(fmt::format("the run in {} is complete (t = {:.6g} s = end_time): nothing to "
-                                             "continue; extend it with --set end_time=S or --set end_periods=P",
-                                             restart_dir, t));
-      if (complete)
-        throw std::runtime_error(fmt::format("restart --set {}: the new end, t = {:.6g} s, is not after the "
-                                             "checkpoint's t = {:.6g} s", extend.back(), cfg.end_time, t));
-      extended = cfg.end_time != end_before;
-      if (extended) fmt::print(stderr, "extending the run: end_time {:.6g} s -> {:.6g} s\n", end_before, cfg.end_time);
+      cfg = restart_case(restart_dir, extend, checkpoint, extended);
     } else {
       if (!output.empty()) overrides.push_back("output.directory=" + toml_string(output));
       cfg = load_case(case_path, overrides);

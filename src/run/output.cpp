@@ -2,7 +2,10 @@
 
 #include <omp.h>
 
+#include "io/atomic_file.hpp"
 #include "io/case_file.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <filesystem>
@@ -16,76 +19,146 @@ namespace sloshsph {
 
 namespace fs = std::filesystem;
 
-std::vector<Column> timeseries_columns() {
-  return {
-      {"time", "s", "simulated time t"},
-      {"step", "", "completed time steps"},
-      {"dt", "s", "step size taken from t (eq. 10)"},
-      {"dt_bound", "", "active bound of dt: 0 viscous, 1 acceleration, 2 sound, 3 dt_max, 4 end time, 5 diffusion, 6 release of a spring-mounted tank"},
-      {"dt_v", "s", "viscous bound 0.031 min l^2 rho/(mu + mu^T) (eq. 10)"},
-      {"dt_a", "s", "acceleration bound 0.3 min sqrt(dr/|a|) (eq. 10)"},
-      {"dt_c", "s", "acoustic bound 0.6 l/c0 (eq. 10)"},
-      {"dt_d", "s", "diffusion-stability bound cfl_diffusion / max sum F V (2 delta + K nu_eff) (not in the paper; inf when off)"},
-      {"dt_lambda_d", "", "dt max_i sum_j F V (2 delta + K nu_eff): the step's largest dt lambda of the diffusive terms (6), (8)"},
-      {"z_tank", "m", "tank displacement from its initial position, up positive"},
-      {"v_tank", "m/s", "tank velocity"},
-      {"a_tank", "m/s^2", "tank acceleration; g_eff = -(g + a_tank) e_z"},
-      {"E_K", "J", "kinetic energy in the tank frame, sum m |u|^2 / 2 (per m of width in 2D)"},
-      {"E_P", "J", "potential energy sum m g z, z from the tank bottom"},
-      {"E_C", "J", "elastic energy (eq. 12), zero at rho = rho0"},
-      {"E_total", "J", "E_K + E_P + E_C"},
-      {"volume", "m^3", "total volume sum m/rho (m^2 in 2D)"},
-      {"volume_error", "", "volume / volume(t=0) - 1"},
-      {"max_speed", "m/s", "max |u|"},
-      {"max_p", "Pa", "max pressure"},
-      {"min_p", "Pa", "min pressure"},
-      {"n_free_surface", "", "particles flagged as free surface"},
-      {"n_ghosts", "", "wall ghost particles that can interact: the images of the particles within l of a wall"},
-      {"P_inviscid_fluid", "W", "pressure/compression power of fluid-fluid pairs (round-off zero: a check)"},
-      {"P_wall_pressure", "W", "pressure/compression power of fluid-ghost pairs (work of the walls)"},
-      {"P_V", "W", "resolved viscous power, mu part of eq. (13), <= 0, wall friction included"},
-      {"P_V_turb", "W", "sub-grid power, mu^T part of eq. (13), <= 0, wall friction included"},
-      {"P_V_wall", "W", "fluid-ghost part of P_V + P_V_turb (no-slip wall friction)"},
-      {"P_delta", "W", "density diffusion power (eq. 14)"},
-      {"P_shift", "W", "P(du): ALE terms of (5) and potential energy moved by du"},
-      {"P_shift_mass", "W", "ALE-continuity part of P_shift (included in it)"},
-      {"P_shift_pot", "W", "potential-energy part sum m g dw of P_shift (included in it)"},
-      {"P_NI", "W", "power of the non-inertial force, -a_tank sum m w"},
-      {"E_D_V", "J", "dissipated by resolved viscosity, -integral P_V dt (eq. 15), >= 0"},
-      {"E_D_turb", "J", "dissipated by the sub-grid model, -integral P_V_turb dt"},
-      {"E_D_delta", "J", "dissipated by density diffusion, -integral P_delta dt"},
-      {"E_D_shift", "J", "dissipated by shifting, -integral P_shift dt"},
-      {"E_D", "J", "total dissipated energy E_diss (eq. 15), sum of the four above"},
-      {"E_D_norm", "", "E_D / dE with dE = rho0 g L W H 2A"},
-      {"W_wall_pressure", "J", "integral of P_wall_pressure"},
-      {"W_NI", "J", "integral of P_NI dt"},
-      {"E_wall_clip", "J", "energy change of particles put back inside the tank after crossing a wall"},
-      {"closure", "J", "(E_total - E_total(0)) - integral of all powers: time-integration error"},
-      {"closure_rel", "", "closure / dE"},
-      {"F_z", "N", "vertical force of the liquid on the tank, from the fluid-ghost pairs"},
-      {"F_z_momentum", "N", "the same from the momentum balance -M (g + a_tank) - sum m dw/dt"},
-      {"F_z_dyn", "N", "F_z + M (g + a_tank) (eq. 17)"},
-      {"F_z_no_weight", "N", "F_z + M g: the force with the liquid weight removed"},
-      {"W_ext", "J", "-integral F_z v_tank dt (eq. 16)"},
-      {"W_ext_dyn", "J", "-integral F_z^dyn v_tank dt (eq. 18)"},
-      {"E_M_stat", "J", "M (v_tank^2/2 + g z_tank) (eq. 18)"},
-      {"wc_ratio", "", "c0 / max(max_speed, sqrt((max_p - min_p)/rho0)); eq. (4) wants >= 10"},
+// Each time-series column, written once: its name, unit and meaning (docs/outputs.md is checked
+// against them) and the value it takes from a row's inputs.
+const std::vector<SeriesColumn>& series_table() {
+  static const std::vector<SeriesColumn> table = {
+      {"time", "s", "simulated time t",
+       [](const SeriesRow& r) { return r.t; }},
+      {"step", "", "completed time steps",
+       [](const SeriesRow& r) { return double(r.step); }},
+      {"dt", "s", "step size taken from t (eq. 10)",
+       [](const SeriesRow& r) { return r.st.dt; }},
+      {"dt_bound", "", "active bound of dt: 0 viscous, 1 acceleration, 2 sound, 3 dt_max, 4 end time, 5 diffusion, 6 release of a spring-mounted tank",
+       [](const SeriesRow& r) { return double(static_cast<int>(r.st.bound)); }},
+      {"dt_v", "s", "viscous bound 0.031 min l^2 rho/(mu + mu^T) (eq. 10)",
+       [](const SeriesRow& r) { return r.st.dt_v; }},
+      {"dt_a", "s", "acceleration bound 0.3 min sqrt(dr/|a|) (eq. 10)",
+       [](const SeriesRow& r) { return r.st.dt_a; }},
+      {"dt_c", "s", "acoustic bound 0.6 l/c0 (eq. 10)",
+       [](const SeriesRow& r) { return r.st.dt_c; }},
+      {"dt_d", "s", "diffusion-stability bound cfl_diffusion / max sum F V (2 delta + K nu_eff) (not in the paper; inf when off)",
+       [](const SeriesRow& r) { return r.st.dt_d; }},
+      {"dt_lambda_d", "", "dt max_i sum_j F V (2 delta + K nu_eff): the step's largest dt lambda of the diffusive terms (6), (8)",
+       [](const SeriesRow& r) { return r.st.dt * r.max_stiffness; }},
+      {"z_tank", "m", "tank displacement from its initial position, up positive",
+       [](const SeriesRow& r) { return r.tank.z; }},
+      {"v_tank", "m/s", "tank velocity",
+       [](const SeriesRow& r) { return r.tank.v; }},
+      {"a_tank", "m/s^2", "tank acceleration; g_eff = -(g + a_tank) e_z",
+       [](const SeriesRow& r) { return r.tank.a; }},
+      {"E_K", "J", "kinetic energy in the tank frame, sum m |u|^2 / 2 (per m of width in 2D)",
+       [](const SeriesRow& r) { return r.b.E_K; }},
+      {"E_P", "J", "potential energy sum m g z, z from the tank bottom",
+       [](const SeriesRow& r) { return r.b.E_P; }},
+      {"E_C", "J", "elastic energy (eq. 12), zero at rho = rho0",
+       [](const SeriesRow& r) { return r.b.E_C; }},
+      {"E_total", "J", "E_K + E_P + E_C",
+       [](const SeriesRow& r) { return r.b.E_total; }},
+      {"volume", "m^3", "total volume sum m/rho (m^2 in 2D)",
+       [](const SeriesRow& r) { return r.b.volume; }},
+      {"volume_error", "", "volume / volume(t=0) - 1",
+       [](const SeriesRow& r) { return r.b.volume_error; }},
+      {"max_speed", "m/s", "max |u|",
+       [](const SeriesRow& r) { return r.b.max_speed; }},
+      {"max_p", "Pa", "max pressure",
+       [](const SeriesRow& r) { return r.b.max_p; }},
+      {"min_p", "Pa", "min pressure",
+       [](const SeriesRow& r) { return r.b.min_p; }},
+      {"n_free_surface", "", "particles flagged as free surface",
+       [](const SeriesRow& r) { return r.n_free_surface; }},
+      {"n_ghosts", "", "wall ghost particles that can interact: the images of the particles within l of a wall",
+       [](const SeriesRow& r) { return r.n_ghosts; }},
+      {"P_inviscid_fluid", "W", "pressure/compression power of fluid-fluid pairs (round-off zero: a check)",
+       [](const SeriesRow& r) { return r.pw[P_inviscid_fluid]; }},
+      {"P_wall_pressure", "W", "pressure/compression power of fluid-ghost pairs (work of the walls)",
+       [](const SeriesRow& r) { return r.pw[P_wall_pressure]; }},
+      {"P_V", "W", "resolved viscous power, mu part of eq. (13), <= 0, wall friction included",
+       [](const SeriesRow& r) { return r.pw[P_viscous]; }},
+      {"P_V_turb", "W", "sub-grid power, mu^T part of eq. (13), <= 0, wall friction included",
+       [](const SeriesRow& r) { return r.pw[P_turbulent]; }},
+      {"P_V_wall", "W", "fluid-ghost part of P_V + P_V_turb (no-slip wall friction)",
+       [](const SeriesRow& r) { return r.pw[P_viscous_wall]; }},
+      {"P_delta", "W", "density diffusion power (eq. 14)",
+       [](const SeriesRow& r) { return r.pw[P_diffusion]; }},
+      {"P_shift", "W", "P(du): ALE terms of (5) and potential energy moved by du",
+       [](const SeriesRow& r) { return r.pw[P_shifting]; }},
+      {"P_shift_mass", "W", "ALE-continuity part of P_shift (included in it)",
+       [](const SeriesRow& r) { return r.pw[P_shift_mass]; }},
+      {"P_shift_pot", "W", "potential-energy part sum m g dw of P_shift (included in it)",
+       [](const SeriesRow& r) { return r.pw[P_shift_potential]; }},
+      {"P_NI", "W", "power of the non-inertial force, -a_tank sum m w",
+       [](const SeriesRow& r) { return r.pw[P_non_inertial]; }},
+      {"E_D_V", "J", "dissipated by resolved viscosity, -integral P_V dt (eq. 15), >= 0",
+       [](const SeriesRow& r) { return r.b.E_D_viscous; }},
+      {"E_D_turb", "J", "dissipated by the sub-grid model, -integral P_V_turb dt",
+       [](const SeriesRow& r) { return r.b.E_D_turbulent; }},
+      {"E_D_delta", "J", "dissipated by density diffusion, -integral P_delta dt",
+       [](const SeriesRow& r) { return r.b.E_D_diffusion; }},
+      {"E_D_shift", "J", "dissipated by shifting, -integral P_shift dt",
+       [](const SeriesRow& r) { return r.b.E_D_shifting; }},
+      {"E_D", "J", "total dissipated energy E_diss (eq. 15), sum of the four above",
+       [](const SeriesRow& r) { return r.b.E_D_total; }},
+      {"E_D_norm", "", "E_D / dE with dE = rho0 g L W H 2A",
+       [](const SeriesRow& r) { return r.b.E_D_total / r.dE; }},
+      {"W_wall_pressure", "J", "integral of P_wall_pressure",
+       [](const SeriesRow& r) { return r.b.W_wall_pressure; }},
+      {"W_NI", "J", "integral of P_NI dt",
+       [](const SeriesRow& r) { return r.b.W_non_inertial; }},
+      {"E_wall_clip", "J", "energy change of particles put back inside the tank after crossing a wall",
+       [](const SeriesRow& r) { return r.b.E_wall_clip; }},
+      {"closure", "J", "(E_total - E_total(0)) - integral of all powers: time-integration error",
+       [](const SeriesRow& r) { return r.b.closure; }},
+      {"closure_rel", "", "closure / dE",
+       [](const SeriesRow& r) { return r.b.closure_rel; }},
+      {"F_z", "N", "vertical force of the liquid on the tank, from the fluid-ghost pairs",
+       [](const SeriesRow& r) { return r.b.F_z; }},
+      {"F_z_momentum", "N", "the same from the momentum balance -M (g + a_tank) - sum m dw/dt",
+       [](const SeriesRow& r) { return r.b.F_z_momentum; }},
+      {"F_z_dyn", "N", "F_z + M (g + a_tank) (eq. 17)",
+       [](const SeriesRow& r) { return r.b.F_z_dyn; }},
+      {"F_z_no_weight", "N", "F_z + M g: the force with the liquid weight removed",
+       [](const SeriesRow& r) { return r.b.F_z_no_weight; }},
+      {"W_ext", "J", "-integral F_z v_tank dt (eq. 16)",
+       [](const SeriesRow& r) { return r.b.W_ext; }},
+      {"W_ext_dyn", "J", "-integral F_z^dyn v_tank dt (eq. 18)",
+       [](const SeriesRow& r) { return r.b.W_ext_dyn; }},
+      {"E_M_stat", "J", "M (v_tank^2/2 + g z_tank) (eq. 18)",
+       [](const SeriesRow& r) { return r.b.E_M_stat; }},
+      {"wc_ratio", "", "c0 / max(max_speed, sqrt((max_p - min_p)/rho0)); eq. (4) wants >= 10",
+       [](const SeriesRow& r) { return r.b.wc_ratio; }},
       // The tank on springs (motion.law = "spring_mass"); zero for a prescribed motion.
-      {"E_K_tank", "J", "kinetic energy of the tank structure M_s v_tank^2 / 2 (spring_mass)"},
-      {"E_spring", "J", "spring and gravity energy of the moving mass about the equilibrium, k (z_tank - A_r)^2 / 2 (spring_mass)"},
-      {"E_K_frame", "J", "liquid kinetic energy of the frame motion, v_tank sum m w + M v_tank^2 / 2 (spring_mass)"},
-      {"E_D_struct_V", "J", "dissipated by the structural viscous damping, integral c v_tank^2 dt (spring_mass)"},
-      {"E_D_struct_C", "J", "dissipated by the Coulomb friction, integral F_c |v_tank| dt + stick losses (spring_mass)"},
-      {"E_D_struct", "J", "E_D_struct_V + E_D_struct_C (spring_mass)"},
-      {"E_system", "J", "tank + spring + liquid energy in the inertial frame, E_total + E_K_frame + E_K_tank + E_spring (spring_mass)"},
-      {"closure_system", "J", "(E_system - E_system(0)) + E_D_struct - integral of the liquid's powers but P_NI - clip terms: time-integration error (spring_mass)"},
-      {"closure_system_rel", "", "closure_system / dE (spring_mass)"},
+      {"E_K_tank", "J", "kinetic energy of the tank structure M_s v_tank^2 / 2 (spring_mass)",
+       [](const SeriesRow& r) { return r.b.E_K_tank; }},
+      {"E_spring", "J", "spring and gravity energy of the moving mass about the equilibrium, k (z_tank - A_r)^2 / 2 (spring_mass)",
+       [](const SeriesRow& r) { return r.b.E_spring; }},
+      {"E_K_frame", "J", "liquid kinetic energy of the frame motion, v_tank sum m w + M v_tank^2 / 2 (spring_mass)",
+       [](const SeriesRow& r) { return r.b.E_K_frame; }},
+      {"E_D_struct_V", "J", "dissipated by the structural viscous damping, integral c v_tank^2 dt (spring_mass)",
+       [](const SeriesRow& r) { return r.b.E_D_struct_viscous; }},
+      {"E_D_struct_C", "J", "dissipated by the Coulomb friction, integral F_c |v_tank| dt + stick losses (spring_mass)",
+       [](const SeriesRow& r) { return r.b.E_D_struct_coulomb; }},
+      {"E_D_struct", "J", "E_D_struct_V + E_D_struct_C (spring_mass)",
+       [](const SeriesRow& r) { return r.b.E_D_struct; }},
+      {"E_system", "J", "tank + spring + liquid energy in the inertial frame, E_total + E_K_frame + E_K_tank + E_spring (spring_mass)",
+       [](const SeriesRow& r) { return r.b.E_system; }},
+      {"closure_system", "J", "(E_system - E_system(0)) + E_D_struct - integral of the liquid's powers but P_NI - clip terms: time-integration error (spring_mass)",
+       [](const SeriesRow& r) { return r.b.closure_system; }},
+      {"closure_system_rel", "", "closure_system / dE (spring_mass)",
+       [](const SeriesRow& r) { return r.b.closure_system_rel; }},
   };
+  return table;
+}
+
+std::vector<Column> timeseries_columns() {
+  std::vector<Column> c;
+  for (const SeriesColumn& s : series_table()) c.push_back({s.name, s.unit, s.description});
+  return c;
 }
 
 const std::vector<std::string>& run_results() {
-  static const std::vector<std::string> names = {"timeseries.csv", "timeseries.columns.md", "summary.md", "case.toml",
-                                                 "derived.toml", "snapshots", "checkpoints"};
+  static const std::vector<std::string> names = {"timeseries.csv", "timeseries.columns.md", "summary.md", "summary.json",
+                                                 "case.toml", "derived.toml", "snapshots", "checkpoints"};
   return names;
 }
 
@@ -267,20 +340,12 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
                obs.t, cfg.scheme.c0, b.wc_ratio);
   }
   if (obs.t >= next_series_ || last) {
-    const StepSize& st = obs.step_size;
-    const PowerArray& pw = obs.report.powers;
-    series_.write_row({obs.t, double(obs.step), st.dt, double(static_cast<int>(st.bound)), st.dt_v, st.dt_a, st.dt_c, st.dt_d,
-                       st.dt * obs.report.max_stiffness,
-                       obs.tank.z, obs.tank.v, obs.tank.a, b.E_K, b.E_P, b.E_C, b.E_total, b.volume, b.volume_error,
-                       b.max_speed, b.max_p, b.min_p, double(obs.report.n_free_surface),
-                       double(sim_.interacting_ghosts()), pw[P_inviscid_fluid], pw[P_wall_pressure], pw[P_viscous],
-                       pw[P_turbulent], pw[P_viscous_wall], pw[P_diffusion], pw[P_shifting], pw[P_shift_mass], pw[P_shift_potential],
-                       pw[P_non_inertial],
-                       b.E_D_viscous, b.E_D_turbulent, b.E_D_diffusion, b.E_D_shifting, b.E_D_total,
-                       b.E_D_total / sim_.budget().dE(), b.W_wall_pressure, b.W_non_inertial, b.E_wall_clip, b.closure, b.closure_rel,
-                       b.F_z, b.F_z_momentum, b.F_z_dyn, b.F_z_no_weight, b.W_ext, b.W_ext_dyn, b.E_M_stat,
-                       b.wc_ratio, b.E_K_tank, b.E_spring, b.E_K_frame, b.E_D_struct_viscous, b.E_D_struct_coulomb,
-                       b.E_D_struct, b.E_system, b.closure_system, b.closure_system_rel});
+    const SeriesRow row{obs.t, obs.step, obs.step_size, obs.report.max_stiffness, obs.tank, b, obs.report.powers,
+                        double(obs.report.n_free_surface), double(sim_.interacting_ghosts()), sim_.budget().dE()};
+    std::vector<double> values;
+    values.reserve(series_table().size());
+    for (const SeriesColumn& c : series_table()) values.push_back(c.value(row));
+    series_.write_row(values);
     if (cfg.output.timeseries_interval > 0)
       while (next_series_ <= obs.t) next_series_ += cfg.output.timeseries_interval;
   }
@@ -329,6 +394,33 @@ template <int Dim> void RunOutput<Dim>::progress_line(bool final) {
   std::fflush(progress_);
 }
 
+namespace {
+// One quantity of the summary, written once: a row of summary.md and an entry of summary.json.
+struct SummaryRow {
+  std::string key;    // summary.json
+  std::string label;  // summary.md
+  double value;       // SI; summary.json keeps every digit
+  std::string shown;  // the value as summary.md prints it
+  std::string si;     // the unit of `value` ("" when none)
+  std::string remark; // what summary.md adds after the unit
+};
+
+std::string markdown(const std::vector<SummaryRow>& rows) {
+  std::string md = "| quantity | value | unit |\n|---|---|---|\n";
+  for (const SummaryRow& r : rows) {
+    const std::string unit = r.si + r.remark;
+    md += fmt::format("| {} | {} |{}|\n", r.label, r.shown, unit.empty() ? " " : " " + unit + " ");
+  }
+  return md;
+}
+
+nlohmann::ordered_json json(const std::vector<SummaryRow>& rows) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const SummaryRow& r : rows) j[r.key] = {{"value", r.value}, {"unit", r.si}, {"label", r.label}};
+  return j;
+}
+} // namespace
+
 template <int Dim> void RunOutput<Dim>::finish(const Observation<Dim>& last, const std::string& status) {
   end_progress();
   series_.flush();
@@ -337,45 +429,58 @@ template <int Dim> void RunOutput<Dim>::finish(const Observation<Dim>& last, con
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double dE = sim_.budget().dE();
   const double rate = wall > 0 ? double(last.particles.n_owned) * double(last.step - step_start_) / wall : 0.0;
-  const fs::path path = fs::path(dir_) / "summary.md";
-  std::ofstream f(path);
-  f << fmt::format("# Summary of run `{}`\n\nstatus: {}\n\n", cfg.name, status)
-    << fmt::format("| quantity | value | unit |\n|---|---|---|\n")
-    << fmt::format("| simulated time | {:.6g} | s |\n| steps | {} | |\n| fluid particles | {} | |\n", last.t, last.step,
-                   last.particles.n_owned)
-    << fmt::format("| wall time | {:.1f} | s{} |\n", wall_before_ + wall,
-                   step_start_ > 0 ? fmt::format(", all processes of the run; this one: {:.1f} s from step {}", wall, step_start_) : "")
-    << fmt::format("| particle-steps per second | {:.4g} | 1/s, this process, {} thread(s) |\n", rate, omp_get_max_threads())
-    << fmt::format("| dE = rho0 g L W H 2A | {:.6g} | J |\n", dE)
-    << fmt::format("| E_D resolved viscous | {:.6g} | J ({:.4f} dE) |\n", b.E_D_viscous, b.E_D_viscous / dE)
-    << fmt::format("| E_D sub-grid | {:.6g} | J ({:.4f} dE) |\n", b.E_D_turbulent, b.E_D_turbulent / dE)
-    << fmt::format("| E_D density diffusion | {:.6g} | J ({:.4f} dE) |\n", b.E_D_diffusion, b.E_D_diffusion / dE)
-    << fmt::format("| E_D shifting | {:.6g} | J ({:.4f} dE) |\n", b.E_D_shifting, b.E_D_shifting / dE)
-    << fmt::format("| E_D total | {:.6g} | J ({:.4f} dE) |\n", b.E_D_total, b.E_D_total / dE)
-    << fmt::format("| W_ext^dyn (work of the tank on the liquid, eq. 18) | {:.6g} | J ({:.4f} dE) |\n", b.W_ext_dyn,
-                   b.W_ext_dyn / dE)
-    << fmt::format("| eq. (19) gap E_D - W_ext^dyn | {:.6g} | J ({:.4f} dE) |\n", b.E_D_total - b.W_ext_dyn,
-                   (b.E_D_total - b.W_ext_dyn) / dE)
-    << fmt::format("| largest closure residual | {:.3e} | dE |\n", worst_closure_)
-    << fmt::format("| particles put back inside the tank | {} | (energy {:.3e} J) |\n", sim_.clipped(), b.E_wall_clip)
-    << fmt::format("| neighbour-list builds (this process) | {:.0f} | (4 per step without reuse; scheme.neighbour_skin = {}) |\n",
-                   sim_.scheme().neighbour_builds(), sim_.config().scheme.neighbour_skin)
-    << fmt::format("| largest volume error | {:.3e} | |\n", worst_volume_)
-    << fmt::format("| smallest c0 / max(U, sqrt(dp/rho0)) | {:.3g} | (eq. 4 wants >= 10{}) |\n", min_wc_ratio_,
-                   min_wc_ratio_ < 10 ? ": VIOLATED" : "");
+  auto g6 = [](double v) { return fmt::format("{:.6g}", v); };
+  auto e3 = [](double v) { return fmt::format("{:.3e}", v); };
+  auto of_dE = [dE](double v) { return fmt::format(" ({:.4f} dE)", v / dE); };
+  const double gap = b.E_D_total - b.W_ext_dyn;
+  const std::vector<SummaryRow> rows = {
+      {"simulated_time", "simulated time", last.t, g6(last.t), "s", ""},
+      {"steps", "steps", double(last.step), fmt::format("{}", last.step), "", ""},
+      {"fluid_particles", "fluid particles", double(last.particles.n_owned), fmt::format("{}", last.particles.n_owned), "", ""},
+      {"wall_time", "wall time", wall_before_ + wall, fmt::format("{:.1f}", wall_before_ + wall), "s",
+       step_start_ > 0 ? fmt::format(", all processes of the run; this one: {:.1f} s from step {}", wall, step_start_) : ""},
+      {"particle_steps_per_second", "particle-steps per second", rate, fmt::format("{:.4g}", rate), "1/s",
+       fmt::format(", this process, {} thread(s)", omp_get_max_threads())},
+      {"dE", "dE = rho0 g L W H 2A", dE, g6(dE), "J", ""},
+      {"E_D_V", "E_D resolved viscous", b.E_D_viscous, g6(b.E_D_viscous), "J", of_dE(b.E_D_viscous)},
+      {"E_D_turb", "E_D sub-grid", b.E_D_turbulent, g6(b.E_D_turbulent), "J", of_dE(b.E_D_turbulent)},
+      {"E_D_delta", "E_D density diffusion", b.E_D_diffusion, g6(b.E_D_diffusion), "J", of_dE(b.E_D_diffusion)},
+      {"E_D_shift", "E_D shifting", b.E_D_shifting, g6(b.E_D_shifting), "J", of_dE(b.E_D_shifting)},
+      {"E_D", "E_D total", b.E_D_total, g6(b.E_D_total), "J", of_dE(b.E_D_total)},
+      {"W_ext_dyn", "W_ext^dyn (work of the tank on the liquid, eq. 18)", b.W_ext_dyn, g6(b.W_ext_dyn), "J", of_dE(b.W_ext_dyn)},
+      {"eq19_gap", "eq. (19) gap E_D - W_ext^dyn", gap, g6(gap), "J", of_dE(gap)},
+      {"closure_rel_absmax", "largest closure residual", worst_closure_, e3(worst_closure_), "dE", ""},
+      {"particles_put_back", "particles put back inside the tank", double(sim_.clipped()), fmt::format("{}", sim_.clipped()),
+       "", fmt::format("(energy {:.3e} J)", b.E_wall_clip)},
+      {"neighbour_builds", "neighbour-list builds (this process)", sim_.scheme().neighbour_builds(),
+       fmt::format("{:.0f}", sim_.scheme().neighbour_builds()), "",
+       fmt::format("(4 per step without reuse; scheme.neighbour_skin = {})", cfg.scheme.neighbour_skin)},
+      {"volume_error_absmax", "largest volume error", worst_volume_, e3(worst_volume_), "", ""},
+      {"wc_ratio_min", "smallest c0 / max(U, sqrt(dp/rho0))", min_wc_ratio_, fmt::format("{:.3g}", min_wc_ratio_), "",
+       fmt::format("(eq. 4 wants >= 10{})", min_wc_ratio_ < 10 ? ": VIOLATED" : "")},
+  };
+  std::string md = fmt::format("# Summary of run `{}`\n\nstatus: {}\n\n", cfg.name, status) + markdown(rows);
+  nlohmann::ordered_json j = {{"name", cfg.name}, {"status", status}, {"quantities", json(rows)}};
   if (sim_.spring()) {
-    const double E_tank0 = sim_.budget().E_tank0();
-    f << fmt::format("\n## The tank on springs\n\n{}\n\n| quantity | value | unit |\n|---|---|---|\n",
-                     sim_.describe_motion())
-      << fmt::format("| tank + spring energy at t = 0 | {:.6g} | J |\n", E_tank0)
-      << fmt::format("| tank + spring energy now (E_K_tank + E_spring) | {:.6g} | J |\n", b.E_K_tank + b.E_spring)
-      << fmt::format("| E_D structural viscous | {:.6g} | J ({:.4f} dE) |\n", b.E_D_struct_viscous, b.E_D_struct_viscous / dE)
-      << fmt::format("| E_D Coulomb friction | {:.6g} | J ({:.4f} dE) |\n", b.E_D_struct_coulomb, b.E_D_struct_coulomb / dE)
-      << fmt::format("| E_D liquid (total above) | {:.6g} | J ({:.4f} of the energy lost by tank + spring) |\n",
-                     b.E_D_total, E_tank0 - b.E_K_tank - b.E_spring != 0 ? b.E_D_total / (E_tank0 - b.E_K_tank - b.E_spring) : 0.0)
-      << fmt::format("| largest closure residual of tank + spring + liquid | {:.3e} | dE |\n", worst_closure_system_);
+    const double E_tank0 = sim_.budget().E_tank0(), E_tank = b.E_K_tank + b.E_spring;
+    const double share = E_tank0 - E_tank != 0 ? b.E_D_total / (E_tank0 - E_tank) : 0.0;
+    const std::vector<SummaryRow> spring = {
+        {"E_tank0", "tank + spring energy at t = 0", E_tank0, g6(E_tank0), "J", ""},
+        {"E_tank", "tank + spring energy now (E_K_tank + E_spring)", E_tank, g6(E_tank), "J", ""},
+        {"E_D_struct_V", "E_D structural viscous", b.E_D_struct_viscous, g6(b.E_D_struct_viscous), "J",
+         of_dE(b.E_D_struct_viscous)},
+        {"E_D_struct_C", "E_D Coulomb friction", b.E_D_struct_coulomb, g6(b.E_D_struct_coulomb), "J",
+         of_dE(b.E_D_struct_coulomb)},
+        {"E_D_liquid", "E_D liquid (total above)", b.E_D_total, g6(b.E_D_total), "J",
+         fmt::format(" ({:.4f} of the energy lost by tank + spring)", share)},
+        {"closure_system_rel_absmax", "largest closure residual of tank + spring + liquid", worst_closure_system_,
+         e3(worst_closure_system_), "dE", ""},
+    };
+    md += fmt::format("\n## The tank on springs\n\n{}\n\n", sim_.describe_motion()) + markdown(spring);
+    j["spring_mass"] = {{"motion", sim_.describe_motion()}, {"quantities", json(spring)}};
   }
-  if (!f) throw std::runtime_error("cannot write " + path.string());
+  fileutil::write_file_atomically((fs::path(dir_) / "summary.md").string(), md);
+  fileutil::write_file_atomically((fs::path(dir_) / "summary.json").string(), j.dump(1) + "\n");
 }
 
 template class RunOutput<2>;

@@ -14,6 +14,25 @@
 
 namespace sloshsph {
 
+// What a time-series row is made of (the state at t after the first-stage evaluation).
+struct SeriesRow {
+  double t;
+  long step;
+  const StepSize& st;
+  double max_stiffness;  // max_i sum_j F V (2 delta + K nu_eff) of the step's first stage
+  const TankState& tank;
+  const BudgetRow& b;
+  const PowerArray& pw;
+  double n_free_surface, n_ghosts, dE;
+};
+// A time-series column: adding one is one entry of series_table() (and its row in docs/outputs.md).
+struct SeriesColumn {
+  const char* name;
+  const char* unit;
+  const char* description;
+  double (*value)(const SeriesRow&);
+};
+const std::vector<SeriesColumn>& series_table();
 // The time-series columns, in order (documented in docs/outputs.md).
 std::vector<Column> timeseries_columns();
 

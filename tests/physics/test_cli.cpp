@@ -16,6 +16,11 @@
 
 #include "../support/read_text.hpp"
 
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+
 namespace fs = std::filesystem;
 using sloshsph::test_support::read_text;
 
@@ -33,10 +38,23 @@ TEST(Cli, RunWritesTheDocumentedOutputs) {
   const std::string args = "run " + std::string(SLOSHSPH_SOURCE_DIR) + "/cases/test/paper_2d_lowres.toml --max-steps 20 " +
                            "--set output.snapshot_interval=0.001 --output " + out.string();
   ASSERT_EQ(run(args, out.string() + ".log"), 0) << read_text(out.string() + ".log");
-  for (const char* f : {"timeseries.csv", "timeseries.columns.md", "summary.md", "case.toml", "derived.toml",
-                        "snapshots/snapshots.xdmf", "snapshots/snap_000000.h5"})
+  for (const char* f : {"timeseries.csv", "timeseries.columns.md", "summary.md", "summary.json", "case.toml",
+                        "derived.toml", "snapshots/snapshots.xdmf", "snapshots/snap_000000.h5"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
-  EXPECT_NE(read_text(out / "summary.md").find("status: completed"), std::string::npos);
+  const std::string md = read_text(out / "summary.md");
+  EXPECT_NE(md.find("status: completed"), std::string::npos);
+  // summary.json holds every row of summary.md, with its label, its unit and the value unrounded.
+  const auto j = nlohmann::json::parse(read_text(out / "summary.json"));
+  EXPECT_EQ(j["status"], "completed");
+  EXPECT_EQ(j["quantities"]["steps"]["value"], 20);
+  std::size_t rows = 0;
+  for (const auto& [key, q] : j["quantities"].items()) {
+    const std::string label = q["label"];
+    EXPECT_NE(md.find("| " + label + " | "), std::string::npos) << key;
+    ++rows;
+  }
+  EXPECT_EQ(rows, std::size_t(std::count(md.begin(), md.end(), '\n') - 6)) << md;  // title, status, header lines
+  EXPECT_NE(md.find(fmt::format("| E_D total | {:.6g} | J", double(j["quantities"]["E_D"]["value"]))), std::string::npos);
   // The effective case reads back and runs.
   ASSERT_EQ(run("run " + (out / "case.toml").string() + " --max-steps 2 --output " + (out / "again").string(),
                 out.string() + ".log2"),

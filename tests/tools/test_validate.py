@@ -39,6 +39,20 @@ with tempfile.TemporaryDirectory() as tmp:
     os.close(held)
     check(validate.in_use(busy) is None, "in_use: released")
 
+    # A run's summary: summary.json when there is one, else summary.md's table (older digests).
+    import run_summary
+    sm = os.path.join(tmp, "summ")
+    os.makedirs(sm)
+    with open(os.path.join(sm, "summary.md"), "w") as f:
+        f.write("status: completed\n\n| quantity | value | unit |\n|---|---|---|\n| E_D total | 1.23457 | J |\n")
+    check(run_summary.read(sm) == {"status": "completed", "E_D total": 1.23457}, f"summary.md: {run_summary.read(sm)}")
+    with open(os.path.join(sm, "summary.json"), "w") as f:
+        f.write('{"name": "x", "status": "failed at step 3", "quantities": {"E_D": {"value": 1.2345678901234567, '
+                '"unit": "J", "label": "E_D total"}, "wc_ratio_min": {"value": null, "unit": "", "label": "w"}}}')
+    got = run_summary.read(sm)
+    check(got["E_D total"] == 1.2345678901234567 and math.isnan(got["w"]) and not run_summary.completed(sm),
+          f"summary.json first, unrounded: {got}")
+
     # Dam-break front: a 20 x 40 lattice (dr = 1) and one drop far ahead: the front is the
     # lattice's last column + dr/2, the height its top row + dr/2.
     dr = 1.0
