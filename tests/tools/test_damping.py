@@ -68,10 +68,12 @@ with tempfile.TemporaryDirectory() as tmp:
     r = subprocess.run([sys.executable, os.path.join(repo, "tools/sweep.py")] + grid, capture_output=True, text=True)
     check(r.returncode == 0 and r.stdout.count("skip ") == 2, "a second sweep skips both completed runs")
     check(os.path.getmtime(os.path.join(out, "A0.03_H0.03_oil", "timeseries.csv")) == stamp, "and does not rerun them")
-    # A point that did not finish (no summary.md) is run again over its results (run --overwrite).
-    os.remove(os.path.join(out, "A0.05_H0.03_oil", "summary.md"))
+    # A point that did not finish (no summary: a run writes summary.md and summary.json at its end)
+    # is run again over its results (run --overwrite).
+    for name in ("summary.md", "summary.json"):
+        os.remove(os.path.join(out, "A0.05_H0.03_oil", name))
     r = subprocess.run([sys.executable, os.path.join(repo, "tools/sweep.py")] + grid, capture_output=True, text=True)
     check(r.returncode == 0 and r.stdout.count("skip ") == 1 and "done " in r.stdout, f"an unfinished point is rerun: {r.stdout}")
-    check(os.path.exists(os.path.join(out, "A0.05_H0.03_oil", "summary.md")), "and completes")
+    check(os.path.exists(os.path.join(out, "A0.05_H0.03_oil", "summary.json")), "and completes")
 
 finish()
