@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# The checking build of CI, beside the README's release build: a second compiler (clang) with
-# AddressSanitizer, UndefinedBehaviorSanitizer and libstdc++'s assertions, in build-check/, running
-# the fast tests (labels unit, io, tank). -O1 keeps them within minutes; any report fails the job.
+# The checks of CI beside the README's release build: the C++ sources formatted as .clang-format
+# says; then a second compiler (clang) with AddressSanitizer, UndefinedBehaviorSanitizer and
+# libstdc++'s assertions, in build-check/, running the fast tests (labels unit, io, tank). -O1 keeps
+# them within minutes; any report fails the job.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-packages=(clang libomp-dev)
+packages=(clang clang-format libomp-dev)
 missing=()
 for p in "${packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then
@@ -13,6 +14,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
+git ls-files -z 'src/*.cpp' 'src/*.hpp' 'tests/*.cpp' 'tests/*.hpp' | xargs -0 clang-format --dry-run --Werror
 CC=clang CXX=clang++ cmake -S . -B build-check -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
   -DSLOSHSPH_SANITIZE=ON
 cmake --build build-check -j"$(nproc)"

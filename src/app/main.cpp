@@ -46,33 +46,36 @@ extern "C" void on_signal(int) {
 void check_no_results(const RunFolder& folder, bool overwrite) {
   const std::vector<std::string> old = folder.present(run_results());
   if (!old.empty() && !overwrite)
-    throw FolderError(fmt::format("output folder '{}' holds the results of an earlier run ({}): pass --overwrite to "
-                                  "replace them, or --output DIR for another folder",
-                                  folder.directory(), fmt::join(old, ", ")));
+    throw FolderError(
+        fmt::format("output folder '{}' holds the results of an earlier run ({}): pass --overwrite to "
+                    "replace them, or --output DIR for another folder",
+                    folder.directory(), fmt::join(old, ", ")));
 }
 
 // `folder` is cfg.output.directory, checked; it is claimed (and with `overwrite` emptied of an
 // earlier run's results) only once every start-up check has passed.
-template <int Dim>
-int run_case(const Config& cfg, long max_steps, const CheckpointData* restart, RunFolder& folder, bool overwrite,
-             bool extended) {
+template <int Dim> int run_case(const Config& cfg, long max_steps, const CheckpointData* restart, RunFolder& folder,
+                                bool overwrite, bool extended) {
   namespace fs = std::filesystem;
   Simulation<Dim> sim(cfg);
   if (restart)
     for (const auto& key : sim.restore(*restart))
-      fmt::print(stderr, "warning: the checkpoint has no '{}' (an older version wrote it): it restarts from 0; "
-                         "the closure residual carries its past value\n", key);
+      fmt::print(stderr,
+                 "warning: the checkpoint has no '{}' (an older version wrote it): it restarts from 0; "
+                 "the closure residual carries its past value\n",
+                 key);
   // The disk must hold the next checkpoint before the run starts (the folder may not exist yet).
   const double ckpt_bytes = double(sim.particles().n_owned) * (2 * Dim + 4) * 8.0 + 1e6;
   fs::path disk = fs::absolute(folder.directory());
   while (!fs::exists(disk) && disk.has_parent_path() && disk != disk.parent_path()) disk = disk.parent_path();
   if (double(fs::space(disk).available) < 2 * ckpt_bytes)
-    throw FolderError(fmt::format("not enough free disk in {} for the checkpoints ({:.1f} MB each); nothing was written",
-                                  disk.string(), ckpt_bytes / 1e6));
+    throw FolderError(
+        fmt::format("not enough free disk in {} for the checkpoints ({:.1f} MB each); nothing was written",
+                    disk.string(), ckpt_bytes / 1e6));
   folder.claim();
-  if (!restart) check_no_results(folder, overwrite);  // again: a run may have ended in it since
+  if (!restart) check_no_results(folder, overwrite); // again: a run may have ended in it since
   if (overwrite) folder.remove(run_results());
-  if (extended)  // the folder's case.toml says where the run now ends
+  if (extended) // the folder's case.toml says where the run now ends
     fileutil::write_file_atomically((fs::path(folder.directory()) / "case.toml").string(), case_file_text(cfg));
   for (int s : {SIGTERM, SIGINT, SIGUSR1}) std::signal(s, on_signal);
   RunOutput<Dim> out(sim, stderr, restart);
@@ -80,9 +83,11 @@ int run_case(const Config& cfg, long max_steps, const CheckpointData* restart, R
   fmt::print(stderr, "sloshsph: {} ({}D, N = {}, {} fluid particles, {} threads) -> {}{}\n", cfg.name, Dim, cfg.N,
              sim.particles().n_owned, omp_get_max_threads(), out.directory(),
              restart ? fmt::format(" (restarted at t = {:.6g} s, step {})", sim.time(), sim.steps()) : "");
-  fmt::print(stderr, "motion: {}\n", sim.describe_motion());  // after the handlers: from here a signal checkpoints
+  fmt::print(stderr, "motion: {}\n", sim.describe_motion()); // after the handlers: from here a signal checkpoints
   const OutputConfig& oc = cfg.output;
-  auto next_multiple = [](double t, double every) { return every > 0 ? (std::floor(t / every + 1e-9) + 1) * every : INFINITY; };
+  auto next_multiple = [](double t, double every) {
+    return every > 0 ? (std::floor(t / every + 1e-9) + 1) * every : INFINITY;
+  };
   double next_ckpt = next_multiple(sim.time(), oc.checkpoint_interval);
   auto last_ckpt_wall = std::chrono::steady_clock::now();
   std::string last_ckpt;
@@ -109,10 +114,12 @@ int run_case(const Config& cfg, long max_steps, const CheckpointData* restart, R
   };
   std::optional<BudgetRow> last_row;
   try {
-    sim.run([&](const Observation<Dim>& obs) {
-      out.observe(obs);
-      last_row = obs.budget;
-    }, max_steps, after_step);
+    sim.run(
+        [&](const Observation<Dim>& obs) {
+          out.observe(obs);
+          last_row = obs.budget;
+        },
+        max_steps, after_step);
   } catch (const NonFiniteError& e) {
     out.end_progress();
     fmt::print(stderr, "error: at step {} (t = {:.6g} s): {}\n", sim.steps(), sim.time(), e.what());
@@ -143,7 +150,8 @@ int run_case(const Config& cfg, long max_steps, const CheckpointData* restart, R
   if ((oc.checkpoint_interval > 0 || oc.checkpoint_wall_interval > 0) && last_ckpt_step != sim.steps()) checkpoint();
   const TankState tank = sim.tank();
   const StepSize st = sim.step_size();
-  out.finish(Observation<Dim>{sim.time(), sim.steps(), sim.particles(), sim.report(), tank, st, *last_row}, "completed");
+  out.finish(Observation<Dim>{sim.time(), sim.steps(), sim.particles(), sim.report(), tank, st, *last_row},
+             "completed");
   fmt::print(stderr, "results in {}\n", out.directory());
   return 0;
 }
@@ -163,8 +171,10 @@ Config restart_case(const std::string& dir, const std::vector<std::string>& exte
   for (const auto& kv : extend) {
     const std::string key = kv.substr(0, kv.find('='));
     if (key != "end_time" && key != "end_periods")
-      throw std::runtime_error(fmt::format("restart --set '{}': a restart may change end_time or end_periods "
-                                           "only (start a new run to change anything else)", kv));
+      throw std::runtime_error(
+          fmt::format("restart --set '{}': a restart may change end_time or end_periods "
+                      "only (start a new run to change anything else)",
+                      kv));
   }
   std::vector<std::string> keep = {"output.directory=" + toml_string(dir)};
   // A run begun before motion.after_table existed held a short table: it goes on as it began.
@@ -176,10 +186,14 @@ Config restart_case(const std::string& dir, const std::vector<std::string>& exte
   const double t = checkpoint.scalar("t");
   if (t >= cfg.end_time * (1 - 1e-12)) {
     if (extend.empty())
-      throw std::runtime_error(fmt::format("the run in {} is complete (t = {:.6g} s = end_time): nothing to "
-                                           "continue; extend it with --set end_time=S or --set end_periods=P", dir, t));
-    throw std::runtime_error(fmt::format("restart --set {}: the new end, t = {:.6g} s, is not after the "
-                                         "checkpoint's t = {:.6g} s", extend.back(), cfg.end_time, t));
+      throw std::runtime_error(
+          fmt::format("the run in {} is complete (t = {:.6g} s = end_time): nothing to "
+                      "continue; extend it with --set end_time=S or --set end_periods=P",
+                      dir, t));
+    throw std::runtime_error(
+        fmt::format("restart --set {}: the new end, t = {:.6g} s, is not after the "
+                    "checkpoint's t = {:.6g} s",
+                    extend.back(), cfg.end_time, t));
   }
   extended = cfg.end_time != end_before;
   if (extended) fmt::print(stderr, "extending the run: end_time {:.6g} s -> {:.6g} s\n", end_before, cfg.end_time);
@@ -196,24 +210,25 @@ template <int Dim> int bench_case(const Config& cfg, long warmup, long steps) {
   const auto start = std::chrono::steady_clock::now();
   for (long s = 0; s < steps; ++s) {
     sim.evaluate_first_stage();
-    sim.budget_row();  // diagnostics as in a run
+    sim.budget_row(); // diagnostics as in a run
     sim.advance();
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const auto after = sim.stage_seconds();
   const double builds = sim.scheme().neighbour_builds() - builds_before;
-  sim.evaluate_first_stage();  // untimed: so that the ghost count below is that of a stage
+  sim.evaluate_first_stage(); // untimed: so that the ghost count below is that of a stage
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   const double n = double(sim.particles().n_owned);
   const int threads = omp_get_max_threads();
-  fmt::print("{{\"case\": \"{}\", \"dim\": {}, \"N\": {}, \"particles\": {}, \"ghosts\": {}, \"threads\": {}, "
-             "\"steps\": {}, \"wall_s\": {:.4f}, \"particle_steps_per_s\": {:.1f}, "
-             "\"particle_steps_per_core_s\": {:.1f}, \"pair_interactions_per_s\": {:.4g}, "
-             "\"neighbour_builds_per_step\": {:.3f}, \"peak_rss_bytes_per_particle\": {:.0f}, \"stage_share\": {{",
-             cfg.name, Dim, cfg.N, sim.particles().n_owned, sim.particles().n_ghost(), threads, steps, wall,
-             n * steps / wall, n * steps / wall / threads, (sim.pair_count() - pairs_before) / wall,
-             builds / double(steps), double(ru.ru_maxrss) * 1024.0 / n);
+  fmt::print(
+      "{{\"case\": \"{}\", \"dim\": {}, \"N\": {}, \"particles\": {}, \"ghosts\": {}, \"threads\": {}, "
+      "\"steps\": {}, \"wall_s\": {:.4f}, \"particle_steps_per_s\": {:.1f}, "
+      "\"particle_steps_per_core_s\": {:.1f}, \"pair_interactions_per_s\": {:.4g}, "
+      "\"neighbour_builds_per_step\": {:.3f}, \"peak_rss_bytes_per_particle\": {:.0f}, \"stage_share\": {{",
+      cfg.name, Dim, cfg.N, sim.particles().n_owned, sim.particles().n_ghost(), threads, steps, wall, n * steps / wall,
+      n * steps / wall / threads, (sim.pair_count() - pairs_before) / wall, builds / double(steps),
+      double(ru.ru_maxrss) * 1024.0 / n);
   double total = 0;
   for (std::size_t k = 0; k < n_stages; ++k) total += after[k] - before[k];
   for (std::size_t k = 0; k < n_stages; ++k)
@@ -242,7 +257,7 @@ int main(int argc, char** argv) {
   long max_steps = 0;
   const CLI::Validator non_negative(
       [](std::string& v) { return v.rfind('-', 0) == 0 ? std::string("must be >= 0 (0 = no limit)") : std::string(); },
-      ">= 0");  // a number CLI11 then cannot read is its own error
+      ">= 0"); // a number CLI11 then cannot read is its own error
   std::string output;
   // The options every subcommand that reads a case file has.
   auto case_command = [&](const char* name, const char* help) {
@@ -254,7 +269,8 @@ int main(int argc, char** argv) {
   };
   auto* run = case_command("run", "run a case");
   run->add_option("--max-steps", max_steps, "stop after this many steps (testing)")->check(non_negative);
-  run->add_option("--signal-at-step", g_signal_at_step, "act as if SIGTERM came during this step: checkpoint, exit 75 (testing)")
+  run->add_option("--signal-at-step", g_signal_at_step,
+                  "act as if SIGTERM came during this step: checkpoint, exit 75 (testing)")
       ->check(non_negative);
   run->add_option("--output,-o", output, "output folder (default: output.directory of the case)");
   bool overwrite = false;
@@ -267,11 +283,13 @@ int main(int argc, char** argv) {
   std::vector<std::string> extend;
   restart->add_option("--set,-s", extend, "extend the run: end_time=S or end_periods=P (nothing else may change)");
   bool force = false;
-  run->add_flag("--force", force, "run even if the memory estimate exceeds the available memory, or the predicted "
-                                  "cost is absurd (sloshsph info says why)");
+  run->add_flag("--force", force,
+                "run even if the memory estimate exceeds the available memory, or the predicted "
+                "cost is absurd (sloshsph info says why)");
   auto* info = case_command("info", "describe what a case will cost, without running it");
   bool effective = false;
-  info->add_flag("--effective", effective, "print the case as the solver reads it, every default filled in (TOML), and exit");
+  info->add_flag("--effective", effective,
+                 "print the case as the solver reads it, every default filled in (TOML), and exit");
   long warmup = 3, bench_steps = 20;
   auto* bench = case_command("bench", "time full RK4 steps of a case (no output files); prints one JSON line");
   bench->add_option("--warmup", warmup, "steps before timing (default 3)");
@@ -290,25 +308,26 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 1;  // --help and --version are 0; any bad command line is bad input
+    return app.exit(e) == 0 ? 0 : 1; // --help and --version are 0; any bad command line is bad input
   }
   if (threads < 0) {
     fmt::print(stderr, "error: --threads {}: must be >= 0 (0 = the case file's threads, else all cores)\n", threads);
     return 1;
   }
   if (run->count("--output") > 0 && output.empty()) {
-    fmt::print(stderr, "error: --output \"\": the output folder must not be empty (leave --output out for the "
-                       "case's output.directory)\n");
+    fmt::print(stderr,
+               "error: --output \"\": the output folder must not be empty (leave --output out for the "
+               "case's output.directory)\n");
     return 1;
   }
 
   Config cfg;
   CheckpointData checkpoint;
-  bool extended = false;  // restart --set end_time=...: case.toml is rewritten with the new end
+  bool extended = false; // restart --set end_time=...: case.toml is rewritten with the new end
   std::optional<RunFolder> folder;
   try {
     if (restart->parsed()) {
-      folder.emplace(restart_dir);  // refused while another process runs in it
+      folder.emplace(restart_dir); // refused while another process runs in it
       cfg = restart_case(restart_dir, extend, checkpoint, extended);
     } else {
       if (!output.empty()) overrides.push_back("output.directory=" + toml_string(output));
@@ -336,8 +355,9 @@ int main(int argc, char** argv) {
         return 0;
       }
       if (e.machine_memory > 0 && e.memory_bytes > e.machine_memory && !force) {
-        fmt::print(stderr, "error: the case needs about {:.1f} GiB and {:.1f} GiB are available; "
-                           "reduce resolution.N or pass --force\n",
+        fmt::print(stderr,
+                   "error: the case needs about {:.1f} GiB and {:.1f} GiB are available; "
+                   "reduce resolution.N or pass --force\n",
                    e.memory_bytes / 1073741824.0, e.machine_memory / 1073741824.0);
         return 1;
       }
@@ -365,7 +385,7 @@ int main(int argc, char** argv) {
     const CheckpointData* from = restart->parsed() ? &checkpoint : nullptr;
     return cfg.dim == 3 ? run_case<3>(cfg, max_steps, from, *folder, overwrite, extended)
                         : run_case<2>(cfg, max_steps, from, *folder, overwrite, extended);
-  } catch (const FolderError& e) {  // another run took the folder since the checks above
+  } catch (const FolderError& e) { // another run took the folder since the checks above
     fmt::print(stderr, "error: {}\n", e.what());
     return 1;
   } catch (const std::exception& e) {

@@ -86,10 +86,10 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
           if (!(c & (1u << k))) continue;
           const int a = nw.axis[k];
           if (periodic_ & (1u << a)) {
-            x[a] = shift(x[a], a, nw.wall[k] > 0);  // the copy one period away
+            x[a] = shift(x[a], a, nw.wall[k] > 0); // the copy one period away
           } else {
             mask |= 1u << a;
-            x[a] = mirror(x[a], nw.wall[k]);  // mirror across the wall plane
+            x[a] = mirror(x[a], nw.wall[k]); // mirror across the wall plane
           }
         }
         P.id[g] = P.id[i];
@@ -110,7 +110,7 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
       const Vec<Dim>& s = P.r[P.source[g]];
       Vec<Dim> x = s;
       for (int a = 0; a < Dim; ++a) {
-        const bool high = box_[a] - s[a] < s[a];  // make_ghosts takes the low wall when d_lo <= d_hi
+        const bool high = box_[a] - s[a] < s[a]; // make_ghosts takes the low wall when d_lo <= d_hi
         if (P.flip[g] & (1u << a)) {
           x[a] = mirror(s[a], high ? box_[a] : 0.0);
         } else if ((periodic_ & (1u << a)) && std::abs(P.r[g][a] - s[a]) > 0.5 * box_[a]) {
@@ -208,9 +208,13 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
     for (int a = 0; a < Dim; ++a) {
       const double d_lo = x[a], d_hi = box_[a] - x[a];
       if (d_lo < reach && d_lo <= d_hi) {
-        nw.axis[nw.count] = a; nw.wall[nw.count] = 0.0; ++nw.count;
+        nw.axis[nw.count] = a;
+        nw.wall[nw.count] = 0.0;
+        ++nw.count;
       } else if (d_hi < reach) {
-        nw.axis[nw.count] = a; nw.wall[nw.count] = box_[a]; ++nw.count;
+        nw.axis[nw.count] = a;
+        nw.wall[nw.count] = box_[a];
+        ++nw.count;
       }
     }
     return nw;

@@ -52,13 +52,13 @@ struct MotionConfig {
   MotionLawKind law = MotionLawKind::Release;
   double acceleration = 0.0; // m/s^2, Constant law: a_tank
   // Release law: at rest until t_release, then z = A_r - A(t) cos(2 pi f0 (t - t_release)).
-  double frequency = 6.51;        // Hz, f0
-  double t_release = 0.077;       // s
-  double amplitude = 0.0595;      // m, A_r = A(t_release)
+  double frequency = 6.51;   // Hz, f0
+  double t_release = 0.077;  // s
+  double amplitude = 0.0595; // m, A_r = A(t_release)
   EnvelopeKind envelope = EnvelopeKind::Exponential;
-  double decay_time = 0.877;      // s, tau: A = A_r exp(-(t-t_r)/tau) or A_r (1 - (t-t_r)/tau)
+  double decay_time = 0.877; // s, tau: A = A_r exp(-(t-t_r)/tau) or A_r (1 - (t-t_r)/tau)
   // Table law: CSV with a time column (s) and a displacement (m) or acceleration (m/s^2) column.
-  std::string table_file;         // path, relative to the case file
+  std::string table_file; // path, relative to the case file
   TableColumn table_column = TableColumn::Displacement;
   // A table that ends before end_time: Error = refused (the tank would stop dead, v jumping to
   // 0); Hold = held at rest at its last z, as asked for.
@@ -74,19 +74,19 @@ struct MotionConfig {
 };
 
 struct SchemeConfig {
-  double c0 = 40.0;             // m/s, artificial speed of sound, eq. (3)
-  double kernel_radius = 0.0;   // l / dr; 0 = paper default (2.7 in 3D, 4 in 2D)
-  double C_S = 0.18;            // Smagorinsky constant, eq. (8)
-  double C_delta = 6.0;         // density-diffusion LES constant, eq. (6)
-  double mu_T_cap = 0.1;        // mu^T_ij <= mu_T_cap l c0 rho0 / K, after eq. (8)
-  double delta_cap = 0.1;       // delta_ij <= delta_cap l c0, after eq. (8)
-  double R_shift = 0.2;         // R of eq. (9)
-  double n_shift = 4.0;         // exponent n of eq. (9)
-  double U_max = 2.33;          // m/s, reference velocity of eq. (9)
-  bool shifting = true;         // particle shifting on/off
+  double c0 = 40.0;           // m/s, artificial speed of sound, eq. (3)
+  double kernel_radius = 0.0; // l / dr; 0 = paper default (2.7 in 3D, 4 in 2D)
+  double C_S = 0.18;          // Smagorinsky constant, eq. (8)
+  double C_delta = 6.0;       // density-diffusion LES constant, eq. (6)
+  double mu_T_cap = 0.1;      // mu^T_ij <= mu_T_cap l c0 rho0 / K, after eq. (8)
+  double delta_cap = 0.1;     // delta_ij <= delta_cap l c0, after eq. (8)
+  double R_shift = 0.2;       // R of eq. (9)
+  double n_shift = 4.0;       // exponent n of eq. (9)
+  double U_max = 2.33;        // m/s, reference velocity of eq. (9)
+  bool shifting = true;       // particle shifting on/off
   bool density_diffusion = true;
-  bool les = true;              // Smagorinsky sub-grid viscosity on/off
-  double cfl_viscous = 0.031;   // eq. (10)
+  bool les = true;            // Smagorinsky sub-grid viscosity on/off
+  double cfl_viscous = 0.031; // eq. (10)
   double cfl_acceleration = 0.3;
   double cfl_sound = 0.6;
   // Not in the paper: dt_d = cfl_diffusion / max_i sum_j F_ij V_j (2 delta_ij + K (mu + mu^T_ij)/rho_i)
@@ -127,11 +127,11 @@ struct SchemeConfig {
   // right-hand side is smooth within a step and the energy budget closes; false = recomputed at
   // every stage (docs/scheme.md, section 4.1).
   bool shifting_per_step = true;
-  double dt_max = 0.0;          // s, optional extra upper bound on dt (0 = none)
+  double dt_max = 0.0; // s, optional extra upper bound on dt (0 = none)
   // Not physics: the neighbour list reaches l (1 + neighbour_skin) and is reused over RK stages and
   // steps until a particle has moved half the skin; results do not depend on it (bitwise).
   double neighbour_skin = 0.1;
-  double gravity = 9.81;        // m/s^2
+  double gravity = 9.81; // m/s^2
   // Free-surface detection and shifting treatment (docs/scheme.md, section 3.2).
   double fs_lambda_surface = 0.2;
   double fs_lambda_interior = 0.75;
@@ -147,11 +147,11 @@ struct SchemeConfig {
 };
 
 struct OutputConfig {
-  std::string directory = "runs/default"; // relative to the working directory
-  double timeseries_interval = 0.0;  // s of simulated time; 0 = every step
-  double snapshot_interval = 0.0154; // s; 0 = no snapshots
-  double progress_interval = 2.0;    // s of wall time between progress lines
-  double checkpoint_interval = 0.0;  // s of simulated time between checkpoints; 0 = none
+  std::string directory = "runs/default";   // relative to the working directory
+  double timeseries_interval = 0.0;         // s of simulated time; 0 = every step
+  double snapshot_interval = 0.0154;        // s; 0 = no snapshots
+  double progress_interval = 2.0;           // s of wall time between progress lines
+  double checkpoint_interval = 0.0;         // s of simulated time between checkpoints; 0 = none
   double checkpoint_wall_interval = 1800.0; // s of wall time between checkpoints; 0 = none
   // Snapshots also carry the per-particle powers of the rates pass (wall pressure, shifting), the
   // diffusion rate of dt_d and |du/dt|: for finding where a violent phase goes wrong; off = no cost.
@@ -161,10 +161,10 @@ struct OutputConfig {
 struct Config {
   std::string case_file; // path it was read from ("" when built in code)
   std::string name = "case";
-  int dim = 2;                 // 2 (x-z plane) or 3
-  int N = 22;                  // H / dr
-  double end_time = 0.462;     // s
-  int threads = 0;             // OpenMP threads, 0 = runtime default
+  int dim = 2;             // 2 (x-z plane) or 3
+  int N = 22;              // H / dr
+  double end_time = 0.462; // s
+  int threads = 0;         // OpenMP threads, 0 = runtime default
   FluidConfig fluid;
   TankConfig tank;
   FillConfig fill;
@@ -179,7 +179,7 @@ struct Config {
   double dr() const { return fill.height / N; }
   double l() const { return (scheme.kernel_radius > 0 ? scheme.kernel_radius : (dim == 3 ? 2.7 : 4.0)) * dr(); }
   double mu() const { return fluid.rho0 * fluid.nu; }
-  double K() const { return 2.0 * (dim + 2); }  // the constant of the viscous term, eq. (8)
+  double K() const { return 2.0 * (dim + 2); } // the constant of the viscous term, eq. (8)
   // The caps after eq. (8): delta_ij <= delta_max(), mu^T_ij <= mu_T_max().
   double delta_max() const { return scheme.delta_cap * l() * scheme.c0; }
   double mu_T_max() const { return scheme.mu_T_cap * l() * scheme.c0 * fluid.rho0 / K(); }

@@ -16,7 +16,7 @@ inline std::size_t utf8_sequence(std::string_view s, std::size_t i) {
   const unsigned char c = b(i);
   if (c < 0x80) return 1;
   std::size_t n = 0;
-  unsigned char lo = 0x80, hi = 0xBF;  // allowed range of the second byte
+  unsigned char lo = 0x80, hi = 0xBF; // allowed range of the second byte
   if (c >= 0xC2 && c <= 0xDF) n = 2;
   else if (c >= 0xE0 && c <= 0xEF) n = 3, lo = c == 0xE0 ? 0xA0 : 0x80, hi = c == 0xED ? 0x9F : 0xBF;
   else if (c >= 0xF0 && c <= 0xF4) n = 4, lo = c == 0xF0 ? 0x90 : 0x80, hi = c == 0xF4 ? 0x8F : 0xBF;

@@ -7,9 +7,20 @@
 
 namespace sloshsph {
 
-enum Stage : std::size_t { S_ghosts, S_neighbours, S_gradient, S_surface, S_rates, S_update, S_diagnostics, S_output, n_stages };
+enum Stage : std::size_t {
+  S_ghosts,
+  S_neighbours,
+  S_gradient,
+  S_surface,
+  S_rates,
+  S_update,
+  S_diagnostics,
+  S_output,
+  n_stages
+};
 inline constexpr std::array<std::string_view, n_stages> stage_names = {
-    "ghosts", "neighbour_search", "gradient_pass", "surface_pass", "rate_pass", "stage_update", "diagnostics", "output"};
+    "ghosts",    "neighbour_search", "gradient_pass", "surface_pass",
+    "rate_pass", "stage_update",     "diagnostics",   "output"};
 
 class StageTimer {
  public:
@@ -27,7 +38,10 @@ class StageTimer {
     running_ = false;
   }
   const std::array<double, n_stages>& seconds() const { return seconds_; }
-  void reset() { seconds_.fill(0.0); running_ = false; }
+  void reset() {
+    seconds_.fill(0.0);
+    running_ = false;
+  }
 
  private:
   std::array<double, n_stages> seconds_{};

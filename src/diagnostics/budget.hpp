@@ -19,14 +19,14 @@ struct BudgetRow {
   double max_speed = 0, max_p = 0, min_p = 0;    // m/s, Pa
   // Dissipated energies, positive, E_D = -integral P dt (eq. 15), J.
   double E_D_viscous = 0, E_D_turbulent = 0, E_D_diffusion = 0, E_D_shifting = 0, E_D_total = 0;
-  double W_wall_pressure = 0;  // J, integral of P_wall_pressure
-  double W_non_inertial = 0;   // J, integral of P_NI
-  double E_wall_clip = 0;      // J, energy change of particles put back inside the tank
-  double closure = 0;          // J, (E - E(0)) - integral of all powers
-  double closure_rel = 0;      // closure / dE
+  double W_wall_pressure = 0; // J, integral of P_wall_pressure
+  double W_non_inertial = 0;  // J, integral of P_NI
+  double E_wall_clip = 0;     // J, energy change of particles put back inside the tank
+  double closure = 0;         // J, (E - E(0)) - integral of all powers
+  double closure_rel = 0;     // closure / dE
   double F_z = 0, F_z_momentum = 0, F_z_dyn = 0, F_z_no_weight = 0; // N, eq. (17)
-  double W_ext = 0, W_ext_dyn = 0, E_M_stat = 0;                   // J, eqs. (16), (18)
-  double wc_ratio = 0;         // c0 / max(U, sqrt(dp/rho0)): eq. (4) wants >= 10
+  double W_ext = 0, W_ext_dyn = 0, E_M_stat = 0;                    // J, eqs. (16), (18)
+  double wc_ratio = 0;                                              // c0 / max(U, sqrt(dp/rho0)): eq. (4) wants >= 10
   // The spring-mounted tank (zero for a prescribed motion), J: the structure's kinetic energy, the
   // spring's (with gravity, about the equilibrium), the liquid's kinetic energy of the frame motion
   // 1/2 sum m (|u + v e_z|^2 - |u|^2), the structural dissipation (positive), the system's energy
@@ -69,7 +69,11 @@ template <int Dim> class EnergyBudget {
   double E0() const { return E0_; }
   double E_tank0() const { return E_tank0_; }
   void restore(double E0, double V0, double M, double E_tank0, const PowerArray& integrals) {
-    E0_ = E0; V0_ = V0; M_ = M; E_tank0_ = E_tank0; integrals_ = integrals;
+    E0_ = E0;
+    V0_ = V0;
+    M_ = M;
+    E_tank0_ = E_tank0;
+    integrals_ = integrals;
   }
   double V0() const { return V0_; }
 
@@ -94,10 +98,10 @@ template <int Dim> class EnergyBudget {
     r.closure_rel = r.closure / dE_;
     r.F_z = rep.Fz_pairs;
     r.F_z_momentum = rep.Fz_momentum;
-    r.F_z_dyn = rep.Fz_pairs + M_ * (g_ + tank.a);  // (17)
+    r.F_z_dyn = rep.Fz_pairs + M_ * (g_ + tank.a); // (17)
     r.F_z_no_weight = rep.Fz_pairs + M_ * g_;
-    r.W_ext = -I[P_load_work];                       // (16)
-    r.W_ext_dyn = -I[P_load_work_dyn];               // (18)
+    r.W_ext = -I[P_load_work];         // (16)
+    r.W_ext_dyn = -I[P_load_work_dyn]; // (18)
     r.E_M_stat = M_ * (0.5 * tank.v * tank.v + g_ * tank.z);
     const double dp = std::max(r.max_p - r.min_p, 0.0);
     const double scale = std::max(r.max_speed, std::sqrt(dp / rho0_));
@@ -111,7 +115,7 @@ template <int Dim> class EnergyBudget {
       r.E_K_tank = structure->E_K_tank;
       r.E_spring = structure->E_spring;
       r.E_K_frame = tank.v * sum_m_w + 0.5 * M_ * tank.v * tank.v;
-      r.E_D_struct_viscous = 0.0 - I[P_struct_viscous];  // 0 - x: no "-0" in the outputs
+      r.E_D_struct_viscous = 0.0 - I[P_struct_viscous]; // 0 - x: no "-0" in the outputs
       r.E_D_struct_coulomb = 0.0 - I[P_struct_coulomb];
       r.E_D_struct = r.E_D_struct_viscous + r.E_D_struct_coulomb;
       r.E_system = r.E_total + r.E_K_frame + r.E_K_tank + r.E_spring;
@@ -134,7 +138,7 @@ template <int Dim> class EnergyBudget {
       const double m = P.m[i], rho = P.rho[i];
       r.E_K += 0.5 * m * P.u[i].squaredNorm();
       r.E_P += m * g_ * P.r[i][z];
-      r.E_C += m * terms::elastic_energy(rho, rho0_, c0_, p_min_);  // (12), E_C(rho0) = 0
+      r.E_C += m * terms::elastic_energy(rho, rho0_, c0_, p_min_); // (12), E_C(rho0) = 0
       r.volume += m / rho;
       r.max_speed = std::max(r.max_speed, P.u[i].norm());
       const double p = terms::pressure(rho, rho0_, c0_, p_min_);
@@ -147,7 +151,7 @@ template <int Dim> class EnergyBudget {
 
   double rho0_ = 1, c0_ = 1, p_min_ = -INFINITY, g_ = 9.81, dE_ = 1;
   double E0_ = 0, V0_ = 0, M_ = 0;
-  double E_tank0_ = 0;  // J, E_K_tank + E_spring at t = 0 (the frame term is 0: the tank starts at rest)
+  double E_tank0_ = 0; // J, E_K_tank + E_spring at t = 0 (the frame term is 0: the tank starts at rest)
   PowerArray integrals_{};
 };
 

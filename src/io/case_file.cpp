@@ -45,16 +45,45 @@ const std::vector<Section>& sections() {
       {"fluid", {"preset", "rho0", "nu", "surface_tension"}},
       {"resolution", {"N"}},
       {"motion",
-       {"law", "acceleration", "frequency", "t_release", "amplitude", "envelope", "decay_time", "file",
-        "column", "after_table", "mass", "mass_ratio", "stiffness", "damping_ratio", "friction"}},
+       {"law", "acceleration", "frequency", "t_release", "amplitude", "envelope", "decay_time", "file", "column",
+        "after_table", "mass", "mass_ratio", "stiffness", "damping_ratio", "friction"}},
       {"walls", {"type", "periodic"}},
       {"initial", {"flow", "amplitude"}},
       {"scheme",
-       {"c0", "kernel_radius", "C_S", "C_delta", "mu_T_cap", "delta_cap", "R_shift", "n_shift", "U_max",
-        "shifting", "density_diffusion", "les", "cfl_viscous", "cfl_acceleration", "cfl_sound", "cfl_diffusion", "ghost_tension_at_surface", "wall_suction", "min_pressure", "no_slip_continuity", "ale_divergence", "shifting_per_step", "dt_max", "neighbour_skin",
-        "gravity", "fs_lambda_surface", "fs_lambda_interior", "fs_lambda_freeze", "fs_normal_angle", "fs_freeze_outside", "fs_keep_inward"}},
-      {"output", {"directory", "timeseries_interval", "snapshot_interval", "progress_interval", "checkpoint_interval",
-                  "checkpoint_wall_interval", "particle_powers"}},
+       {"c0",
+        "kernel_radius",
+        "C_S",
+        "C_delta",
+        "mu_T_cap",
+        "delta_cap",
+        "R_shift",
+        "n_shift",
+        "U_max",
+        "shifting",
+        "density_diffusion",
+        "les",
+        "cfl_viscous",
+        "cfl_acceleration",
+        "cfl_sound",
+        "cfl_diffusion",
+        "ghost_tension_at_surface",
+        "wall_suction",
+        "min_pressure",
+        "no_slip_continuity",
+        "ale_divergence",
+        "shifting_per_step",
+        "dt_max",
+        "neighbour_skin",
+        "gravity",
+        "fs_lambda_surface",
+        "fs_lambda_interior",
+        "fs_lambda_freeze",
+        "fs_normal_angle",
+        "fs_freeze_outside",
+        "fs_keep_inward"}},
+      {"output",
+       {"directory", "timeseries_interval", "snapshot_interval", "progress_interval", "checkpoint_interval",
+        "checkpoint_wall_interval", "particle_powers"}},
   };
   return s;
 }
@@ -89,7 +118,8 @@ constexpr Named<InitialFlow> kFlows[] = {{"rest", InitialFlow::Rest},
                                          {"standing_wave", InitialFlow::StandingWave}};
 constexpr Named<WallType> kWalls[] = {{"free_slip", WallType::FreeSlip}, {"no_slip", WallType::NoSlip}};
 constexpr Named<TableEnd> kTableEnds[] = {{"error", TableEnd::Error}, {"hold", TableEnd::Hold}};
-constexpr Named<AleDivergence> kAleDivergences[] = {{"sum", AleDivergence::Sum}, {"difference", AleDivergence::Difference}};
+constexpr Named<AleDivergence> kAleDivergences[] = {{"sum", AleDivergence::Sum},
+                                                    {"difference", AleDivergence::Difference}};
 constexpr std::string_view kPresets[] = {"water", "oil", "custom"};
 
 template <class E, std::size_t K> std::string_view name_of(const Named<E> (&names)[K], E v) {
@@ -136,11 +166,21 @@ std::string quote(std::string_view s) {
   for (const char ch : s) {
     const auto u = static_cast<unsigned char>(ch);
     switch (ch) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
       default:
         if (u < 0x20 || u == 0x7f) {
           char buf[8];
@@ -156,16 +196,26 @@ std::string quote(std::string_view s) {
 
 std::string type_name(toml::node_type t) {
   switch (t) {
-    case toml::node_type::string: return "string";
-    case toml::node_type::integer: return "integer";
-    case toml::node_type::floating_point: return "floating-point number";
-    case toml::node_type::boolean: return "boolean";
-    case toml::node_type::table: return "table";
-    case toml::node_type::array: return "array";
-    case toml::node_type::date: return "date";
-    case toml::node_type::time: return "time";
-    case toml::node_type::date_time: return "date-time";
-    default: return "nothing";
+    case toml::node_type::string:
+      return "string";
+    case toml::node_type::integer:
+      return "integer";
+    case toml::node_type::floating_point:
+      return "floating-point number";
+    case toml::node_type::boolean:
+      return "boolean";
+    case toml::node_type::table:
+      return "table";
+    case toml::node_type::array:
+      return "array";
+    case toml::node_type::date:
+      return "date";
+    case toml::node_type::time:
+      return "time";
+    case toml::node_type::date_time:
+      return "date-time";
+    default:
+      return "nothing";
   }
 }
 
@@ -228,9 +278,8 @@ std::string trim(std::string_view s) {
 
 bool is_bare_key(std::string_view k) {
   if (k.empty()) return false;
-  return std::all_of(k.begin(), k.end(), [](char ch) {
-    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-';
-  });
+  return std::all_of(k.begin(), k.end(),
+                     [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'; });
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -298,18 +347,14 @@ class Reader {
     fail(it, "expected " + std::string(expected) + ", got " + got);
   }
   // A required key is absent: name the table's line, or line 1 when there is no such table.
-  [[noreturn]] void fail_missing(std::string_view section, std::string_view key,
-                                 const std::string& why) const {
-    const std::string dotted =
-        section.empty() ? std::string(key) : std::string(section) + "." + std::string(key);
+  [[noreturn]] void fail_missing(std::string_view section, std::string_view key, const std::string& why) const {
+    const std::string dotted = section.empty() ? std::string(key) : std::string(section) + "." + std::string(key);
     toml::source_position p{1, 1};
     std::string note = why;
     if (!section.empty()) {
       const toml::table* t = table(section);
-      if (t && t->source().begin.line > 0)
-        p = t->source().begin;
-      else if (!t && note.empty())
-        note = " (there is no [" + std::string(section) + "] table)";
+      if (t && t->source().begin.line > 0) p = t->source().begin;
+      else if (!t && note.empty()) note = " (there is no [" + std::string(section) + "] table)";
     }
     throw CaseError(at(p) + "missing required key '" + dotted + "'" + note);
   }
@@ -360,7 +405,8 @@ class Reader {
           n->visit([&](auto& x) { t->insert_or_assign(last, std::move(x)); });
           inserted = true;
         }
-      } catch (const toml::parse_error&) {}
+      } catch (const toml::parse_error&) {
+      }
     }
     if (!inserted) t->insert_or_assign(last, value);
 
@@ -428,16 +474,14 @@ class Reader {
         }
       } else if (!contains(top_level_keys(), name)) {
         std::string tlist;
-        for (const Section& sec : sections())
-          tlist += (tlist.empty() ? "[" : ", [") + std::string(sec.name) + "]";
-        bad.push_back({kp, where(name, kp) + "unknown key '" + name +
-                               "' (known top-level keys: " + join(top_level_keys(), ", ") +
-                               "; tables: " + tlist + suggestion(name, all_top) + ")"});
+        for (const Section& sec : sections()) tlist += (tlist.empty() ? "[" : ", [") + std::string(sec.name) + "]";
+        bad.push_back({kp, where(name, kp) + "unknown key '" + name + "' (known top-level keys: " +
+                               join(top_level_keys(), ", ") + "; tables: " + tlist + suggestion(name, all_top) + ")"});
       }
     }
     if (bad.empty()) return;
-    const auto first = std::min_element(
-        bad.begin(), bad.end(), [&](const Bad& a, const Bad& b) { return order(a.pos) < order(b.pos); });
+    const auto first = std::min_element(bad.begin(), bad.end(),
+                                        [&](const Bad& a, const Bad& b) { return order(a.pos) < order(b.pos); });
     throw CaseError(first->message);
   }
 
@@ -445,12 +489,9 @@ class Reader {
 
   bool get(const Item& it, double& out) const {
     if (!it) return false;
-    if (const auto* f = it.node->as_floating_point())
-      out = f->get();
-    else if (const auto* i = it.node->as_integer())
-      out = static_cast<double>(i->get());
-    else
-      fail_type(it, "a floating-point number");
+    if (const auto* f = it.node->as_floating_point()) out = f->get();
+    else if (const auto* i = it.node->as_integer()) out = static_cast<double>(i->get());
+    else fail_type(it, "a floating-point number");
     if (!std::isfinite(out)) fail_value(it, num(out), "must be finite");
     return true;
   }
@@ -480,7 +521,7 @@ class Reader {
       out = s->get();
     } else if (auto r = override_raw_.find(it.key);
                r != override_raw_.end() && !it.node->is_table() && !it.node->is_array()) {
-      out = r->second;  // name=123 on the command line: a string key takes the text as given
+      out = r->second; // name=123 on the command line: a string key takes the text as given
     } else {
       fail_type(it, "a string");
     }
@@ -596,15 +637,11 @@ Config Reader::read() {
   }
   const std::string custom_note = " (required when fluid.preset = \"custom\")";
   const Item rho0 = item("fluid", "rho0");
-  if (get(rho0, c.fluid.rho0))
-    positive(rho0, c.fluid.rho0);
-  else if (p == "custom")
-    fail_missing("fluid", "rho0", custom_note);
+  if (get(rho0, c.fluid.rho0)) positive(rho0, c.fluid.rho0);
+  else if (p == "custom") fail_missing("fluid", "rho0", custom_note);
   const Item nu = item("fluid", "nu");
-  if (get(nu, c.fluid.nu))
-    non_negative(nu, c.fluid.nu);
-  else if (p == "custom")
-    fail_missing("fluid", "nu", custom_note);
+  if (get(nu, c.fluid.nu)) non_negative(nu, c.fluid.nu);
+  else if (p == "custom") fail_missing("fluid", "nu", custom_note);
   nonneg_key("fluid", "surface_tension", c.fluid.surface_tension);
 
   c.walls = p == "water" ? WallType::FreeSlip : WallType::NoSlip;
@@ -614,10 +651,8 @@ Config Reader::read() {
   pos_key("tank", "length", c.tank.length);
   pos_key("tank", "height", c.tank.height);
   const Item width = item("tank", "width");
-  if (get(width, c.tank.width))
-    positive(width, c.tank.width);
-  else if (c.dim == 3)
-    fail_missing("tank", "width", " (required when dim = 3)");
+  if (get(width, c.tank.width)) positive(width, c.tank.width);
+  else if (c.dim == 3) fail_missing("tank", "width", " (required when dim = 3)");
 
   // ---- fill ----
   const Item H = item("fill", "height");
@@ -645,8 +680,8 @@ Config Reader::read() {
     const std::vector<std::string_view> extent_key =
         c.dim == 3 ? std::vector<std::string_view>{"tank.length", "tank.width", "tank.height"}
                    : std::vector<std::string_view>{"tank.length", "tank.height"};
-    const std::string expect = "expected " + std::to_string(c.dim) + " numbers (" + join(axis, ", ") +
-                               ") for dim = " + std::to_string(c.dim);
+    const std::string expect =
+        "expected " + std::to_string(c.dim) + " numbers (" + join(axis, ", ") + ") for dim = " + std::to_string(c.dim);
     if (c.fill.block_min.size() != static_cast<std::size_t>(c.dim))
       fail(bmin, expect + ", got " + std::to_string(c.fill.block_min.size()));
     if (c.fill.block_max.size() != static_cast<std::size_t>(c.dim))
@@ -657,8 +692,7 @@ Config Reader::read() {
       const double lo = c.fill.block_min[k], hi = c.fill.block_max[k];
       check(element(bmin, k), lo, lo >= 0, "must be >= 0" + inside);
       check(element(bmax, k), hi, hi <= extent[k], "must be <= " + num(extent[k]) + inside);
-      check(element(bmax, k), hi, hi > lo,
-            "must be > fill.block_min[" + std::to_string(k) + "] = " + num(lo));
+      check(element(bmax, k), hi, hi > lo, "must be > fill.block_min[" + std::to_string(k) + "] = " + num(lo));
     }
   }
 
@@ -679,8 +713,8 @@ Config Reader::read() {
     for (std::size_t k = 0; k < axes.size(); ++k) {
       const auto a = std::find(names.begin(), names.end(), axes[k]) - names.begin();
       if (a == std::ptrdiff_t(names.size()))
-        fail_value(element(periodic, k), quote(axes[k]), "must be one of " + join(names, ", ") + " for dim = " +
-                                                             std::to_string(c.dim));
+        fail_value(element(periodic, k), quote(axes[k]),
+                   "must be one of " + join(names, ", ") + " for dim = " + std::to_string(c.dim));
       c.periodic |= 1u << a;
       const double cells = extent[a] / c.dr();
       if (std::abs(cells - std::round(cells)) > 1e-6 * cells)
@@ -691,9 +725,9 @@ Config Reader::read() {
       const double lo = c.fill.block ? c.fill.block_min[a] : 0.0;
       const double hi = c.fill.block ? c.fill.block_max[a] : (vertical ? c.fill.height : extent[a]);
       if (lo > 1e-9 * extent[a] || hi < extent[a] * (1 - 1e-9))
-        fail_value(element(periodic, k), quote(axes[k]),
-                   "the liquid must fill the whole period along " + axes[k] + " (fill from 0 to " +
-                       num(extent[a]) + " m)");
+        fail_value(
+            element(periodic, k), quote(axes[k]),
+            "the liquid must fill the whole period along " + axes[k] + " (fill from 0 to " + num(extent[a]) + " m)");
       if (vertical && c.fill.meniscus && !c.fill.block)
         fail_value(element(periodic, k), quote(axes[k]), "needs fill.meniscus = false");
     }
@@ -740,11 +774,12 @@ Config Reader::read() {
     std::error_code ec;
     const fs::file_type type = fs::status(m.table_file, ec).type();
     if (type != fs::file_type::regular)
-      fail_value(file, quote(file_text),
-                 (type == fs::file_type::not_found || ec
-                      ? "no such file '" + printable(m.table_file) + "' (relative paths are read from the case file's folder)"
-                      : "'" + printable(m.table_file) + "' is not a regular file (a device, a FIFO, a socket or a folder)"));
-    if (!is_utf8(m.table_file))  // the case file's folder may not be UTF-8
+      fail_value(
+          file, quote(file_text),
+          (type == fs::file_type::not_found || ec
+               ? "no such file '" + printable(m.table_file) + "' (relative paths are read from the case file's folder)"
+               : "'" + printable(m.table_file) + "' is not a regular file (a device, a FIFO, a socket or a folder)"));
+    if (!is_utf8(m.table_file)) // the case file's folder may not be UTF-8
       fail_value(file, quote(file_text), "the path '" + printable(m.table_file) + "' is not valid UTF-8");
   }
 
@@ -785,7 +820,8 @@ Config Reader::read() {
     check(pm, s.min_pressure, s.min_pressure <= 0,
           "must be <= 0 Pa (a cut of the tension; a positive value would cut the hydrostatic pressure)");
     if (!s.wall_suction)
-      check(pm, s.min_pressure, false, "and scheme.wall_suction = false are two different cuts of the wall tension: give one");
+      check(pm, s.min_pressure, false,
+            "and scheme.wall_suction = false are two different cuts of the wall tension: give one");
   }
   get(item("scheme", "no_slip_continuity"), s.no_slip_continuity);
   get_enum(item("scheme", "ale_divergence"), kAleDivergences, s.ale_divergence);
@@ -797,23 +833,21 @@ Config Reader::read() {
   nonneg_key("scheme", "dt_max", s.dt_max);
   const Item skin = item("scheme", "neighbour_skin");
   if (get(skin, s.neighbour_skin))
-    check(skin, s.neighbour_skin, s.neighbour_skin >= 0 && s.neighbour_skin <= 1, "must be in [0, 1] (a fraction of l)");
+    check(skin, s.neighbour_skin, s.neighbour_skin >= 0 && s.neighbour_skin <= 1,
+          "must be in [0, 1] (a fraction of l)");
   nonneg_key("scheme", "gravity", s.gravity);
   nonneg_key("scheme", "fs_lambda_surface", s.fs_lambda_surface);
   nonneg_key("scheme", "fs_lambda_interior", s.fs_lambda_interior);
   nonneg_key("scheme", "fs_lambda_freeze", s.fs_lambda_freeze);
   if (s.fs_lambda_surface > s.fs_lambda_interior) {
     const Item li = item("scheme", "fs_lambda_interior");
-    if (li)
-      check(li, s.fs_lambda_interior, false,
-            "must be >= scheme.fs_lambda_surface = " + num(s.fs_lambda_surface));
+    if (li) check(li, s.fs_lambda_interior, false, "must be >= scheme.fs_lambda_surface = " + num(s.fs_lambda_surface));
     check(item("scheme", "fs_lambda_surface"), s.fs_lambda_surface, false,
           "must be <= scheme.fs_lambda_interior = " + num(s.fs_lambda_interior));
   }
   const Item angle_n = item("scheme", "fs_normal_angle");
   if (get(angle_n, s.fs_normal_angle))
-    check(angle_n, s.fs_normal_angle, s.fs_normal_angle > 0 && s.fs_normal_angle <= 180,
-          "must be in (0, 180] degrees");
+    check(angle_n, s.fs_normal_angle, s.fs_normal_angle > 0 && s.fs_normal_angle <= 180, "must be in (0, 180] degrees");
   get(item("scheme", "fs_freeze_outside"), s.fs_freeze_outside);
   get(item("scheme", "fs_keep_inward"), s.fs_keep_inward);
 
@@ -828,7 +862,8 @@ Config Reader::read() {
   get(amp, c.initial.amplitude);
   // The Taylor-Green field is continued exactly by periodic copies and by free-slip mirrors alike.
   if (c.initial.flow == InitialFlow::Shear && (c.periodic & (1u | (1u << (c.dim - 1)))) != (1u | (1u << (c.dim - 1))))
-    fail_value(item("initial", "flow"), "\"shear\"", "needs walls.periodic = [\"x\", \"z\"] (the flow is periodic in x and z)");
+    fail_value(item("initial", "flow"), "\"shear\"",
+               "needs walls.periodic = [\"x\", \"z\"] (the flow is periodic in x and z)");
   if (c.initial.flow == InitialFlow::TaylorGreen && std::abs(c.tank.length - c.tank.height) > 1e-12 * c.tank.length)
     fail_value(item("initial", "flow"), "\"taylor_green\"", "needs a square box: tank.length = tank.height");
 
@@ -897,8 +932,7 @@ Config load_case(const std::string& path, const std::vector<std::string>& overri
   if (fs::exists(st) && !fs::is_regular_file(st))
     throw CaseError(shown + ": is not a regular file (a device, a FIFO or a socket); give the case file itself");
   std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw CaseError(shown + ": cannot read the case file" + (fs::exists(st) ? "" : " (no such file)"));
+  if (!in) throw CaseError(shown + ": cannot read the case file" + (fs::exists(st) ? "" : " (no such file)"));
   // A case file is a few KB; the limit keeps a wrong file (a log, a data file) from being read whole.
   std::string text(max_case_file_bytes + 1, '\0');
   in.read(text.data(), std::streamsize(text.size()));
@@ -955,7 +989,8 @@ std::string to_toml(const Config& c) {
   w.kv("decay_time", m.decay_time, "s (release law)");
   w.kv("file", quote(m.table_file), "table law");
   w.kv("column", quote(name_of(kColumns, m.table_column)), "\"displacement\" or \"acceleration\"");
-  w.kv("after_table", quote(name_of(kTableEnds, m.after_table)), "table ending before end_time: \"error\" or \"hold\" (at rest)");
+  w.kv("after_table", quote(name_of(kTableEnds, m.after_table)),
+       "table ending before end_time: \"error\" or \"hold\" (at rest)");
   w.kv("mass", m.mass, "kg (kg/m in 2D), spring_mass: total moving mass, 0 = derived");
   w.kv("mass_ratio", m.mass_ratio, "spring_mass: total moving mass / liquid mass");
   w.kv("stiffness", m.stiffness, "N/m (per m in 2D), spring_mass, 0 = M (2 pi f0)^2");
@@ -993,10 +1028,11 @@ std::string to_toml(const Config& c) {
   w.kv("les", s.les);
   w.kv("ghost_tension_at_surface", s.ghost_tension_at_surface);
   w.kv("wall_suction", s.wall_suction);
-  if (std::isfinite(s.min_pressure))  // absent = the paper's uncut (3)
+  if (std::isfinite(s.min_pressure)) // absent = the paper's uncut (3)
     w.kv("min_pressure", s.min_pressure, "Pa, cut of the state equation (3), a diagnostic");
   w.kv("no_slip_continuity", s.no_slip_continuity);
-  w.kv("ale_divergence", quote(name_of(kAleDivergences, s.ale_divergence)), "\"sum\" (eq. 5) or \"difference\" (diagnostic)");
+  w.kv("ale_divergence", quote(name_of(kAleDivergences, s.ale_divergence)),
+       "\"sum\" (eq. 5) or \"difference\" (diagnostic)");
   w.kv("shifting_per_step", s.shifting_per_step);
   w.kv("cfl_viscous", s.cfl_viscous);
   w.kv("cfl_acceleration", s.cfl_acceleration);

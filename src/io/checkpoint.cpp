@@ -41,9 +41,18 @@ struct Fnv {
 
 std::uint64_t checksum(const CheckpointData& d) {
   Fnv f;
-  for (const auto& [k, v] : d.reals) { f.add(k); f.add(v.data(), v.size() * sizeof(double)); }
-  for (const auto& [k, v] : d.ints) { f.add(k); f.add(v.data(), v.size() * sizeof(std::int64_t)); }
-  for (const auto& [k, v] : d.scalars) { f.add(k); f.add(&v, sizeof v); }
+  for (const auto& [k, v] : d.reals) {
+    f.add(k);
+    f.add(v.data(), v.size() * sizeof(double));
+  }
+  for (const auto& [k, v] : d.ints) {
+    f.add(k);
+    f.add(v.data(), v.size() * sizeof(std::int64_t));
+  }
+  for (const auto& [k, v] : d.scalars) {
+    f.add(k);
+    f.add(&v, sizeof v);
+  }
   f.add(d.text);
   return f.h;
 }
@@ -140,7 +149,8 @@ CheckpointData read_checkpoint(const std::string& path) {
   if (!fs::exists(path)) throw std::runtime_error("checkpoint '" + path + "' does not exist");
   H5Quiet quiet;
   const H5Check c{path};
-  if (H5Fis_hdf5(path.c_str()) <= 0) throw std::runtime_error("checkpoint '" + path + "' is not an HDF5 file (truncated?)");
+  if (H5Fis_hdf5(path.c_str()) <= 0)
+    throw std::runtime_error("checkpoint '" + path + "' is not an HDF5 file (truncated?)");
   H5Id file(c.id(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "opening", ""), H5Fclose);
   CheckpointData d;
   for (const auto& k : split_names(read_bytes(c, file.get(), "names_real")))
@@ -149,7 +159,8 @@ CheckpointData read_checkpoint(const std::string& path) {
     d.ints[k] = read_array<std::int64_t>(c, file.get(), "i_" + k, H5T_NATIVE_INT64);
   const auto names = split_names(read_bytes(c, file.get(), "names_scalar"));
   const auto values = read_array<double>(c, file.get(), "scalars", H5T_NATIVE_DOUBLE);
-  if (names.size() != values.size()) throw std::runtime_error("checkpoint '" + path + "': scalar table is inconsistent");
+  if (names.size() != values.size())
+    throw std::runtime_error("checkpoint '" + path + "': scalar table is inconsistent");
   for (std::size_t k = 0; k < names.size(); ++k) d.scalars[names[k]] = values[k];
   d.text = read_bytes(c, file.get(), "case");
   std::uint64_t stored = 0;
@@ -171,7 +182,7 @@ std::vector<std::string> CheckpointStore::files() const {
     const std::string name = e.path().filename().string();
     if (name.rfind("checkpoint_", 0) == 0 && e.path().extension() == ".h5") out.push_back(e.path().string());
   }
-  std::sort(out.rbegin(), out.rend());  // zero-padded sequence numbers: newest first
+  std::sort(out.rbegin(), out.rend()); // zero-padded sequence numbers: newest first
   return out;
 }
 

@@ -14,7 +14,7 @@ struct CheckpointData {
   std::map<std::string, std::vector<double>> reals;
   std::map<std::string, std::vector<std::int64_t>> ints;
   std::map<std::string, double> scalars;
-  std::string text;  // the effective case file
+  std::string text; // the effective case file
 
   double scalar(const std::string& name) const;                            // throws if missing
   const std::vector<double>& real(const std::string& name) const;          // throws if missing
@@ -35,10 +35,10 @@ CheckpointData read_checkpoint(const std::string& path);
 class CheckpointStore {
  public:
   explicit CheckpointStore(std::string directory);
-  std::string write(const CheckpointData& data);  // returns the path written
+  std::string write(const CheckpointData& data); // returns the path written
   // Empty path if none is usable.
   std::string latest_valid(CheckpointData& out, std::vector<std::string>& warnings) const;
-  std::vector<std::string> files() const;          // newest first
+  std::vector<std::string> files() const; // newest first
   const std::string& directory() const { return dir_; }
 
  private:

@@ -106,8 +106,8 @@ struct H5Check {
     if (stack.find("errno = 28,") != std::string::npos || stack.find(std::strerror(ENOSPC)) != std::string::npos)
       throw std::runtime_error(fmt::format("cannot write '{}': {} ({}{}{} failed; HDF5: {})", file,
                                            std::strerror(ENOSPC), object, object.empty() ? "" : ": ", what, stack));
-    throw std::runtime_error(fmt::format("HDF5 error in '{}'{}{}: {} failed: {}", file, object.empty() ? "" : ", ",
-                                         object, what, stack));
+    throw std::runtime_error(
+        fmt::format("HDF5 error in '{}'{}{}: {} failed: {}", file, object.empty() ? "" : ", ", object, what, stack));
   }
   hid_t id(hid_t v, std::string_view what, std::string_view object) const {
     if (v < 0) fail(what, object);
@@ -130,7 +130,7 @@ inline bool deflate_encoder_available() {
 }
 
 inline void write_dataset(const H5Check& c, hid_t file, const std::string& name, hid_t file_type, hid_t mem_type,
-                   const void* data, std::size_t n, int components, int gzip_level) {
+                          const void* data, std::size_t n, int components, int gzip_level) {
   const std::string path = "/" + name;
   const std::string object = fmt::format("dataset '{}'", path);
   const int rank = components == 1 ? 1 : 2;
@@ -138,8 +138,8 @@ inline void write_dataset(const H5Check& c, hid_t file, const std::string& name,
   H5Id space(c.id(H5Screate_simple(rank, dims, nullptr), "creating the dataspace", object), H5Sclose);
   H5Id dcpl(c.id(H5Pcreate(H5P_DATASET_CREATE), "creating the creation property list", object), H5Pclose);
   if (n > 0) { // a chunked layout needs a non-empty extent; an empty dataset stays contiguous
-    const hsize_t rows = std::clamp<hsize_t>(kChunkBytes / (8u * static_cast<hsize_t>(components)), 1,
-                                             static_cast<hsize_t>(n));
+    const hsize_t rows =
+        std::clamp<hsize_t>(kChunkBytes / (8u * static_cast<hsize_t>(components)), 1, static_cast<hsize_t>(n));
     const hsize_t chunk[2] = {rows, static_cast<hsize_t>(components)};
     c.ok(H5Pset_chunk(dcpl.get(), rank, chunk), "setting the chunk size", object);
     if (gzip_level > 0 && deflate_encoder_available()) {
@@ -155,7 +155,7 @@ inline void write_dataset(const H5Check& c, hid_t file, const std::string& name,
 }
 
 inline void write_scalar_attribute(const H5Check& c, hid_t loc, const char* name, hid_t file_type, hid_t mem_type,
-                            const void* value) {
+                                   const void* value) {
   const std::string object = fmt::format("attribute '{}' of '/'", name);
   H5Id space(c.id(H5Screate(H5S_SCALAR), "creating the dataspace", object), H5Sclose);
   H5Id attr(c.id(H5Acreate2(loc, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT), "creating", object),
@@ -163,6 +163,5 @@ inline void write_scalar_attribute(const H5Check& c, hid_t loc, const char* name
   c.ok(H5Awrite(attr.get(), mem_type, value), "writing", object);
   c.ok(attr.close(), "closing", object);
 }
-
 
 } // namespace sloshsph::h5util

@@ -41,9 +41,10 @@ void RunFolder::lock(bool create) {
     if (err != EWOULDBLOCK) throw FolderError(fmt::format("cannot lock '{}': {}", path, fileutil::os_error(err)));
     std::string who(buf, n > 0 ? std::size_t(n) : 0);
     while (!who.empty() && (who.back() == '\n' || who.back() == ' ')) who.pop_back();
-    throw FolderError(fmt::format("output folder '{}' is in use by another run ({}; lock file {}): wait for it to "
-                                  "end or stop it, or choose another folder",
-                                  dir_, who.empty() ? "holder unknown" : who, path));
+    throw FolderError(
+        fmt::format("output folder '{}' is in use by another run ({}; lock file {}): wait for it to "
+                    "end or stop it, or choose another folder",
+                    dir_, who.empty() ? "holder unknown" : who, path));
   }
   fd_ = fd;
 }

@@ -44,12 +44,23 @@ std::string xml_escape(std::string_view s) {
   std::string out;
   for (char ch : s) {
     switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += ch;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += ch;
     }
   }
   return out;
@@ -57,9 +68,12 @@ std::string xml_escape(std::string_view s) {
 
 const char* attribute_type(int components) {
   switch (components) {
-    case 1: return "Scalar";
-    case 3: return "Vector";
-    default: return "Tensor";
+    case 1:
+      return "Scalar";
+    case 3:
+      return "Vector";
+    default:
+      return "Tensor";
   }
 }
 
@@ -89,7 +103,8 @@ std::string xdmf_text(int dim, const std::vector<SnapshotRecord>& records) {
     x += fmt::format("        <Information Name=\"step\" Value=\"{}\"/>\n", r.step);
     // The explicit connectivity matters: without it the Xdmf3 readers of ParaView build no cells at all
     // (points only, which the Surface and Points representations do not draw).
-    x += fmt::format("        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" NodesPerElement=\"1\">\n", r.n);
+    x += fmt::format("        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\" NodesPerElement=\"1\">\n",
+                     r.n);
     x += fmt::format("          {}\n", data_item(r.file, "connectivity", r.n, 1, true));
     x += "        </Topology>\n";
     x += "        <Geometry GeometryType=\"XYZ\">\n";
@@ -313,8 +328,7 @@ std::string_view trim(std::string_view s) {
   return s.substr(b, e - b + 1);
 }
 
-template <class T>
-T parse_number(std::string_view text, const std::string& file, std::string_view what) {
+template <class T> T parse_number(std::string_view text, const std::string& file, std::string_view what) {
   const std::string_view t = trim(text);
   T value{};
   const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
@@ -325,8 +339,7 @@ T parse_number(std::string_view text, const std::string& file, std::string_view 
 
 const std::string& require_attribute(const XmlElement& e, std::string_view name, const std::string& file) {
   const std::string* v = e.attribute(name);
-  if (v == nullptr)
-    throw std::runtime_error(fmt::format("'{}': <{}> has no attribute {}", file, e.tag, name));
+  if (v == nullptr) throw std::runtime_error(fmt::format("'{}': <{}> has no attribute {}", file, e.tag, name));
   return *v;
 }
 
@@ -390,20 +403,21 @@ SnapshotWriter::SnapshotWriter(const std::string& directory, int dim) : director
   if (fs::exists(xdmf, ec)) {
     SnapshotIndex index = read_index(xdmf);
     if (index.dim != dim_)
-      throw std::runtime_error(fmt::format("'{}' holds {}D snapshots; this run writes {}D ones", xdmf, index.dim, dim_));
+      throw std::runtime_error(
+          fmt::format("'{}' holds {}D snapshots; this run writes {}D ones", xdmf, index.dim, dim_));
     records_ = std::move(index.records);
   }
 }
 
 void SnapshotWriter::set_compression(int gzip_level) {
   if (gzip_level < 0 || gzip_level > 9)
-    throw std::invalid_argument(fmt::format("snapshot writer '{}': gzip level {} is not in 0..9", directory_, gzip_level));
+    throw std::invalid_argument(
+        fmt::format("snapshot writer '{}': gzip level {} is not in 0..9", directory_, gzip_level));
   gzip_level_ = gzip_level;
 }
 
 void SnapshotWriter::write(int index, double time, long step, std::size_t n, const double* position3,
-                           const std::vector<SnapshotField>& fields,
-                           const std::vector<SnapshotIntField>& int_fields) {
+                           const std::vector<SnapshotField>& fields, const std::vector<SnapshotIntField>& int_fields) {
   const std::string name = file_name(index);
   const std::string path = (fs::path(directory_) / name).string();
   const auto invalid = [&](const std::string& why) {
@@ -440,14 +454,12 @@ void SnapshotWriter::write(int index, double time, long step, std::size_t n, con
   try {
     H5Quiet quiet;
     const H5Check c{tmp};
-    H5Id file(c.id(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "creating the file", ""),
-              H5Fclose);
+    H5Id file(c.id(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "creating the file", ""), H5Fclose);
     write_dataset(c, file.get(), "position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, position3, n, 3, gzip_level_);
     {
       std::vector<std::int64_t> vertices(n);
       for (std::size_t i = 0; i < n; ++i) vertices[i] = static_cast<std::int64_t>(i);
-      write_dataset(c, file.get(), "connectivity", H5T_STD_I64LE, H5T_NATIVE_INT64, vertices.data(), n, 1,
-                    gzip_level_);
+      write_dataset(c, file.get(), "connectivity", H5T_STD_I64LE, H5T_NATIVE_INT64, vertices.data(), n, 1, gzip_level_);
     }
     for (const SnapshotField& f : fields)
       write_dataset(c, file.get(), f.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, f.data, n, f.components, gzip_level_);

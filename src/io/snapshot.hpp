@@ -36,10 +36,10 @@ struct SnapshotArray {
 // One snapshot as listed in snapshots.xdmf.
 struct SnapshotRecord {
   int index = 0;
-  double time = 0.0;  // s
+  double time = 0.0; // s
   long step = 0;
-  std::string file;   // the .h5 file name, relative to the directory of the .xdmf
-  std::size_t n = 0;  // particles
+  std::string file;                  // the .h5 file name, relative to the directory of the .xdmf
+  std::size_t n = 0;                 // particles
   std::vector<SnapshotArray> arrays; // the fields, then the int fields, in the order written (not position
                                      // nor connectivity)
 };

@@ -26,7 +26,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-
 bool is_identifier(const std::string& s) {
   if (s.empty()) return false;
   const auto alpha = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; };
@@ -44,8 +43,8 @@ void validate_columns(const std::string& path, const std::vector<Column>& column
   std::set<std::string> seen;
   for (const Column& c : columns) {
     if (!is_identifier(c.name))
-      throw std::invalid_argument(fmt::format(
-          "time series '{}': column name '{}' is not of the form [A-Za-z_][A-Za-z0-9_]*", path, c.name));
+      throw std::invalid_argument(
+          fmt::format("time series '{}': column name '{}' is not of the form [A-Za-z_][A-Za-z0-9_]*", path, c.name));
     if (!seen.insert(c.name).second)
       throw std::invalid_argument(fmt::format("time series '{}': duplicate column '{}'", path, c.name));
     if (has_line_break(c.unit) || has_line_break(c.description))
@@ -64,7 +63,6 @@ std::string markdown_cell(const std::string& s) {
   }
   return out;
 }
-
 
 // Offset just past the last '\n' of the file (0 when there is none).
 std::uintmax_t end_of_last_line(const std::string& path, std::uintmax_t size) {
@@ -152,8 +150,7 @@ TimeSeriesWriter::TimeSeriesWriter(const std::string& path, std::vector<Column> 
     if (needs_newline) text = "\n";
   } else {
     text = header + '\n';
-    for (const Column& c : columns_)
-      text += fmt::format("# {} [{}]: {}\n", c.name, unit_text(c.unit), c.description);
+    for (const Column& c : columns_) text += fmt::format("# {} [{}]: {}\n", c.name, unit_text(c.unit), c.description);
   }
   try {
     if (!text.empty()) write_text(text, "writing the header");
@@ -165,12 +162,8 @@ TimeSeriesWriter::TimeSeriesWriter(const std::string& path, std::vector<Column> 
 }
 
 TimeSeriesWriter::TimeSeriesWriter(TimeSeriesWriter&& other)
-    : path_(std::move(other.path_)),
-      columns_(std::move(other.columns_)),
-      fd_(std::exchange(other.fd_, -1)),
-      open_(std::exchange(other.open_, false)),
-      failed_(other.failed_),
-      size_(other.size_),
+    : path_(std::move(other.path_)), columns_(std::move(other.columns_)), fd_(std::exchange(other.fd_, -1)),
+      open_(std::exchange(other.open_, false)), failed_(other.failed_), size_(other.size_),
       pending_(std::move(other.pending_)) {}
 
 TimeSeriesWriter& TimeSeriesWriter::operator=(TimeSeriesWriter&& other) {
@@ -232,8 +225,8 @@ void TimeSeriesWriter::write_text(const std::string& text, const char* what) {
 void TimeSeriesWriter::write_row(const std::vector<double>& values) {
   if (!open_) throw std::logic_error(fmt::format("time series '{}': write_row after close()", path_));
   if (values.size() != columns_.size())
-    throw std::invalid_argument(fmt::format("time series '{}': row has {} values, the file has {} columns ({})",
-                                            path_, values.size(), columns_.size(), header_line(columns_)));
+    throw std::invalid_argument(fmt::format("time series '{}': row has {} values, the file has {} columns ({})", path_,
+                                            values.size(), columns_.size(), header_line(columns_)));
   if (failed_) throw std::runtime_error(fmt::format("time series '{}': an earlier write failed", path_));
   auto it = std::back_inserter(pending_);
   for (std::size_t i = 0; i < values.size(); ++i) {

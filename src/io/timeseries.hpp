@@ -39,8 +39,8 @@ class TimeSeriesWriter {
   // The file always ends on a whole row: a write that fails (disk full, I/O error) is cut back off the
   // file, the error names the file, and the writer then refuses further rows (std::runtime_error).
   void write_row(const std::vector<double>& values);
-  void flush();  // std::runtime_error when the data cannot be written (disk full, I/O error)
-  void close();  // flush and close; later write_row/flush calls throw std::logic_error
+  void flush(); // std::runtime_error when the data cannot be written (disk full, I/O error)
+  void close(); // flush and close; later write_row/flush calls throw std::logic_error
   const std::vector<Column>& columns() const { return columns_; }
   const std::string& path() const { return path_; }
   std::string sidecar_path() const;
@@ -59,9 +59,9 @@ class TimeSeriesWriter {
   std::vector<Column> columns_;
   int fd_ = -1;
   bool open_ = false;
-  bool failed_ = false;    // a write failed: the file was cut back to its last whole row
+  bool failed_ = false;         // a write failed: the file was cut back to its last whole row
   unsigned long long size_ = 0; // bytes of whole rows (and the header) in the file
-  std::string pending_;    // whole rows not written yet
+  std::string pending_;         // whole rows not written yet
 };
 
 } // namespace sloshsph

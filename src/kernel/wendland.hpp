@@ -14,8 +14,7 @@ template <int Dim> class WendlandC2 {
  public:
   explicit WendlandC2(double support_radius)
       : l_(support_radius), h_(support_radius / 2),
-        a_(Dim == 2 ? 7.0 / (4.0 * std::numbers::pi * h_ * h_)
-                    : 21.0 / (16.0 * std::numbers::pi * h_ * h_ * h_)) {}
+        a_(Dim == 2 ? 7.0 / (4.0 * std::numbers::pi * h_ * h_) : 21.0 / (16.0 * std::numbers::pi * h_ * h_ * h_)) {}
 
   double support() const { return l_; }
   double h() const { return h_; }

@@ -27,7 +27,7 @@ template <int Dim> class NeighbourList {
     skin_ = skin;
     n_points_ = n;
     built_ = true;
-    half_skin_ = 0;  // no skin: the list serves this evaluation only
+    half_skin_ = 0; // no skin: the list serves this evaluation only
     if (skin > 0) {
       // The build positions in single precision (memory): the rounding, at most eps |x|, is taken
       // off the allowed displacement, so the test stays conservative.
@@ -39,7 +39,7 @@ template <int Dim> class NeighbourList {
       }
       half_skin_ = 0.5 * skin - 2.0 * std::numeric_limits<float>::epsilon() * x_max;
     }
-    radius += skin;  // the list radius
+    radius += skin; // the list radius
     // Cells a little larger than the radius: rounding in the cell index can then never put two
     // points closer than the radius two cells apart.
     cell_ = radius * (1.0 + 1e-10);
@@ -54,8 +54,10 @@ template <int Dim> class NeighbourList {
     std::size_t n_cells = 1;
     for (int a = 0; a < Dim; ++a) {
       const double cells = std::floor((hi[a] - lo[a]) / cell_) + 1;
-      if (!(cells < 1e8)) throw std::runtime_error("neighbour search: particles spread over too many cells "
-                                                   "(a particle far outside the domain?)");
+      if (!(cells < 1e8))
+        throw std::runtime_error(
+            "neighbour search: particles spread over too many cells "
+            "(a particle far outside the domain?)");
       dims_[a] = std::max(1, static_cast<int>(cells));
       n_cells *= static_cast<std::size_t>(dims_[a]);
     }
@@ -119,7 +121,7 @@ template <int Dim> class NeighbourList {
   std::size_t count(std::size_t i) const { return offsets_[i + 1] - offsets_[i]; }
   unsigned operator[](std::size_t k) const { return indices_[k]; }
   std::size_t total() const { return indices_.size(); }
-  double radius() const { return radius_; }  // the interaction radius; the list reaches radius + skin
+  double radius() const { return radius_; } // the interaction radius; the list reaches radius + skin
   double skin() const { return skin_; }
   double cell_size() const { return cell_; }
 
@@ -134,8 +136,7 @@ template <int Dim> class NeighbourList {
     return c;
   }
 
-  template <class Fn>
-  void for_each_candidate(const std::vector<Vec<Dim>>& pos, std::size_t i, Fn&& fn) const {
+  template <class Fn> void for_each_candidate(const std::vector<Vec<Dim>>& pos, std::size_t i, Fn&& fn) const {
     int k[3] = {0, 0, 0};
     for (int a = 0; a < Dim; ++a)
       k[a] = std::clamp(static_cast<int>(std::floor((pos[i][a] - lo_[a]) / cell_)), 0, dims_[a] - 1);
@@ -157,7 +158,7 @@ template <int Dim> class NeighbourList {
   double radius_ = 0, skin_ = 0, half_skin_ = 0, cell_ = 0;
   bool built_ = false;
   std::size_t n_points_ = 0;
-  std::vector<Eigen::Matrix<float, Dim, 1>> ref_;  // query positions at the build (skin > 0)
+  std::vector<Eigen::Matrix<float, Dim, 1>> ref_; // query positions at the build (skin > 0)
   Vec<Dim> lo_ = Vec<Dim>::Zero();
   int dims_[3] = {1, 1, 1};
   std::vector<std::size_t> cell_start_, cell_fill_;

@@ -35,7 +35,8 @@ template <int Dim> InitialFlowValue<Dim> initial_flow(const Config& cfg, const V
   const double pi = std::numbers::pi, U = cfg.initial.amplitude;
   InitialFlowValue<Dim> v{Vec<Dim>::Zero(), 0.0};
   switch (cfg.initial.flow) {
-    case InitialFlow::Rest: break;
+    case InitialFlow::Rest:
+      break;
     case InitialFlow::TaylorGreen: {
       const double k = 2 * pi / cfg.tank.length;
       v.u[0] = U * std::sin(k * x[0]) * std::cos(k * x[z]);
@@ -43,11 +44,13 @@ template <int Dim> InitialFlowValue<Dim> initial_flow(const Config& cfg, const V
       v.p = 0.25 * cfg.fluid.rho0 * U * U * (std::cos(2 * k * x[0]) + std::cos(2 * k * x[z]));
       break;
     }
-    case InitialFlow::Shear: v.u[0] = U * std::sin(2 * pi / cfg.tank.height * x[z]); break;
+    case InitialFlow::Shear:
+      v.u[0] = U * std::sin(2 * pi / cfg.tank.height * x[z]);
+      break;
     case InitialFlow::StandingWave: {
       const double k = pi / cfg.tank.length, H = cfg.fill.height;
       const double omega = std::sqrt(cfg.scheme.gravity * k * std::tanh(k * H));
-      const double c = U * omega / std::sinh(k * H);  // a omega / sinh(kH)
+      const double c = U * omega / std::sinh(k * H); // a omega / sinh(kH)
       v.u[0] = -c * std::sin(k * x[0]) * std::cosh(k * x[z]);
       v.u[z] = c * std::cos(k * x[0]) * std::sinh(k * x[z]);
       break;
@@ -70,7 +73,7 @@ template <int Dim> Lattice<Dim> fill_lattice(const Config& cfg) {
     // A whole L / dr keeps dr itself, bit for bit.
     lat.spacing[a] = fit && std::abs(box[a] / dr - n) > 1e-9 ? box[a] / n : dr;
   }
-  if (lat.spacing != Vec<Dim>::Constant(dr)) {  // else dr^n, the earlier lattice's, bit for bit
+  if (lat.spacing != Vec<Dim>::Constant(dr)) { // else dr^n, the earlier lattice's, bit for bit
     lat.cell_volume = 1;
     for (int a = 0; a < Dim; ++a) lat.cell_volume *= lat.spacing[a];
   }
@@ -87,7 +90,7 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank
       hi[a] = cfg.fill.block_max[a];
     }
   }
-  const double g = cfg.scheme.gravity + a_tank0;  // |g_eff| at t = 0
+  const double g = cfg.scheme.gravity + a_tank0; // |g_eff| at t = 0
   const double rho0 = cfg.fluid.rho0, c0 = cfg.scheme.c0;
   Particles<Dim> P;
   Vec<Dim> x;
@@ -102,7 +105,7 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank
         if (!inside || x[z_axis<Dim>] >= surface) continue;
         const InitialFlowValue<Dim> flow = initial_flow<Dim>(cfg, x);
         const double p = rho0 * g * (surface - x[z_axis<Dim>]) + flow.p;
-        const double rho = rho0 + p / (c0 * c0);  // inverse of (3)
+        const double rho = rho0 + p / (c0 * c0); // inverse of (3)
         P.id.push_back(static_cast<Id>(P.id.size()));
         P.r.push_back(x);
         P.u.push_back(flow.u);

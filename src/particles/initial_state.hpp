@@ -37,7 +37,7 @@ template <int Dim> InitialFlowValue<Dim> initial_flow(const Config& cfg, const V
 // their spacing (m) and the volume of one lattice cell (m^n); particle k of axis a sits at
 // (k + 1/2) spacing[a].
 template <int Dim> struct Lattice {
-  std::int64_t count[3] = {1, 1, 1};  // 64-bit: a huge resolution.N must not wrap (issue 56)
+  std::int64_t count[3] = {1, 1, 1}; // 64-bit: a huge resolution.N must not wrap (issue 56)
   Vec<Dim> spacing;
   double cell_volume;
 };

@@ -22,22 +22,22 @@ namespace sloshsph {
 
 template <int Dim> struct Particles {
   // ---- identity and state (integrated) ----
-  std::vector<Id> id;          // stable global id; ghosts carry their source's id
-  std::vector<Vec<Dim>> r;     // m, position in the tank frame
-  std::vector<Vec<Dim>> u;     // m/s, velocity in the tank frame
-  std::vector<double> rho;     // kg/m^3
-  std::vector<double> m;       // kg, constant
+  std::vector<Id> id;      // stable global id; ghosts carry their source's id
+  std::vector<Vec<Dim>> r; // m, position in the tank frame
+  std::vector<Vec<Dim>> u; // m/s, velocity in the tank frame
+  std::vector<double> rho; // kg/m^3
+  std::vector<double> m;   // kg, constant
   // ---- derived per stage ----
-  std::vector<double> p;       // Pa, state equation (3)
-  std::vector<double> V;       // m^3, m / rho
+  std::vector<double> p;          // Pa, state equation (3)
+  std::vector<double> V;          // m^3, m / rho
   std::vector<Vec<Dim>> grad_rho; // kg/m^4, <grad rho>^L, eq. (7)
-  std::vector<double> normD;   // 1/s, ||D|| = sqrt(2 D:D)
-  std::vector<double> lambda;  // smallest eigenvalue of L, eq. (7)
-  std::vector<Vec<Dim>> normal; // outward free-surface normal (0 where undefined)
+  std::vector<double> normD;      // 1/s, ||D|| = sqrt(2 D:D)
+  std::vector<double> lambda;     // smallest eigenvalue of L, eq. (7)
+  std::vector<Vec<Dim>> normal;   // outward free-surface normal (0 where undefined)
   std::vector<char> free_surface; // 1 on the free surface (docs/scheme.md, section 3)
-  std::vector<Vec<Dim>> du;    // m/s, shifting velocity, eq. (9)
-  std::vector<Vec<Dim>> u_slip; // m/s, ghost range only: the free-slip velocity of a wall image,
-                                // which the inviscid terms see (= u at free-slip walls)
+  std::vector<Vec<Dim>> du;       // m/s, shifting velocity, eq. (9)
+  std::vector<Vec<Dim>> u_slip;   // m/s, ghost range only: the free-slip velocity of a wall image,
+                                  // which the inviscid terms see (= u at free-slip walls)
   // ---- ghost bookkeeping (range [n_owned, size())) ----
   std::vector<std::size_t> source; // owned particle a ghost images
   std::vector<unsigned> flip;      // bit a set: mirrored across a wall normal to axis a
@@ -58,8 +58,22 @@ template <int Dim> struct Particles {
 
  private:
   template <class Fn> void for_each_array(Fn&& fn) {
-    fn(id); fn(r); fn(u); fn(rho); fn(m); fn(p); fn(V); fn(grad_rho); fn(normD);
-    fn(lambda); fn(normal); fn(free_surface); fn(du); fn(u_slip); fn(source); fn(flip);
+    fn(id);
+    fn(r);
+    fn(u);
+    fn(rho);
+    fn(m);
+    fn(p);
+    fn(V);
+    fn(grad_rho);
+    fn(normD);
+    fn(lambda);
+    fn(normal);
+    fn(free_surface);
+    fn(du);
+    fn(u_slip);
+    fn(source);
+    fn(flip);
   }
 };
 

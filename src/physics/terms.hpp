@@ -38,9 +38,9 @@ struct ContinuityPair {
   double convective;
   double ale;
 };
-template <int Dim>
-inline ContinuityPair continuity(double rho_i, double rho_j, const Vec<Dim>& u_ji, const Vec<Dim>& du_i,
-                                 const Vec<Dim>& du_j, const Vec<Dim>& gradW, double V_j, bool difference = false) {
+template <int Dim> inline ContinuityPair continuity(double rho_i, double rho_j, const Vec<Dim>& u_ji,
+                                                    const Vec<Dim>& du_i, const Vec<Dim>& du_j, const Vec<Dim>& gradW,
+                                                    double V_j, bool difference = false) {
   const Vec<Dim> du_ji = du_j - du_i;
   const double ale = difference ? (-rho_i * du_ji + rho_j * du_j - rho_i * du_i).dot(gradW) * V_j
                                 : (-rho_i * du_ji + rho_j * du_j + rho_i * du_i).dot(gradW) * V_j;
@@ -49,10 +49,9 @@ inline ContinuityPair continuity(double rho_i, double rho_j, const Vec<Dim>& u_j
 
 // Density diffusion (6): delta_ij psi_ji . gradW V_j with
 // psi_ji = 2 [(rho_j - rho_i) - 1/2 (<grad rho>^L_i + <grad rho>^L_j) . r_ji] r_ji / |r_ji|^2.
-template <int Dim>
-inline double density_diffusion(double delta_ij, double rho_i, double rho_j, const Vec<Dim>& grad_rho_i,
-                                const Vec<Dim>& grad_rho_j, const Vec<Dim>& r_ji, double r2,
-                                const Vec<Dim>& gradW, double V_j) {
+template <int Dim> inline double density_diffusion(double delta_ij, double rho_i, double rho_j,
+                                                   const Vec<Dim>& grad_rho_i, const Vec<Dim>& grad_rho_j,
+                                                   const Vec<Dim>& r_ji, double r2, const Vec<Dim>& gradW, double V_j) {
   const double jump = (rho_j - rho_i) - 0.5 * (grad_rho_i + grad_rho_j).dot(r_ji);
   return delta_ij * 2.0 * jump * r_ji.dot(gradW) / r2 * V_j;
 }
@@ -63,17 +62,16 @@ template <int Dim> inline Vec<Dim> pressure_force(double p_i, double p_j, const 
 }
 
 // ALE part of the momentum equation (5): rho0 (u_j (du_j . gradW) + u_i (du_i . gradW)) V_j.
-template <int Dim>
-inline Vec<Dim> ale_momentum(double rho0, const Vec<Dim>& u_i, const Vec<Dim>& u_j, const Vec<Dim>& du_i,
-                             const Vec<Dim>& du_j, const Vec<Dim>& gradW, double V_j) {
+template <int Dim> inline Vec<Dim> ale_momentum(double rho0, const Vec<Dim>& u_i, const Vec<Dim>& u_j,
+                                                const Vec<Dim>& du_i, const Vec<Dim>& du_j, const Vec<Dim>& gradW,
+                                                double V_j) {
   return rho0 * V_j * (u_j * du_j.dot(gradW) + u_i * du_i.dot(gradW));
 }
 
 // Viscous force (8) for one viscosity: K visc pi_ij gradW V_j, pi_ij = u_ij . r_ij / |r_ij|^2
 // (= u_ji . r_ji / r^2). Its power, summed symmetrically, is <= 0 pair by pair (eq. 13).
-template <int Dim>
-inline Vec<Dim> viscous_force(double K, double visc, const Vec<Dim>& u_ji, const Vec<Dim>& r_ji, double r2,
-                              const Vec<Dim>& gradW, double V_j) {
+template <int Dim> inline Vec<Dim> viscous_force(double K, double visc, const Vec<Dim>& u_ji, const Vec<Dim>& r_ji,
+                                                 double r2, const Vec<Dim>& gradW, double V_j) {
   return (K * visc * u_ji.dot(r_ji) / r2 * V_j) * gradW;
 }
 
@@ -81,7 +79,7 @@ inline Vec<Dim> viscous_force(double K, double visc, const Vec<Dim>& u_ji, const
 template <int Dim>
 inline Vec<Dim> shifting_sum(double W_ij, double W_dr, double R, double n, const Vec<Dim>& gradW, double V_j) {
   const double x = W_ij / W_dr;
-  const double xn = n == 4.0 ? (x * x) * (x * x) : std::pow(x, n);  // n = 4 (paper) without pow
+  const double xn = n == 4.0 ? (x * x) * (x * x) : std::pow(x, n); // n = 4 (paper) without pow
   return (1.0 + R * xn) * V_j * gradW;
 }
 

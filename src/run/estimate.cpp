@@ -29,9 +29,12 @@ double peak_tank_acceleration(const MotionConfig& m) {
   const double w = 2 * std::numbers::pi * m.frequency;
   switch (m.law) {
     case MotionLawKind::Release:
-    case MotionLawKind::SpringMass: return std::abs(m.amplitude) * w * w;
-    case MotionLawKind::Constant: return std::abs(m.acceleration);
-    default: return 0.0;
+    case MotionLawKind::SpringMass:
+      return std::abs(m.amplitude) * w * w;
+    case MotionLawKind::Constant:
+      return std::abs(m.acceleration);
+    default:
+      return 0.0;
   }
 }
 
@@ -60,8 +63,14 @@ template <int Dim> RunEstimate estimate_run(const Config& cfg, int threads) {
   const SchemeConfig& s = cfg.scheme;
   e.dt0 = s.cfl_sound * cfg.l() / s.c0;
   const double dt_v = cfg.mu() > 0 ? s.cfl_viscous * cfg.l() * cfg.l() * cfg.fluid.rho0 / cfg.mu() : INFINITY;
-  if (dt_v < e.dt0) { e.dt0 = dt_v; e.dt0_bound = "viscous"; }
-  if (s.dt_max > 0 && s.dt_max < e.dt0) { e.dt0 = s.dt_max; e.dt0_bound = "dt_max"; }
+  if (dt_v < e.dt0) {
+    e.dt0 = dt_v;
+    e.dt0_bound = "viscous";
+  }
+  if (s.dt_max > 0 && s.dt_max < e.dt0) {
+    e.dt0 = s.dt_max;
+    e.dt0_bound = "dt_max";
+  }
   e.steps_min = std::ceil(cfg.end_time / e.dt0);
   // sum_j F_ij V_j over the lattice within l, then the stiffness of rates_pass with the caps:
   // 2 delta_ij + K (mu + mu^T_ij) / rho0 with delta_ij and mu^T_ij at their caps (Config).
@@ -77,7 +86,12 @@ template <int Dim> RunEstimate estimate_run(const Config& cfg, int threads) {
     if (r > 0 && r < cfg.l()) sum_F += kernel.F(r) * std::pow(cfg.dr(), Dim);
     more = false;
     for (int a = 0; a < Dim && !more; ++a) {
-      if (k[a] < reach) { ++k[a]; more = true; } else { k[a] = -reach; }
+      if (k[a] < reach) {
+        ++k[a];
+        more = true;
+      } else {
+        k[a] = -reach;
+      }
     }
   }
   const double K = cfg.K();
@@ -89,7 +103,8 @@ template <int Dim> RunEstimate estimate_run(const Config& cfg, int threads) {
   e.throughput = Dim == 3 ? throughput_3d : throughput_2d;
   e.wall_s_min = n * e.steps_min / (e.throughput * e.threads);
   e.wall_s_max = n * e.steps_max / (e.throughput * e.threads);
-  e.snapshots = cfg.output.snapshot_interval > 0 ? long(std::floor(cfg.end_time / cfg.output.snapshot_interval)) + 2 : 1;
+  e.snapshots =
+      cfg.output.snapshot_interval > 0 ? long(std::floor(cfg.end_time / cfg.output.snapshot_interval)) + 2 : 1;
   e.snapshot_bytes = double(e.snapshots) * n * snapshot_bytes_per_particle;
   const double rows = cfg.output.timeseries_interval > 0 ? cfg.end_time / cfg.output.timeseries_interval : e.steps_min;
   e.timeseries_bytes = rows * double(timeseries_columns().size()) * csv_bytes_per_value;
@@ -106,19 +121,22 @@ std::string describe(const RunEstimate& e, const Config& cfg) {
                    e.counts_exact ? "" : " (about: the wall bands of the lattice were sampled)");
   s += fmt::format("memory: about {:.2f} GiB (machine: {:.1f} GiB available)\n", gib(e.memory_bytes),
                    gib(e.machine_memory));
-  s += fmt::format("dt at t = 0: {:.3e} s ({} bound of eq. 10); steps to t = {} s: at least {:.0f} (impacts shrink dt: the paper "
-                   "needed 1.4 times end_time/dt_c)\n",
-                   e.dt0, e.dt0_bound, cfg.end_time, e.steps_min);
+  s += fmt::format(
+      "dt at t = 0: {:.3e} s ({} bound of eq. 10); steps to t = {} s: at least {:.0f} (impacts shrink dt: the paper "
+      "needed 1.4 times end_time/dt_c)\n",
+      e.dt0, e.dt0_bound, cfg.end_time, e.steps_min);
   const bool capped = std::isfinite(e.dt_capped);
   if (capped)
-    s += fmt::format("  about {:.0f} if the diffusion bound binds throughout with delta_ij and mu^T_ij at their caps (dt = {:.3e} s "
-                     "at scheme.cfl_diffusion = {} on a regular lattice, less where particles cluster)\n",
-                     e.steps_max, std::min(e.dt0, e.dt_capped), cfg.scheme.cfl_diffusion);
-  else
-    s += "  the diffusion bound is off (scheme.cfl_diffusion = 0: eq. 10 alone)\n";
+    s += fmt::format(
+        "  about {:.0f} if the diffusion bound binds throughout with delta_ij and mu^T_ij at their caps (dt = {:.3e} s "
+        "at scheme.cfl_diffusion = {} on a regular lattice, less where particles cluster)\n",
+        e.steps_max, std::min(e.dt0, e.dt_capped), cfg.scheme.cfl_diffusion);
+  else s += "  the diffusion bound is off (scheme.cfl_diffusion = 0: eq. 10 alone)\n";
   s += fmt::format("wall time: {:.0f} s ({:.2f} h) at the sound bound", e.wall_s_min, e.wall_s_min / 3600);
-  if (capped) s += fmt::format(", {:.0f} s ({:.2f} h) at the capped diffusion bound", e.wall_s_max, e.wall_s_max / 3600);
-  s += fmt::format(", on {} thread(s) at {:.0f} particle-steps per core-second (docs/performance.md)\n", e.threads, e.throughput);
+  if (capped)
+    s += fmt::format(", {:.0f} s ({:.2f} h) at the capped diffusion bound", e.wall_s_max, e.wall_s_max / 3600);
+  s += fmt::format(", on {} thread(s) at {:.0f} particle-steps per core-second (docs/performance.md)\n", e.threads,
+                   e.throughput);
   s += fmt::format("output: {} snapshots, {:.2f} GiB; time series {:.3f} GiB\n", e.snapshots, gib(e.snapshot_bytes),
                    gib(e.timeseries_bytes));
   const std::string absurd = absurd_cost(e, cfg);
@@ -128,19 +146,22 @@ std::string describe(const RunEstimate& e, const Config& cfg) {
 
 std::string absurd_cost(const RunEstimate& e, const Config& cfg) {
   if (!(e.steps_min <= absurd_steps))
-    return fmt::format("the run needs at least {:.3g} steps (end_time = {} s at dt = {:.3g} s, the {} bound at t = 0); "
-                       "more than {:.0e} is taken for a mistake",
-                       e.steps_min, cfg.end_time, e.dt0, e.dt0_bound, absurd_steps);
+    return fmt::format(
+        "the run needs at least {:.3g} steps (end_time = {} s at dt = {:.3g} s, the {} bound at t = 0); "
+        "more than {:.0e} is taken for a mistake",
+        e.steps_min, cfg.end_time, e.dt0, e.dt0_bound, absurd_steps);
   if (!(e.wall_s_min <= absurd_wall_s))
-    return fmt::format("the run needs at least {:.3g} s ({:.3g} days) of wall time on {} thread(s) at the sound bound; "
-                       "more than {:.0f} days is taken for a mistake",
-                       e.wall_s_min, e.wall_s_min / 86400, e.threads, absurd_wall_s / 86400);
+    return fmt::format(
+        "the run needs at least {:.3g} s ({:.3g} days) of wall time on {} thread(s) at the sound bound; "
+        "more than {:.0f} days is taken for a mistake",
+        e.wall_s_min, e.wall_s_min / 86400, e.threads, absurd_wall_s / 86400);
   if (!(e.compression <= absurd_compression))
-    return fmt::format("the motion's peak tank acceleration, about {:.3g} m/s^2 ({:.3g} g), compresses the liquid at rest "
-                       "by {:.3g}% ((g + a) H / c0^2 with c0 = {} m/s); more than {:.0f}% is taken for a mistake "
-                       "(a weakly compressible run needs < 1%)",
-                       e.peak_tank_acceleration, e.peak_tank_acceleration / cfg.scheme.gravity, 100 * e.compression,
-                       cfg.scheme.c0, 100 * absurd_compression);
+    return fmt::format(
+        "the motion's peak tank acceleration, about {:.3g} m/s^2 ({:.3g} g), compresses the liquid at rest "
+        "by {:.3g}% ((g + a) H / c0^2 with c0 = {} m/s); more than {:.0f}% is taken for a mistake "
+        "(a weakly compressible run needs < 1%)",
+        e.peak_tank_acceleration, e.peak_tank_acceleration / cfg.scheme.gravity, 100 * e.compression, cfg.scheme.c0,
+        100 * absurd_compression);
   return {};
 }
 

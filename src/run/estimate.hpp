@@ -13,20 +13,20 @@ struct RunEstimate {
   // that no resolution wraps around. counts_exact: false where the wall bands were sampled.
   double n_fluid = 0, n_ghost = 0;
   bool counts_exact = true;
-  double memory_bytes = 0;      // peak resident memory of the run, estimated
-  double machine_memory = 0;    // bytes available on this machine (MemAvailable), 0 if unknown
-  double dt0 = 0;               // s, step size at t = 0 (the liquid at rest: acoustic bound)
+  double memory_bytes = 0;         // peak resident memory of the run, estimated
+  double machine_memory = 0;       // bytes available on this machine (MemAvailable), 0 if unknown
+  double dt0 = 0;                  // s, step size at t = 0 (the liquid at rest: acoustic bound)
   std::string dt0_bound = "sound"; // which bound of (10) gives it
-  double steps_min = 0;         // end_time / dt0: a lower bound (impacts shrink dt)
+  double steps_min = 0;            // end_time / dt0: a lower bound (impacts shrink dt)
   // The diffusion bound dt_d (scheme.cfl_diffusion) with delta_ij and mu^T_ij at their caps after
   // eq. (8), on the initial lattice: the step of a violent phase (in the paper's 3D oil case,
   // from the first steps on: no-slip shear at the wall edges). steps_max = end_time / min(dt0, it).
   double dt_capped = 0;
   double steps_max = 0;
-  double throughput = 0;        // particle-steps per second per core assumed
+  double throughput = 0; // particle-steps per second per core assumed
   int threads = 1;
-  double wall_s_min = 0;        // s, at that throughput
-  double wall_s_max = 0;        // s, the same for steps_max
+  double wall_s_min = 0; // s, at that throughput
+  double wall_s_max = 0; // s, the same for steps_max
   long snapshots = 0;
   double snapshot_bytes = 0, timeseries_bytes = 0;
   // The tank's peak acceleration from the motion law's parameters (m/s^2; 0 for a table, unknown
@@ -36,9 +36,10 @@ struct RunEstimate {
 };
 
 // What makes a run absurd (issue 56, item 10): refused by `run` unless --force, said by `info`.
-inline constexpr double absurd_steps = 1e9;             // steps at the t = 0 bound (the paper's runs: < 2e6)
-inline constexpr double absurd_wall_s = 365 * 86400.0;  // a year at the sound bound on the run's threads
-inline constexpr double absurd_compression = 1.0;       // the density doubled: 100 times what a weakly compressible run allows
+inline constexpr double absurd_steps = 1e9;            // steps at the t = 0 bound (the paper's runs: < 2e6)
+inline constexpr double absurd_wall_s = 365 * 86400.0; // a year at the sound bound on the run's threads
+inline constexpr double absurd_compression =
+    1.0; // the density doubled: 100 times what a weakly compressible run allows
 
 // Why the run is absurd, with its numbers; empty when it is not.
 std::string absurd_cost(const RunEstimate& e, const Config& cfg);

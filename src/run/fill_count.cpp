@@ -21,7 +21,8 @@ template <class Pred> std::int64_t first_true(std::int64_t n, Pred pred) {
   std::int64_t lo = 0, hi = n;
   while (lo < hi) {
     const std::int64_t mid = lo + (hi - lo) / 2;
-    if (pred(mid)) hi = mid; else lo = mid + 1;
+    if (pred(mid)) hi = mid;
+    else lo = mid + 1;
   }
   return lo;
 }
@@ -31,7 +32,7 @@ template <class Pred> std::int64_t first_true(std::int64_t n, Pred pred) {
 // many columns.
 struct Run {
   double rise, w, columns;
-  double layers = 0;  // filled in from the vertical axis
+  double layers = 0; // filled in from the vertical axis
 };
 
 std::vector<Run> lateral_runs(const Config& cfg, std::int64_t n, double s, double L, int a, double reach,
@@ -90,7 +91,7 @@ template <int Dim> FillCount count_fill(const Config& cfg, double reach, long ma
   const std::int64_t zt = std::max(zb, first_true(nz, [&](std::int64_t k) { return Lz - coord(k, sz) < reach; }));
   auto layers = [&](double rise) {
     const double S = cfg.fill.block ? cfg.fill.block_max[z] : cfg.fill.height + rise;
-    const double top = std::min(hi_z, S);  // x < hi_z and x < S
+    const double top = std::min(hi_z, S); // x < hi_z and x < S
     const std::int64_t e = first_true(nz, [&](std::int64_t k) { return !(coord(k, sz) < top); });
     return double(std::max<std::int64_t>(0, e - k0));
   };
@@ -102,7 +103,7 @@ template <int Dim> FillCount count_fill(const Config& cfg, double reach, long ma
 
   std::vector<Run> xs = lateral_runs(cfg, lat.count[0], lat.spacing[0], box[0], 0, reach, men, max_explicit, out.exact);
   for (Run& r : xs) r.layers = layers(r.rise);
-  double all = 0;  // particles and their ghosts: sum of prod_a 2^(near_a)
+  double all = 0; // particles and their ghosts: sum of prod_a 2^(near_a)
   if constexpr (Dim == 2) {
     for (const Run& r : xs) {
       out.fluid += r.columns * r.layers;
@@ -112,7 +113,8 @@ template <int Dim> FillCount count_fill(const Config& cfg, double reach, long ma
     // Column (i, j) holds max(layers_i, layers_j) particles: fl(H + max(a, b)) is max(fl(H + a),
     // fl(H + b)) and the layer count grows with the surface. Sorted by layers, prefix sums give
     // every i its sum over j in one search.
-    std::vector<Run> ys = lateral_runs(cfg, lat.count[1], lat.spacing[1], box[1], 1, reach, men, max_explicit, out.exact);
+    std::vector<Run> ys =
+        lateral_runs(cfg, lat.count[1], lat.spacing[1], box[1], 1, reach, men, max_explicit, out.exact);
     for (Run& r : ys) r.layers = layers(r.rise);
     std::sort(ys.begin(), ys.end(), [](const Run& p, const Run& q) { return p.layers < q.layers; });
     const std::size_t m = ys.size();
@@ -125,7 +127,7 @@ template <int Dim> FillCount count_fill(const Config& cfg, double reach, long ma
       wlay[j + 1] = wlay[j] + ys[j].columns * ys[j].w * weighted(ys[j].layers);
     }
     for (const Run& r : xs) {
-      const std::size_t j = std::upper_bound(key.begin(), key.end(), r.layers) - key.begin();  // y columns lower
+      const std::size_t j = std::upper_bound(key.begin(), key.end(), r.layers) - key.begin(); // y columns lower
       out.fluid += r.columns * (cols[j] * r.layers + (lay[m] - lay[j]));
       all += r.columns * r.w * (wcols[j] * weighted(r.layers) + (wlay[m] - wlay[j]));
     }

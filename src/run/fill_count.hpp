@@ -12,9 +12,9 @@
 namespace sloshsph {
 
 struct FillCount {
-  double fluid = 0;    // owned fluid particles (double: no wrap-around at any size)
-  double ghosts = 0;   // wall ghosts of make_ghosts at `reach`
-  bool exact = true;   // false where wall bands were sampled
+  double fluid = 0;  // owned fluid particles (double: no wrap-around at any size)
+  double ghosts = 0; // wall ghosts of make_ghosts at `reach`
+  bool exact = true; // false where wall bands were sampled
 };
 
 template <int Dim> FillCount count_fill(const Config& cfg, double reach, long max_explicit = 1L << 15);

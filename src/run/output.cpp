@@ -23,50 +23,37 @@ namespace fs = std::filesystem;
 // against them) and the value it takes from a row's inputs.
 const std::vector<SeriesColumn>& series_table() {
   static const std::vector<SeriesColumn> table = {
-      {"time", "s", "simulated time t",
-       [](const SeriesRow& r) { return r.t; }},
-      {"step", "", "completed time steps",
-       [](const SeriesRow& r) { return double(r.step); }},
-      {"dt", "s", "step size taken from t (eq. 10)",
-       [](const SeriesRow& r) { return r.st.dt; }},
-      {"dt_bound", "", "active bound of dt: 0 viscous, 1 acceleration, 2 sound, 3 dt_max, 4 end time, 5 diffusion, 6 release of a spring-mounted tank",
+      {"time", "s", "simulated time t", [](const SeriesRow& r) { return r.t; }},
+      {"step", "", "completed time steps", [](const SeriesRow& r) { return double(r.step); }},
+      {"dt", "s", "step size taken from t (eq. 10)", [](const SeriesRow& r) { return r.st.dt; }},
+      {"dt_bound", "",
+       "active bound of dt: 0 viscous, 1 acceleration, 2 sound, 3 dt_max, 4 end time, 5 diffusion, 6 release of a spring-mounted tank",
        [](const SeriesRow& r) { return double(static_cast<int>(r.st.bound)); }},
       {"dt_v", "s", "viscous bound 0.031 min l^2 rho/(mu + mu^T) (eq. 10)",
        [](const SeriesRow& r) { return r.st.dt_v; }},
-      {"dt_a", "s", "acceleration bound 0.3 min sqrt(dr/|a|) (eq. 10)",
-       [](const SeriesRow& r) { return r.st.dt_a; }},
-      {"dt_c", "s", "acoustic bound 0.6 l/c0 (eq. 10)",
-       [](const SeriesRow& r) { return r.st.dt_c; }},
-      {"dt_d", "s", "diffusion-stability bound cfl_diffusion / max sum F V (2 delta + K nu_eff) (not in the paper; inf when off)",
+      {"dt_a", "s", "acceleration bound 0.3 min sqrt(dr/|a|) (eq. 10)", [](const SeriesRow& r) { return r.st.dt_a; }},
+      {"dt_c", "s", "acoustic bound 0.6 l/c0 (eq. 10)", [](const SeriesRow& r) { return r.st.dt_c; }},
+      {"dt_d", "s",
+       "diffusion-stability bound cfl_diffusion / max sum F V (2 delta + K nu_eff) (not in the paper; inf when off)",
        [](const SeriesRow& r) { return r.st.dt_d; }},
-      {"dt_lambda_d", "", "dt max_i sum_j F V (2 delta + K nu_eff): the step's largest dt lambda of the diffusive terms (6), (8)",
+      {"dt_lambda_d", "",
+       "dt max_i sum_j F V (2 delta + K nu_eff): the step's largest dt lambda of the diffusive terms (6), (8)",
        [](const SeriesRow& r) { return r.st.dt * r.max_stiffness; }},
       {"z_tank", "m", "tank displacement from its initial position, up positive",
        [](const SeriesRow& r) { return r.tank.z; }},
-      {"v_tank", "m/s", "tank velocity",
-       [](const SeriesRow& r) { return r.tank.v; }},
-      {"a_tank", "m/s^2", "tank acceleration; g_eff = -(g + a_tank) e_z",
-       [](const SeriesRow& r) { return r.tank.a; }},
+      {"v_tank", "m/s", "tank velocity", [](const SeriesRow& r) { return r.tank.v; }},
+      {"a_tank", "m/s^2", "tank acceleration; g_eff = -(g + a_tank) e_z", [](const SeriesRow& r) { return r.tank.a; }},
       {"E_K", "J", "kinetic energy in the tank frame, sum m |u|^2 / 2 (per m of width in 2D)",
        [](const SeriesRow& r) { return r.b.E_K; }},
-      {"E_P", "J", "potential energy sum m g z, z from the tank bottom",
-       [](const SeriesRow& r) { return r.b.E_P; }},
-      {"E_C", "J", "elastic energy (eq. 12), zero at rho = rho0",
-       [](const SeriesRow& r) { return r.b.E_C; }},
-      {"E_total", "J", "E_K + E_P + E_C",
-       [](const SeriesRow& r) { return r.b.E_total; }},
-      {"volume", "m^3", "total volume sum m/rho (m^2 in 2D)",
-       [](const SeriesRow& r) { return r.b.volume; }},
-      {"volume_error", "", "volume / volume(t=0) - 1",
-       [](const SeriesRow& r) { return r.b.volume_error; }},
-      {"max_speed", "m/s", "max |u|",
-       [](const SeriesRow& r) { return r.b.max_speed; }},
-      {"max_p", "Pa", "max pressure",
-       [](const SeriesRow& r) { return r.b.max_p; }},
-      {"min_p", "Pa", "min pressure",
-       [](const SeriesRow& r) { return r.b.min_p; }},
-      {"n_free_surface", "", "particles flagged as free surface",
-       [](const SeriesRow& r) { return r.n_free_surface; }},
+      {"E_P", "J", "potential energy sum m g z, z from the tank bottom", [](const SeriesRow& r) { return r.b.E_P; }},
+      {"E_C", "J", "elastic energy (eq. 12), zero at rho = rho0", [](const SeriesRow& r) { return r.b.E_C; }},
+      {"E_total", "J", "E_K + E_P + E_C", [](const SeriesRow& r) { return r.b.E_total; }},
+      {"volume", "m^3", "total volume sum m/rho (m^2 in 2D)", [](const SeriesRow& r) { return r.b.volume; }},
+      {"volume_error", "", "volume / volume(t=0) - 1", [](const SeriesRow& r) { return r.b.volume_error; }},
+      {"max_speed", "m/s", "max |u|", [](const SeriesRow& r) { return r.b.max_speed; }},
+      {"max_p", "Pa", "max pressure", [](const SeriesRow& r) { return r.b.max_p; }},
+      {"min_p", "Pa", "min pressure", [](const SeriesRow& r) { return r.b.min_p; }},
+      {"n_free_surface", "", "particles flagged as free surface", [](const SeriesRow& r) { return r.n_free_surface; }},
       {"n_ghosts", "", "wall ghost particles that can interact: the images of the particles within l of a wall",
        [](const SeriesRow& r) { return r.n_ghosts; }},
       {"P_inviscid_fluid", "W", "pressure/compression power of fluid-fluid pairs (round-off zero: a check)",
@@ -79,8 +66,7 @@ const std::vector<SeriesColumn>& series_table() {
        [](const SeriesRow& r) { return r.pw[P_turbulent]; }},
       {"P_V_wall", "W", "fluid-ghost part of P_V + P_V_turb (no-slip wall friction)",
        [](const SeriesRow& r) { return r.pw[P_viscous_wall]; }},
-      {"P_delta", "W", "density diffusion power (eq. 14)",
-       [](const SeriesRow& r) { return r.pw[P_diffusion]; }},
+      {"P_delta", "W", "density diffusion power (eq. 14)", [](const SeriesRow& r) { return r.pw[P_diffusion]; }},
       {"P_shift", "W", "P(du): ALE terms of (5) and potential energy moved by du",
        [](const SeriesRow& r) { return r.pw[P_shifting]; }},
       {"P_shift_mass", "W", "ALE-continuity part of P_shift (included in it)",
@@ -99,38 +85,31 @@ const std::vector<SeriesColumn>& series_table() {
        [](const SeriesRow& r) { return r.b.E_D_shifting; }},
       {"E_D", "J", "total dissipated energy E_diss (eq. 15), sum of the four above",
        [](const SeriesRow& r) { return r.b.E_D_total; }},
-      {"E_D_norm", "", "E_D / dE with dE = rho0 g L W H 2A",
-       [](const SeriesRow& r) { return r.b.E_D_total / r.dE; }},
-      {"W_wall_pressure", "J", "integral of P_wall_pressure",
-       [](const SeriesRow& r) { return r.b.W_wall_pressure; }},
-      {"W_NI", "J", "integral of P_NI dt",
-       [](const SeriesRow& r) { return r.b.W_non_inertial; }},
+      {"E_D_norm", "", "E_D / dE with dE = rho0 g L W H 2A", [](const SeriesRow& r) { return r.b.E_D_total / r.dE; }},
+      {"W_wall_pressure", "J", "integral of P_wall_pressure", [](const SeriesRow& r) { return r.b.W_wall_pressure; }},
+      {"W_NI", "J", "integral of P_NI dt", [](const SeriesRow& r) { return r.b.W_non_inertial; }},
       {"E_wall_clip", "J", "energy change of particles put back inside the tank after crossing a wall",
        [](const SeriesRow& r) { return r.b.E_wall_clip; }},
       {"closure", "J", "(E_total - E_total(0)) - integral of all powers: time-integration error",
        [](const SeriesRow& r) { return r.b.closure; }},
-      {"closure_rel", "", "closure / dE",
-       [](const SeriesRow& r) { return r.b.closure_rel; }},
+      {"closure_rel", "", "closure / dE", [](const SeriesRow& r) { return r.b.closure_rel; }},
       {"F_z", "N", "vertical force of the liquid on the tank, from the fluid-ghost pairs",
        [](const SeriesRow& r) { return r.b.F_z; }},
       {"F_z_momentum", "N", "the same from the momentum balance -M (g + a_tank) - sum m dw/dt",
        [](const SeriesRow& r) { return r.b.F_z_momentum; }},
-      {"F_z_dyn", "N", "F_z + M (g + a_tank) (eq. 17)",
-       [](const SeriesRow& r) { return r.b.F_z_dyn; }},
+      {"F_z_dyn", "N", "F_z + M (g + a_tank) (eq. 17)", [](const SeriesRow& r) { return r.b.F_z_dyn; }},
       {"F_z_no_weight", "N", "F_z + M g: the force with the liquid weight removed",
        [](const SeriesRow& r) { return r.b.F_z_no_weight; }},
-      {"W_ext", "J", "-integral F_z v_tank dt (eq. 16)",
-       [](const SeriesRow& r) { return r.b.W_ext; }},
-      {"W_ext_dyn", "J", "-integral F_z^dyn v_tank dt (eq. 18)",
-       [](const SeriesRow& r) { return r.b.W_ext_dyn; }},
-      {"E_M_stat", "J", "M (v_tank^2/2 + g z_tank) (eq. 18)",
-       [](const SeriesRow& r) { return r.b.E_M_stat; }},
+      {"W_ext", "J", "-integral F_z v_tank dt (eq. 16)", [](const SeriesRow& r) { return r.b.W_ext; }},
+      {"W_ext_dyn", "J", "-integral F_z^dyn v_tank dt (eq. 18)", [](const SeriesRow& r) { return r.b.W_ext_dyn; }},
+      {"E_M_stat", "J", "M (v_tank^2/2 + g z_tank) (eq. 18)", [](const SeriesRow& r) { return r.b.E_M_stat; }},
       {"wc_ratio", "", "c0 / max(max_speed, sqrt((max_p - min_p)/rho0)); eq. (4) wants >= 10",
        [](const SeriesRow& r) { return r.b.wc_ratio; }},
       // The tank on springs (motion.law = "spring_mass"); zero for a prescribed motion.
       {"E_K_tank", "J", "kinetic energy of the tank structure M_s v_tank^2 / 2 (spring_mass)",
        [](const SeriesRow& r) { return r.b.E_K_tank; }},
-      {"E_spring", "J", "spring and gravity energy of the moving mass about the equilibrium, k (z_tank - A_r)^2 / 2 (spring_mass)",
+      {"E_spring", "J",
+       "spring and gravity energy of the moving mass about the equilibrium, k (z_tank - A_r)^2 / 2 (spring_mass)",
        [](const SeriesRow& r) { return r.b.E_spring; }},
       {"E_K_frame", "J", "liquid kinetic energy of the frame motion, v_tank sum m w + M v_tank^2 / 2 (spring_mass)",
        [](const SeriesRow& r) { return r.b.E_K_frame; }},
@@ -140,9 +119,11 @@ const std::vector<SeriesColumn>& series_table() {
        [](const SeriesRow& r) { return r.b.E_D_struct_coulomb; }},
       {"E_D_struct", "J", "E_D_struct_V + E_D_struct_C (spring_mass)",
        [](const SeriesRow& r) { return r.b.E_D_struct; }},
-      {"E_system", "J", "tank + spring + liquid energy in the inertial frame, E_total + E_K_frame + E_K_tank + E_spring (spring_mass)",
+      {"E_system", "J",
+       "tank + spring + liquid energy in the inertial frame, E_total + E_K_frame + E_K_tank + E_spring (spring_mass)",
        [](const SeriesRow& r) { return r.b.E_system; }},
-      {"closure_system", "J", "(E_system - E_system(0)) + E_D_struct - integral of the liquid's powers but P_NI - clip terms: time-integration error (spring_mass)",
+      {"closure_system", "J",
+       "(E_system - E_system(0)) + E_D_struct - integral of the liquid's powers but P_NI - clip terms: time-integration error (spring_mass)",
        [](const SeriesRow& r) { return r.b.closure_system; }},
       {"closure_system_rel", "", "closure_system / dE (spring_mass)",
        [](const SeriesRow& r) { return r.b.closure_system_rel; }},
@@ -157,8 +138,9 @@ std::vector<Column> timeseries_columns() {
 }
 
 const std::vector<std::string>& run_results() {
-  static const std::vector<std::string> names = {"timeseries.csv", "timeseries.columns.md", "summary.md", "summary.json",
-                                                 "case.toml", "derived.toml", "snapshots", "checkpoints"};
+  static const std::vector<std::string> names = {
+      "timeseries.csv", "timeseries.columns.md", "summary.md", "summary.json",
+      "case.toml",      "derived.toml",          "snapshots",  "checkpoints"};
   return names;
 }
 
@@ -187,7 +169,7 @@ std::string prepare_series(const std::string& dir, const CheckpointData* restart
         continue;
       }
       const auto c1 = line.find(','), c2 = line.find(',', c1 + 1);
-      if (c1 == std::string::npos || c2 == std::string::npos) break;  // a partial last row
+      if (c1 == std::string::npos || c2 == std::string::npos) break; // a partial last row
       if (std::stod(line.substr(c1 + 1, c2 - c1 - 1)) >= step) break;
       kept += line + "\n";
     }
@@ -265,7 +247,8 @@ template <int Dim> void RunOutput<Dim>::save(CheckpointData& d) const {
   d.scalars["out_worst_volume"] = worst_volume_;
   d.scalars["out_min_wc_ratio"] = min_wc_ratio_;
   d.scalars["out_wc_warned"] = wc_warned_ ? 1.0 : 0.0;
-  d.scalars["out_wall_time"] = wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  d.scalars["out_wall_time"] =
+      wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
 template <int Dim> void RunOutput<Dim>::snapshot(const Observation<Dim>& obs) {
@@ -287,34 +270,34 @@ template <int Dim> void RunOutput<Dim>::snapshot(const Observation<Dim>& obs) {
     pad(P.u[i], &vel[3 * i]);
     pad(P.du[i], &shift[3 * i]);
     pad(P.normal[i], &normal[3 * i]);
-    const Mat<Dim> G = sim_.scheme().velocity_gradient(P, i);  // G(a,b) = d u_a / d x_b
+    const Mat<Dim> G = sim_.scheme().velocity_gradient(P, i); // G(a,b) = d u_a / d x_b
     const Mat<Dim> D = 0.5 * (G + G.transpose()), Wsp = 0.5 * (G - G.transpose());
     if constexpr (Dim == 3) {
       vort[3 * i] = G(2, 1) - G(1, 2);
       vort[3 * i + 1] = G(0, 2) - G(2, 0);
       vort[3 * i + 2] = G(1, 0) - G(0, 1);
-    } else {  // x-z plane: the only component is along y, omega_y = du/dz - dw/dx
+    } else { // x-z plane: the only component is along y, omega_y = du/dz - dw/dx
       vort[3 * i] = 0;
       vort[3 * i + 1] = G(0, 1) - G(1, 0);
       vort[3 * i + 2] = 0;
     }
-    Q[i] = 0.5 * (Wsp.squaredNorm() - D.squaredNorm());  // eq. (20)
+    Q[i] = 0.5 * (Wsp.squaredNorm() - D.squaredNorm()); // eq. (20)
     muT[i] = sim_.scheme().mu_T(P.normD[i]) / mu;
     ids[i] = P.id[i];
     fsf[i] = P.free_surface[i];
   }
   std::vector<SnapshotField> fields = {{"pressure", 1, P.p.data()},
-                    {"density", 1, P.rho.data()},
-                    {"velocity", 3, vel.data()},
-                    {"shifting_velocity", 3, shift.data()},
-                    {"lambda", 1, P.lambda.data()},
-                    {"normal", 3, normal.data()},
-                    {"strain_rate_norm", 1, P.normD.data()},
-                    {"muT_over_mu", 1, muT.data()},
-                    {"vorticity", 3, vort.data()},
-                    {"Q", 1, Q.data()},
-                    {"mass", 1, P.m.data()}};
-  if (const auto& diag = sim_.scheme().particle_diagnostics(); diag.wall_power.size() == n)  // output.particle_powers
+                                       {"density", 1, P.rho.data()},
+                                       {"velocity", 3, vel.data()},
+                                       {"shifting_velocity", 3, shift.data()},
+                                       {"lambda", 1, P.lambda.data()},
+                                       {"normal", 3, normal.data()},
+                                       {"strain_rate_norm", 1, P.normD.data()},
+                                       {"muT_over_mu", 1, muT.data()},
+                                       {"vorticity", 3, vort.data()},
+                                       {"Q", 1, Q.data()},
+                                       {"mass", 1, P.m.data()}};
+  if (const auto& diag = sim_.scheme().particle_diagnostics(); diag.wall_power.size() == n) // output.particle_powers
     fields.insert(fields.end(), {{"wall_pressure_power", 1, diag.wall_power.data()},
                                  {"shift_power", 1, diag.shift_power.data()},
                                  {"diffusion_rate", 1, diag.stiffness.data()},
@@ -333,15 +316,24 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
   min_wc_ratio_ = std::min(min_wc_ratio_, b.wc_ratio);
   if (b.wc_ratio < 10 && !wc_warned_ && progress_) {
     wc_warned_ = true;
-    if (line_open_) std::fputc('\n', progress_);  // a warning is a line of its own
+    if (line_open_) std::fputc('\n', progress_); // a warning is a line of its own
     line_open_ = false;
-    fmt::print(progress_, "warning: t = {:.5f} s: c0 = {} m/s is less than 10 max(U, sqrt(dp/rho0)) "
-                          "(ratio {:.2f}): the weak-compressibility condition (4) is violated\n",
+    fmt::print(progress_,
+               "warning: t = {:.5f} s: c0 = {} m/s is less than 10 max(U, sqrt(dp/rho0)) "
+               "(ratio {:.2f}): the weak-compressibility condition (4) is violated\n",
                obs.t, cfg.scheme.c0, b.wc_ratio);
   }
   if (obs.t >= next_series_ || last) {
-    const SeriesRow row{obs.t, obs.step, obs.step_size, obs.report.max_stiffness, obs.tank, b, obs.report.powers,
-                        double(obs.report.n_free_surface), double(sim_.interacting_ghosts()), sim_.budget().dE()};
+    const SeriesRow row{obs.t,
+                        obs.step,
+                        obs.step_size,
+                        obs.report.max_stiffness,
+                        obs.tank,
+                        b,
+                        obs.report.powers,
+                        double(obs.report.n_free_surface),
+                        double(sim_.interacting_ghosts()),
+                        sim_.budget().dE()};
     std::vector<double> values;
     values.reserve(series_table().size());
     for (const SeriesColumn& c : series_table()) values.push_back(c.value(row));
@@ -367,10 +359,8 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
 
 template <int Dim> void RunOutput<Dim>::end_progress() {
   if (!progress_) return;
-  if (now_.step >= 0 && now_.step != printed_step_)
-    progress_line(true);
-  else if (line_open_)
-    std::fputc('\n', progress_);
+  if (now_.step >= 0 && now_.step != printed_step_) progress_line(true);
+  else if (line_open_) std::fputc('\n', progress_);
   line_open_ = false;
   std::fflush(progress_);
 }
@@ -382,11 +372,12 @@ template <int Dim> void RunOutput<Dim>::progress_line(bool final) {
   const double frac = cfg.end_time > 0 ? now_.t / cfg.end_time : 1.0;
   const double rate = rate_.rate(wall, now_.t);
   const std::string eta = now_.t >= cfg.end_time * (1 - 1e-12) ? "0"
-                          : rate > 0                            ? fmt::format("{:.0f}", (cfg.end_time - now_.t) / rate)
-                                                                : "?";
+                          : rate > 0                           ? fmt::format("{:.0f}", (cfg.end_time - now_.t) / rate)
+                                                               : "?";
   // On a terminal the line is rewritten in place; trailing blanks clear a longer previous one.
-  fmt::print(progress_, "{}t = {:.5f} / {:.5f} s ({:5.1f}%)  step {}  dt = {:.3e} s ({})  particles {} + {} ghosts  "
-                        "wall {:.1f} s  ETA {} s{}",
+  fmt::print(progress_,
+             "{}t = {:.5f} / {:.5f} s ({:5.1f}%)  step {}  dt = {:.3e} s ({})  particles {} + {} ghosts  "
+             "wall {:.1f} s  ETA {} s{}",
              terminal_ ? "\r" : "", now_.t, cfg.end_time, 100 * frac, now_.step, now_.dt, dt_bound_name(now_.bound),
              now_.n_owned, now_.n_ghost, wall, eta, terminal_ ? (final ? "   \n" : "   ") : "\n");
   line_open_ = terminal_ && !final;
@@ -436,9 +427,11 @@ template <int Dim> void RunOutput<Dim>::finish(const Observation<Dim>& last, con
   const std::vector<SummaryRow> rows = {
       {"simulated_time", "simulated time", last.t, g6(last.t), "s", ""},
       {"steps", "steps", double(last.step), fmt::format("{}", last.step), "", ""},
-      {"fluid_particles", "fluid particles", double(last.particles.n_owned), fmt::format("{}", last.particles.n_owned), "", ""},
+      {"fluid_particles", "fluid particles", double(last.particles.n_owned), fmt::format("{}", last.particles.n_owned),
+       "", ""},
       {"wall_time", "wall time", wall_before_ + wall, fmt::format("{:.1f}", wall_before_ + wall), "s",
-       step_start_ > 0 ? fmt::format(", all processes of the run; this one: {:.1f} s from step {}", wall, step_start_) : ""},
+       step_start_ > 0 ? fmt::format(", all processes of the run; this one: {:.1f} s from step {}", wall, step_start_)
+                       : ""},
       {"particle_steps_per_second", "particle-steps per second", rate, fmt::format("{:.4g}", rate), "1/s",
        fmt::format(", this process, {} thread(s)", omp_get_max_threads())},
       {"dE", "dE = rho0 g L W H 2A", dE, g6(dE), "J", ""},
@@ -447,11 +440,12 @@ template <int Dim> void RunOutput<Dim>::finish(const Observation<Dim>& last, con
       {"E_D_delta", "E_D density diffusion", b.E_D_diffusion, g6(b.E_D_diffusion), "J", of_dE(b.E_D_diffusion)},
       {"E_D_shift", "E_D shifting", b.E_D_shifting, g6(b.E_D_shifting), "J", of_dE(b.E_D_shifting)},
       {"E_D", "E_D total", b.E_D_total, g6(b.E_D_total), "J", of_dE(b.E_D_total)},
-      {"W_ext_dyn", "W_ext^dyn (work of the tank on the liquid, eq. 18)", b.W_ext_dyn, g6(b.W_ext_dyn), "J", of_dE(b.W_ext_dyn)},
+      {"W_ext_dyn", "W_ext^dyn (work of the tank on the liquid, eq. 18)", b.W_ext_dyn, g6(b.W_ext_dyn), "J",
+       of_dE(b.W_ext_dyn)},
       {"eq19_gap", "eq. (19) gap E_D - W_ext^dyn", gap, g6(gap), "J", of_dE(gap)},
       {"closure_rel_absmax", "largest closure residual", worst_closure_, e3(worst_closure_), "dE", ""},
-      {"particles_put_back", "particles put back inside the tank", double(sim_.clipped()), fmt::format("{}", sim_.clipped()),
-       "", fmt::format("(energy {:.3e} J)", b.E_wall_clip)},
+      {"particles_put_back", "particles put back inside the tank", double(sim_.clipped()),
+       fmt::format("{}", sim_.clipped()), "", fmt::format("(energy {:.3e} J)", b.E_wall_clip)},
       {"neighbour_builds", "neighbour-list builds (this process)", sim_.scheme().neighbour_builds(),
        fmt::format("{:.0f}", sim_.scheme().neighbour_builds()), "",
        fmt::format("(4 per step without reuse; scheme.neighbour_skin = {})", cfg.scheme.neighbour_skin)},

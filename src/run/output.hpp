@@ -19,7 +19,7 @@ struct SeriesRow {
   double t;
   long step;
   const StepSize& st;
-  double max_stiffness;  // max_i sum_j F V (2 delta + K nu_eff) of the step's first stage
+  double max_stiffness; // max_i sum_j F V (2 delta + K nu_eff) of the step's first stage
   const TankState& tank;
   const BudgetRow& b;
   const PowerArray& pw;
@@ -44,9 +44,9 @@ std::string case_file_text(const Config& cfg);
 
 // Progress lines: on a terminal one line rewritten ('\r') every output.progress_interval; into
 // a file or a pipe (a log) whole lines, every log_progress_interval or progress_interval if longer.
-constexpr double log_progress_interval = 30.0;  // s of wall time
+constexpr double log_progress_interval = 30.0; // s of wall time
 // The ETA is the remaining simulated time at the rate of the last eta_window of wall time.
-constexpr double eta_window = 30.0;  // s
+constexpr double eta_window = 30.0; // s
 
 template <int Dim> class RunOutput {
  public:
@@ -78,8 +78,8 @@ template <int Dim> class RunOutput {
   TimeSeriesWriter series_;
   SnapshotWriter snapshots_;
   std::FILE* progress_;
-  bool terminal_ = false;   // progress_ is a terminal: '\r' lines
-  bool line_open_ = false;  // a '\r' line without its '\n' is on the terminal
+  bool terminal_ = false;  // progress_ is a terminal: '\r' lines
+  bool line_open_ = false; // a '\r' line without its '\n' is on the terminal
   // The last observed state, for the progress line.
   struct Shown {
     double t = 0, dt = 0;
@@ -87,7 +87,7 @@ template <int Dim> class RunOutput {
     DtBound bound = DtBound::Sound;
     std::size_t n_owned = 0, n_ghost = 0;
   } now_;
-  long printed_step_ = -1;  // the step of the last progress line
+  long printed_step_ = -1; // the step of the last progress line
   RecentRate rate_{eta_window};
   double next_series_ = 0, next_snapshot_ = 0;
   int snapshot_index_ = 0;
@@ -97,7 +97,7 @@ template <int Dim> class RunOutput {
   double wall_before_ = 0;
   long step_start_ = 0;
   double worst_closure_ = 0, worst_volume_ = 0, min_wc_ratio_ = INFINITY;
-  double worst_closure_system_ = 0;  // spring_mass: largest |closure_system_rel|
+  double worst_closure_system_ = 0; // spring_mass: largest |closure_system_rel|
   bool wc_warned_ = false;
   long last_snapshot_step_ = -1;
 };

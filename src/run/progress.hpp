@@ -24,7 +24,7 @@ class RecentRate {
 
  private:
   double window_;
-  std::deque<std::pair<double, double>> samples_;  // (wall, t), at most ~32 a window
+  std::deque<std::pair<double, double>> samples_; // (wall, t), at most ~32 a window
 };
 
 } // namespace sloshsph

@@ -13,13 +13,20 @@ namespace sloshsph {
 
 const char* dt_bound_name(DtBound b) {
   switch (b) {
-    case DtBound::Viscous: return "viscous";
-    case DtBound::Acceleration: return "acceleration";
-    case DtBound::Sound: return "sound";
-    case DtBound::Limit: return "dt_max";
-    case DtBound::EndTime: return "end_time";
-    case DtBound::Diffusion: return "diffusion";
-    case DtBound::Release: return "release";
+    case DtBound::Viscous:
+      return "viscous";
+    case DtBound::Acceleration:
+      return "acceleration";
+    case DtBound::Sound:
+      return "sound";
+    case DtBound::Limit:
+      return "dt_max";
+    case DtBound::EndTime:
+      return "end_time";
+    case DtBound::Diffusion:
+      return "diffusion";
+    case DtBound::Release:
+      return "release";
   }
   return "?";
 }
@@ -46,13 +53,11 @@ double initial_acceleration(const MotionLaw* law, const Config& cfg) {
 }
 } // namespace
 
-template <int Dim>
-Simulation<Dim>::Simulation(const Config& cfg)
+template <int Dim> Simulation<Dim>::Simulation(const Config& cfg)
     : cfg_(cfg), motion_(coupled(cfg) ? nullptr : make_motion_law(cfg)),
-      walls_(std::make_unique<MirrorWalls<Dim>>(tank_box<Dim>(cfg), cfg.walls, cfg.fluid.rho0,
-                                                cfg.scheme.c0, cfg.scheme.ghost_tension_at_surface,
-                                                cfg.periodic, cfg.scheme.wall_suction,
-                                                cfg.scheme.min_pressure)),
+      walls_(std::make_unique<MirrorWalls<Dim>>(tank_box<Dim>(cfg), cfg.walls, cfg.fluid.rho0, cfg.scheme.c0,
+                                                cfg.scheme.ghost_tension_at_surface, cfg.periodic,
+                                                cfg.scheme.wall_suction, cfg.scheme.min_pressure)),
       scheme_(cfg), P_(initial_state<Dim>(cfg, initial_acceleration(motion_.get(), cfg))),
       budget_(cfg, stroke(motion_.get(), cfg)) {
   sort_by_cell();
@@ -64,7 +69,7 @@ Simulation<Dim>::Simulation(const Config& cfg)
   }
   const TankEnergy e0 = tank_energy();
   budget_.start(P_, spring_ ? &e0 : nullptr);
-  evaluate_first_stage();  // ghosts, rates and dt bounds of t = 0 are known from construction on
+  evaluate_first_stage(); // ghosts, rates and dt bounds of t = 0 are known from construction on
 }
 
 // Particles that are neighbours in space become neighbours in memory: owned particles are sorted
@@ -79,10 +84,11 @@ template <int Dim> void Simulation<Dim>::sort_by_cell() {
   std::vector<std::pair<long, std::size_t>> key(n);
   for (std::size_t i = 0; i < n; ++i) {
     long k = 0;
-    for (int a = 0; a < Dim; ++a) k = k * dims[a] + std::clamp(long(std::floor(P_.r[i][a] / cell)) + 1, 0L, dims[a] - 1);
+    for (int a = 0; a < Dim; ++a)
+      k = k * dims[a] + std::clamp(long(std::floor(P_.r[i][a] / cell)) + 1, 0L, dims[a] - 1);
     key[i] = {k, i};
   }
-  std::sort(key.begin(), key.end());  // (cell, index): a total order, so deterministic
+  std::sort(key.begin(), key.end()); // (cell, index): a total order, so deterministic
   auto permute = [&](auto& v) {
     auto old = v;
     for (std::size_t i = 0; i < n; ++i) v[i] = old[key[i].second];
@@ -93,11 +99,10 @@ template <int Dim> void Simulation<Dim>::sort_by_cell() {
   permute(P_.rho);
   permute(P_.m);
   permute(P_.free_surface);
-  scheme_.invalidate_neighbours();  // indices now mean other particles
+  scheme_.invalidate_neighbours(); // indices now mean other particles
 }
 
-template <int Dim>
-void Simulation<Dim>::set_initial_velocity(const std::function<Vec<Dim>(const Vec<Dim>&)>& u_of_r) {
+template <int Dim> void Simulation<Dim>::set_initial_velocity(const std::function<Vec<Dim>(const Vec<Dim>&)>& u_of_r) {
   if (step_ != 0) throw std::logic_error("set_initial_velocity: the run has already started");
   for (std::size_t i = 0; i < P_.n_owned; ++i) P_.u[i] = u_of_r(P_.r[i]);
   const TankEnergy e0 = tank_energy();
@@ -106,8 +111,7 @@ void Simulation<Dim>::set_initial_velocity(const std::function<Vec<Dim>(const Ve
   evaluate_first_stage();
 }
 
-template <int Dim>
-void Simulation<Dim>::evaluate(double t, const TankDof* y, Rates<Dim>& rates, StageReport& report) {
+template <int Dim> void Simulation<Dim>::evaluate(double t, const TankDof* y, Rates<Dim>& rates, StageReport& report) {
   if (!spring_) {
     const TankState tank = motion_->at(t);
     scheme_.evaluate(P_, *walls_, tank.a, rates, report);
@@ -134,9 +138,9 @@ void Simulation<Dim>::evaluate(double t, const TankDof* y, Rates<Dim>& rates, St
 template <int Dim> void Simulation<Dim>::evaluate_first_stage() {
   if (k1_valid_) return;
   const auto start = std::chrono::steady_clock::now();
-  scheme_.hold_shifting(false);  // the step's first stage computes du and the free surface ...
+  scheme_.hold_shifting(false); // the step's first stage computes du and the free surface ...
   evaluate(t_, &tank_, k1_, rep1_);
-  scheme_.hold_shifting(cfg_.scheme.shifting_per_step);  // ... and its other stages keep them
+  scheme_.hold_shifting(cfg_.scheme.shifting_per_step); // ... and its other stages keep them
   k1_valid_ = true;
   advance_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -155,17 +159,33 @@ template <int Dim> StepSize Simulation<Dim>::step_size() const {
   st.dt_d = s.cfl_diffusion > 0 && rep1_.max_stiffness > 0 ? s.cfl_diffusion / rep1_.max_stiffness : INFINITY;
   st.dt = st.dt_c;
   st.bound = DtBound::Sound;
-  if (st.dt_v < st.dt) { st.dt = st.dt_v; st.bound = DtBound::Viscous; }
-  if (st.dt_a < st.dt) { st.dt = st.dt_a; st.bound = DtBound::Acceleration; }
-  if (st.dt_d < st.dt) { st.dt = st.dt_d; st.bound = DtBound::Diffusion; }
-  if (s.dt_max > 0 && s.dt_max < st.dt) { st.dt = s.dt_max; st.bound = DtBound::Limit; }
+  if (st.dt_v < st.dt) {
+    st.dt = st.dt_v;
+    st.bound = DtBound::Viscous;
+  }
+  if (st.dt_a < st.dt) {
+    st.dt = st.dt_a;
+    st.bound = DtBound::Acceleration;
+  }
+  if (st.dt_d < st.dt) {
+    st.dt = st.dt_d;
+    st.bound = DtBound::Diffusion;
+  }
+  if (s.dt_max > 0 && s.dt_max < st.dt) {
+    st.dt = s.dt_max;
+    st.bound = DtBound::Limit;
+  }
   // Land exactly on the end time rather than overshoot it (and avoid a sliver of a last step), and
   // on the release of a spring-mounted tank, so that no step straddles it.
   auto land_on = [&](double target, DtBound bound) {
     const double left = target - t_;
     if (left < 1.5 * st.dt && left > 0) {
-      if (left <= st.dt) { st.dt = left; st.bound = bound; }
-      else { st.dt = 0.5 * left; }
+      if (left <= st.dt) {
+        st.dt = left;
+        st.bound = bound;
+      } else {
+        st.dt = 0.5 * left;
+      }
     }
   };
   if (spring_) land_on(spring_->release_time(), DtBound::Release);
@@ -189,9 +209,9 @@ template <int Dim> StepSize Simulation<Dim>::advance() {
   advance_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (std::size_t i = 0; i < P_.n_owned; ++i) {
     if (!std::isfinite(P_.rho[i]) || !P_.r[i].allFinite() || !P_.u[i].allFinite())
-      throw NonFiniteError("non-finite state after step " + std::to_string(step_) + " for particle id " +
-                               std::to_string(P_.id[i]),
-                           P_.id[i], "state");
+      throw NonFiniteError(
+          "non-finite state after step " + std::to_string(step_) + " for particle id " + std::to_string(P_.id[i]),
+          P_.id[i], "state");
   }
   return st;
 }
@@ -211,9 +231,9 @@ template <int Dim> void Simulation<Dim>::keep_inside() {
     const double w_before = P_.u[i][z];
     bool moved = false;
     for (int a = 0; a < Dim; ++a) {
-      if (cfg_.periodic & (1u << a)) {  // no wall: back into [0, L) by whole periods
+      if (cfg_.periodic & (1u << a)) { // no wall: back into [0, L) by whole periods
         P_.r[i][a] -= box[a] * std::floor(P_.r[i][a] / box[a]);
-        if (P_.r[i][a] >= box[a]) P_.r[i][a] = 0.0;  // -tiny + L rounds to L
+        if (P_.r[i][a] >= box[a]) P_.r[i][a] = 0.0; // -tiny + L rounds to L
       } else if (P_.r[i][a] < margin) {
         P_.r[i][a] = std::min(2 * margin - P_.r[i][a], 0.5 * cfg_.dr());
         P_.u[i][a] = std::max(P_.u[i][a], 0.0);
@@ -326,9 +346,8 @@ template <int Dim> BudgetRow Simulation<Dim>::budget_row() const {
   return budget_.row(P_, rep1_, rep1_.tank, spring_ ? &e : nullptr);
 }
 
-template <int Dim>
-void Simulation<Dim>::run(const std::function<void(const Observation<Dim>&)>& observer, long max_steps,
-                          const std::function<bool()>& after_step) {
+template <int Dim> void Simulation<Dim>::run(const std::function<void(const Observation<Dim>&)>& observer,
+                                             long max_steps, const std::function<bool()>& after_step) {
   const double eps = 1e-12 * std::max(1.0, cfg_.end_time);
   for (;;) {
     evaluate_first_stage();

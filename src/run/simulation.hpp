@@ -70,7 +70,7 @@ template <int Dim> class Simulation {
   // The tank motion: a prescribed law, or the spring-mounted tank (coupled; then spring() is set).
   std::string describe_motion() const { return spring_ ? spring_->describe() : motion_->describe(); }
   const SpringMass* spring() const { return spring_.get(); }
-  const TankDof& tank_dof() const { return tank_; }  // spring_mass: the integrated (z, w) at time()
+  const TankDof& tank_dof() const { return tank_; } // spring_mass: the integrated (z, w) at time()
   const EnergyBudget<Dim>& budget() const { return budget_; }
   const StageReport& report() const { return rep1_; }
   // The tank state at time() (after evaluate_first_stage()).
@@ -102,22 +102,22 @@ template <int Dim> class Simulation {
   // Kinetic and spring energy of a spring-mounted tank (zero for an imposed motion).
   TankEnergy tank_energy() const;
   void sort_by_cell();
-  static constexpr long reorder_every = 25;  // steps between memory reorderings
+  static constexpr long reorder_every = 25; // steps between memory reorderings
 
   Config cfg_;
-  std::unique_ptr<MotionLaw> motion_;    // a prescribed law, or null when
-  std::unique_ptr<SpringMass> spring_;   // the tank is on springs: its state tank_ is integrated
-  TankDof tank_;                          // (z, w) at t_, spring_mass only
-  double a_walls_ = 0;                    // m/s^2, the tank acceleration of the last stage evaluated:
-                                          // the ghosts' hydrostatic correction of a coupled stage
-  double last_Fz_ = 0;                    // N, F_z of the last stage evaluated (stick rule)
-  double w_step_start_ = 0;               // m/s, tank_.w at the start of the step (stick rule)
+  std::unique_ptr<MotionLaw> motion_;  // a prescribed law, or null when
+  std::unique_ptr<SpringMass> spring_; // the tank is on springs: its state tank_ is integrated
+  TankDof tank_;                       // (z, w) at t_, spring_mass only
+  double a_walls_ = 0;                 // m/s^2, the tank acceleration of the last stage evaluated:
+                                       // the ghosts' hydrostatic correction of a coupled stage
+  double last_Fz_ = 0;                 // N, F_z of the last stage evaluated (stick rule)
+  double w_step_start_ = 0;            // m/s, tank_.w at the start of the step (stick rule)
   std::unique_ptr<WallModel<Dim>> walls_;
   DeltaLesSph<Dim> scheme_;
   RK4<Dim> rk4_;
   Particles<Dim> P_;
   EnergyBudget<Dim> budget_;
-  Rates<Dim> k1_;  // stage-1 rates while k1_valid_; RK4 reuses it for stages 2-4
+  Rates<Dim> k1_; // stage-1 rates while k1_valid_; RK4 reuses it for stages 2-4
   StageReport rep1_;
   bool k1_valid_ = false;
   double t_ = 0;

@@ -17,7 +17,6 @@ namespace {
 // isolated particles): the particle falls back to the plain SPH gradient (docs/scheme.md, section 1.3).
 constexpr double lambda_renormalise_min = 0.05;
 
-
 template <int Dim> double smallest_eigenvalue(const Mat<Dim>& L) {
   if constexpr (Dim == 2) {
     const double tr = 0.5 * (L(0, 0) + L(1, 1));
@@ -50,16 +49,14 @@ template <int Dim> Mat<Dim> DeltaLesSph<Dim>::unpack(const SymMat& s) {
   return A;
 }
 
-template <int Dim>
-DeltaLesSph<Dim>::DeltaLesSph(const Config& cfg)
-    : dr_(cfg.dr()), l_(cfg.l()), l2_(cfg.l() * cfg.l()), skin_(cfg.scheme.neighbour_skin * cfg.l()), rho0_(cfg.fluid.rho0), c0_(cfg.scheme.c0), p_min_(cfg.scheme.min_pressure), mu_(cfg.mu()),
-      g_(cfg.scheme.gravity), K_(cfg.K()),
-      CS_l2_(std::pow(cfg.scheme.C_S * cfg.l(), 2)), Cd_l2_(std::pow(cfg.scheme.C_delta * cfg.l(), 2)),
-      mu_T_max_(cfg.mu_T_max()), delta_max_(cfg.delta_max()), U_max_(cfg.scheme.U_max),
-      R_(cfg.scheme.R_shift), n_shift_(cfg.scheme.n_shift), W_dr_(0),
-      shifting_(cfg.scheme.shifting), diffusion_(cfg.scheme.density_diffusion), les_(cfg.scheme.les), no_slip_continuity_(cfg.scheme.no_slip_continuity),
-      ale_difference_(cfg.scheme.ale_divergence == AleDivergence::Difference),
-      diagnostics_(cfg.output.particle_powers),
+template <int Dim> DeltaLesSph<Dim>::DeltaLesSph(const Config& cfg)
+    : dr_(cfg.dr()), l_(cfg.l()), l2_(cfg.l() * cfg.l()), skin_(cfg.scheme.neighbour_skin * cfg.l()),
+      rho0_(cfg.fluid.rho0), c0_(cfg.scheme.c0), p_min_(cfg.scheme.min_pressure), mu_(cfg.mu()), g_(cfg.scheme.gravity),
+      K_(cfg.K()), CS_l2_(std::pow(cfg.scheme.C_S * cfg.l(), 2)), Cd_l2_(std::pow(cfg.scheme.C_delta * cfg.l(), 2)),
+      mu_T_max_(cfg.mu_T_max()), delta_max_(cfg.delta_max()), U_max_(cfg.scheme.U_max), R_(cfg.scheme.R_shift),
+      n_shift_(cfg.scheme.n_shift), W_dr_(0), shifting_(cfg.scheme.shifting), diffusion_(cfg.scheme.density_diffusion),
+      les_(cfg.scheme.les), no_slip_continuity_(cfg.scheme.no_slip_continuity),
+      ale_difference_(cfg.scheme.ale_divergence == AleDivergence::Difference), diagnostics_(cfg.output.particle_powers),
       lam_surface_(cfg.scheme.fs_lambda_surface), lam_interior_(cfg.scheme.fs_lambda_interior),
       lam_freeze_(cfg.scheme.fs_lambda_freeze),
       cos_normal_(std::cos(cfg.scheme.fs_normal_angle * std::numbers::pi / 180.0)),
@@ -79,28 +76,27 @@ template <int Dim> double DeltaLesSph<Dim>::mu_T(double normD) const {
   return les_ ? std::min(rho0_ * CS_l2_ * normD, mu_T_max_) : 0.0;
 }
 
-template <int Dim>
-void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const WallModel<Dim>& walls, double a_tank,
-                                Rates<Dim>& rates, StageReport& report) {
+template <int Dim> void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const WallModel<Dim>& walls, double a_tank,
+                                                   Rates<Dim>& rates, StageReport& report) {
   const Vec<Dim> g = g_eff(a_tank);
   timer_.mark(S_ghosts);
-  check_state(P);                 // a non-finite input is named before it spreads to neighbours
-  equation_of_state(P);           // p, V of the owned particles, eq. (3)
-  const bool reuse = nl_.valid(P.r, P.n_owned);  // nobody moved more than half the skin
-  if (reuse) walls.move_ghosts(P);  // the same ghosts at their sources' new images
-  else walls.make_ghosts(P, l_ + skin_);  // ghosts of the owned particles within l + skin
-  walls.update_state(P, g);         // ghost u, p, rho, V, m
+  check_state(P);                               // a non-finite input is named before it spreads to neighbours
+  equation_of_state(P);                         // p, V of the owned particles, eq. (3)
+  const bool reuse = nl_.valid(P.r, P.n_owned); // nobody moved more than half the skin
+  if (reuse) walls.move_ghosts(P);              // the same ghosts at their sources' new images
+  else walls.make_ghosts(P, l_ + skin_);        // ghosts of the owned particles within l + skin
+  walls.update_state(P, g);                     // ghost u, p, rho, V, m
   timer_.mark(S_neighbours);
   if (!reuse) {
-    nl_.build(P.r, P.n_owned, l_, skin_);  // neighbours of the owned particles among all
+    nl_.build(P.r, P.n_owned, l_, skin_); // neighbours of the owned particles among all
     ++builds_;
   }
   timer_.mark(S_gradient);
-  gradient_pass(P);               // L, lambda, <grad rho>^L, <grad u>^L, ||D||, shifting sums
+  gradient_pass(P); // L, lambda, <grad rho>^L, <grad u>^L, ||D||, shifting sums
   walls.update_gradients(P, g);
   timer_.mark(S_surface);
-  if (!hold_shifting_) surface_pass(P, walls);  // normals, free surface, du (eq. 9, docs/scheme.md section 3)
-  else walls.update_surface(P);   // held: ghosts made since get their sources' flags and normals
+  if (!hold_shifting_) surface_pass(P, walls); // normals, free surface, du (eq. 9, docs/scheme.md section 3)
+  else walls.update_surface(P);                // held: ghosts made since get their sources' flags and normals
   walls.update_shifting(P);
   timer_.mark(S_rates);
   rates_pass(P, a_tank, rates, report); // eq. (5) with (6) and (8); powers; loads
@@ -109,8 +105,10 @@ void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const WallModel<Dim>& walls, 
 
 template <int Dim> void DeltaLesSph<Dim>::check_state(const Particles<Dim>& P) const {
   for (std::size_t i = 0; i < P.n_owned; ++i) {
-    const char* field = !P.r[i].allFinite() ? "position" : !P.u[i].allFinite() ? "velocity"
-                        : !(std::isfinite(P.rho[i]) && P.rho[i] > 0) ? "density" : nullptr;
+    const char* field = !P.r[i].allFinite()                          ? "position"
+                        : !P.u[i].allFinite()                        ? "velocity"
+                        : !(std::isfinite(P.rho[i]) && P.rho[i] > 0) ? "density"
+                                                                     : nullptr;
     if (field)
       throw NonFiniteError(fmt::format("non-finite or non-positive {} of particle id {} (index {})", field, P.id[i], i),
                            P.id[i], field);
@@ -133,9 +131,9 @@ template <int Dim> void DeltaLesSph<Dim>::gradient_pass(Particles<Dim>& P) {
   std::size_t pairs = 0;
 #pragma omp parallel for schedule(static) reduction(+ : pairs)
   for (std::size_t i = 0; i < n; ++i) {
-    Mat<Dim> L = Mat<Dim>::Zero();      // sum_j r_ji (x) gradW V_j (symmetric for a radial kernel)
-    Mat<Dim> S = Mat<Dim>::Zero();      // sum_j u_ji (x) gradW V_j
-    Vec<Dim> s_rho = Vec<Dim>::Zero();  // sum_j (rho_j - rho_i) gradW V_j
+    Mat<Dim> L = Mat<Dim>::Zero();     // sum_j r_ji (x) gradW V_j (symmetric for a radial kernel)
+    Mat<Dim> S = Mat<Dim>::Zero();     // sum_j u_ji (x) gradW V_j
+    Vec<Dim> s_rho = Vec<Dim>::Zero(); // sum_j (rho_j - rho_i) gradW V_j
     Vec<Dim> shift = Vec<Dim>::Zero();
     double max_u = 0.0;
     std::size_t count = 0;
@@ -146,7 +144,7 @@ template <int Dim> void DeltaLesSph<Dim>::gradient_pass(Particles<Dim>& P) {
       const Vec<Dim> u_ji = P.u[j] - P.u[i];
       add_velocity_gradient_sum(P, i, q, S);
       s_rho += (P.rho[j] - P.rho[i]) * P.V[j] * q.gradW;
-      if (hold_shifting_) return;  // du is held: its sums are not needed
+      if (hold_shifting_) return; // du is held: its sums are not needed
       shift += terms::shifting_sum<Dim>(kernel_.W(q.r), W_dr_, R_, n_shift_, q.gradW, P.V[j]);
       max_u = std::max(max_u, u_ji.norm());
     });
@@ -156,11 +154,11 @@ template <int Dim> void DeltaLesSph<Dim>::gradient_pass(Particles<Dim>& P) {
     const Mat<Dim> L_inv = unpack(L_inv_[i]);
     P.lambda[i] = std::max(lam, 0.0);
     P.grad_rho[i] = L_inv * s_rho;
-    const Mat<Dim> G = S * L_inv;  // G(a,b) = d u_a / d x_b, exact for linear u
+    const Mat<Dim> G = S * L_inv; // G(a,b) = d u_a / d x_b, exact for linear u
     const Mat<Dim> D = 0.5 * (G + G.transpose());
     P.normD[i] = std::sqrt(2.0 * D.squaredNorm());
     // (9): du* = -U_max l sum, limited to min(|du*|, max_j |u_ij| / 2, U_max / 2).
-    if (hold_shifting_) continue;  // du is the one of the step's first stage
+    if (hold_shifting_) continue; // du is the one of the step's first stage
     Vec<Dim> du = Vec<Dim>::Zero();
     if (shifting_) {
       const Vec<Dim> du_star = -U_max_ * l_ * shift;
@@ -217,7 +215,7 @@ template <int Dim> void DeltaLesSph<Dim>::surface_pass(Particles<Dim>& P, const 
     Vec<Dim> du = P.du[i];
     if (shifting_) {
       bool region = P.free_surface[i] != 0;
-      bool aligned = true;  // kappa = 1: no neighbouring surface normal deviates by > 15 degrees
+      bool aligned = true; // kappa = 1: no neighbouring surface normal deviates by > 15 degrees
       const Vec<Dim>& n_i = P.normal[i];
       const bool has_normal = n_i.squaredNorm() > 0;
       for (std::size_t k = nl_.begin(i); k < nl_.end(i); ++k) {
@@ -229,12 +227,12 @@ template <int Dim> void DeltaLesSph<Dim>::surface_pass(Particles<Dim>& P, const 
       const bool fringe = P.lambda[i] < lam_freeze_;
       if (region) {
         if (fringe || (!has_normal && !keep_inward_)) {
-          du.setZero();  // too truncated a kernel, or no surface direction to shift along
-        } else if (!(keep_inward_ && n_i.dot(du) < 0)) {  // the diagnostic old rule keeps an inward du
-          du = aligned ? Vec<Dim>(du - n_i * n_i.dot(du)) : Vec<Dim>::Zero();  // (I - n n) du, kappa
+          du.setZero(); // too truncated a kernel, or no surface direction to shift along
+        } else if (!(keep_inward_ && n_i.dot(du) < 0)) { // the diagnostic old rule keeps an inward du
+          du = aligned ? Vec<Dim>(du - n_i * n_i.dot(du)) : Vec<Dim>::Zero(); // (I - n n) du, kappa
         }
       } else if (freeze_outside_ && fringe) {
-        du.setZero();  // an isolated fringe that the scan test did not flag
+        du.setZero(); // an isolated fringe that the scan test did not flag
       }
     }
     P.du[i] = du;
@@ -243,9 +241,8 @@ template <int Dim> void DeltaLesSph<Dim>::surface_pass(Particles<Dim>& P, const 
 
 // Continuity and momentum (5) with density diffusion (6) and viscosity (8); the powers of
 // docs/scheme.md section 6 and the wall loads from the same numbers.
-template <int Dim>
-void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<Dim>& rates,
-                                  StageReport& report) const {
+template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<Dim>& rates,
+                                                     StageReport& report) const {
   const std::size_t n = P.n_owned;
   rates.resize(n);
   const Vec<Dim> g = g_eff(a_tank);
@@ -274,7 +271,7 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
       Vec<Dim> f_p = Vec<Dim>::Zero(), f_ale = Vec<Dim>::Zero(), f_v = Vec<Dim>::Zero(), f_t = Vec<Dim>::Zero();
       PowerArray w{};
       Vec<Dim> f_wall = Vec<Dim>::Zero();
-      double stiffness = 0;  // diagonal rate of the diffusive terms (6) and (8), 1/s
+      double stiffness = 0; // diagonal rate of the diffusive terms (6) and (8), 1/s
       for_each_pair(P, i, [&](const Pair& q) {
         const std::size_t j = q.j;
         const Vec<Dim>& r_ji = q.r_ji;
@@ -282,7 +279,7 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
         const double r2 = q.r2, F = q.F;
         const double V_j = P.V[j];
         const Vec<Dim> u_ji = P.u[j] - u_i;
-        const bool ghost = !fluid(P, j);  // a wall pair: booked as wall power and load
+        const bool ghost = !fluid(P, j); // a wall pair: booked as wall power and load
         // The velocity the inviscid terms see: a ghost's free-slip (mirrored) velocity unless
         // no_slip_continuity (then its no-slip velocity, as the viscous terms).
         const Vec<Dim>& u_j_inv = (ghost && !no_slip_continuity_) ? P.u_slip[j] : P.u[j];
@@ -293,13 +290,13 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
         double d = 0, delta_ij = 0;
         if (diffusion_) {
           delta_ij = std::min(terms::harmonic_mean(nu_d_i, Cd_l2_ * P.normD[j]), delta_max_);
-          d = terms::density_diffusion<Dim>(delta_ij, rho_i, P.rho[j], P.grad_rho[i], P.grad_rho[j], r_ji, r2,
-                                            gradW, V_j);
+          d = terms::density_diffusion<Dim>(delta_ij, rho_i, P.rho[j], P.grad_rho[i], P.grad_rho[j], r_ji, r2, gradW,
+                                            V_j);
         }
         // (5) momentum: pressure and ALE parts; (8) viscous force, mu and mu^T_ij (capped) parts.
         const Vec<Dim> fp = terms::pressure_force<Dim>(p_i, P.p[j], gradW, V_j);
-        const Vec<Dim> fa = shifting_ ? terms::ale_momentum<Dim>(rho0_, u_i, u_j_inv, du_i, P.du[j], gradW, V_j)
-                                      : Vec<Dim>::Zero();
+        const Vec<Dim> fa =
+            shifting_ ? terms::ale_momentum<Dim>(rho0_, u_i, u_j_inv, du_i, P.du[j], gradW, V_j) : Vec<Dim>::Zero();
         const Vec<Dim> fv = terms::viscous_force<Dim>(K_, mu_, u_ji, r_ji, r2, gradW, V_j);
         const double mu_T_ij = std::min(terms::harmonic_mean(mu_T_i, mu_T(P.normD[j])), mu_T_max_);
         const Vec<Dim> ft = terms::viscous_force<Dim>(K_, mu_T_ij, u_ji, r_ji, r2, gradW, V_j);
@@ -350,7 +347,8 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
       sum.max_visc = std::max(sum.max_visc, mu_ + mu_T_i);
       sum.max_stiffness = std::max(sum.max_stiffness, stiffness);
       sum.n_free_surface += P.free_surface[i] ? 1 : 0;
-      if (sum.bad == SIZE_MAX && !(std::isfinite(rates.drho[i]) && rates.du[i].allFinite() && rates.dr[i].allFinite())) sum.bad = i;
+      if (sum.bad == SIZE_MAX && !(std::isfinite(rates.drho[i]) && rates.du[i].allFinite() && rates.dr[i].allFinite()))
+        sum.bad = i;
     }
   }
   StageReport rep;
@@ -377,14 +375,13 @@ void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<
   report = rep;
 }
 
-template <int Dim>
-void DeltaLesSph<Dim>::reframe(const Particles<Dim>& P, double a_from, double a_to, Rates<Dim>& rates,
-                               StageReport& rep) const {
+template <int Dim> void DeltaLesSph<Dim>::reframe(const Particles<Dim>& P, double a_from, double a_to,
+                                                  Rates<Dim>& rates, StageReport& rep) const {
   constexpr int z = z_axis<Dim>;
   const double da = a_to - a_from;
   double M = 0, sum_m_w = 0, sum_m_dw = 0, max_acc = 0;
-  for (std::size_t i = 0; i < P.n_owned; ++i) {  // serial: sums in index order
-    rates.du[i][z] -= da;                          // g_eff = -(g + a) e_z in (5)
+  for (std::size_t i = 0; i < P.n_owned; ++i) { // serial: sums in index order
+    rates.du[i][z] -= da;                       // g_eff = -(g + a) e_z in (5)
     const double m = P.m[i];
     M += m;
     sum_m_w += m * P.u[i][z];

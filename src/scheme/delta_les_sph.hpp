@@ -34,24 +34,28 @@ struct NonFiniteError : std::runtime_error {
 
 // Rates of the owned particles.
 template <int Dim> struct Rates {
-  std::vector<Vec<Dim>> dr;  // m/s, u + du
-  std::vector<Vec<Dim>> du;  // m/s^2, du/dt
-  std::vector<double> drho;  // kg/m^3/s
-  void resize(std::size_t n) { dr.resize(n); du.resize(n); drho.resize(n); }
+  std::vector<Vec<Dim>> dr; // m/s, u + du
+  std::vector<Vec<Dim>> du; // m/s^2, du/dt
+  std::vector<double> drho; // kg/m^3/s
+  void resize(std::size_t n) {
+    dr.resize(n);
+    du.resize(n);
+    drho.resize(n);
+  }
 };
 
 // What one stage evaluation reports besides the rates.
 struct StageReport {
-  PowerArray powers{};       // W, see diagnostics/powers.hpp
-  double Fz_pairs = 0;       // N, force of the liquid on the tank from the fluid-ghost pairs
-  double Fz_momentum = 0;    // N, the same from the momentum balance -M (g + a) - sum m dw/dt
-  double max_acc = 0;        // m/s^2, max |du/dt| (for dt_a)
-  double max_visc = 0;       // Pa s, max (mu + mu^T_i) (for dt_v)
+  PowerArray powers{};    // W, see diagnostics/powers.hpp
+  double Fz_pairs = 0;    // N, force of the liquid on the tank from the fluid-ghost pairs
+  double Fz_momentum = 0; // N, the same from the momentum balance -M (g + a) - sum m dw/dt
+  double max_acc = 0;     // m/s^2, max |du/dt| (for dt_a)
+  double max_visc = 0;    // Pa s, max (mu + mu^T_i) (for dt_v)
   // 1/s, max_i sum_j F_ij V_j (2 delta_ij + K (mu + mu^T_ij) / rho_i): the diagonal rate of the
   // explicit diffusion operators (6) and (8) as the particles actually stand (for dt_d).
   double max_stiffness = 0;
   std::size_t n_free_surface = 0;
-  TankState tank;            // the tank state the stage was evaluated with (set by the simulation)
+  TankState tank; // the tank state the stage was evaluated with (set by the simulation)
 };
 
 template <int Dim> class DeltaLesSph {
@@ -61,8 +65,7 @@ template <int Dim> class DeltaLesSph {
   // Computes the rates of P's owned particles at the state stored in P, for a tank whose
   // acceleration is a_tank (m/s^2). Rebuilds ghosts and neighbours when the owned particles have
   // moved more than half the skin since the last build, otherwise moves the ghosts with them.
-  void evaluate(Particles<Dim>& P, const WallModel<Dim>& walls, double a_tank, Rates<Dim>& rates,
-                StageReport& report);
+  void evaluate(Particles<Dim>& P, const WallModel<Dim>& walls, double a_tank, Rates<Dim>& rates, StageReport& report);
 
   // Moves evaluated rates from the frame acceleration a_from to a_to: the body force -(g + a) e_z of
   // (5) in du/dt, P_NI, F_z^momentum and max |du/dt| follow; the ghosts keep their state (a coupled
@@ -128,7 +131,7 @@ template <int Dim> class DeltaLesSph {
       const std::size_t j = nl_[k];
       const Vec<Dim> r_ji = P.r[j] - P.r[i];
       const double r2 = r_ji.squaredNorm();
-      if (r2 < r2_min || r2 >= l2_) continue;  // coincident, or in the list's skin only
+      if (r2 < r2_min || r2 >= l2_) continue; // coincident, or in the list's skin only
       const double r = std::sqrt(r2);
       const double F = kernel_.F(r);
       fn(Pair{j, r_ji, r2, r, F, F * r_ji});
@@ -149,20 +152,20 @@ template <int Dim> class DeltaLesSph {
   WendlandC2<Dim> kernel_;
   NeighbourList<Dim> nl_;
   // Scratch of the owned particles, kept between calls to avoid reallocation.
-  using SymMat = std::array<double, Dim * (Dim + 1) / 2>;  // upper triangle, row by row
+  using SymMat = std::array<double, Dim*(Dim + 1) / 2>; // upper triangle, row by row
   static SymMat pack(const Mat<Dim>& A);
   static Mat<Dim> unpack(const SymMat& s);
   std::vector<SymMat> L_inv_;
   bool hold_shifting_ = false;
   StageTimer timer_;
-  double pair_count_ = 0;  // pairs within l (not the skin's), summed over evaluations
-  double builds_ = 0;      // neighbour-list builds
-  static constexpr std::size_t reduction_block = 256;  // particles per partial sum of the rates pass
+  double pair_count_ = 0;                             // pairs within l (not the skin's), summed over evaluations
+  double builds_ = 0;                                 // neighbour-list builds
+  static constexpr std::size_t reduction_block = 256; // particles per partial sum of the rates pass
   struct BlockSums {
     PowerArray powers{};
     double f_ghost_z = 0, M = 0, m_dw = 0, max_acc = 0, max_visc = 0, max_stiffness = 0;
     std::size_t n_free_surface = 0;
-    std::size_t bad = SIZE_MAX;  // first particle with a non-finite rate
+    std::size_t bad = SIZE_MAX; // first particle with a non-finite rate
   };
   struct RatesScratch {
     std::vector<BlockSums> blocks;

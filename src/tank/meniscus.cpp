@@ -23,18 +23,18 @@ constexpr double kMinRelHeight = 1e-12;
 } // namespace
 
 double Meniscus::capillary_length() const {
-  if (!(std::isfinite(sigma) && std::isfinite(rho0) && std::isfinite(g)) || sigma < 0 ||
-      rho0 <= 0 || g <= 0)
-    throw std::invalid_argument("meniscus: need sigma >= 0 N/m, rho0 > 0 kg/m^3, g > 0 m/s^2 (got "
-                                "sigma = " + std::to_string(sigma) + ", rho0 = " +
-                                std::to_string(rho0) + ", g = " + std::to_string(g) + ")");
+  if (!(std::isfinite(sigma) && std::isfinite(rho0) && std::isfinite(g)) || sigma < 0 || rho0 <= 0 || g <= 0)
+    throw std::invalid_argument(
+        "meniscus: need sigma >= 0 N/m, rho0 > 0 kg/m^3, g > 0 m/s^2 (got "
+        "sigma = " +
+        std::to_string(sigma) + ", rho0 = " + std::to_string(rho0) + ", g = " + std::to_string(g) + ")");
   return std::sqrt(sigma / (rho0 * g));
 }
 
 double Meniscus::wall_rise() const {
   if (!std::isfinite(theta_deg) || theta_deg < 0 || theta_deg > 180)
-    throw std::invalid_argument("meniscus: contact angle must lie in [0, 180] deg (got " +
-                                std::to_string(theta_deg) + ")");
+    throw std::invalid_argument("meniscus: contact angle must lie in [0, 180] deg (got " + std::to_string(theta_deg) +
+                                ")");
   const double l = capillary_length();
   if (theta_deg == 90) return 0.0;
   // The depression for theta > 90 deg is the mirror of the rise for 180 deg - theta.
@@ -47,7 +47,7 @@ double Meniscus::extent() const {
   const double h0 = std::abs(wall_rise());
   const double l = capillary_length();
   if (h0 == 0 || l == 0 || h0 <= kMinRelHeight * l) return 0.0;
-  return distance_of_height(kMinRelHeight * l, l, h0);  // the cut-off of rise()
+  return distance_of_height(kMinRelHeight * l, l, h0); // the cut-off of rise()
 }
 
 double Meniscus::rise(double x) const {
@@ -67,14 +67,14 @@ double Meniscus::rise(double x) const {
   double lo = std::log(z_min), hi = std::log(h0); // f(lo) > 0 > f(hi) (f(hi) = -x)
   // Starting guess from the small-z asymptote
   //   X ~ l [ln(4 l / z) - acosh(2 l / h0)] - 2 l + sqrt(4 l^2 - h0^2).
-  double y = std::log(4 * l) - (x + 2 * l - std::sqrt(4 * l * l - h0 * h0)) / l -
-             std::acosh(2 * l / h0);
+  double y = std::log(4 * l) - (x + 2 * l - std::sqrt(4 * l * l - h0 * h0)) / l - std::acosh(2 * l / h0);
   if (!(y > lo && y < hi)) y = 0.5 * (lo + hi);
   for (int it = 0; it < 200; ++it) {
     const double z = std::exp(y);
     const double f = distance_of_height(z, l, h0) - x;
     if (f == 0) break;
-    if (f > 0) lo = y; else hi = y;
+    if (f > 0) lo = y;
+    else hi = y;
     // dX/dy = z dX/dz = (z^2 - 2 l^2) / sqrt(4 l^2 - z^2)  (< 0, zero only at z = sqrt(2) l).
     const double df = (z * z - 2 * l * l) / std::sqrt(4 * l * l - z * z);
     double y_new = df < 0 ? y - f / df : 0.5 * (lo + hi);

@@ -34,9 +34,7 @@ std::string RestLaw::describe() const { return "rest: the tank does not move (z 
 
 // ---- Constant ---------------------------------------------------------------------------------
 
-ConstantLaw::ConstantLaw(double acceleration) : a0_(acceleration) {
-  require_finite(a0_, "motion.acceleration");
-}
+ConstantLaw::ConstantLaw(double acceleration) : a0_(acceleration) { require_finite(a0_, "motion.acceleration"); }
 
 TankState ConstantLaw::at(double t) const {
   // The acceleration acts from t = 0 on, t = 0 included, so the initial state is built with it.
@@ -45,16 +43,14 @@ TankState ConstantLaw::at(double t) const {
 }
 
 std::string ConstantLaw::describe() const {
-  return fmt::format("constant: a = {:g} m/s^2 from t = 0 s (included), v = a t, z = a t^2/2",
-                     a0_);
+  return fmt::format("constant: a = {:g} m/s^2 from t = 0 s (included), v = a t, z = a t^2/2", a0_);
 }
 
 // ---- Release ----------------------------------------------------------------------------------
 
-ReleaseLaw::ReleaseLaw(double frequency, double t_release, double amplitude, EnvelopeKind envelope,
-                       double decay_time)
-    : f0_(frequency), t_r_(t_release), A_r_(amplitude), tau_(decay_time),
-      w_(2 * std::numbers::pi * frequency), envelope_(envelope) {
+ReleaseLaw::ReleaseLaw(double frequency, double t_release, double amplitude, EnvelopeKind envelope, double decay_time)
+    : f0_(frequency), t_r_(t_release), A_r_(amplitude), tau_(decay_time), w_(2 * std::numbers::pi * frequency),
+      envelope_(envelope) {
   require_finite(f0_, "motion.frequency");
   require_finite(t_r_, "motion.t_release");
   require_finite(A_r_, "motion.amplitude");
@@ -174,44 +170,44 @@ TableLaw TableLaw::from_file(const std::string& file, TableColumn column) {
       if (!any_numeric) continue; // a header line of column names
     }
     if (cells.size() != 2)
-      fail(fmt::format("motion table '{}', line {}: expected 2 columns (time in s, {}), found {}",
-                       path, lineno, column_name(column), cells.size()));
+      fail(fmt::format("motion table '{}', line {}: expected 2 columns (time in s, {}), found {}", path, lineno,
+                       column_name(column), cells.size()));
     if (!t_ok)
-      fail(fmt::format("motion table '{}', line {}: time cell '{}' is not a finite number", path,
-                       lineno, printable(cells[0])));
+      fail(fmt::format("motion table '{}', line {}: time cell '{}' is not a finite number", path, lineno,
+                       printable(cells[0])));
     if (!x_ok)
-      fail(fmt::format("motion table '{}', line {}: {} cell '{}' is not a finite number", path,
-                       lineno, column_name(column), printable(cells[1])));
+      fail(fmt::format("motion table '{}', line {}: {} cell '{}' is not a finite number", path, lineno,
+                       column_name(column), printable(cells[1])));
     if (!times.empty() && !(t > times.back()))
-      fail(fmt::format("motion table '{}', line {}: time {:g} s does not increase strictly "
-                       "(previous row, line {}: {:g} s)",
-                       path, lineno, t, last_data_line, times.back()));
+      fail(
+          fmt::format("motion table '{}', line {}: time {:g} s does not increase strictly "
+                      "(previous row, line {}: {:g} s)",
+                      path, lineno, t, last_data_line, times.back()));
     times.push_back(t);
     values.push_back(x);
     last_data_line = lineno;
   }
   if (in.bad()) fail(fmt::format("motion table '{}', line {}: read error", path, lineno + 1));
   if (times.size() < 4)
-    fail(fmt::format("motion table '{}', line {}: only {} data rows at the end of the file; at "
-                     "least 4 are needed",
-                     path, lineno, times.size()));
+    fail(
+        fmt::format("motion table '{}', line {}: only {} data rows at the end of the file; at "
+                    "least 4 are needed",
+                    path, lineno, times.size()));
   return TableLaw(std::move(times), std::move(values), column, file);
 }
 
-TableLaw::TableLaw(std::vector<double> times, std::vector<double> values, TableColumn column,
-                   std::string source)
+TableLaw::TableLaw(std::vector<double> times, std::vector<double> values, TableColumn column, std::string source)
     : t_(std::move(times)), column_(column), source_(std::move(source)) {
   const std::size_t n = t_.size();
   if (values.size() != n)
     fail(fmt::format("motion table '{}': {} times but {} values", printable(source_), n, values.size()));
-  if (n < 4)
-    fail(fmt::format("motion table '{}': only {} samples; at least 4 are needed", printable(source_), n));
+  if (n < 4) fail(fmt::format("motion table '{}': only {} samples; at least 4 are needed", printable(source_), n));
   for (std::size_t k = 0; k < n; ++k) {
     if (!std::isfinite(t_[k]) || !std::isfinite(values[k]))
       fail(fmt::format("motion table '{}': sample {} is not finite", printable(source_), k));
     if (k > 0 && !(t_[k] > t_[k - 1]))
-      fail(fmt::format("motion table '{}': time of sample {} ({:g} s) does not increase strictly",
-                       printable(source_), k, t_[k]));
+      fail(fmt::format("motion table '{}': time of sample {} ({:g} s) does not increase strictly", printable(source_),
+                       k, t_[k]));
   }
 
   if (column_ == TableColumn::Displacement) {
@@ -252,7 +248,7 @@ TableLaw::TableLaw(std::vector<double> times, std::vector<double> values, TableC
     const double h = t_[k + 1] - t_[k], j = (a_[k + 1] - a_[k]) / h;
     v_[k + 1] = v_[k] + 0.5 * h * (a_[k] + a_[k + 1]);
     z_[k + 1] = z_[k] + h * v_[k] + h * h * (2 * a_[k] + a_[k + 1]) / 6;
-    const double int_v = z_[k + 1] - z_[k];                                       // int v ds
+    const double int_v = z_[k + 1] - z_[k]; // int v ds
     const double h2 = h * h;
     const double int_sv = v_[k] * h2 / 2 + a_[k] * h2 * h / 3 + j * h2 * h2 / 8; // int s v ds
     I0 += int_v;
@@ -292,21 +288,18 @@ TankState TableLaw::at(double t) const {
   if (t <= t_[0]) return {z_[0], 0.0, 0.0};
   if (t > t_[n - 1]) return {z_[n - 1], 0.0, 0.0};
   // t = t_n-1 (a run that ends with its table) is the end of the last interval, not the hold.
-  const std::size_t k = std::min(
-      static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1, n - 2);
+  const std::size_t k =
+      std::min(static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1, n - 2);
   const double h = t_[k + 1] - t_[k];
   if (column_ == TableColumn::Displacement) {
     const double A = (t_[k + 1] - t) / h, B = 1 - A;
     const double Mk = a_[k], Mk1 = a_[k + 1];
-    const double z =
-        A * z_[k] + B * z_[k + 1] + ((A * A * A - A) * Mk + (B * B * B - B) * Mk1) * h * h / 6;
-    const double v =
-        (z_[k + 1] - z_[k]) / h - (3 * A * A - 1) * h * Mk / 6 + (3 * B * B - 1) * h * Mk1 / 6;
+    const double z = A * z_[k] + B * z_[k + 1] + ((A * A * A - A) * Mk + (B * B * B - B) * Mk1) * h * h / 6;
+    const double v = (z_[k + 1] - z_[k]) / h - (3 * A * A - 1) * h * Mk / 6 + (3 * B * B - 1) * h * Mk1 / 6;
     return {z, v, A * Mk + B * Mk1};
   }
   const double s = t - t_[k], j = (a_[k + 1] - a_[k]) / h;
-  return {z_[k] + s * (v_[k] + s * (a_[k] / 2 + s * j / 6)), v_[k] + s * (a_[k] + s * j / 2),
-          a_[k] + s * j};
+  return {z_[k] + s * (v_[k] + s * (a_[k] / 2 + s * j / 6)), v_[k] + s * (a_[k] + s * j / 2), a_[k] + s * j};
 }
 
 std::string TableLaw::describe() const {
@@ -314,34 +307,39 @@ std::string TableLaw::describe() const {
   const double v_end = at(t_[n - 1]).v;
   std::string how = column_ == TableColumn::Displacement
                         ? std::string("displacement column, natural cubic spline (v = z', a = z'')")
-                        : fmt::format("acceleration column, a linear between samples, integrated "
-                                      "from rest at z = 0, drift removed: "
-                                      "v -= c0 + c1 (t - {:g} s), a -= c1, with "
-                                      "c0 = {:.6g} m/s, c1 = {:.6g} m/s^2",
-                                      t_[0], c0_, c1_);
-  return fmt::format("table '{}': {} rows, t = {:g} .. {:g} s, {}; before t = {:g} s at rest at "
-                     "z = {:.6g} m; after t = {:g} s held at rest at z = {:.6g} m (v jumps from "
-                     "{:.3g} m/s to 0)",
-                     printable(source_), n, t_[0], t_[n - 1], how, t_[0], z_[0], t_[n - 1], z_[n - 1], v_end);
+                        : fmt::format(
+                              "acceleration column, a linear between samples, integrated "
+                              "from rest at z = 0, drift removed: "
+                              "v -= c0 + c1 (t - {:g} s), a -= c1, with "
+                              "c0 = {:.6g} m/s, c1 = {:.6g} m/s^2",
+                              t_[0], c0_, c1_);
+  return fmt::format(
+      "table '{}': {} rows, t = {:g} .. {:g} s, {}; before t = {:g} s at rest at "
+      "z = {:.6g} m; after t = {:g} s held at rest at z = {:.6g} m (v jumps from "
+      "{:.3g} m/s to 0)",
+      printable(source_), n, t_[0], t_[n - 1], how, t_[0], z_[0], t_[n - 1], z_[n - 1], v_end);
 }
 
 // ---- Factory ----------------------------------------------------------------------------------
 
 std::unique_ptr<MotionLaw> make_motion_law(const MotionConfig& cfg) {
   switch (cfg.law) {
-    case MotionLawKind::Rest: return std::make_unique<RestLaw>();
-    case MotionLawKind::Constant: return std::make_unique<ConstantLaw>(cfg.acceleration);
+    case MotionLawKind::Rest:
+      return std::make_unique<RestLaw>();
+    case MotionLawKind::Constant:
+      return std::make_unique<ConstantLaw>(cfg.acceleration);
     case MotionLawKind::Release:
-      return std::make_unique<ReleaseLaw>(cfg.frequency, cfg.t_release, cfg.amplitude,
-                                          cfg.envelope, cfg.decay_time);
+      return std::make_unique<ReleaseLaw>(cfg.frequency, cfg.t_release, cfg.amplitude, cfg.envelope, cfg.decay_time);
     case MotionLawKind::Table:
       if (cfg.table_file.empty())
-        fail("motion law table: motion.table_file is empty (give a CSV of time and displacement "
-             "or acceleration)");
+        fail(
+            "motion law table: motion.table_file is empty (give a CSV of time and displacement "
+            "or acceleration)");
       return std::make_unique<TableLaw>(TableLaw::from_file(cfg.table_file, cfg.table_column));
     case MotionLawKind::SpringMass:
-      fail("motion law spring_mass is coupled to the liquid, not prescribed: build a SpringMass "
-           "(tank/spring_mass.hpp)");
+      fail(
+          "motion law spring_mass is coupled to the liquid, not prescribed: build a SpringMass "
+          "(tank/spring_mass.hpp)");
   }
   fail("motion law: unknown law kind");
 }
@@ -352,11 +350,11 @@ std::unique_ptr<MotionLaw> make_motion_law(const Config& cfg) {
   // The run ends at end_time - eps (run/simulation.cpp): a table reaching that far covers it.
   const double eps = 1e-12 * std::max(1.0, cfg.end_time);
   if (table && cfg.motion.after_table == TableEnd::Error && table->last_time() < cfg.end_time - eps)
-    fail(fmt::format("motion table '{}' ends at t = {:.6g} s, before end_time = {:.6g} s: from there the "
-                     "tank would be held at rest (v jumps from {:.3g} m/s to 0); extend the table, "
-                     "shorten end_time, or set motion.after_table = \"hold\" to hold it on purpose",
-                     printable(table->source()), table->last_time(), cfg.end_time,
-                     table->at(table->last_time()).v));
+    fail(
+        fmt::format("motion table '{}' ends at t = {:.6g} s, before end_time = {:.6g} s: from there the "
+                    "tank would be held at rest (v jumps from {:.3g} m/s to 0); extend the table, "
+                    "shorten end_time, or set motion.after_table = \"hold\" to hold it on purpose",
+                    printable(table->source()), table->last_time(), cfg.end_time, table->at(table->last_time()).v));
   return law;
 }
 

@@ -60,8 +60,7 @@ class ConstantLaw final : public MotionLaw {
 // v and a are the exact derivatives, envelope terms included.
 class ReleaseLaw final : public MotionLaw {
  public:
-  ReleaseLaw(double frequency, double t_release, double amplitude, EnvelopeKind envelope,
-             double decay_time);
+  ReleaseLaw(double frequency, double t_release, double amplitude, EnvelopeKind envelope, double decay_time);
   TankState at(double t) const override;
   std::string describe() const override;
 
@@ -81,8 +80,7 @@ class TableLaw final : public MotionLaw {
  public:
   // `source` names the data in messages (the file path). Throws std::runtime_error if there are
   // fewer than 4 samples, sizes differ, a value is not finite or times do not strictly increase.
-  TableLaw(std::vector<double> times, std::vector<double> values, TableColumn column,
-           std::string source);
+  TableLaw(std::vector<double> times, std::vector<double> values, TableColumn column, std::string source);
   // Reads the CSV file (see docs/motion_laws.md for the format); refuses what is not a regular
   // file (a FIFO or /dev/zero would never end).
   static TableLaw from_file(const std::string& path, TableColumn column);
@@ -94,14 +92,14 @@ class TableLaw final : public MotionLaw {
   // m/s^2). Both zero for a displacement table.
   double drift_c0() const { return c0_; }
   double drift_c1() const { return c1_; }
-  double last_time() const { return t_.back(); }  // s
+  double last_time() const { return t_.back(); } // s
   const std::string& source() const { return source_; }
 
  private:
-  std::vector<double> t_;  // s
-  std::vector<double> z_;  // m, at the samples
-  std::vector<double> v_;  // m/s, at the samples (acceleration tables)
-  std::vector<double> a_;  // m/s^2: z'' at the samples (spline) or the sampled a (corrected)
+  std::vector<double> t_; // s
+  std::vector<double> z_; // m, at the samples
+  std::vector<double> v_; // m/s, at the samples (acceleration tables)
+  std::vector<double> a_; // m/s^2: z'' at the samples (spline) or the sampled a (corrected)
   TableColumn column_;
   std::string source_;
   double c0_ = 0, c1_ = 0;

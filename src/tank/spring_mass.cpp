@@ -33,16 +33,18 @@ SpringMassParams spring_mass_params(const MotionConfig& cfg, double liquid_mass,
   p.t_release = cfg.t_release;
   p.gravity = gravity;
   if (!(p.mass_tank > 0))
-    fail(fmt::format("the total moving mass M = {:g} kg must exceed the liquid mass {:g} kg (raise motion.mass, "
-                     "motion.mass_ratio or motion.stiffness)",
-                     M, liquid_mass));
+    fail(
+        fmt::format("the total moving mass M = {:g} kg must exceed the liquid mass {:g} kg (raise motion.mass, "
+                    "motion.mass_ratio or motion.stiffness)",
+                    M, liquid_mass));
   return p;
 }
 
 SpringMass::SpringMass(const SpringMassParams& p) : p_(p) {
   const auto finite = [](double x) { return std::isfinite(x); };
   if (!finite(p.mass_tank) || !(p.mass_tank > 0)) fail(fmt::format("tank mass must be > 0 kg (got {})", p.mass_tank));
-  if (!finite(p.mass_liquid) || p.mass_liquid < 0) fail(fmt::format("liquid mass must be >= 0 (got {})", p.mass_liquid));
+  if (!finite(p.mass_liquid) || p.mass_liquid < 0)
+    fail(fmt::format("liquid mass must be >= 0 (got {})", p.mass_liquid));
   if (!finite(p.stiffness) || !(p.stiffness > 0)) fail(fmt::format("stiffness must be > 0 N/m (got {})", p.stiffness));
   if (!finite(p.damping) || p.damping < 0) fail(fmt::format("damping must be >= 0 (got {})", p.damping));
   if (!finite(p.friction) || p.friction < 0) fail(fmt::format("friction must be >= 0 (got {})", p.friction));
@@ -60,12 +62,9 @@ TankState SpringMass::state(bool held, const TankDof& y, double F_z) const {
   if (held) return {y.z, 0.0, 0.0};
   const double F = other_forces(y, F_z), Fc = p_.friction;
   double a;
-  if (y.w != 0)
-    a = (F - (y.w > 0 ? Fc : -Fc)) / p_.mass_tank;    // sliding: friction opposes w
-  else if (std::abs(F) <= Fc)
-    a = 0;                                            // static friction holds the tank
-  else
-    a = (F - (F > 0 ? Fc : -Fc)) / p_.mass_tank;      // breaks away in the direction of F
+  if (y.w != 0) a = (F - (y.w > 0 ? Fc : -Fc)) / p_.mass_tank; // sliding: friction opposes w
+  else if (std::abs(F) <= Fc) a = 0;                           // static friction holds the tank
+  else a = (F - (F > 0 ? Fc : -Fc)) / p_.mass_tank;            // breaks away in the direction of F
   return {y.z, y.w, a};
 }
 
@@ -92,8 +91,8 @@ std::string SpringMass::describe() const {
       "spring_mass: M_s dw/dt = -k (z - A_r) - c w - F_c sgn(w) + F_z + M_l g, coupled to the liquid; held at "
       "z = 0 until t_r = {:g} s, A_r = {:g} m, M = M_s + M_l = {:g} + {:g} kg, k = {:g} N/m "
       "(f0 = {:.6g} Hz with a rigid liquid), c = {:g} N s/m (zeta_s = {:.4g}), F_c = {:g} N",
-      p_.t_release, p_.amplitude, p_.mass_tank, p_.mass_liquid, p_.stiffness, w0 / (2 * std::numbers::pi),
-      p_.damping, p_.damping / (2 * M * w0), p_.friction);
+      p_.t_release, p_.amplitude, p_.mass_tank, p_.mass_liquid, p_.stiffness, w0 / (2 * std::numbers::pi), p_.damping,
+      p_.damping / (2 * M * w0), p_.friction);
 }
 
 void TankRK4::start(const TankDof& y0) {

@@ -21,9 +21,8 @@ template <int Dim> class RK4 {
  public:
   // eval(t_stage, tank_stage, rates, report) evaluates the right-hand side at the state stored in P
   // and, when `tank` is not null (a coupled tank, advanced here too), at the tank state tank_stage.
-  template <class Eval>
-  void step(Particles<Dim>& P, double t, double dt, Rates<Dim>& k, const StageReport& rep1,
-            PowerArray& integrals, TankDof* tank, Eval&& eval) {
+  template <class Eval> void step(Particles<Dim>& P, double t, double dt, Rates<Dim>& k, const StageReport& rep1,
+                                  PowerArray& integrals, TankDof* tank, Eval&& eval) {
     const std::size_t n = P.n_owned;
     r0_.assign(P.r.begin(), P.r.begin() + n);
     u0_.assign(P.u.begin(), P.u.begin() + n);
@@ -31,7 +30,7 @@ template <int Dim> class RK4 {
     acc_.resize(n);
     PowerArray acc_pw{};
     constexpr const std::array<double, 4>& weight = rk4::weight;
-    constexpr const std::array<double, 3>& advance = rk4::advance;  // y_{s+1} = y0 + advance[s] dt k_s
+    constexpr const std::array<double, 3>& advance = rk4::advance; // y_{s+1} = y0 + advance[s] dt k_s
     TankRK4 tank_rk;
     TankDof y_tank;
     if (tank) tank_rk.start(*tank);
@@ -52,7 +51,7 @@ template <int Dim> class RK4 {
           acc_.drho[i] += w * k.drho[i];
         }
       }
-      if (tank) y_tank = tank_rk.stage(s, dt, rep->tank);  // stage s + 1, or the end of the step
+      if (tank) y_tank = tank_rk.stage(s, dt, rep->tank); // stage s + 1, or the end of the step
       if (s == 3) break;
       const double a = advance[s] * dt;
 #pragma omp parallel for schedule(static)

@@ -17,8 +17,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-#define EXPECT_HAS(message, part)                                                                            \
-  EXPECT_NE(std::string(message).find(part), std::string::npos)                                              \
+#define EXPECT_HAS(message, part)                               \
+  EXPECT_NE(std::string(message).find(part), std::string::npos) \
       << "message: " << (message) << "\nshould contain: " << (part)
 
 // The smallest valid case: only the required keys. Its last table is [fill] (line 7): text
@@ -224,8 +224,7 @@ class TempDir {
  public:
   TempDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            (std::string("sloshsph_case_") + info->test_suite_name() + "_" + info->name());
+    path_ = fs::temp_directory_path() / (std::string("sloshsph_case_") + info->test_suite_name() + "_" + info->name());
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -279,13 +278,13 @@ TEST(CaseFile, FullFileSetsEveryField) {
   EXPECT_EQ(c.motion.table_file, "");
   EXPECT_EQ(c.motion.table_column, TableColumn::Acceleration);
   EXPECT_EQ(c.motion.after_table, TableEnd::Hold);
-  EXPECT_EQ(c.motion.mass, 0.0);  // follows from stiffness and frequency (both may not be given)
+  EXPECT_EQ(c.motion.mass, 0.0); // follows from stiffness and frequency (both may not be given)
   EXPECT_EQ(c.motion.mass_ratio, 12.0);
   EXPECT_EQ(c.motion.stiffness, 900.0);
   EXPECT_EQ(c.motion.damping_ratio, 0.02);
   EXPECT_EQ(c.motion.friction, 0.1);
   EXPECT_EQ(c.walls, WallType::FreeSlip);
-  EXPECT_EQ(c.periodic, 1u);  // x
+  EXPECT_EQ(c.periodic, 1u); // x
   EXPECT_EQ(c.initial.flow, InitialFlow::StandingWave);
   EXPECT_EQ(c.initial.amplitude, 0.001);
   const SchemeConfig& s = c.scheme;
@@ -329,7 +328,7 @@ TEST(CaseFile, FullFileSetsEveryField) {
 
 TEST(CaseFile, MinimalFileTakesTheDefaults) {
   const Config c = parse_case(kMinimal, "some/dir/my_case.toml");
-  Config d; // the documented defaults
+  Config d;                            // the documented defaults
   d.name = "my_case";                  // the file's stem
   d.output.directory = "runs/my_case"; // runs/<name>
   d.end_time = 0.5;
@@ -360,14 +359,13 @@ TEST(CaseFile, PresetsSetFluidAndWalls) {
   EXPECT_EQ(oil.walls, WallType::NoSlip);
 
   // Explicit keys override the preset; the walls can be chosen either way.
-  const Config w2 = parse_case(
-      minimal_plus("[fluid]\npreset = \"water\"\nnu = 2e-6\n[walls]\ntype = \"no_slip\"\n"), "w2.toml");
+  const Config w2 =
+      parse_case(minimal_plus("[fluid]\npreset = \"water\"\nnu = 2e-6\n[walls]\ntype = \"no_slip\"\n"), "w2.toml");
   EXPECT_EQ(w2.fluid.rho0, 1000.0);
   EXPECT_EQ(w2.fluid.nu, 2e-6);
   EXPECT_EQ(w2.walls, WallType::NoSlip);
 
-  const Config custom =
-      parse_case(minimal_plus("[fluid]\npreset = \"custom\"\nrho0 = 800\nnu = 1e-5\n"), "c.toml");
+  const Config custom = parse_case(minimal_plus("[fluid]\npreset = \"custom\"\nrho0 = 800\nnu = 1e-5\n"), "c.toml");
   EXPECT_EQ(custom.fluid.rho0, 800.0); // an integer is accepted where a float is expected
   EXPECT_EQ(custom.fluid.nu, 1e-5);
   EXPECT_EQ(custom.walls, WallType::NoSlip);
@@ -525,7 +523,7 @@ TEST(CaseFile, ToTomlRoundTripsDefaultsAndCodeBuiltConfigs) {
   // The paper's uncut state equation (3), -inf, is written as no key at all.
   EXPECT_EQ(to_toml(minimal).find("min_pressure"), std::string::npos);
 
-  Config no_suction = minimal;  // the one key kFull cannot set off its default
+  Config no_suction = minimal; // the one key kFull cannot set off its default
   no_suction.scheme.wall_suction = false;
   expect_same(parse_case(to_toml(no_suction), "no_suction.toml"), no_suction);
 }
@@ -534,10 +532,18 @@ TEST(CaseFile, ToTomlRoundTripsDefaultsAndCodeBuiltConfigs) {
 // then did not parse back (nor did the checkpoints, so restart failed). Every string key, and the
 // case file's path (a comment), written by to_toml reads back equal whatever it holds.
 TEST(CaseFile, ToTomlRoundTripsEveryStringWhateverItHolds) {
-  const std::vector<std::string> nasty = {
-      "two\nlines", "cr\rlf\r\n", "quote \" and ' and \"\"\" and '''", "back\\slash \\n \\u0041 \\",
-      "tab\there", "# not a comment", "] [x] = 1", "unicode: \u00e9 \u2202 \u65e5\u672c \U0001F600",
-      "control \x01\x1f\x7f", "trailing newline\n", "=", " spaced "};
+  const std::vector<std::string> nasty = {"two\nlines",
+                                          "cr\rlf\r\n",
+                                          "quote \" and ' and \"\"\" and '''",
+                                          "back\\slash \\n \\u0041 \\",
+                                          "tab\there",
+                                          "# not a comment",
+                                          "] [x] = 1",
+                                          "unicode: \u00e9 \u2202 \u65e5\u672c \U0001F600",
+                                          "control \x01\x1f\x7f",
+                                          "trailing newline\n",
+                                          "=",
+                                          " spaced "};
   for (const std::string& s : nasty) {
     Config c;
     c.name = s;
@@ -585,7 +591,8 @@ TEST(CaseFileErrors, LoadCaseRefusesWhatIsNotARegularFileOrTooLarge) {
       EXPECT_HAS(e.what(), path + ": is not a regular file (a device, a FIFO or a socket)");
     }
   }
-  const fs::path big = dir.write("big.toml", std::string(kMinimal) + "#" + std::string(max_case_file_bytes, 'x') + "\n");
+  const fs::path big =
+      dir.write("big.toml", std::string(kMinimal) + "#" + std::string(max_case_file_bytes, 'x') + "\n");
   try {
     load_case(big.string());
     ADD_FAILURE() << "no error for a file of " << fs::file_size(big) << " bytes";
@@ -598,8 +605,7 @@ TEST(CaseFileErrors, LoadCaseRefusesWhatIsNotARegularFileOrTooLarge) {
 }
 
 TEST(CaseFile, ToTomlOfWaterKeepsItsWalls) {
-  const Config c =
-      parse_case(minimal_plus("[fluid]\npreset = \"water\"\n[walls]\ntype = \"no_slip\"\n"), "w.toml");
+  const Config c = parse_case(minimal_plus("[fluid]\npreset = \"water\"\n[walls]\ntype = \"no_slip\"\n"), "w.toml");
   const Config back = parse_case(to_toml(c), "w2.toml");
   EXPECT_EQ(back.walls, WallType::NoSlip);
   expect_same(back, c);
@@ -659,12 +665,9 @@ TEST(CaseFileErrors, WrongType) {
   const std::string m = error_of(text);
   EXPECT_HAS(m, "cases/bad.toml:12:1: key 'fluid.nu': expected a floating-point number, got string");
 
-  EXPECT_HAS(error_of("dim = 2.0\n"),
-             "cases/bad.toml:1:1: key 'dim': expected an integer, got floating-point number");
-  EXPECT_HAS(error_of(minimal_plus("meniscus = 1\n")),
-             "cases/bad.toml:9:1: key 'fill.meniscus': expected a boolean");
-  EXPECT_HAS(error_of("tank = 3\n" + std::string(kMinimal)),
-             "cases/bad.toml:1:1: key 'tank': expected a table");
+  EXPECT_HAS(error_of("dim = 2.0\n"), "cases/bad.toml:1:1: key 'dim': expected an integer, got floating-point number");
+  EXPECT_HAS(error_of(minimal_plus("meniscus = 1\n")), "cases/bad.toml:9:1: key 'fill.meniscus': expected a boolean");
+  EXPECT_HAS(error_of("tank = 3\n" + std::string(kMinimal)), "cases/bad.toml:1:1: key 'tank': expected a table");
   // A wrong element of an array is named with its index and its own column.
   EXPECT_HAS(error_of(minimal_plus("block_min = [0.0, \"a\"]\n")),
              "cases/bad.toml:9:19: key 'fill.block_min[1]': expected a floating-point number, got string");
@@ -689,7 +692,8 @@ TEST(CaseFileErrors, OutOfRange) {
   EXPECT_HAS(error_of(minimal_plus("[scheme]\nc0 = nan\n")), "key 'scheme.c0' = nan: must be finite");
   EXPECT_HAS(error_of(minimal_plus("[walls]\ntype = \"slip\"\n")), "key 'walls.type' = \"slip\"");
   EXPECT_HAS(error_of(minimal_plus("[fluid]\npreset = \"honey\"\n")), "key 'fluid.preset' = \"honey\"");
-  EXPECT_HAS(error_of(minimal_plus("[scheme]\nmin_pressure = 10.0\n")), "key 'scheme.min_pressure' = 10: must be <= 0 Pa");
+  EXPECT_HAS(error_of(minimal_plus("[scheme]\nmin_pressure = 10.0\n")),
+             "key 'scheme.min_pressure' = 10: must be <= 0 Pa");
   EXPECT_HAS(error_of(minimal_plus("[scheme]\nwall_suction = false\nmin_pressure = 0.0\n")),
              "scheme.wall_suction = false are two different cuts");
 }
@@ -701,15 +705,15 @@ TEST(CaseFileErrors, SyntaxError) {
 }
 
 TEST(CaseFileErrors, FillAboveTank) {
-  const std::string m = error_of("dim = 2\nend_time = 0.5\n[tank]\nheight = 0.06\n[fill]\nheight = 0.07\n"
-                                 "[resolution]\nN = 22\n");
+  const std::string m = error_of(
+      "dim = 2\nend_time = 0.5\n[tank]\nheight = 0.06\n[fill]\nheight = 0.07\n"
+      "[resolution]\nN = 22\n");
   EXPECT_HAS(m, "cases/bad.toml:6:1: key 'fill.height' = 0.07: must be <= tank.height = 0.06");
 }
 
 TEST(CaseFileErrors, BlockMissingCoordinates) {
   std::string m = error_of(minimal_plus("block = true\nblock_max = [0.03, 0.06]\n"));
-  EXPECT_HAS(m,
-             "cases/bad.toml:7:1: missing required key 'fill.block_min' (required when fill.block = true)");
+  EXPECT_HAS(m, "cases/bad.toml:7:1: missing required key 'fill.block_min' (required when fill.block = true)");
 
   m = error_of(minimal_plus("block = true\nblock_min = [0.0]\nblock_max = [0.03, 0.06]\n"));
   EXPECT_HAS(m, "cases/bad.toml:10:1: key 'fill.block_min': expected 2 numbers (x, z) for dim = 2, got 1");
@@ -725,15 +729,16 @@ TEST(CaseFileErrors, BlockOutsideTank) {
 // walls.periodic: axis names by dimension, a whole number of spacings per period, the liquid
 // filling the period, and no gravity along a periodic z; [initial] flows and their needs.
 TEST(CaseFile, PeriodicAxesAndInitialFlow) {
-  const std::string box = "dim = 2\nend_time = 1.0\n[tank]\nlength = 1.0\nheight = 1.0\n[fill]\nheight = 1.0\n"
-                          "meniscus = false\n[resolution]\nN = 20\n[motion]\nlaw = \"rest\"\n[scheme]\ngravity = 0.0\n";
+  const std::string box =
+      "dim = 2\nend_time = 1.0\n[tank]\nlength = 1.0\nheight = 1.0\n[fill]\nheight = 1.0\n"
+      "meniscus = false\n[resolution]\nN = 20\n[motion]\nlaw = \"rest\"\n[scheme]\ngravity = 0.0\n";
   Config c = parse_case(box + "[walls]\nperiodic = [\"z\", \"x\"]\n[initial]\nflow = \"shear\"\namplitude = 0.5\n",
                         "cases/p.toml");
   EXPECT_EQ(c.periodic, 3u);
   EXPECT_EQ(c.initial.flow, InitialFlow::Shear);
   EXPECT_EQ(c.initial.amplitude, 0.5);
   expect_same(parse_case(to_toml(c), "cases/p.toml"), c);
-  c = parse_case(box + "[initial]\nflow = \"taylor_green\"\n", "cases/p.toml");  // free-slip box
+  c = parse_case(box + "[initial]\nflow = \"taylor_green\"\n", "cases/p.toml"); // free-slip box
   EXPECT_EQ(c.periodic, 0u);
 
   std::string m = error_of(box + "[walls]\nperiodic = [\"y\"]\n");
@@ -755,8 +760,9 @@ TEST(CaseFile, PeriodicAxesAndInitialFlow) {
 }
 
 TEST(CaseFileErrors, ThreeDNeedsTankWidth) {
-  const std::string m = error_of("dim = 3\nend_time = 0.5\n[tank]\nlength = 0.1\n[fill]\nheight = 0.03\n"
-                                 "[resolution]\nN = 22\n");
+  const std::string m = error_of(
+      "dim = 3\nend_time = 0.5\n[tank]\nlength = 0.1\n[fill]\nheight = 0.03\n"
+      "[resolution]\nN = 22\n");
   EXPECT_HAS(m, "cases/bad.toml:3:1: missing required key 'tank.width' (required when dim = 3)");
 }
 

@@ -71,7 +71,7 @@ TEST(Checkpoint, CorruptedDataIsRefusedByTheChecksum) {
   fs::create_directories(d);
   const std::string f = (d / "c.h5").string();
   CheckpointData data = sample(0.5);
-  data.reals["r"].assign(1000, 0.25);  // a recognisable block of bytes to damage
+  data.reals["r"].assign(1000, 0.25); // a recognisable block of bytes to damage
   write_checkpoint(f, data);
   std::string bytes;
   {

@@ -125,11 +125,10 @@ TEST_F(OutputTest, CsvHeaderCommentsAndSidecar) {
 }
 
 TEST_F(OutputTest, CsvValuesRoundTripWith17Digits) {
-  const std::vector<std::vector<double>> rows = {
-      {0.1, 1.0 / 3.0, 2.0 / 3.0},
-      {6.02214076e23, -1e-300, std::numeric_limits<double>::denorm_min()},
-      {std::nextafter(1.0, 2.0), -0.0, std::numeric_limits<double>::max()},
-      {0.0154 * 7, 9.81, -123456789.0123456789}};
+  const std::vector<std::vector<double>> rows = {{0.1, 1.0 / 3.0, 2.0 / 3.0},
+                                                 {6.02214076e23, -1e-300, std::numeric_limits<double>::denorm_min()},
+                                                 {std::nextafter(1.0, 2.0), -0.0, std::numeric_limits<double>::max()},
+                                                 {0.0154 * 7, 9.81, -123456789.0123456789}};
   const fs::path csv = dir_ / "values.csv";
   {
     TimeSeriesWriter w(csv.string(), three_columns());
@@ -300,8 +299,7 @@ H5Array read_h5(const fs::path& file, const std::string& name) {
   return a;
 }
 
-template <class T>
-T read_attribute(const fs::path& file, const char* name, hid_t mem_type) {
+template <class T> T read_attribute(const fs::path& file, const char* name, hid_t mem_type) {
   T v{};
   const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   EXPECT_GE(f, 0) << file;

@@ -33,7 +33,8 @@ TEST(RunFolder, NothingIsWrittenBeforeTheClaim) {
     EXPECT_FALSE(fs::exists(d));
     f.claim();
     EXPECT_TRUE(fs::exists(d / ".lock"));
-    EXPECT_EQ(read_text(d / ".lock").rfind("pid " + std::to_string(::getpid()) + " on host ", 0), 0u) << read_text(d / ".lock");
+    EXPECT_EQ(read_text(d / ".lock").rfind("pid " + std::to_string(::getpid()) + " on host ", 0), 0u)
+        << read_text(d / ".lock");
   }
   fs::create_directories(d / "other");
   RunFolder f((d / "other").string());

@@ -30,7 +30,7 @@ TEST(Budget, Paper2DFirstPeriod) {
   sim.run([&](const Observation<2>& o) {
     const BudgetRow& b = o.budget;
     worst_fz = std::max(worst_fz, std::abs(b.F_z - b.F_z_momentum) / (M * g));
-    const double boundary = o.tank.v * vertical_momentum(o.particles);  // M v_tank w_cm
+    const double boundary = o.tank.v * vertical_momentum(o.particles); // M v_tank w_cm
     if (first) boundary0 = boundary;
     first = false;
     // W_ext^dyn = integral P_NI dt + [M v_tank w_cm]
@@ -76,4 +76,3 @@ TEST(Budget, ConstantAcceleration2D) {
   EXPECT_LT(worst_fz, 5e-3);
   EXPECT_LT(worst_w, 1e-4);
 }
-

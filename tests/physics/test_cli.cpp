@@ -35,7 +35,8 @@ int run(const std::string& args, const fs::path& log) {
 TEST(Cli, RunWritesTheDocumentedOutputs) {
   const fs::path out = fs::temp_directory_path() / "sloshsph_cli_run";
   fs::remove_all(out);
-  const std::string args = "run " + std::string(SLOSHSPH_SOURCE_DIR) + "/cases/test/paper_2d_lowres.toml --max-steps 20 " +
+  const std::string args = "run " + std::string(SLOSHSPH_SOURCE_DIR) +
+                           "/cases/test/paper_2d_lowres.toml --max-steps 20 " +
                            "--set output.snapshot_interval=0.001 --output " + out.string();
   ASSERT_EQ(run(args, out.string() + ".log"), 0) << read_text(out.string() + ".log");
   for (const char* f : {"timeseries.csv", "timeseries.columns.md", "summary.md", "summary.json", "case.toml",
@@ -53,8 +54,9 @@ TEST(Cli, RunWritesTheDocumentedOutputs) {
     EXPECT_NE(md.find("| " + label + " | "), std::string::npos) << key;
     ++rows;
   }
-  EXPECT_EQ(rows, std::size_t(std::count(md.begin(), md.end(), '\n') - 6)) << md;  // title, status, header lines
-  EXPECT_NE(md.find(fmt::format("| E_D total | {:.6g} | J", double(j["quantities"]["E_D"]["value"]))), std::string::npos);
+  EXPECT_EQ(rows, std::size_t(std::count(md.begin(), md.end(), '\n') - 6)) << md; // title, status, header lines
+  EXPECT_NE(md.find(fmt::format("| E_D total | {:.6g} | J", double(j["quantities"]["E_D"]["value"]))),
+            std::string::npos);
   // The effective case reads back and runs.
   ASSERT_EQ(run("run " + (out / "case.toml").string() + " --max-steps 2 --output " + (out / "again").string(),
                 out.string() + ".log2"),
@@ -112,8 +114,10 @@ TEST(Cli, ResultsAreNeverReplacedUnlessAsked) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path out = dir / "out", log = dir / "log";
-  const std::string first = "run " + lowres + " --max-steps 20 --set output.snapshot_interval=0.001 "
-                            "--set output.checkpoint_interval=0.001 --output " + out.string();
+  const std::string first = "run " + lowres +
+                            " --max-steps 20 --set output.snapshot_interval=0.001 "
+                            "--set output.checkpoint_interval=0.001 --output " +
+                            out.string();
   ASSERT_EQ(run(first, log), 0) << read_text(log);
   ASSERT_TRUE(fs::exists(out / "snapshots/snap_000002.h5") && !fs::is_empty(out / "checkpoints"));
   std::ofstream(out / "notes.txt") << "a driver's file (run.log, validate.key): not a result\n";
@@ -124,7 +128,8 @@ TEST(Cli, ResultsAreNeverReplacedUnlessAsked) {
   EXPECT_NE(read_text(log).find("timeseries.csv"), std::string::npos) << read_text(log);
   EXPECT_EQ(contents(out), before);
   // Start-up checks that fail after the folder check in the code, or before it, with --overwrite.
-  EXPECT_EQ(run("run " + lowres + " --overwrite --set scheme.c0=-40 --output " + out.string(), log), 1) << read_text(log);
+  EXPECT_EQ(run("run " + lowres + " --overwrite --set scheme.c0=-40 --output " + out.string(), log), 1)
+      << read_text(log);
   EXPECT_EQ(contents(out), before);
   const std::string paper = std::string(SLOSHSPH_SOURCE_DIR) + "/cases/paper/oil_3d_N22.toml";
   EXPECT_EQ(run("run " + paper + " --overwrite --set resolution.N=3000 --output " + out.string(), log), 1)
@@ -169,7 +174,8 @@ TEST(Cli, ALockedFolderIsRefused) {
   const std::string holder = "pid 4242 on host elsewhere\n";
   ASSERT_EQ(::write(fd, holder.data(), holder.size()), ssize_t(holder.size()));
   EXPECT_EQ(run("run " + lowres + " --max-steps 5 --overwrite --output " + out.string(), log), 1);
-  EXPECT_NE(read_text(log).find("in use by another run (pid 4242 on host elsewhere"), std::string::npos) << read_text(log);
+  EXPECT_NE(read_text(log).find("in use by another run (pid 4242 on host elsewhere"), std::string::npos)
+      << read_text(log);
   EXPECT_EQ(run("restart " + out.string(), log), 1);
   EXPECT_NE(read_text(log).find("pid 4242"), std::string::npos) << read_text(log);
   EXPECT_TRUE(contents(out).empty());
@@ -204,8 +210,8 @@ TEST(Cli, PassiveWaitPolicyUnlessTheUserSetsOne) {
   fs::create_directories(dir);
   auto last_spincount = [&](const std::string& env) {
     const fs::path log = dir / "log";
-    const std::string cmd = "env -u OMP_WAIT_POLICY " + env + " OMP_DISPLAY_ENV=verbose " + SLOSHSPH_BINARY +
-                            " info " + lowres + " > " + log.string() + " 2>&1";
+    const std::string cmd = "env -u OMP_WAIT_POLICY " + env + " OMP_DISPLAY_ENV=verbose " + SLOSHSPH_BINARY + " info " +
+                            lowres + " > " + log.string() + " 2>&1";
     EXPECT_EQ(std::system(cmd.c_str()), 0);
     const std::string text = read_text(log), key = "GOMP_SPINCOUNT = '";
     const auto at = text.rfind(key);
@@ -263,7 +269,8 @@ TEST(Cli, CommandLineMistakesAreNamed) {
   EXPECT_EQ(run("--version", dir / "version.log"), 0);
   EXPECT_EQ(read_text(dir / "version.log").rfind("sloshsph 0.1.0 (commit ", 0), 0u) << read_text(dir / "version.log");
   EXPECT_EQ(run("run " + cs + " --max-steps -5 -o " + (dir / "out").string(), dir / "steps.log"), 1);
-  EXPECT_NE(read_text(dir / "steps.log").find("--max-steps: must be >= 0"), std::string::npos) << read_text(dir / "steps.log");
+  EXPECT_NE(read_text(dir / "steps.log").find("--max-steps: must be >= 0"), std::string::npos)
+      << read_text(dir / "steps.log");
   EXPECT_EQ(run("run " + cs + " --bogus", dir / "option.log"), 1);
   EXPECT_NE(read_text(dir / "option.log").find("--bogus"), std::string::npos) << read_text(dir / "option.log");
   EXPECT_FALSE(fs::exists(dir / "out"));
@@ -283,7 +290,8 @@ TEST(Cli, RestartExtendsAFinishedRun) {
             0)
       << read_text(dir / "run.log");
   const std::string series = read_text(out / "timeseries.csv"), summary = read_text(out / "summary.md");
-  for (const std::string& bad : {std::string(""), std::string(" --set scheme.c0=30"), std::string(" --set end_time=0.02")}) {
+  for (const std::string& bad :
+       {std::string(""), std::string(" --set scheme.c0=30"), std::string(" --set end_time=0.02")}) {
     EXPECT_EQ(run("restart " + out.string() + bad, dir / "bad.log"), 1) << bad;
     EXPECT_EQ(read_text(out / "timeseries.csv"), series) << bad;
     EXPECT_EQ(read_text(out / "summary.md"), summary) << bad;

@@ -63,7 +63,8 @@ class Tmpfs {
 void expect_whole_rows(const fs::path& csv) {
   const std::string text = read_text(csv);
   ASSERT_FALSE(text.empty()) << csv;
-  EXPECT_EQ(text.back(), '\n') << csv << " ends inside a row: ..." << text.substr(text.size() - std::min<size_t>(80, text.size()));
+  EXPECT_EQ(text.back(), '\n') << csv << " ends inside a row: ..."
+                               << text.substr(text.size() - std::min<size_t>(80, text.size()));
   std::istringstream in(text);
   std::string line;
   std::getline(in, line);
@@ -144,7 +145,7 @@ TEST(CliFaults, ATimeSeriesOnAFullDiskEndsOnAWholeRow) {
       error = e.what();
     }
     EXPECT_THROW(w.write_row({0, 0, 0}), std::runtime_error);
-  }  // the destructor reports nothing more and does not throw
+  } // the destructor reports nothing more and does not throw
   EXPECT_NE(error.find(csv.string()), std::string::npos) << error;
   EXPECT_NE(error.find("No space left on device"), std::string::npos) << error;
   expect_whole_rows(csv);
@@ -202,8 +203,10 @@ TEST(CliFaults, AnAbsurdCostIsRefusedUnlessForced) {
     EXPECT_NE(read_text(log).find("pass --force"), std::string::npos) << read_text(log);
     EXPECT_FALSE(fs::exists(out));
     EXPECT_EQ(run("info " + kCase + " --set " + a.set, log), 0) << read_text(log);
-    EXPECT_TRUE(std::regex_search(read_text(log), std::regex("warning: [^\n]*" + std::regex_replace(
-                    std::string(a.says), std::regex("[.+]"), "\\$&") + "[^\n]*`run` refuses it unless --force")))
+    EXPECT_TRUE(std::regex_search(
+        read_text(log),
+        std::regex("warning: [^\n]*" + std::regex_replace(std::string(a.says), std::regex("[.+]"), "\\$&") +
+                   "[^\n]*`run` refuses it unless --force")))
         << read_text(log);
     EXPECT_EQ(run("run " + kCase + " --set " + a.set + " --force --max-steps 2 --output " + out.string(), log), 0)
         << read_text(log);

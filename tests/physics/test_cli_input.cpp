@@ -33,9 +33,10 @@ fs::path fresh_dir() {
 }
 
 // A tiny 2D case (216 particles) moved by the table `law.csv` next to it, for 0.02 s.
-constexpr const char* kTableCase = "dim = 2\nend_time = 0.02\n[tank]\nlength = 0.1\nheight = 0.06\n"
-                                   "[fill]\nheight = 0.03\n[resolution]\nN = 8\n"
-                                   "[motion]\nlaw = \"table\"\nfile = \"law.csv\"\n";
+constexpr const char* kTableCase =
+    "dim = 2\nend_time = 0.02\n[tank]\nlength = 0.1\nheight = 0.06\n"
+    "[fill]\nheight = 0.03\n[resolution]\nN = 8\n"
+    "[motion]\nlaw = \"table\"\nfile = \"law.csv\"\n";
 
 #define EXPECT_HAS(text, part) \
   EXPECT_NE(std::string(text).find(part), std::string::npos) << "in: " << (text) << "\nexpected: " << (part)
@@ -54,16 +55,19 @@ TEST(CliInput, ANameWithANewlineSurvivesCaseTomlAndRestart) {
   EXPECT_HAS(read_text(out / "case.toml"), "name = \"two\\nlines \\\"quoted\\\" \\\\ \u00e9\"");
   // The written case reads back and runs; restart reads the checkpoint's copy of it.
   EXPECT_EQ(run("info " + (out / "case.toml").string(), dir / "info.log"), 0) << read_text(dir / "info.log");
-  EXPECT_EQ(run("restart " + out.string() + " --max-steps 6", dir / "restart.log"), 0) << read_text(dir / "restart.log");
+  EXPECT_EQ(run("restart " + out.string() + " --max-steps 6", dir / "restart.log"), 0)
+      << read_text(dir / "restart.log");
 }
 
 // --output and restart's folder were pasted between quotes into a TOML override: a backslash
 // was read as an escape ("D\b" became D and a backspace) and a quote made the text a plain string.
 TEST(CliInput, TheOutputFolderIsTakenAsGiven) {
   const fs::path dir = fresh_dir();
-  const std::string name = "D\\b\"q";  // D\b"q
-  ASSERT_EQ(run("run " + std::string(SLOSHSPH_SOURCE_DIR) + "/cases/test/paper_2d_lowres.toml --max-steps 2 "
-                "--set resolution.N=8 --set output.checkpoint_interval=0.0001 -o '" + (dir / name).string() + "'",
+  const std::string name = "D\\b\"q"; // D\b"q
+  ASSERT_EQ(run("run " + std::string(SLOSHSPH_SOURCE_DIR) +
+                    "/cases/test/paper_2d_lowres.toml --max-steps 2 "
+                    "--set resolution.N=8 --set output.checkpoint_interval=0.0001 -o '" +
+                    (dir / name).string() + "'",
                 dir / "run.log"),
             0)
       << read_text(dir / "run.log");
@@ -105,8 +109,11 @@ TEST(CliInput, ACheckpointOfAnOlderVersionKeepsItsHold) {
   std::ofstream(dir / "case.toml") << kTableCase;
   std::ofstream(dir / "law.csv") << "t,z\n0,0\n0.004,0.0001\n0.008,0.0002\n0.01,0.0004\n";
   const fs::path out = dir / "out";
-  ASSERT_EQ(run("run " + (dir / "case.toml").string() + " --set motion.after_table=hold --max-steps 3 "
-                "--set output.checkpoint_interval=0.0001 -o " + out.string(), dir / "run.log"),
+  ASSERT_EQ(run("run " + (dir / "case.toml").string() +
+                    " --set motion.after_table=hold --max-steps 3 "
+                    "--set output.checkpoint_interval=0.0001 -o " +
+                    out.string(),
+                dir / "run.log"),
             0)
       << read_text(dir / "run.log");
   // The newest checkpoint again, its case text as an older version wrote it.
@@ -118,7 +125,8 @@ TEST(CliInput, ACheckpointOfAnOlderVersionKeepsItsHold) {
   ASSERT_NE(at, std::string::npos);
   d.text.erase(at, d.text.find('\n', at + 1) - at);
   store.write(d);
-  EXPECT_EQ(run("restart " + out.string() + " --max-steps 5", dir / "restart.log"), 0) << read_text(dir / "restart.log");
+  EXPECT_EQ(run("restart " + out.string() + " --max-steps 5", dir / "restart.log"), 0)
+      << read_text(dir / "restart.log");
   EXPECT_HAS(read_text(dir / "restart.log"), "held at rest");
 }
 
@@ -128,8 +136,8 @@ TEST(CliInput, ABrokenTableIsBadInputForEveryCommand) {
   const fs::path dir = fresh_dir();
   std::ofstream(dir / "case.toml") << kTableCase;
   std::ofstream(dir / "law.csv") << std::string("t,z\n0,0\n0.01,0\n0.0\0tail,0\n0.03,0\n", 33);
-  const std::string expected =
-      "error: motion table '" + (dir / "law.csv").string() + "', line 4: time cell '0.0\\x00tail' is not a finite number\n";
+  const std::string expected = "error: motion table '" + (dir / "law.csv").string() +
+                               "', line 4: time cell '0.0\\x00tail' is not a finite number\n";
   for (const std::string& command : {"run -o " + (dir / "out").string(), std::string("info"), std::string("bench")}) {
     EXPECT_EQ(run(command + " " + (dir / "case.toml").string(), dir / "log"), 1) << command;
     EXPECT_HAS(read_text(dir / "log"), expected);
@@ -144,7 +152,8 @@ TEST(CliInput, ACaseOrTableThatIsNotARegularFileIsRefused) {
   ASSERT_EQ(::mkfifo((dir / "fifo.toml").c_str(), 0600), 0);
   for (const std::string& case_file : {std::string("/dev/zero"), (dir / "fifo.toml").string()}) {
     EXPECT_EQ(run("info " + case_file, dir / "log"), 1) << case_file;
-    EXPECT_HAS(read_text(dir / "log"), "error: " + case_file + ": is not a regular file (a device, a FIFO or a socket)");
+    EXPECT_HAS(read_text(dir / "log"),
+               "error: " + case_file + ": is not a regular file (a device, a FIFO or a socket)");
   }
   std::ofstream(dir / "case.toml") << kTableCase;
   EXPECT_EQ(run("run " + (dir / "case.toml").string() + " --set motion.file=/dev/zero -o " + (dir / "out").string(),

@@ -21,15 +21,23 @@ template <int Dim> void check_lattice_sum(const std::string& case_file) {
   const RunEstimate e = estimate_run<Dim>(cfg, 1);
   Simulation<Dim> sim(cfg);
   double dt_d = 0;
-  sim.run([&](const Observation<Dim>& o) { if (o.step == 0) dt_d = o.step_size.dt_d; }, 1);
+  sim.run(
+      [&](const Observation<Dim>& o) {
+        if (o.step == 0) dt_d = o.step_size.dt_d;
+      },
+      1);
   ASSERT_GT(dt_d, 0);
   EXPECT_NEAR(e.dt_capped / dt_d, 1.0, 2e-4) << "estimate " << e.dt_capped << " s, run " << dt_d << " s";
   EXPECT_GE(e.steps_max, e.steps_min);
 }
 } // namespace
 
-TEST(Estimate, DiffusionBoundOfTheLatticeIsTheRunsFirstOne2D) { check_lattice_sum<2>("cases/test/hydrostatic_2d.toml"); }
-TEST(Estimate, DiffusionBoundOfTheLatticeIsTheRunsFirstOne3D) { check_lattice_sum<3>("cases/test/hydrostatic_3d.toml"); }
+TEST(Estimate, DiffusionBoundOfTheLatticeIsTheRunsFirstOne2D) {
+  check_lattice_sum<2>("cases/test/hydrostatic_2d.toml");
+}
+TEST(Estimate, DiffusionBoundOfTheLatticeIsTheRunsFirstOne3D) {
+  check_lattice_sum<3>("cases/test/hydrostatic_3d.toml");
+}
 
 // With the caps on, the bound is smaller than the sound bound in the paper's case (so `info` gives
 // a range) and scales as 1 / cfl_diffusion.
@@ -39,7 +47,7 @@ TEST(Estimate, CappedDiffusionBoundOfThePapersCase) {
   const RunEstimate ea = estimate_run<2>(a, 1), eb = estimate_run<2>(b, 1);
   EXPECT_LT(ea.dt_capped, ea.dt0);
   EXPECT_NEAR(eb.dt_capped / ea.dt_capped, 2.0, 1e-12);
-  EXPECT_GT(ea.steps_max, 3 * ea.steps_min);  // the measured run took 3.6 times the sound bound's steps
+  EXPECT_GT(ea.steps_max, 3 * ea.steps_min); // the measured run took 3.6 times the sound bound's steps
   EXPECT_NE(describe(ea, a).find("capped diffusion bound"), std::string::npos);
 }
 

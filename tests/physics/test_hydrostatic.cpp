@@ -83,7 +83,7 @@ TEST(Hydrostatic, Tank3D) {
 TEST(Hydrostatic, Tank3DPaperKernelBias) {
   const Config cfg = test_support::test_case("cases/test/hydrostatic_3d.toml", {"end_time=0.1"});
   const WendlandC2<3> W(cfg.l());
-  double L_zz = 0;  // regular lattice, V = dr^3
+  double L_zz = 0; // regular lattice, V = dr^3
   const int k = 4;
   for (int a = -k; a <= k; ++a)
     for (int b = -k; b <= k; ++b)
@@ -117,9 +117,10 @@ TEST(Hydrostatic, Tank2DNonWholeLength) {
 }
 
 TEST(Hydrostatic, Tank3DNonWholeSection) {
-  check_still_liquid<3>(test_support::test_case("cases/test/hydrostatic_3d.toml",
-                                                {"scheme.kernel_radius=3.0", "tank.length=0.0316", "tank.width=0.0283"}),
-                        0.0);
+  check_still_liquid<3>(
+      test_support::test_case("cases/test/hydrostatic_3d.toml",
+                              {"scheme.kernel_radius=3.0", "tank.length=0.0316", "tank.width=0.0283"}),
+      0.0);
 }
 
 TEST(Hydrostatic, AcceleratedTank2D) {

@@ -38,6 +38,6 @@ TEST(Paper2D, ThroughFirstImpacts) {
   EXPECT_NEAR(sim.time(), 3 * T, 1e-9);
   EXPECT_LT(worst_volume, 0.05);
   ASSERT_TRUE(seen_T);
-  EXPECT_LT(expected_at_T, -7.0 * cfg.fluid.rho0 * cfg.scheme.gravity * cfg.fill.height);  // ~ -8.3 rho0 g H
+  EXPECT_LT(expected_at_T, -7.0 * cfg.fluid.rho0 * cfg.scheme.gravity * cfg.fill.height); // ~ -8.3 rho0 g H
   EXPECT_NEAR(p_at_T, expected_at_T, 0.1 * std::abs(expected_at_T));
 }

@@ -33,7 +33,7 @@ TEST(Periodic, LatticeAtRestHasNoBoundary) {
     max_u = std::max(max_u, P.u[i].norm());
     max_drho = std::max(max_drho, std::abs(P.rho[i] - cfg.fluid.rho0));
   }
-  EXPECT_LT(max_u, 1e-12);                        // m/s
+  EXPECT_LT(max_u, 1e-12); // m/s
   EXPECT_LT(max_drho, 1e-12 * cfg.fluid.rho0);
   for (std::size_t i = 0; i < P.n_owned; ++i) EXPECT_NEAR(P.lambda[i], P.lambda[0], 1e-12);
 }
@@ -57,8 +57,8 @@ TEST(Periodic, ShearDecayViscousDissipationEqualsKineticEnergyLost) {
   const double k = 2 * std::numbers::pi / cfg.tank.height;
   const double exact = std::exp(-2 * cfg.fluid.nu * k * k * t);
   const double lost = EK0 - EK;
-  std::printf("E_K(t)/E_K(0) = %.5f, exact %.5f; E_D_V / lost = %.6f; other dissipation %.2e of lost\n",
-              EK / EK0, exact, ED_V / lost, ED_rest / lost);
+  std::printf("E_K(t)/E_K(0) = %.5f, exact %.5f; E_D_V / lost = %.6f; other dissipation %.2e of lost\n", EK / EK0,
+              exact, ED_V / lost, ED_rest / lost);
   EXPECT_NEAR(t, 0.5, 1e-12);
   EXPECT_NEAR(ED_V / lost, 1.0, 0.02);
   EXPECT_NEAR((EK / EK0) / exact, 1.0, 0.03);

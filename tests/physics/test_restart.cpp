@@ -27,7 +27,7 @@ template <int Dim> void expect_same_state(const Simulation<Dim>& a, const Simula
   }
   for (std::size_t k = 0; k < n_powers; ++k)
     ASSERT_EQ(std::memcmp(&a.budget().integrals()[k], &b.budget().integrals()[k], sizeof(double)), 0) << power_names[k];
-  const TankDof ya = a.tank_dof(), yb = b.tank_dof();  // spring_mass: the tank's own state
+  const TankDof ya = a.tank_dof(), yb = b.tank_dof(); // spring_mass: the tank's own state
   ASSERT_EQ(std::memcmp(&ya.z, &yb.z, sizeof(double)), 0) << "tank z";
   ASSERT_EQ(std::memcmp(&ya.w, &yb.w, sizeof(double)), 0) << "tank w";
   const TankState sa = a.tank(), sb = b.tank();
@@ -76,10 +76,10 @@ TEST(Restart, Bitwise2DThroughImpacts) {
 // The tank on springs, with viscous damping and Coulomb friction: its state (z, w) and the
 // acceleration its ghosts use come back from the checkpoint too (steps 300 -> 500, after the release).
 TEST(Restart, Bitwise2DSpringMass) {
-  check_restart<2>(test_support::test_case("cases/spring/oil_2d.toml",
-                                           {"resolution.N=8", "motion.t_release=0.02", "motion.damping_ratio=0.01",
-                                            "motion.friction=0.02"}),
-                   300, 500);
+  check_restart<2>(
+      test_support::test_case("cases/spring/oil_2d.toml", {"resolution.N=8", "motion.t_release=0.02",
+                                                           "motion.damping_ratio=0.01", "motion.friction=0.02"}),
+      300, 500);
 }
 
 TEST(Restart, Bitwise3D) {
@@ -121,8 +121,8 @@ TEST(Restart, SignalThenRestartFromTheCommandLine) {
   ASSERT_EQ(std::system((bin + " run " + cs + common + "-o " + (base / "whole").string() + " 2>/dev/null").c_str()), 0);
   // The signal path at a known step (--signal-at-step), then a real SIGTERM to a run that cannot
   // end before it comes (end_time = 1000 s).
-  const int status = std::system((bin + " run " + cs + common + "--signal-at-step 700 -o " + (base / "cut").string() +
-                                  " 2>/dev/null").c_str());
+  const int status = std::system(
+      (bin + " run " + cs + common + "--signal-at-step 700 -o " + (base / "cut").string() + " 2>/dev/null").c_str());
   ASSERT_TRUE(WIFEXITED(status));
   ASSERT_EQ(WEXITSTATUS(status), 75);
   // It prints "motion:" once its handlers are in place.
@@ -143,8 +143,11 @@ TEST(Restart, SignalThenRestartFromTheCommandLine) {
     ss << f.rdbuf();
     return ss.str();
   };
-  const std::string case_before = slurp(base / "cut" / "case.toml"), derived_before = slurp(base / "cut" / "derived.toml");
-  ASSERT_EQ(std::system((bin + " restart " + (base / "cut").string() + " --threads 1 --max-steps 1500 2>/dev/null").c_str()), 0);
+  const std::string case_before = slurp(base / "cut" / "case.toml"),
+                    derived_before = slurp(base / "cut" / "derived.toml");
+  ASSERT_EQ(
+      std::system((bin + " restart " + (base / "cut").string() + " --threads 1 --max-steps 1500 2>/dev/null").c_str()),
+      0);
   // The restart keeps the start's case.toml and t = 0 derived.toml.
   EXPECT_EQ(case_before, slurp(base / "cut" / "case.toml"));
   EXPECT_EQ(derived_before, slurp(base / "cut" / "derived.toml"));

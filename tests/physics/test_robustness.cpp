@@ -26,5 +26,5 @@ TEST(Robustness, NonFiniteVelocityIsNamed) {
     EXPECT_NE(std::string(e.what()).find(std::to_string(target_id)), std::string::npos) << e.what();
   }
   EXPECT_EQ(sim.steps(), 0);
-  EXPECT_FALSE(sim.particles().u[123].allFinite());  // the offending state is kept for inspection
+  EXPECT_FALSE(sim.particles().u[123].allFinite()); // the offending state is kept for inspection
 }

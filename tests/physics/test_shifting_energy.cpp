@@ -13,8 +13,9 @@ using namespace sloshsph;
 
 namespace {
 double shifting_over_viscous(bool keep_inward) {
-  const Config cfg = test_support::test_case("cases/validation/standing_wave.toml",
-                                             {"resolution.N=20", std::string("scheme.fs_keep_inward=") + (keep_inward ? "true" : "false")});
+  const Config cfg = test_support::test_case(
+      "cases/validation/standing_wave.toml",
+      {"resolution.N=20", std::string("scheme.fs_keep_inward=") + (keep_inward ? "true" : "false")});
   Simulation<2> sim(cfg);
   double shift = 0, viscous = 0;
   sim.run([&](const Observation<2>& o) {

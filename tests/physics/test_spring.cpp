@@ -16,9 +16,9 @@ using namespace sloshsph;
 namespace {
 // The low-resolution oil case, released at t = 0.01 s, to the first bottom of the stroke (t ~ 1.1 T)
 // with some structural damping and friction so that every term of (S1) is exercised.
-const std::vector<std::string> kCase = {"resolution.N=12", "motion.t_release=0.01", "end_time=0.18",
-                                        "motion.damping_ratio=0.01", "motion.friction=0.01",
-                                        "output.snapshot_interval=0"};
+const std::vector<std::string> kCase = {"resolution.N=12",      "motion.t_release=0.01",
+                                        "end_time=0.18",        "motion.damping_ratio=0.01",
+                                        "motion.friction=0.01", "output.snapshot_interval=0"};
 } // namespace
 
 TEST(Spring, SystemEnergyClosesAndAnImposedReplayDissipatesTheSame) {
@@ -38,15 +38,16 @@ TEST(Spring, SystemEnergyClosesAndAnImposedReplayDissipatesTheSame) {
     last = o.budget;
   });
   const double E_tank0 = coupled.budget().E_tank0();
-  std::printf("first stroke %.4f L; closure: system %.2e dE, liquid %.2e dE, their gap %.2e dE; "
-              "E_D liquid %.5g J, structure %.5g J, tank + spring lost %.5g J\n",
-              z_max / cfg.tank.length, worst_sys, worst_liquid, worst_gap, last.E_D_total, last.E_D_struct,
-              E_tank0 - last.E_K_tank - last.E_spring);
-  EXPECT_GT(z_max, 0.1);                // the tank did swing through the first stroke
+  std::printf(
+      "first stroke %.4f L; closure: system %.2e dE, liquid %.2e dE, their gap %.2e dE; "
+      "E_D liquid %.5g J, structure %.5g J, tank + spring lost %.5g J\n",
+      z_max / cfg.tank.length, worst_sys, worst_liquid, worst_gap, last.E_D_total, last.E_D_struct,
+      E_tank0 - last.E_K_tank - last.E_spring);
+  EXPECT_GT(z_max, 0.1); // the tank did swing through the first stroke
   EXPECT_GT(last.E_D_struct_coulomb, 0);
   EXPECT_GT(last.E_D_struct_viscous, 0);
-  EXPECT_LT(worst_sys, 5e-3);           // the tolerance of Budget.Paper2DFirstPeriod
-  EXPECT_LT(worst_gap, 1e-4);           // the tank adds (almost) nothing to the residual
+  EXPECT_LT(worst_sys, 5e-3); // the tolerance of Budget.Paper2DFirstPeriod
+  EXPECT_LT(worst_gap, 1e-4); // the tank adds (almost) nothing to the residual
 
   // The same motion imposed: a displacement table of every step of the coupled run.
   const auto table = std::filesystem::temp_directory_path() / "sloshsph_spring_replay.csv";

@@ -14,9 +14,9 @@ using namespace sloshsph;
 
 namespace {
 struct Slab {
-  int left_on_lid = 0;  // particles still within 5 mm of the lid (z = 0.06 m); the slab started 1 cm thick against it
-  double worst_closure = 0;     // largest |closure_rel| over the run
-  double W_wall = 0, dE_P = 0;  // J/m at the end: pressure work of the walls (at rest), change of E_P
+  int left_on_lid = 0; // particles still within 5 mm of the lid (z = 0.06 m); the slab started 1 cm thick against it
+  double worst_closure = 0;    // largest |closure_rel| over the run
+  double W_wall = 0, dE_P = 0; // J/m at the end: pressure work of the walls (at rest), change of E_P
 };
 
 Slab fall(const std::string& set) {
@@ -35,7 +35,7 @@ Slab fall(const std::string& set) {
               s.left_on_lid, s.worst_closure, s.W_wall, s.dE_P);
   return s;
 }
-}  // namespace
+} // namespace
 
 TEST(WallSuction, WithoutSuctionTheSlabLetsGoOfTheLid) {
   EXPECT_EQ(fall("scheme.wall_suction=false").left_on_lid, 0);

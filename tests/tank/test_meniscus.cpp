@@ -22,12 +22,13 @@ TEST(Meniscus, WaterAt45Degrees) {
   const double l = kWater.capillary_length(), h0 = kWater.wall_rise();
   EXPECT_NEAR(l, 2.71e-3, 0.005e-3);
   EXPECT_NEAR(h0, 2.07e-3, 0.005e-3);
-  EXPECT_NEAR(l, 2.7e-3, 0.05e-3);  // docs/scheme.md's rounded values
+  EXPECT_NEAR(l, 2.7e-3, 0.05e-3); // docs/scheme.md's rounded values
   EXPECT_NEAR(h0, 2.1e-3, 0.05e-3);
   EXPECT_DOUBLE_EQ(kWater.rise(0.0), h0);
-  std::printf("water, 45 deg: l_c = %.6g mm, h0 = %.6g mm, z(1 mm) = %.6g mm, z(5 mm) = %.6g mm, "
-              "z(10 mm) = %.6g mm\n", l * 1e3, h0 * 1e3, kWater.rise(1e-3) * 1e3,
-              kWater.rise(5e-3) * 1e3, kWater.rise(10e-3) * 1e3);
+  std::printf(
+      "water, 45 deg: l_c = %.6g mm, h0 = %.6g mm, z(1 mm) = %.6g mm, z(5 mm) = %.6g mm, "
+      "z(10 mm) = %.6g mm\n",
+      l * 1e3, h0 * 1e3, kWater.rise(1e-3) * 1e3, kWater.rise(5e-3) * 1e3, kWater.rise(10e-3) * 1e3);
 }
 
 TEST(Meniscus, SatisfiesTheImplicitEquation) {
@@ -58,7 +59,7 @@ TEST(Meniscus, MonotoneAndDecaysToZero) {
       prev = z;
     }
     EXPECT_LT(m.rise(10 * l), 1e-3 * m.wall_rise()); // decays like exp(-x / l_c)
-    EXPECT_EQ(m.rise(40 * l), 0.0);                   // below 1e-12 l_c
+    EXPECT_EQ(m.rise(40 * l), 0.0);                  // below 1e-12 l_c
     EXPECT_EQ(m.rise(1.0), 0.0);
   }
 }

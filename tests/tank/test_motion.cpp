@@ -96,7 +96,7 @@ TEST(MotionConstant, IsExact) {
     const TankState s = law->at(t);
     EXPECT_DOUBLE_EQ(s.z, 0.5 * -3.25 * t * t);
     EXPECT_DOUBLE_EQ(s.v, -3.25 * t);
-    EXPECT_DOUBLE_EQ(s.a, -3.25);  // from t = 0 on, t = 0 included (the initial state is built with it)
+    EXPECT_DOUBLE_EQ(s.a, -3.25); // from t = 0 on, t = 0 included (the initial state is built with it)
   }
   const TankState before = law->at(-0.1);
   EXPECT_EQ(before.z, 0.0);
@@ -134,9 +134,7 @@ void check_release_derivatives(EnvelopeKind envelope) {
   EXPECT_NEAR(law->at(cfg.t_release).z, 0.0, 1e-15);
 }
 
-TEST(MotionRelease, DerivativesAreExactExponential) {
-  check_release_derivatives(EnvelopeKind::Exponential);
-}
+TEST(MotionRelease, DerivativesAreExactExponential) { check_release_derivatives(EnvelopeKind::Exponential); }
 
 TEST(MotionRelease, DerivativesAreExactLinear) { check_release_derivatives(EnvelopeKind::Linear); }
 
@@ -184,9 +182,10 @@ TEST(MotionRelease, DefaultsGiveThePapersNumbers) {
   EXPECT_NEAR(v_max / 2.33, 1.0, 0.03) << "v_max = " << v_max << " m/s";
   EXPECT_NEAR(t_max / T / 0.747, 1.0, 0.02) << "t_max = " << t_max / T << " T";
 
-  std::printf("release defaults: T = %.6f s, stroke z(T) - z(t_r) = %.6f m = %.4f L, "
-              "a(T) = %.4f m/s^2 = %.4f g, v_max = %.4f m/s at t = %.6f s = %.4f T\n",
-              T, stroke, stroke / L, aT, aT / kG, v_max, t_max, t_max / T);
+  std::printf(
+      "release defaults: T = %.6f s, stroke z(T) - z(t_r) = %.6f m = %.4f L, "
+      "a(T) = %.4f m/s^2 = %.4f g, v_max = %.4f m/s at t = %.6f s = %.4f T\n",
+      T, stroke, stroke / L, aT, aT / kG, v_max, t_max, t_max / T);
 }
 
 TEST(MotionRelease, RejectsInvalidParameters) {
@@ -205,7 +204,8 @@ TEST(MotionTable, DisplacementTableReproducesTheReleaseLaw) {
   const MotionConfig analytic_cfg;
   const auto analytic = make_motion_law(analytic_cfg);
   const double dt = 1e-4, t_end = 0.5;
-  TempFile file(sample_csv(0.0, t_end, dt, [&](double t) { return analytic->at(t).z; }, "t,z"));
+  TempFile file(sample_csv(
+      0.0, t_end, dt, [&](double t) { return analytic->at(t).z; }, "t,z"));
   const auto law = make_motion_law(table_config(file.path(), TableColumn::Displacement));
 
   const double w = 2 * kPi * analytic_cfg.frequency;
@@ -226,10 +226,11 @@ TEST(MotionTable, DisplacementTableReproducesTheReleaseLaw) {
   EXPECT_LE(err_z, 1e-6);
   EXPECT_LE(err_v, 0.01 * v_peak);
   EXPECT_LE(err_a, 0.03 * a_peak);
-  std::printf("displacement table (dt = 1e-4 s): max |dz| = %.3g m, max |dv| = %.3g m/s "
-              "(%.3g%% of peak), max |da| = %.3g m/s^2 (%.3g%% of peak), away from t_r and the "
-              "end\n",
-              err_z, err_v, 100 * err_v / v_peak, err_a, 100 * err_a / a_peak);
+  std::printf(
+      "displacement table (dt = 1e-4 s): max |dz| = %.3g m, max |dv| = %.3g m/s "
+      "(%.3g%% of peak), max |da| = %.3g m/s^2 (%.3g%% of peak), away from t_r and the "
+      "end\n",
+      err_z, err_v, 100 * err_v / v_peak, err_a, 100 * err_a / a_peak);
 
   // Outside the table: at rest, first and last z held.
   const TankState before = law->at(-1.0), after = law->at(t_end + 1.0);
@@ -246,8 +247,7 @@ TEST(MotionTable, DisplacementTableReproducesTheReleaseLaw) {
 
 TEST(MotionTable, SplineDerivativesAreConsistent) {
   // v and a of the spline are its exact derivatives (finite differences inside an interval).
-  TableLaw law({0.0, 0.1, 0.25, 0.3, 0.5}, {0.0, 0.02, -0.01, 0.005, 0.0},
-               TableColumn::Displacement, "inline");
+  TableLaw law({0.0, 0.1, 0.25, 0.3, 0.5}, {0.0, 0.02, -0.01, 0.005, 0.0}, TableColumn::Displacement, "inline");
   const double h = 1e-6;
   for (double t = 0.01; t < 0.49; t += 0.0123) {
     const TankState s = law.at(t);
@@ -276,7 +276,8 @@ struct SinLike {
 TEST(MotionTable, AccelerationTableReproducesZAndV) {
   const SinLike m;
   const double dt = 1e-4, t0 = 0.25; // a record that does not start at t = 0
-  TempFile file(sample_csv(t0, t0 + m.P, dt, [&](double t) { return m.a(t - t0); }, "time,accel"));
+  TempFile file(sample_csv(
+      t0, t0 + m.P, dt, [&](double t) { return m.a(t - t0); }, "time,accel"));
   const auto law = make_motion_law(table_config(file.path(), TableColumn::Acceleration));
   double err_z = 0, err_v = 0, err_a = 0;
   for (double t = t0; t <= t0 + m.P; t += 0.37 * dt) {
@@ -289,8 +290,10 @@ TEST(MotionTable, AccelerationTableReproducesZAndV) {
   EXPECT_LE(err_z, 1e-6);
   EXPECT_LE(err_v, 1e-5 * m.V);
   EXPECT_LE(err_a, 1e-3 * a_peak);
-  std::printf("acceleration table (dt = 1e-4 s): max |dz| = %.3g m, max |dv| = %.3g m/s, "
-              "max |da| = %.3g m/s^2\n", err_z, err_v, err_a);
+  std::printf(
+      "acceleration table (dt = 1e-4 s): max |dz| = %.3g m, max |dv| = %.3g m/s, "
+      "max |da| = %.3g m/s^2\n",
+      err_z, err_v, err_a);
   // It ends at rest where it started, so holding the last state is continuous.
   EXPECT_NEAR(law->at(t0 + m.P + 1.0).z, 0.0, 1e-6);
   EXPECT_EQ(law->at(t0 + m.P + 1.0).v, 0.0);
@@ -326,8 +329,9 @@ TEST(MotionTable, AccelerationBiasIsRemovedAsDrift) {
 }
 
 TEST(MotionTable, AcceptsCommentsHeaderAndBlanks) {
-  TempFile file("# a comment\n\n  # indented comment\ntime_s; z_m\n0 0\n0.1\t0.01\n"
-                "0.2 ; 0.02\n+0.3 3e-2\r\n");
+  TempFile file(
+      "# a comment\n\n  # indented comment\ntime_s; z_m\n0 0\n0.1\t0.01\n"
+      "0.2 ; 0.02\n+0.3 3e-2\r\n");
   const auto law = make_motion_law(table_config(file.path(), TableColumn::Displacement));
   EXPECT_NEAR(law->at(0.15).z, 0.015, 1e-15); // a straight line: the spline is exact
   EXPECT_NEAR(law->at(0.15).v, 0.1, 1e-12);
@@ -337,8 +341,7 @@ TEST(MotionTable, AcceptsCommentsHeaderAndBlanks) {
 TEST(MotionTable, BadFilesAreRejectedWithFileAndLine) {
   {
     const std::string missing = ::testing::TempDir() + "/sloshsph_no_such_table.csv";
-    const std::string msg = error_of(
-        [&] { make_motion_law(table_config(missing, TableColumn::Displacement)); });
+    const std::string msg = error_of([&] { make_motion_law(table_config(missing, TableColumn::Displacement)); });
     EXPECT_NE(msg.find(missing), std::string::npos) << msg;
   }
   struct Case {
@@ -346,14 +349,14 @@ TEST(MotionTable, BadFilesAreRejectedWithFileAndLine) {
     const char* expect; // in the message, besides the path
   };
   const Case cases[] = {
-      {"t,z\n0,0\n0.1,0.01\n0.2,abc\n0.3,0.03\n0.4,0.04\n", "line 4"},    // non-numeric cell
-      {"0,0\n0.1,0.01\n0.2,\n0.3,0.03\n", "line 3"},                       // empty cell
-      {"0,0\n0.1,0.01\n0.1,0.02\n0.3,0.03\n0.4,0\n", "line 3"},            // repeated time
-      {"# c\n0,0\n0.2,0.01\n0.1,0.02\n0.3,0.03\n", "line 4"},              // decreasing time
-      {"0,0\n0.1,0.01,7\n0.2,0.02\n0.3,0.03\n", "line 2"},                 // three columns
-      {"t,z\n0,0\n0.1,0.01\n0.2,0.02\n", "line 4"},                        // 3 rows only
-      {"0,0\n0.1,nan\n0.2,0.02\n0.3,0.03\n", "line 2"},                    // not finite
-      {"t,z\nx,y\n0,0\n0.1,0.01\n0.2,0.02\n0.3,0.03\n", "line 2"},         // second header
+      {"t,z\n0,0\n0.1,0.01\n0.2,abc\n0.3,0.03\n0.4,0.04\n", "line 4"}, // non-numeric cell
+      {"0,0\n0.1,0.01\n0.2,\n0.3,0.03\n", "line 3"},                   // empty cell
+      {"0,0\n0.1,0.01\n0.1,0.02\n0.3,0.03\n0.4,0\n", "line 3"},        // repeated time
+      {"# c\n0,0\n0.2,0.01\n0.1,0.02\n0.3,0.03\n", "line 4"},          // decreasing time
+      {"0,0\n0.1,0.01,7\n0.2,0.02\n0.3,0.03\n", "line 2"},             // three columns
+      {"t,z\n0,0\n0.1,0.01\n0.2,0.02\n", "line 4"},                    // 3 rows only
+      {"0,0\n0.1,nan\n0.2,0.02\n0.3,0.03\n", "line 2"},                // not finite
+      {"t,z\nx,y\n0,0\n0.1,0.01\n0.2,0.02\n0.3,0.03\n", "line 2"},     // second header
   };
   for (const auto& c : cases) {
     for (TableColumn column : {TableColumn::Displacement, TableColumn::Acceleration}) {
@@ -377,13 +380,14 @@ TEST(MotionTable, ATableShorterThanTheRunIsRefusedUnlessHoldIsAsked) {
   cfg.end_time = 0.5;
   const std::string msg = error_of([&] { make_motion_law(cfg); });
   EXPECT_NE(msg.find("motion table '" + file.path() + "' ends at t = 0.4 s, before end_time = 0.5 s"),
-            std::string::npos) << msg;
+            std::string::npos)
+      << msg;
   EXPECT_NE(msg.find("motion.after_table = \"hold\""), std::string::npos) << msg;
-  cfg.motion.after_table = TableEnd::Hold;  // asked for: the old behaviour, said by describe()
+  cfg.motion.after_table = TableEnd::Hold; // asked for: the old behaviour, said by describe()
   const auto held = make_motion_law(cfg);
   EXPECT_NE(held->describe().find("after t = 0.4 s held at rest"), std::string::npos) << held->describe();
   cfg.motion.after_table = TableEnd::Error;
-  cfg.end_time = 0.4;  // a table that reaches end_time covers the run
+  cfg.end_time = 0.4; // a table that reaches end_time covers the run
   EXPECT_NO_THROW(make_motion_law(cfg));
   // Only tables: the analytic laws hold for any time.
   Config release;
@@ -400,7 +404,7 @@ TEST(MotionTable, TheLastSampleIsTheLawNotTheHold) {
     EXPECT_NE(end.v, 0.0);
     EXPECT_NEAR(end.v, just_before.v, 1e-12);
     EXPECT_NEAR(end.z, just_before.z, 1e-12);
-    EXPECT_EQ(law->at(0.5).v, 0.0);  // after it, held
+    EXPECT_EQ(law->at(0.5).v, 0.0); // after it, held
   }
 }
 

@@ -66,17 +66,17 @@ TEST(SpringMass, LinearDampingFollowsTheAnalyticOscillator) {
 // |x| <= F_c / k and stays there.
 TEST(SpringMass, CoulombFrictionFollowsTheAnalyticOscillatorAndSticks) {
   const double k = M * w0 * w0;
-  for (double ratio : {0.02, 0.07}) {  // F_c / (k A): the second stops after 7 half periods
+  for (double ratio : {0.02, 0.07}) { // F_c / (k A): the second stops after 7 half periods
     const double Fc = ratio * k * A, d = Fc / k;
     const SpringMass sm(params(0.0, Fc));
     const double half = std::numbers::pi / w0;
     auto x_exact = [&](double t) {
-      double x = -A;  // position at the start of half period n
+      double x = -A; // position at the start of half period n
       for (int n = 0;; ++n) {
-        if (std::abs(x) <= d) return x;            // static friction holds it
-        const double c = x < 0 ? -d : d;           // centre of the arc: friction opposes w
+        if (std::abs(x) <= d) return x;  // static friction holds it
+        const double c = x < 0 ? -d : d; // centre of the arc: friction opposes w
         if (t < (n + 1) * half) return c + (x - c) * std::cos(w0 * (t - n * half));
-        x = 2 * c - x;                             // the reversal ending this half period
+        x = 2 * c - x; // the reversal ending this half period
       }
     };
     const double err = max_error(sm, 1 / f0 / 997.3, x_exact);
@@ -117,7 +117,7 @@ TEST(SpringMass, ParametersFromTheCase) {
   EXPECT_NEAR(p.damping, 2 * 0.05 * 27 * w0, 1e-9);
   EXPECT_NEAR(p.friction, 0.01 * 27 * 9.81, 1e-12);
   c.mass = 2.0;
-  EXPECT_THROW(spring_mass_params(c, 2.7, 9.81), std::runtime_error);  // M below the liquid mass
+  EXPECT_THROW(spring_mass_params(c, 2.7, 9.81), std::runtime_error); // M below the liquid mass
   c.mass = 0;
   c.stiffness = 100 * w0 * w0;
   EXPECT_NEAR(spring_mass_params(c, 2.7, 9.81).mass_tank, 100 - 2.7, 1e-9);

@@ -20,13 +20,12 @@
 namespace sloshsph {
 namespace {
 
-template <class T>
-class ConservationTest : public ::testing::Test {
+template <class T> class ConservationTest : public ::testing::Test {
  protected:
   static constexpr int Dim = T::value;
 
   ConservationTest() : cfg(test::make_config<Dim>()), dr(cfg.dr()), rho0(cfg.fluid.rho0) {
-    cfg.fluid.nu = 1e-4;  // a visible resolved viscous power next to the sub-grid one
+    cfg.fluid.nu = 1e-4; // a visible resolved viscous power next to the sub-grid one
   }
 
   // A perturbed patch with random velocities (|u| ~ U_max / 4) and densities rho0 (1 + 0.01 xi),
@@ -158,7 +157,7 @@ TYPED_TEST(ConservationTest, AleDivergenceForms) {
   constexpr int Dim = TestFixture::Dim;
   auto P = this->random_patch(606);
   DeltaLesSph<Dim> scheme(this->cfg);
-  test::evaluate<Dim>(scheme, P, this->no_walls, 0.0);  // builds the neighbour list and du
+  test::evaluate<Dim>(scheme, P, this->no_walls, 0.0); // builds the neighbour list and du
   const auto& nl = scheme.neighbours();
   const Vec<Dim> d = Vec<Dim>::Constant(0.3), zero = Vec<Dim>::Zero();
   double total = 0, scale = 0, uniform_difference = 0, uniform_sum = 0;
@@ -319,7 +318,7 @@ TYPED_TEST(ConservationTest, WallPressureDoesNoWorkWithoutGravity) {
   constexpr int Dim = TestFixture::Dim;
   Vec<Dim> box = Vec<Dim>::Constant((Dim == 2 ? 20 : 11) * this->dr);
   box[z_axis<Dim>] *= 1.5;
-  const double a_tank = -this->cfg.scheme.gravity;  // g_eff = 0
+  const double a_tank = -this->cfg.scheme.gravity; // g_eff = 0
   for (double p_min : {-std::numeric_limits<double>::infinity(), 0.0}) {
     for (WallType type : {WallType::FreeSlip, WallType::NoSlip}) {
       for (bool shifting : {false, true}) {
@@ -335,7 +334,7 @@ TYPED_TEST(ConservationTest, WallPressureDoesNoWorkWithoutGravity) {
           auto P = this->random_patch(1212);
           const auto e = test::evaluate<Dim>(scheme, P, walls, a_tank);
           EXPECT_GT(P.n_ghost(), 0u);
-          double scale = 0;  // sum_i V_i |p_i| |u_i| / dr: the size of one particle's pressure work
+          double scale = 0; // sum_i V_i |p_i| |u_i| / dr: the size of one particle's pressure work
           for (std::size_t i = 0; i < P.n_owned; ++i) scale += P.V[i] * std::abs(P.p[i]) * P.u[i].norm() / this->dr;
           return std::make_pair(e.report.powers[P_wall_pressure], scale);
         };
@@ -384,9 +383,8 @@ TYPED_TEST(ConservationTest, ResultsDoNotDependOnThreadCount) {
 }
 
 // Every derived field and rate of the owned particles is finite, and lambda in [0, 1].
-template <int Dim>
-void expect_finite(const DeltaLesSph<Dim>& scheme, const Particles<Dim>& P, const Rates<Dim>& k,
-                   const StageReport& rep) {
+template <int Dim> void expect_finite(const DeltaLesSph<Dim>& scheme, const Particles<Dim>& P, const Rates<Dim>& k,
+                                      const StageReport& rep) {
   for (std::size_t i = 0; i < P.n_owned; ++i) {
     EXPECT_TRUE(std::isfinite(k.drho[i])) << i;
     EXPECT_TRUE(k.du[i].allFinite()) << i;
@@ -425,9 +423,9 @@ TYPED_TEST(ConservationTest, FragmentedFluidGivesFiniteRates) {
   cases.push_back({"pair", {at({0.0}), at({0.8 * dr})}});
   cases.push_back({"coincident", {at({0.0}), at({0.0}), at({0.9 * dr})}});
   std::vector<Vec<Dim>> jet;
-  for (int k = 0; k < 7; ++k) jet.push_back(at({k * dr}));  // collinear: L singular, n > Dim
+  for (int k = 0; k < 7; ++k) jet.push_back(at({k * dr})); // collinear: L singular, n > Dim
   cases.push_back({"jet", jet});
-  std::vector<Vec<Dim>> sheet;  // coplanar in 3D (singular L), a small blob in 2D
+  std::vector<Vec<Dim>> sheet; // coplanar in 3D (singular L), a small blob in 2D
   for (int a = 0; a < 4; ++a)
     for (int b = 0; b < 4; ++b) sheet.push_back(at({a * dr, b * dr}));
   cases.push_back({"sheet", sheet});
@@ -466,5 +464,5 @@ TYPED_TEST(ConservationTest, FragmentedFluidGivesFiniteRates) {
   EXPECT_EQ(P.du[0].norm(), 0.0);
 }
 
-}  // namespace
-}  // namespace sloshsph
+} // namespace
+} // namespace sloshsph

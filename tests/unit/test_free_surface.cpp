@@ -92,12 +92,14 @@ TYPED_TEST(FreeSurfaceTest, RegionKeepsOnlyTheTangentialShifting) {
         }
         tangential += P.du[i].norm() > 1e-3 * U ? 1 : 0;
       }
-      std::printf("%dD, amplitude %.1f dr, keep_inward %d: %zu region particles, %zu shifting tangentially, %zu frozen, %zu with n.du != 0 or du without n\n",
-                  Dim, amplitude / this->dr, int(keep_inward), region, tangential, frozen, broken);
-      SCOPED_TRACE(::testing::Message() << "surface amplitude " << amplitude / this->dr << " dr, keep_inward " << keep_inward);
+      std::printf(
+          "%dD, amplitude %.1f dr, keep_inward %d: %zu region particles, %zu shifting tangentially, %zu frozen, %zu with n.du != 0 or du without n\n",
+          Dim, amplitude / this->dr, int(keep_inward), region, tangential, frozen, broken);
+      SCOPED_TRACE(::testing::Message() << "surface amplitude " << amplitude / this->dr << " dr, keep_inward "
+                                        << keep_inward);
       ASSERT_GT(region, 40u);
-      EXPECT_GT(frozen, 0u);        // the outermost layer
-      EXPECT_GT(tangential, 10u);   // the treatment is not "du = 0 everywhere"
+      EXPECT_GT(frozen, 0u);      // the outermost layer
+      EXPECT_GT(tangential, 10u); // the treatment is not "du = 0 everywhere"
       if (!keep_inward) {
         EXPECT_EQ(broken, 0u) << "region particles with a normal component of du, or du without a normal";
       } else {
@@ -119,7 +121,7 @@ TYPED_TEST(FreeSurfaceTest, NoNormalMeansNoShifting) {
     cfg.scheme.fs_lambda_freeze = 0.0;
     cfg.scheme.fs_keep_inward = keep_inward;
     auto P = test::make_particles<Dim>({a, b}, cfg.fluid.rho0, this->dr);
-    P.u[0][0] = 0.5;  // a relative velocity, so the limiter of (9) does not zero du itself
+    P.u[0][0] = 0.5; // a relative velocity, so the limiter of (9) does not zero du itself
     DeltaLesSph<Dim> scheme(cfg);
     NoWalls<Dim> none;
     test::evaluate<Dim>(scheme, P, none);
@@ -164,5 +166,5 @@ TYPED_TEST(FreeSurfaceTest, FreezeOutsideTheRegion) {
   EXPECT_GT(fringe_moving, 0u) << "control: without fs_freeze_outside the fringe particles shift";
 }
 
-}  // namespace
-}  // namespace sloshsph
+} // namespace
+} // namespace sloshsph

@@ -15,7 +15,7 @@ template <int Dim> Config flat_tank(double length, double width) {
   Config cfg;
   cfg.dim = Dim;
   cfg.N = 12;
-  cfg.fill.height = 0.03;  // dr = 2.5 mm
+  cfg.fill.height = 0.03; // dr = 2.5 mm
   cfg.fill.meniscus = false;
   cfg.tank.length = length;
   cfg.tank.width = width;
@@ -28,7 +28,7 @@ template <int Dim> void check_fitted(const Config& cfg) {
   const Lattice<Dim> lat = fill_lattice<Dim>(cfg);
   const Vec<Dim> box = tank_box<Dim>(cfg);
   constexpr int z = z_axis<Dim>;
-  EXPECT_EQ(lat.spacing[z], cfg.dr());  // N layers of dr fill H exactly
+  EXPECT_EQ(lat.spacing[z], cfg.dr()); // N layers of dr fill H exactly
   Vec<Dim> lo = Vec<Dim>::Constant(1e300), hi = Vec<Dim>::Constant(-1e300);
   double volume = 0;
   for (std::size_t i = 0; i < P.n_owned; ++i) {
@@ -48,13 +48,13 @@ template <int Dim> void check_fitted(const Config& cfg) {
 }
 
 TEST(InitialState, LatticeFitsTheBox2D) {
-  check_fitted<2>(flat_tank<2>(0.1012, 0.0));  // L / dr = 40.48: 40 columns of 2.53 mm
-  check_fitted<2>(flat_tank<2>(0.1037, 0.0));  // 41.48: 41 columns (round, not floor)
-  check_fitted<2>(flat_tank<2>(0.1, 0.0));     // whole
+  check_fitted<2>(flat_tank<2>(0.1012, 0.0)); // L / dr = 40.48: 40 columns of 2.53 mm
+  check_fitted<2>(flat_tank<2>(0.1037, 0.0)); // 41.48: 41 columns (round, not floor)
+  check_fitted<2>(flat_tank<2>(0.1, 0.0));    // whole
 }
 
 TEST(InitialState, LatticeFitsTheBox3D) {
-  check_fitted<3>(flat_tank<3>(0.0316, 0.0283));  // 12.64 and 11.32 columns
+  check_fitted<3>(flat_tank<3>(0.0316, 0.0283)); // 12.64 and 11.32 columns
   check_fitted<3>(flat_tank<3>(0.03, 0.03));
 }
 
@@ -80,5 +80,5 @@ TEST(InitialState, WholeRatioKeepsTheSpacingBitwise) {
   }
 }
 
-}  // namespace
-}  // namespace sloshsph
+} // namespace
+} // namespace sloshsph

@@ -49,7 +49,7 @@ TYPED_TEST(KernelTest, ValuesMatchTheFormula) {
   const WendlandC2<Dim> W(l);
   const double a = Dim == 2 ? 7.0 / (4.0 * kPi * h * h) : 21.0 / (16.0 * kPi * h * h * h);
   EXPECT_DOUBLE_EQ(W.W(0.0), a);
-  EXPECT_DOUBLE_EQ(W.W(h), a * std::pow(0.5, 4) * 3.0);  // q = 1
+  EXPECT_DOUBLE_EQ(W.W(h), a * std::pow(0.5, 4) * 3.0); // q = 1
   // Positive and strictly decreasing inside the support.
   double prev = W.W(0.0);
   for (int k = 1; k < 200; ++k) {
@@ -65,7 +65,7 @@ TYPED_TEST(KernelTest, DerivativeMatchesCentralDifferences) {
   const double l = 0.004;
   const WendlandC2<Dim> W(l);
   const double eps = 1e-6 * l;
-  const double scale = std::abs(W.dWdr(0.2 * l));  // of the order of max |W'|
+  const double scale = std::abs(W.dWdr(0.2 * l)); // of the order of max |W'|
   for (int k = 1; k < 100; ++k) {
     const double r = k * l / 100;
     const double fd = (W.W(r + eps) - W.W(r - eps)) / (2 * eps);
@@ -144,5 +144,5 @@ TYPED_TEST(KernelTest, ZeroBeyondTheSupport) {
   EXPECT_LT(std::abs(W.dWdr(r)), 1e-10 * std::abs(W.dWdr(0.2 * l)));
 }
 
-}  // namespace
-}  // namespace sloshsph
+} // namespace
+} // namespace sloshsph

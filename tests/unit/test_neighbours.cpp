@@ -40,7 +40,8 @@ template <int Dim> std::vector<unsigned> row(const NeighbourList<Dim>& nl, std::
 }
 
 // Checks one build against brute force: same set per query, no duplicates, documented order.
-template <int Dim> void expect_matches_brute_force(const std::vector<Vec<Dim>>& pos, std::size_t n_query, double radius) {
+template <int Dim>
+void expect_matches_brute_force(const std::vector<Vec<Dim>>& pos, std::size_t n_query, double radius) {
   NeighbourList<Dim> nl;
   nl.build(pos, n_query, radius);
   ASSERT_EQ(nl.n_query(), n_query);
@@ -69,7 +70,8 @@ template <int Dim> void expect_identical(const NeighbourList<Dim>& a, const Neig
   for (std::size_t k = 0; k < a.total(); ++k) ASSERT_EQ(a[k], b[k]) << "entry " << k;
 }
 
-template <int Dim> std::vector<Vec<Dim>> random_points(std::size_t n, const Vec<Dim>& lo, const Vec<Dim>& hi, unsigned seed) {
+template <int Dim>
+std::vector<Vec<Dim>> random_points(std::size_t n, const Vec<Dim>& lo, const Vec<Dim>& hi, unsigned seed) {
   std::mt19937 gen(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<Vec<Dim>> pts(n);
@@ -93,7 +95,7 @@ TYPED_TEST(NeighbourListTest, OffsetAnisotropicBoxMatchesBruteForce) {
   Vec<Dim> lo, hi;
   for (int a = 0; a < Dim; ++a) {
     lo[a] = -3.7 + 5.1 * a;
-    hi[a] = lo[a] + 0.05 + 0.4 * a;  // a thin slab along x, longer along the other axes
+    hi[a] = lo[a] + 0.05 + 0.4 * a; // a thin slab along x, longer along the other axes
   }
   const auto pos = random_points<Dim>(1200, lo, hi, 99);
   expect_matches_brute_force<Dim>(pos, 700, 0.031);
@@ -173,7 +175,7 @@ TYPED_TEST(NeighbourListTest, EmptySetAndEmptyQueryRange) {
 TYPED_TEST(NeighbourListTest, AllPointsInOneCell) {
   constexpr int Dim = TestFixture::Dim;
   const auto pos = random_points<Dim>(40, Vec<Dim>::Zero(), Vec<Dim>::Constant(0.1), 77);
-  const double radius = 1.0;  // larger than the box diagonal: one cell, every pair a neighbour
+  const double radius = 1.0; // larger than the box diagonal: one cell, every pair a neighbour
   expect_matches_brute_force<Dim>(pos, pos.size(), radius);
   NeighbourList<Dim> nl;
   nl.build(pos, pos.size(), radius);
@@ -226,7 +228,7 @@ TYPED_TEST(NeighbourListTest, DeterministicAcrossBuildsAndThreadCounts) {
 TYPED_TEST(NeighbourListTest, StrayFarPointDoesNotHideNeighbours) {
   constexpr int Dim = TestFixture::Dim;
   auto pos = random_points<Dim>(300, Vec<Dim>::Zero(), Vec<Dim>::Ones(), 8);
-  pos.push_back(Vec<Dim>::Constant(-7.5));  // a particle far away stretches the grid
+  pos.push_back(Vec<Dim>::Constant(-7.5)); // a particle far away stretches the grid
   expect_matches_brute_force<Dim>(pos, pos.size(), 0.2);
 }
 
@@ -280,21 +282,21 @@ TYPED_TEST(NeighbourListTest, SkinListsTheWiderShellAndKnowsWhenItIsStale) {
   for (std::size_t i = 0; i < 1000; ++i) ASSERT_EQ(row(nl, i), bf[i]) << "query " << i;
   EXPECT_TRUE(nl.valid(pos, 1000));
   auto moved = pos;
-  moved[7][0] += 0.49 * skin;  // under half the skin
-  moved[1200][0] += 5 * skin;  // beyond the query range: its own images are the caller's business
+  moved[7][0] += 0.49 * skin; // under half the skin
+  moved[1200][0] += 5 * skin; // beyond the query range: its own images are the caller's business
   EXPECT_TRUE(nl.valid(moved, 1000));
   moved[999][Dim - 1] -= 0.51 * skin;
   EXPECT_FALSE(nl.valid(moved, 1000));
-  EXPECT_FALSE(nl.valid(pos, 999));  // another query range
+  EXPECT_FALSE(nl.valid(pos, 999)); // another query range
   auto more = pos;
   more.push_back(Vec<Dim>::Zero());
-  EXPECT_FALSE(nl.valid(more, 1000));  // another point set
+  EXPECT_FALSE(nl.valid(more, 1000)); // another point set
   nl.invalidate();
   EXPECT_FALSE(nl.valid(pos, 1000));
   NeighbourList<Dim> no_skin;
   no_skin.build(pos, 1000, radius);
-  EXPECT_FALSE(no_skin.valid(pos, 1000));  // without a skin a list serves one evaluation only
+  EXPECT_FALSE(no_skin.valid(pos, 1000)); // without a skin a list serves one evaluation only
 }
 
-}  // namespace
-}  // namespace sloshsph
+} // namespace
+} // namespace sloshsph

@@ -44,10 +44,10 @@ template <class T> class OperatorTest : public ::testing::Test {
     } else {
       A << 0.8, 2.1, -0.4, -0.6, -0.3, 1.2, 0.5, -0.9, 0.7;
     }
-    return A;  // 1/s
+    return A; // 1/s
   }
 
-  static Vec<Dim> density_slope() {  // 1/m: rho = rho0 (1 + a . x), about 1% over the patch
+  static Vec<Dim> density_slope() { // 1/m: rho = rho0 (1 + a . x), about 1% over the patch
     Vec<Dim> a;
     if constexpr (Dim == 2) {
       a << 0.3, -0.5;
@@ -171,7 +171,7 @@ TYPED_TEST(OperatorTest, LambdaIsTheSmallestEigenvalueOfL) {
 TYPED_TEST(OperatorTest, DensityDiffusionVanishesForLinearDensity) {
   constexpr int Dim = TestFixture::Dim;
   auto P = this->patch(0.15);
-  this->set_linear_fields(P);  // the linear velocity gives ||D|| > 0, hence delta_ij > 0
+  this->set_linear_fields(P); // the linear velocity gives ||D|| > 0, hence delta_ij > 0
   Config off = this->cfg;
   off.scheme.density_diffusion = false;
   DeltaLesSph<Dim> with(this->cfg), without(off);
@@ -217,7 +217,7 @@ TYPED_TEST(OperatorTest, DensityDiffusionVanishesForLinearDensity) {
 TYPED_TEST(OperatorTest, NoShiftingInTheInteriorOfRegularLattice) {
   constexpr int Dim = TestFixture::Dim;
   auto P = this->patch(0.0);
-  this->set_linear_fields(P);  // non-zero max_j |u_ij|, so the limiter does not hide du
+  this->set_linear_fields(P); // non-zero max_j |u_ij|, so the limiter does not hide du
   ASSERT_TRUE(this->cfg.scheme.shifting);
   DeltaLesSph<Dim> scheme(this->cfg);
   test::evaluate<Dim>(scheme, P, this->no_walls);
@@ -269,7 +269,7 @@ TYPED_TEST(OperatorTest, HoldShiftingKeepsDuFlagsAndNormals) {
   const std::vector<char> fs0(P.free_surface.begin(), P.free_surface.begin() + P.n_owned);
   std::size_t moved_du = 0;
   for (std::size_t i = 0; i < P.n_owned; ++i) moved_du += P.du[i].norm() > 0 ? 1 : 0;
-  ASSERT_GT(moved_du, P.n_owned / 4);  // the perturbed patch shifts (away from its surface)
+  ASSERT_GT(moved_du, P.n_owned / 4); // the perturbed patch shifts (away from its surface)
   // A stage state: every particle moved by a third of dr along a field that is not uniform.
   for (std::size_t i = 0; i < P.n_owned; ++i) P.r[i][0] += 0.33 * this->dr * std::sin(1e3 * P.r[i][0] + i);
   scheme.hold_shifting(true);
@@ -322,5 +322,5 @@ TYPED_TEST(OperatorTest, FreeSurfaceOnPatchEdgesOnly) {
   }
 }
 
-}  // namespace
-}  // namespace sloshsph
+} // namespace
+} // namespace sloshsph

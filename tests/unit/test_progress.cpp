@@ -9,7 +9,7 @@ using sloshsph::RecentRate;
 // over the last 30 s is 0.1, where the rate since the start (19 s in 100 s) is 0.19.
 TEST(Progress, EtaUsesTheRecentRate) {
   RecentRate r(30.0);
-  EXPECT_EQ(r.rate(0.0, 0.0), 0.0);  // unknown before two samples
+  EXPECT_EQ(r.rate(0.0, 0.0), 0.0); // unknown before two samples
   double wall = 0, t = 0;
   for (int k = 0; k <= 1000; ++k) {
     wall = 0.1 * k;

@@ -43,5 +43,5 @@ TEST(StateEquation, ElasticEnergyIsTheIntegralOfTheCutPressure) {
     }
   }
 }
-}  // namespace
-}  // namespace sloshsph
+} // namespace
+} // namespace sloshsph

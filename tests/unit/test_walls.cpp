@@ -105,7 +105,7 @@ TYPED_TEST(WallTest, PeriodicAxisGivesShiftedCopies) {
   const MirrorWalls<Dim> W(this->box, WallType::NoSlip, this->rho0, this->c0, false, 1u);
   Vec<Dim> x = this->centre();
   x[0] = 0.3 * this->l;
-  x[z] = 0.4 * this->l;  // near the bottom wall too
+  x[z] = 0.4 * this->l; // near the bottom wall too
   auto P = this->single(x);
   W.make_ghosts(P, this->l);
   ASSERT_EQ(P.size(), 4u);
@@ -120,15 +120,15 @@ TYPED_TEST(WallTest, PeriodicAxisGivesShiftedCopies) {
     if (shifted) expected[0] = x[0] + this->box[0];
     EXPECT_LT((P.r[g] - expected).norm(), 1e-15);
     EXPECT_EQ(P.flip[g] & 1u, 0u) << "a periodic axis is never mirrored";
-    if (P.flip[g] == 0) {  // the pure copy: the same state, bit for bit
+    if (P.flip[g] == 0) { // the pure copy: the same state, bit for bit
       ++seen;
       EXPECT_TRUE(shifted);
       EXPECT_EQ(P.u[g], P.u[0]);
       EXPECT_EQ(P.rho[g], P.rho[0]);
       EXPECT_EQ(P.p[g], P.p[0]);
-    } else {  // mirrored in z: hydrostatic correction across the bottom only
+    } else { // mirrored in z: hydrostatic correction across the bottom only
       EXPECT_NEAR(P.p[g], P.p[0] + this->rho0 * 9.81 * 2 * x[z], 1e-9 * this->rho0 * 9.81 * this->l);
-      EXPECT_EQ(P.u[g], Vec<Dim>(-P.u[0]));  // no-slip, one wall
+      EXPECT_EQ(P.u[g], Vec<Dim>(-P.u[0])); // no-slip, one wall
     }
   }
   EXPECT_EQ(seen, 1);
@@ -145,8 +145,8 @@ TYPED_TEST(WallTest, ThreeGhostsNearAnEdge) {
   constexpr int Dim = TestFixture::Dim;
   constexpr int z = z_axis<Dim>;
   Vec<Dim> x = this->centre();
-  x[0] = 0.2 * this->l;                      // near x = 0
-  x[z] = this->box[z] - 0.45 * this->l;      // near the lid
+  x[0] = 0.2 * this->l;                 // near x = 0
+  x[z] = this->box[z] - 0.45 * this->l; // near the lid
   auto P = this->single(x);
   this->walls(WallType::FreeSlip).make_ghosts(P, this->l);
   ASSERT_EQ(P.size(), 4u);
@@ -157,7 +157,7 @@ TYPED_TEST(WallTest, ThreeGhostsNearAnEdge) {
     EXPECT_LT((P.r[g] - mirror<Dim>(x, P.flip[g], this->box)).norm(), 1e-15) << "mask " << P.flip[g];
   }
   std::sort(masks.begin(), masks.end());
-  EXPECT_EQ(masks, (std::vector<unsigned>{1u, 1u << z, 1u | (1u << z)}));  // sorted: 1 < 2^z < 1 + 2^z
+  EXPECT_EQ(masks, (std::vector<unsigned>{1u, 1u << z, 1u | (1u << z)})); // sorted: 1 < 2^z < 1 + 2^z
 }
 
 TYPED_TEST(WallTest, SevenGhostsNearACorner) {
@@ -187,7 +187,7 @@ TYPED_TEST(WallTest, SevenGhostsNearACorner) {
 TYPED_TEST(WallTest, GhostRangeIsRebuiltInSourceOrder) {
   constexpr int Dim = TestFixture::Dim;
   const double dr = this->cfg.dr();
-  auto pts = test::cube_lattice<Dim>(8, dr);  // in the low corner of the box
+  auto pts = test::cube_lattice<Dim>(8, dr); // in the low corner of the box
   auto P = test::make_particles<Dim>(pts, this->rho0, dr);
   const auto W = this->walls(WallType::FreeSlip);
   W.make_ghosts(P, this->l);
@@ -213,7 +213,7 @@ TYPED_TEST(WallTest, GhostRangeIsRebuiltInSourceOrder) {
 
 TYPED_TEST(WallTest, FreeSlipReflectsTheNormalVelocityOnly) {
   constexpr int Dim = TestFixture::Dim;
-  Vec<Dim> x = Vec<Dim>::Constant(0.3 * this->l);  // near every low wall: 2^Dim - 1 images
+  Vec<Dim> x = Vec<Dim>::Constant(0.3 * this->l); // near every low wall: 2^Dim - 1 images
   auto P = this->single(x);
   const auto W = this->walls(WallType::FreeSlip);
   EXPECT_FALSE(W.no_slip());
@@ -225,7 +225,7 @@ TYPED_TEST(WallTest, FreeSlipReflectsTheNormalVelocityOnly) {
       const double expected = (P.flip[g] & (1u << a)) ? -P.u[0][a] : P.u[0][a];
       EXPECT_EQ(P.u[g][a], expected) << "mask " << P.flip[g] << " axis " << a;
     }
-    EXPECT_EQ(P.u_slip[g], P.u[g]) << "mask " << P.flip[g];  // the inviscid terms see the same
+    EXPECT_EQ(P.u_slip[g], P.u[g]) << "mask " << P.flip[g]; // the inviscid terms see the same
     // The pair mean has no normal component across each mirrored wall.
     for (int a = 0; a < Dim; ++a) {
       if (P.flip[g] & (1u << a)) {
@@ -256,7 +256,7 @@ TYPED_TEST(WallTest, NoSlipReversesTheVelocityOncePerWall) {
 
 TYPED_TEST(WallTest, PressureCarriesTheHydrostaticCorrection) {
   constexpr int Dim = TestFixture::Dim;
-  for (double a_tank : {0.0, 25.0, -91.2}) {  // -9.3 g: g_eff points up
+  for (double a_tank : {0.0, 25.0, -91.2}) { // -9.3 g: g_eff points up
     Vec<Dim> g_eff = -(9.81 + a_tank) * e_z<Dim>();
     Vec<Dim> x;
     x.setConstant(0.25 * this->l);
@@ -387,14 +387,14 @@ TYPED_TEST(WallTest, WallsDoNotLookLikeAFreeSurface) {
     DeltaLesSph<Dim> scheme(cfg);
     auto Q = P;
     const auto e = test::evaluate<Dim>(scheme, Q, W, a_tank);
-    const double tol = cfg.l() < 3.5 * dr ? 2e-2 : 1e-3;  // lattice sum of the kernel (see test_operators)
+    const double tol = cfg.l() < 3.5 * dr ? 2e-2 : 1e-3; // lattice sum of the kernel (see test_operators)
     const Vec<Dim> grad_h = -cfg.fluid.rho0 * g * e_z<Dim>() / (cfg.scheme.c0 * cfg.scheme.c0);
     for (std::size_t i = 0; i < Q.n_owned; ++i) {
       const double depth = H - Q.r[i][z];
-      if (depth < 0.6 * dr) {  // top row: free surface
+      if (depth < 0.6 * dr) { // top row: free surface
         EXPECT_TRUE(Q.free_surface[i]) << "top particle " << i;
         EXPECT_LT(Q.lambda[i], cfg.scheme.fs_lambda_interior);
-      } else if (depth > cfg.l() + dr) {  // below the surface, walls or not
+      } else if (depth > cfg.l() + dr) { // below the surface, walls or not
         EXPECT_FALSE(Q.free_surface[i]) << "particle " << i << " at depth " << depth / dr << " dr";
         EXPECT_NEAR(Q.lambda[i], 1.0, tol) << "particle " << i;
         // The ghosts continue the hydrostatic density linearly: the gradient stays exact.
@@ -430,7 +430,7 @@ TYPED_TEST(WallTest, LinearFieldsStayExactNextToAFreeSlipBottom) {
   origin[z] = 0;
   auto P = test::make_particles<Dim>(test::lattice<Dim>(n, dr, origin), rho0, dr);
   test::perturb<Dim>(P.r, 0.1 * dr, 31u);
-  for (auto& x : P.r) x[z] = std::max(x[z], 0.05 * dr);  // stay inside the tank
+  for (auto& x : P.r) x[z] = std::max(x[z], 0.05 * dr); // stay inside the tank
   const double x_c = 0.5 * this->box[0];
   Mat<Dim> A = Mat<Dim>::Zero();
   A(0, 0) = s;
@@ -458,7 +458,8 @@ TYPED_TEST(WallTest, LinearFieldsStayExactNextToAFreeSlipBottom) {
   const Vec<Dim> grad_h = -rho0 * g * e_z<Dim>() / (c0 * c0);
   for (std::size_t i : inner) {
     near_wall += P.r[i][z] < l ? 1 : 0;
-    EXPECT_LT((with.velocity_gradient(P, i) - A).norm(), 1e-10 * A.norm()) << "particle " << i << " at z = " << P.r[i][z] / dr << " dr";
+    EXPECT_LT((with.velocity_gradient(P, i) - A).norm(), 1e-10 * A.norm())
+        << "particle " << i << " at z = " << P.r[i][z] / dr << " dr";
     EXPECT_LT((P.grad_rho[i] - grad_h).norm(), 1e-9 * grad_h.norm()) << "particle " << i;
     ASSERT_GT(P.normD[i], 0.0);
     const double D_i = e_on.rates.drho[i] - e_off.rates.drho[i];
@@ -504,5 +505,5 @@ TYPED_TEST(WallTest, FreeSlipHasNoFrictionForTangentialFlow) {
             es.report.powers[P_viscous_wall] * (1 - 1e-12));
 }
 
-}  // namespace
-}  // namespace sloshsph
+} // namespace
+} // namespace sloshsph

@@ -120,8 +120,8 @@ template <int Dim> struct Evaluation {
   StageReport report;
 };
 
-template <int Dim>
-Evaluation<Dim> evaluate(DeltaLesSph<Dim>& scheme, Particles<Dim>& P, const WallModel<Dim>& walls, double a_tank = 0.0) {
+template <int Dim> Evaluation<Dim> evaluate(DeltaLesSph<Dim>& scheme, Particles<Dim>& P, const WallModel<Dim>& walls,
+                                            double a_tank = 0.0) {
   Evaluation<Dim> e;
   scheme.evaluate(P, walls, a_tank, e.rates, e.report);
   return e;
@@ -129,7 +129,8 @@ Evaluation<Dim> evaluate(DeltaLesSph<Dim>& scheme, Particles<Dim>& P, const Wall
 
 // The renormalisation matrix L_i = sum_j r_ji (x) grad_i W_ij V_j recomputed from the scheme's
 // neighbour list and kernel (eq. 7), skipping coincident pairs as the scheme does.
-template <int Dim> Mat<Dim> renormalisation_matrix(const DeltaLesSph<Dim>& scheme, const Particles<Dim>& P, std::size_t i) {
+template <int Dim>
+Mat<Dim> renormalisation_matrix(const DeltaLesSph<Dim>& scheme, const Particles<Dim>& P, std::size_t i) {
   const auto& nl = scheme.neighbours();
   const auto& W = scheme.kernel();
   Mat<Dim> L = Mat<Dim>::Zero();
