@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # The checks of CI beside the README's release build: the C++ sources formatted as .clang-format
-# says; then a second compiler (clang) with AddressSanitizer, UndefinedBehaviorSanitizer and
-# libstdc++'s assertions, in build-check/, running the fast tests (labels unit, io, tank). -O1 keeps
-# them within minutes; any report fails the job.
+# says; a second compiler (clang) with AddressSanitizer, UndefinedBehaviorSanitizer and libstdc++'s
+# assertions, in build-check/; clang-tidy's checks of .clang-tidy on src/; the fast tests (labels
+# unit, io, tank) of that build. -O1 keeps them within minutes; any report fails the job.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-packages=(clang clang-format libomp-dev)
+packages=(clang clang-format clang-tidy libomp-dev)
 missing=()
 for p in "${packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then
@@ -18,5 +18,7 @@ git ls-files -z 'src/*.cpp' 'src/*.hpp' 'tests/*.cpp' 'tests/*.hpp' | xargs -0 c
 CC=clang CXX=clang++ cmake -S . -B build-check -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
   -DSLOSHSPH_SANITIZE=ON
 cmake --build build-check -j"$(nproc)"
+# .clang-tidy's short list of bug-finding checks on src/, with the compile commands of this build.
+git ls-files -z 'src/*.cpp' | xargs -0 -P"$(nproc)" -n4 clang-tidy -p build-check --quiet
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 ctest --test-dir build-check -L '^(unit|io|tank)$' -j"$(nproc)" --output-on-failure
