@@ -17,7 +17,7 @@ sys.path.insert(0, os.path.join(repo, "tools"))
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from checks import check, finish  # noqa: E402
 import run_archive as ra  # noqa: E402
-import validate  # noqa: E402
+from validation import common  # noqa: E402
 
 T = 1.0  # s, the period: blocks of T / 50 = 0.02 s
 DT = 0.003  # s, one step; 7 steps fill two blocks and part of a third, and so on
@@ -123,11 +123,11 @@ with tempfile.TemporaryDirectory() as tmp:
     check(open(os.path.join(dest, ra.BLOCKS + ".gz"), "rb").read() == digest_bytes, "the same run, the same bytes")
 
     # The digest reads in place (no restore) as the restored folder does: the same blocks, reductions.
-    rd = validate.RunData(dest)
-    check(rd.ts["step"][-1] == ckpt_step - 1 and validate.extreme(rd, "closure_rel", "absmax") == 0.5
-          and validate.extreme(rd, "wc_ratio", "min") == 1.5, "a digest read in place")
-    for what, f in (("extremum", lambda: validate.extreme(rd, "E_D", "max")),
-                    ("integral", lambda: validate.integral(rd, "F_z_dyn"))):
+    rd = common.RunData(dest)
+    check(rd.ts["step"][-1] == ckpt_step - 1 and common.extreme(rd, "closure_rel", "absmax") == 0.5
+          and common.extreme(rd, "wc_ratio", "min") == 1.5, "a digest read in place")
+    for what, f in (("extremum", lambda: common.extreme(rd, "E_D", "max")),
+                    ("integral", lambda: common.integral(rd, "F_z_dyn"))):
         try:
             f()
             check(False, f"an {what} that the digest does not carry is refused, not taken from the block ends")
@@ -141,30 +141,30 @@ with tempfile.TemporaryDirectory() as tmp:
     check(not ra.stale(other, dest, complete=False), "a restored folder that has not run on is not stale")
     check(filecmp.cmp(os.path.join(run, "checkpoints", "checkpoint_00000001.h5"),
                       os.path.join(other, "checkpoints", "checkpoint_00000001.h5"), shallow=False), "checkpoint restored")
-    rd = validate.RunData(other)
-    check(rd.ts["step"][-1] == ckpt_step - 1 and validate.extreme(rd, "closure_rel", "absmax") == 0.5,
+    rd = common.RunData(other)
+    check(rd.ts["step"][-1] == ckpt_step - 1 and common.extreme(rd, "closure_rel", "absmax") == 0.5,
           "a restored run reads: blocks up to the checkpoint, the largest |closure| of the whole past")
     with open(os.path.join(other, "run.log"), "a") as f:
         f.write("$ sloshsph restart other --threads 2\nt = 1.2 / 2 s  step 399  dt = 3e-3 s  wall 12.0 s  ETA 1 s\n")
     write_series(os.path.join(other, "timeseries.csv"), series(np.arange(ckpt_step, N_STEPS + 20)))
     t_end = (N_STEPS + 19) * DT
     check(ra.stale(other, dest, complete=False), "a run that went on is stale")
-    rd = validate.RunData(other)
+    rd = common.RunData(other)
     check(rd.ts["step"][-1] == N_STEPS + 19 and abs(rd.ts["E_D"][-1] - t_end ** 2) < 1e-12, "joined series")
-    check(validate.extreme(rd, "wc_ratio", "min") == 1.5 and validate.extreme(rd, "dt", "min") == DT,
+    check(common.extreme(rd, "wc_ratio", "min") == 1.5 and common.extreme(rd, "dt", "min") == DT,
           "extrema over the blocks and the steps after them")
     # The integral misses only the step from 299 to 300, between the blocks and the new rows.
     gap = ((ckpt_step * DT) ** 2 - ((ckpt_step - 1) * DT) ** 2) / 2
-    check(abs(validate.integral(rd, "P_shift") - (t_end ** 2 / 2 - gap)) < 1e-12,
-          f"integral over the join: {validate.integral(rd, 'P_shift')} vs {t_end ** 2 / 2 - gap}")
-    c = validate.cost(rd)
+    check(abs(common.integral(rd, "P_shift") - (t_end ** 2 / 2 - gap)) < 1e-12,
+          f"integral over the join: {common.integral(rd, 'P_shift')} vs {t_end ** 2 / 2 - gap}")
+    c = common.cost(rd)
     check(c["sittings"] == 3 and c["wall"] == 20.0 + 30.0 + 12.0, f"cost over the sittings of both machines: {c}")
 
     # Without a digest, reductions come from the full series as before.
-    rd = validate.RunData(run)
+    rd = common.RunData(run)
     t_end = (N_STEPS - 1) * DT
-    check(validate.extreme(rd, "closure_rel", "absmax") == 0.5
-          and abs(validate.integral(rd, "P_shift_mass") - t_end ** 2) < 1e-12, "the full series' own reductions")
+    check(common.extreme(rd, "closure_rel", "absmax") == 0.5
+          and abs(common.integral(rd, "P_shift_mass") - t_end ** 2) < 1e-12, "the full series' own reductions")
 
     # A complete run: its digest is stale once the run is made again (new code: another summary.md),
     # not while the folder is the one digested or one restored from the digest.

@@ -14,7 +14,13 @@ repo = sys.argv[1]
 sys.path.insert(0, os.path.join(repo, "tools"))
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from checks import check, finish  # noqa: E402
-import validate  # noqa: E402
+from validation import common  # noqa: E402
+from validation import dam_break  # noqa: E402
+from validation import paper  # noqa: E402
+from validation import report  # noqa: E402
+from validation import runner  # noqa: E402
+from validation import standing_wave  # noqa: E402
+from validation import taylor_green  # noqa: E402
 
 
 with tempfile.TemporaryDirectory() as tmp:
@@ -22,22 +28,22 @@ with tempfile.TemporaryDirectory() as tmp:
     case = os.path.join(tmp, "c.toml")
     with open(case, "w") as f:
         f.write('# a comment\n#validation L = 2.5   # m\n#validation init = "taylor_green"\nname = "x"\n#validationX = 1\n')
-    meta = validate.read_meta(case)
+    meta = common.read_meta(case)
     check(meta == {"L": 2.5, "init": "taylor_green"}, f"read_meta: {meta}")
 
     # A run folder whose lock another process holds is in use (validate.py must not remove it).
     busy = os.path.join(tmp, "busy")
     os.makedirs(busy)
-    check(validate.in_use(busy) is None, "in_use: no lock file")
+    check(common.in_use(busy) is None, "in_use: no lock file")
     with open(os.path.join(busy, ".lock"), "w") as f:
         f.write("pid 1 on host h\n")
-    check(validate.in_use(busy) is None, "in_use: a lock file nobody holds")
+    check(common.in_use(busy) is None, "in_use: a lock file nobody holds")
     import fcntl
     held = os.open(os.path.join(busy, ".lock"), os.O_RDWR)
     fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    check(validate.in_use(busy) == "pid 1 on host h", f"in_use: held: {validate.in_use(busy)}")
+    check(common.in_use(busy) == "pid 1 on host h", f"in_use: held: {common.in_use(busy)}")
     os.close(held)
-    check(validate.in_use(busy) is None, "in_use: released")
+    check(common.in_use(busy) is None, "in_use: released")
 
     # A run's summary: summary.json when there is one, else summary.md's table (older digests).
     import run_summary
@@ -60,7 +66,7 @@ with tempfile.TemporaryDirectory() as tmp:
     pos = np.zeros((xs.size + 1, 3))
     pos[:-1, 0], pos[:-1, 2] = xs.ravel(), zs.ravel()
     pos[-1] = (35.0, 0.0, 0.5)
-    front, height = validate.surge(pos, dr, 20.0)
+    front, height = dam_break.surge(pos, dr, 20.0)
     check(abs(front - 20.0) < 1e-12, f"front {front} (spray at 35 excluded)")
     check(abs(height - 40.0) < 1e-12, f"height {height}")
 
@@ -91,7 +97,7 @@ with tempfile.TemporaryDirectory() as tmp:
         f.write(",".join(cols) + "\n")
         for i in range(len(t)):
             f.write(",".join(repr(float(c[i])) for c in cols.values()) + "\n")
-    res = validate.post_standing_wave([("N20", run)], os.path.join(tmp, "figs"))
+    res = standing_wave.post_standing_wave([("N20", run)], os.path.join(tmp, "figs"))
     row = res["tables"][0]["rows"][0]
     check(abs(float(row[2]) / r - 1) < 2e-3, f"standing-wave rate {row[2]} vs {r:.4g}")
     check(abs(float(row[4].rstrip("%")) + 5.0) < 0.3, f"standing-wave error {row[4]} (-5%)")
@@ -100,20 +106,20 @@ with tempfile.TemporaryDirectory() as tmp:
     check(os.path.getsize(res["figures"][0]) > 5000, "standing-wave figure written")
 
     # The Taylor-Green slot reads cases/validation/taylor_green.toml, or says it is not available.
-    tg = validate.post_taylor_green([], os.path.join(tmp, "figs"))
-    if not os.path.exists(os.path.join(repo, validate.TG)):
+    tg = taylor_green.post_taylor_green([], os.path.join(tmp, "figs"))
+    if not os.path.exists(os.path.join(repo, taylor_green.TG)):
         check(any("not available yet" in s for s in tg["text"]), "taylor_green: not available yet")
 
     # mu^T/mu statistics: r = k / 10, k = 0..99 (exact in binary at the thresholds 0.5 and 5), in a
     # scrambled order; mass 1 for k < 50 and 3 above: the mass-weighted mean is
     # (sum_{k<50} k/10 + 3 sum_{k>=50} k/10) / 200 = (122.5 + 3 * 372.5) / 200 = 6.2, not the plain 4.95.
     k = np.random.default_rng(7).permutation(100)
-    st = validate.mu_ratio_stats(k / 10, np.where(k < 50, 1.0, 3.0))
+    st = paper.mu_ratio_stats(k / 10, np.where(k < 50, 1.0, 3.0))
     want = dict(n=100, median=4.95, p90=8.91, p99=9.801, max=9.9, below_05=0.05, below_5=0.5, mass_mean=6.2)
     for key, v in want.items():
         check(abs(st[key] - v) < 1e-12, f"mu_ratio_stats {key}: {st[key]} vs {v}")
     # A run that has not reached a time: no snapshot near it, reported as such.
-    check(validate.post_paper_2d_mu([("oil_N15", None)], os.path.join(tmp, "figs"))["tables"][0]["rows"][0][1]
+    check(paper.post_paper_2d_mu([("oil_N15", None)], os.path.join(tmp, "figs"))["tables"][0]["rows"][0][1]
           == "not run yet", "paper_2d_mu: a missing run is 'not run yet'")
 
     # Cost over sittings: run.log with two processes, 1 then 2 threads, 20 s to step 200 and 30 s to
@@ -124,17 +130,17 @@ with tempfile.TemporaryDirectory() as tmp:
         f.write("$ sloshsph run c.toml --threads 1 --output x\nt = 0.1 / 1 s  step 100  dt = 1e-3 s  wall 10.0 s  ETA 1 s"
                 "\rt = 0.2 / 1 s  step 200  dt = 1e-3 s  wall 20.0 s  ETA 1 s\nstopped by a signal\n"
                 "$ sloshsph restart x --threads 2\nt = 1 / 1 s  step 500  dt = 1e-3 s  wall 30.0 s  ETA 0 s\n")
-    c = validate.cost(Folder)
+    c = common.cost(Folder)
     check(c["wall"] == 50.0 and abs(c["rate"] - 2500.0) < 1e-9 and c["sittings"] == 2, f"cost over sittings: {c}")
     # The same log, sitting by sitting (--status): the last progress line of each process.
     with open(os.path.join(run, "run.log")) as f:
-        sits = validate.sittings(f.read())
+        sits = common.sittings(f.read())
     check([(s["threads"], s["t"], s["t_end"], s["percent"], s["step"], s["wall"], s["eta"]) for s in sits]
           == [(1, 0.2, 1.0, 20.0, 200, 20.0, 1.0), (2, 1.0, 1.0, 100.0, 500, 30.0, 0.0)], f"sittings: {sits}")
-    check(validate.sittings("$ sloshsph run c.toml\nerror: no such file\n") == [], "a sitting without progress: none")
+    check(common.sittings("$ sloshsph run c.toml\nerror: no such file\n") == [], "a sitting without progress: none")
     # The live progress of a running run: its log's last progress line, the cut first line of the tail aside.
     import argparse
-    runner = validate.Runner(argparse.Namespace(runs=tmp, build=tmp, results=tmp, quick=False))
+    runner = runner.Runner(argparse.Namespace(runs=tmp, build=tmp, results=tmp, quick=False))
     os.makedirs(os.path.join(tmp, "c", "r"))
     with open(os.path.join(tmp, "c", "r", "run.log"), "w") as f:
         f.write("x" * 5000 + "t = 0.1 / 1 s  step 9  dt = 1e-3 s  wall 1.0 s  ETA 9 s\rt = 0.25 / 1 s  step 20  dt = 1e-3 s  wall 2.0 s  ETA 6 s\r")
@@ -146,7 +152,7 @@ with tempfile.TemporaryDirectory() as tmp:
         f.write("$ sloshsph run c.toml --threads 2 --output x\n" + line.format("0.00000", 0.0, 0, "0.0", "?")
                 + "warning: t = 0.1 s: c0 = 3 m/s is less than 10 max(U, sqrt(dp/rho0))\n" + line.format("0.40000", 40.0, 9, "30.0", 45))
     with open(os.path.join(tmp, "c", "r", "run.log")) as f:
-        sits = validate.sittings(f.read())
+        sits = common.sittings(f.read())
     check(runner.percent("c", dict(id="r")) == "40.0%" and [(s["threads"], s["t"], s["step"], s["wall"], s["eta"]) for s in sits]
           == [(2, 0.4, 9, 30.0, 45.0)], f"whole progress lines: {runner.percent('c', dict(id='r'))}, {sits}")
 
@@ -167,8 +173,8 @@ with tempfile.TemporaryDirectory() as tmp:
         finals[f"oil_N{N}"] = (rd, {"E_D": rd.ts["E_D"][-1] / 2.0}, partial)
     # Runs of another scheme (ids with a suffix) stay out of the convergence table.
     finals["oil_N22_difference"] = (Run(22, 26.25, 3.0), {"E_D": 99.0}, False)
-    table, conv_checks = validate.convergence(finals)
-    diff_table, diff_checks = validate.convergence(finals, form="difference")
+    table, conv_checks = paper.convergence(finals)
+    diff_table, diff_checks = paper.convergence(finals, form="difference")
     check(diff_table["rows"][0][:2] == ["oil, difference form", 22] and len(diff_table["rows"]) == 1 and not diff_checks,
           f"convergence of the difference form: {diff_table['rows']}, {diff_checks}")
     del finals["oil_N22_difference"]
@@ -186,7 +192,7 @@ with tempfile.TemporaryDirectory() as tmp:
     t = np.linspace(0.0, 2.0, 11)
     rd = Run(22, 2.0, 1.0)
     rd.ts = dict(time=t, P_shift=-3 + t, P_shift_mass=-4 + 2 * t, P_shift_pot=0.5 + 0 * t)
-    ch = validate.shifting_channels({"oil_N22": (rd, {"E_D_shift": 2.01}, True), "old": (Run(33, 2.0, 1.0), {}, False)})
+    ch = paper.shifting_channels({"oil_N22": (rd, {"E_D_shift": 2.01}, True), "old": (Run(33, 2.0, 1.0), {}, False)})
     check(ch["rows"] == [["oil_N22", "2.00 (stopped)", "2.010", "2.000", "2.000", "0.500", "-0.500"]],
           f"shifting channels (a run without the columns left out): {ch['rows']}")
 
@@ -199,18 +205,18 @@ with tempfile.TemporaryDirectory() as tmp:
     diff = t + 0.1 * np.sin(2 * np.pi * 1.3 * t)
     cols = dict(time=t, step=np.arange(t.size), closure=0.01 * diff, E_D=2 * diff, E_D_delta=diff, E_D_shift=-diff, E_wall_clip=0 * t)
     rd.ts = np.rec.fromarrays(list(cols.values()), names=list(cols))
-    rows = validate.closure_origin([("oil_N22", rd, 3.0)])["rows"]
+    rows = paper.closure_origin([("oil_N22", rd, 3.0)])["rows"]
     # Blocks of T/50 from 1.2 to 3.0 (the last one the single sample at 3.0): 91 blocks, 90 growths.
     # The 10% largest blocks hold more than a uniform 10% and at most 10% x the peak rate 1.82.
     check(len(rows) == 1 and rows[0][:8] + rows[0][9:] == ["oil_N22", "3.00", format(0.01 * diff[3000] / 2, ".2e"), "5.0e-03",
                                                           "1.00", "1.00", "-1.00", "—", "0 of 90"]
           and 10 < float(rows[0][8].rstrip("%")) <= 18.2, f"closure origin: {rows}")
-    check(validate.closure_origin([("short", rd, 1.3)]) is None, "closure origin: under 10 blocks after 1.2 T, no row")
+    check(paper.closure_origin([("short", rd, 1.3)]) is None, "closure origin: under 10 blocks after 1.2 T, no row")
 
     # A report made where a case has no run folder keeps that case's section and its Tolerances
     # rows from the previous report, marked once, in the order of the cases.
-    report = os.path.join(tmp, "validation.md")
-    with open(report, "w") as f:
+    report_md = os.path.join(tmp, "validation.md")
+    with open(report_md, "w") as f:
         f.write("# Validation\n\n## Dam break (old title) (`dam_break`)\n\nold text: front 7.0%\n\n"
                 "## Tolerances\n\n| case | check |\n|---|---|\n| dam_break | front | 8.6% | data | 8.6% | 5% | **NOT MET** |\n")
     nothing = dict(name="front", measured="not run yet", reference="data", error="—", tolerance="5%", passed=False)
@@ -219,14 +225,14 @@ with tempfile.TemporaryDirectory() as tmp:
                "dam_break": dict(tables=[dict(header=["run", "N"], rows=[["N40", "not run yet"]])], checks=[nothing],
                                  figures=[], text=[])}
     for _ in range(2):
-        validate.write_report(results, report, absent={"dam_break"})
-        text = open(report).read()
+        report.write_report(results, report_md, absent={"dam_break"})
+        text = open(report_md).read()
         check("old text: front 7.0%" in text and text.count("_Kept from the previous report") == 1
               and "| N40 | not run yet |" not in text and "## Dam break (old title) (`dam_break`)" in text,
               f"kept section, marked once:\n{text}")
         check(text.index("| standing_wave | rate |") < text.index("| dam_break | front | 8.6% |"), "kept rows in case order")
-    validate.write_report(results, report, absent=())
-    text = open(report).read()
+    report.write_report(results, report_md, absent=())
+    text = open(report_md).read()
     check("| N40 | not run yet |" in text and "old text" not in text and "| dam_break | front | 8.6% |" not in text
           and "| dam_break | front | not run yet |" in text, "a case with run folders is written anew")
 

@@ -1,0 +1,129 @@
+"""The viscous standing wave: its case file, its analysis against the linear theory, and its check."""
+import math
+import os
+
+import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+
+from validation.common import REPO, read_meta, RunData, COST_HEADER, cost, fmt, savefig, R
+
+
+SW = "cases/validation/standing_wave.toml"
+
+
+def post_standing_wave(folders, figdir, quick=False):
+    meta = read_meta(os.path.join(REPO, SW))
+    res = dict(tables=[], checks=[], figures=[], text=[])
+    rows, curves = [], []
+    fits = []
+    for rid, folder in folders:
+        if folder is None:
+            rows.append([rid] + ["not run yet"] + [""] * 12)
+            continue
+        rd = RunData(folder)
+        ts = rd.ts
+        L = rd.case["tank"]["length"]
+        H = rd.case["fill"]["height"]
+        g = rd.case["scheme"]["gravity"]
+        nu = rd.case["fluid"]["nu"]
+        k = meta.get("mode", 1) * math.pi / L
+        omega = math.sqrt(g * k * math.tanh(k * H))
+        theory = 4 * nu * k * k
+        t = ts["time"]
+        # Mechanical energy: E_total - (E_total(0) - E_K(0)): the initial state is the flat rest
+        # state plus the kinetic energy of the wave.
+        E = ts["E_total"] - (ts["E_total"][0] - ts["E_K"][0])
+        E0 = E[0]
+        ok = E > 0
+        rate_budget = -np.polyfit(t[ok], np.log(E[ok] / E0), 1)[0]
+        # The measure: E_K at its peaks, t = m T / 2, where the elevation is zero and all the wave's
+        # energy is kinetic (the peak of a parabola through the three samples around the largest).
+        Tp = 2 * math.pi / omega
+        peaks_t, peaks_e = [], []
+        for m in range(0, int(t[-1] / (Tp / 2)) + 1):
+            sel = np.nonzero(np.abs(t - m * Tp / 2) < Tp / 8)[0]
+            if len(sel) < 5 or sel[-1] == len(t) - 1:
+                continue
+            i = sel[np.argmax(ts["E_K"][sel])]
+            if 0 < i < len(t) - 1:
+                y0, y1, y2 = np.log(ts["E_K"][i - 1:i + 2])
+                d = (y0 - y2) / (2 * (y0 - 2 * y1 + y2)) if y0 - 2 * y1 + y2 < 0 else 0.0
+                peaks_t.append(t[i] + d * (t[i + 1] - t[i]))
+                peaks_e.append(math.exp(y1 - 0.25 * (y0 - y2) * d))
+            else:
+                peaks_t.append(t[i])
+                peaks_e.append(ts["E_K"][i])
+        rate = -np.polyfit(peaks_t, np.log(np.array(peaks_e) / peaks_e[0]), 1)[0] if len(peaks_t) > 1 else float("nan")
+        # The rest state's E_P + E_C drifts (the lattice settles): the budget's E mixes it in.
+        drift = (ts["E_P"] + ts["E_C"] - ts["E_P"][0] - ts["E_C"][0])[np.searchsorted(t, peaks_t[-1])] / E0
+        # The resolved viscous dissipation against the physical one of the measured wave, up to the
+        # last peak: E_D_V(t_p) / (4 nu k^2 integral E0 exp(-rate t) dt): the viscous operator alone.
+        ip = min(np.searchsorted(t, peaks_t[-1]), len(t) - 1)
+        physical = theory * peaks_e[0] * (1 - math.exp(-rate * t[ip])) / rate
+        visc_ratio = ts["E_D_V"][ip] / physical
+        ED = ts["E_D"][-1]
+        parts = {c: ts[c][-1] / ED for c in ("E_D_V", "E_D_turb", "E_D_delta", "E_D_shift")}
+        numerical = parts["E_D_delta"] + parts["E_D_shift"]
+        lost = E0 - E[-1]
+        c = cost(rd)
+        err = rate / theory - 1
+        fits.append(dict(N=rd.N, rate=rate, err=err, numerical=numerical, parts=parts, theory=theory, visc=visc_ratio))
+        rows.append([rid, f"{rd.N} ({rd.n})", fmt(rate), fmt(theory), f"{100 * err:+.1f}%", f"{visc_ratio:.3f}",
+                     fmt(rate_budget), f"{100 * drift:+.1f}%",
+                     f"{100 * parts['E_D_V']:.1f}%", f"{100 * parts['E_D_turb']:.1f}%", f"{100 * parts['E_D_delta']:.1f}%",
+                     f"{100 * parts['E_D_shift']:.1f}%", f"{100 * ts['closure'][-1] / E0:.2g}%",
+                     f"{fmt(c['wall'], '.0f')} s / {fmt(c['rate'], '.3g')}"])
+        curves.append((rd.N, t / Tp, ts["E_K"] / E0, theory * Tp, np.array(peaks_t) / Tp, np.array(peaks_e) / E0))
+        res.setdefault("energy", []).append((rid, lost, ED, E0))
+    res["tables"].append(dict(
+        header=["run", "N (particles)", "decay rate [1/s] (E_K peaks)", "theory 4 nu k^2", "error",
+                "SPH viscous dissipation / physical", "rate from E_total - E_rest(0)",
+                "drift of E_P + E_C at the last peak / E0", "E_D: viscous", "sub-grid", "density diffusion", "shifting", "closure / E0",
+                COST_HEADER],
+        rows=rows))
+    tol = meta.get("tolerance", 0.10)
+    if folders and folders[-1][1] is None:
+        res["checks"].append(dict(name=f"decay rate at the finest resolution ({folders[-1][0]})", measured="not run yet",
+                                  reference="4 nu k^2", error="—", tolerance=f"{100 * tol:.0f}%", passed=False))
+    elif fits:
+        finest = max(fits, key=lambda f: f["N"])
+        res["checks"].append(dict(name=f"decay rate at the finest resolution (N = {finest['N']})",
+                                  measured=fmt(finest["rate"]) + " 1/s", reference=fmt(finest["theory"]) + " 1/s",
+                                  error=f"{100 * finest['err']:+.1f}%", tolerance=f"{100 * tol:.0f}%",
+                                  passed=bool(abs(finest["err"]) <= tol)))
+    if curves:
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4))
+        for N, tt, e, th, pt, pe in curves:
+            line, = a1.semilogy(tt, e, lw=0.7, label=f"E_K, N = {N}")
+            a1.semilogy(pt, pe, "o", color=line.get_color())
+        tt = np.linspace(0, max(c[1][-1] for c in curves), 50)
+        a1.semilogy(tt, np.exp(-curves[0][3] * tt), "k--", label="exp(-4 nu k^2 t)")
+        a1.set_xlabel("t / T")
+        a1.set_ylim(1e-2, 1.5)
+        a1.set_ylabel("E_K / E_K(0) (peaks: wave energy)")
+        a1.legend(fontsize=8)
+        Ns = [f["N"] for f in fits]
+        for key, name in (("E_D_V", "resolved viscous"), ("E_D_turb", "sub-grid"), ("E_D_delta", "density diffusion"),
+                          ("E_D_shift", "shifting")):
+            a2.plot(Ns, [100 * f["parts"][key] for f in fits], "o-", label=name)
+        a2.plot(Ns, [100 * abs(f["err"]) for f in fits], "ks--", label="|decay rate error| (%)")
+        a2.plot(Ns, [100 * f["visc"] for f in fits], "k^:", label="SPH viscous dissipation / physical (%)")
+        a2.set_xscale("log")
+        a2.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        a2.set_xticks(Ns)
+        a2.set_xticklabels([str(n) for n in Ns])
+        a2.set_xlabel("N = H / dr")
+        a2.set_ylabel("share of E_D(t_f) (%)")
+        a2.axhline(0, color="0.7", lw=0.5)
+        a2.legend(fontsize=8)
+        res["figures"].append(savefig(fig, figdir, "standing_wave.png"))
+    return res
+
+
+# The suite's entry: the case at three resolutions; the ctest version at the coarsest.
+SUITE = {"standing_wave": dict(
+    title="Viscous standing wave (2D, free-slip, linear amplitude)",
+    runs=[R(f"N{n}", SW, [f"resolution.N={n}"]) for n in (20, 32, 50)],
+    quick=[R("quick_N20", SW, ["resolution.N=20"])],
+    post=post_standing_wave)}
