@@ -2,9 +2,11 @@
 // Wall treatment behind one interface (docs/scheme.md, section 5). The fluid scheme only sees neighbour
 // particles in the range [n_owned, size()) with the same fields as fluid particles; how a wall
 // method creates and fills them is its own business. A general-geometry method (fixed ghosts with
-// interpolation, dummy particles) implements the same three calls.
+// interpolation, dummy particles) implements the same calls; make_wall_model (below) is the one
+// place that chooses and builds the model of a case.
 #include "core/config.hpp"
 #include "core/types.hpp"
+#include "particles/initial_state.hpp"
 #include "particles/particles.hpp"
 #include "physics/terms.hpp"
 
@@ -229,5 +231,12 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
   bool surface_tension_, suction_;
   unsigned periodic_;
 };
+
+// The wall model of a case: mirror ghosts across the tank's walls (none along a periodic axis).
+template <int Dim> std::unique_ptr<WallModel<Dim>> make_wall_model(const Config& cfg) {
+  return std::make_unique<MirrorWalls<Dim>>(tank_box<Dim>(cfg), cfg.walls, cfg.fluid.rho0, cfg.scheme.c0,
+                                            cfg.scheme.ghost_tension_at_surface, cfg.periodic, cfg.scheme.wall_suction,
+                                            cfg.scheme.min_pressure);
+}
 
 } // namespace sloshsph

@@ -54,10 +54,7 @@ double initial_acceleration(const MotionLaw* law, const Config& cfg) {
 } // namespace
 
 template <int Dim> Simulation<Dim>::Simulation(const Config& cfg)
-    : cfg_(cfg), motion_(coupled(cfg) ? nullptr : make_motion_law(cfg)),
-      walls_(std::make_unique<MirrorWalls<Dim>>(tank_box<Dim>(cfg), cfg.walls, cfg.fluid.rho0, cfg.scheme.c0,
-                                                cfg.scheme.ghost_tension_at_surface, cfg.periodic,
-                                                cfg.scheme.wall_suction, cfg.scheme.min_pressure)),
+    : cfg_(cfg), motion_(coupled(cfg) ? nullptr : make_motion_law(cfg)), walls_(make_wall_model<Dim>(cfg)),
       scheme_(cfg), P_(initial_state<Dim>(cfg, initial_acceleration(motion_.get(), cfg))),
       budget_(cfg, stroke(motion_.get(), cfg)) {
   sort_by_cell();

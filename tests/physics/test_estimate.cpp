@@ -70,7 +70,7 @@ template <int Dim> void check_counts(const std::string& case_file, const std::ve
   const Config cfg = test_support::test_case(case_file, overrides);
   const double reach = cfg.l() * (1 + cfg.scheme.neighbour_skin);
   Particles<Dim> P = initial_state<Dim>(cfg, 0.0);
-  MirrorWalls<Dim>(tank_box<Dim>(cfg), cfg.walls, cfg.fluid.rho0, cfg.scheme.c0).make_ghosts(P, reach);
+  make_wall_model<Dim>(cfg)->make_ghosts(P, reach);
   const FillCount c = count_fill<Dim>(cfg, reach);
   EXPECT_TRUE(c.exact) << case_file;
   EXPECT_EQ(c.fluid, double(P.n_owned)) << case_file << " " << ::testing::PrintToString(overrides);
