@@ -49,21 +49,46 @@ template <int Dim> Mat<Dim> DeltaLesSph<Dim>::unpack(const SymMat& s) {
   return A;
 }
 
-template <int Dim> DeltaLesSph<Dim>::DeltaLesSph(const Config& cfg)
-    : dr_(cfg.dr()), l_(cfg.l()), l2_(cfg.l() * cfg.l()), skin_(cfg.scheme.neighbour_skin * cfg.l()),
-      rho0_(cfg.fluid.rho0), c0_(cfg.scheme.c0), p_min_(cfg.scheme.min_pressure), mu_(cfg.mu()), g_(cfg.scheme.gravity),
-      K_(cfg.K()), CS_l2_(std::pow(cfg.scheme.C_S * cfg.l(), 2)), Cd_l2_(std::pow(cfg.scheme.C_delta * cfg.l(), 2)),
-      mu_T_max_(cfg.mu_T_max()), delta_max_(cfg.delta_max()), U_max_(cfg.scheme.U_max), R_(cfg.scheme.R_shift),
-      n_shift_(cfg.scheme.n_shift), W_dr_(0), shifting_(cfg.scheme.shifting), diffusion_(cfg.scheme.density_diffusion),
-      les_(cfg.scheme.les), no_slip_continuity_(cfg.scheme.no_slip_continuity),
-      ale_difference_(cfg.scheme.ale_divergence == AleDivergence::Difference), diagnostics_(cfg.output.particle_powers),
-      lam_surface_(cfg.scheme.fs_lambda_surface), lam_interior_(cfg.scheme.fs_lambda_interior),
-      lam_freeze_(cfg.scheme.fs_lambda_freeze),
-      cos_normal_(std::cos(cfg.scheme.fs_normal_angle * std::numbers::pi / 180.0)),
-      freeze_outside_(cfg.scheme.fs_freeze_outside), keep_inward_(cfg.scheme.fs_keep_inward), kernel_(cfg.l()) {
+// The run's constants of the scheme, from the case (SI units).
+SchemeConstants scheme_constants(const Config& cfg) {
+  SchemeConstants k;
+  k.dr = cfg.dr();
+  k.l = cfg.l();
+  k.l2 = cfg.l() * cfg.l();
+  k.skin = cfg.scheme.neighbour_skin * cfg.l();
+  k.rho0 = cfg.fluid.rho0;
+  k.c0 = cfg.scheme.c0;
+  k.p_min = cfg.scheme.min_pressure;
+  k.mu = cfg.mu();
+  k.g = cfg.scheme.gravity;
+  k.K = cfg.K();
+  k.CS_l2 = std::pow(cfg.scheme.C_S * cfg.l(), 2);
+  k.Cd_l2 = std::pow(cfg.scheme.C_delta * cfg.l(), 2);
+  k.mu_T_max = cfg.mu_T_max();
+  k.delta_max = cfg.delta_max();
+  k.U_max = cfg.scheme.U_max;
+  k.R = cfg.scheme.R_shift;
+  k.n_shift = cfg.scheme.n_shift;
+  k.W_dr = 0;
+  k.shifting = cfg.scheme.shifting;
+  k.diffusion = cfg.scheme.density_diffusion;
+  k.les = cfg.scheme.les;
+  k.no_slip_continuity = cfg.scheme.no_slip_continuity;
+  k.ale_difference = cfg.scheme.ale_divergence == AleDivergence::Difference;
+  k.diagnostics = cfg.output.particle_powers;
+  k.lam_surface = cfg.scheme.fs_lambda_surface;
+  k.lam_interior = cfg.scheme.fs_lambda_interior;
+  k.lam_freeze = cfg.scheme.fs_lambda_freeze;
+  k.cos_normal = std::cos(cfg.scheme.fs_normal_angle * std::numbers::pi / 180.0);
+  k.freeze_outside = cfg.scheme.fs_freeze_outside;
+  k.keep_inward = cfg.scheme.fs_keep_inward;
+  return k;
+}
+
+template <int Dim> DeltaLesSph<Dim>::DeltaLesSph(const Config& cfg) : k_(scheme_constants(cfg)), kernel_(cfg.l()) {
   if (cfg.dim != Dim)
     throw std::invalid_argument(fmt::format("DeltaLesSph<{}> built for a case with dim = {}", Dim, cfg.dim));
-  W_dr_ = kernel_.W(dr_);
+  k_.W_dr = kernel_.W(k_.dr);
 }
 
 template <int Dim> Mat<Dim> DeltaLesSph<Dim>::velocity_gradient(const Particles<Dim>& P, std::size_t i) const {
@@ -73,7 +98,7 @@ template <int Dim> Mat<Dim> DeltaLesSph<Dim>::velocity_gradient(const Particles<
 }
 
 template <int Dim> double DeltaLesSph<Dim>::mu_T(double normD) const {
-  return les_ ? std::min(rho0_ * CS_l2_ * normD, mu_T_max_) : 0.0;
+  return k_.les ? std::min(k_.rho0 * k_.CS_l2 * normD, k_.mu_T_max) : 0.0;
 }
 
 template <int Dim> void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const WallModel<Dim>& walls, double a_tank,
@@ -84,11 +109,11 @@ template <int Dim> void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const Wall
   equation_of_state(P);                         // p, V of the owned particles, eq. (3)
   const bool reuse = nl_.valid(P.r, P.n_owned); // nobody moved more than half the skin
   if (reuse) walls.move_ghosts(P);              // the same ghosts at their sources' new images
-  else walls.make_ghosts(P, l_ + skin_);        // ghosts of the owned particles within l + skin
+  else walls.make_ghosts(P, k_.l + k_.skin);    // ghosts of the owned particles within l + skin
   walls.update_state(P, g);                     // ghost u, p, rho, V, m
   timer_.mark(S_neighbours);
   if (!reuse) {
-    nl_.build(P.r, P.n_owned, l_, skin_); // neighbours of the owned particles among all
+    nl_.build(P.r, P.n_owned, k_.l, k_.skin); // neighbours of the owned particles among all
     ++builds_;
   }
   timer_.mark(S_gradient);
@@ -118,7 +143,7 @@ template <int Dim> void DeltaLesSph<Dim>::check_state(const Particles<Dim>& P) c
 template <int Dim> void DeltaLesSph<Dim>::equation_of_state(Particles<Dim>& P) const {
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < P.n_owned; ++i) {
-    P.p[i] = terms::pressure(P.rho[i], rho0_, c0_, p_min_);
+    P.p[i] = terms::pressure(P.rho[i], k_.rho0, k_.c0, k_.p_min);
     P.V[i] = P.m[i] / P.rho[i];
   }
 }
@@ -145,7 +170,7 @@ template <int Dim> void DeltaLesSph<Dim>::gradient_pass(Particles<Dim>& P) {
       add_velocity_gradient_sum(P, i, q, S);
       s_rho += (P.rho[j] - P.rho[i]) * P.V[j] * q.gradW;
       if (hold_shifting_) return; // du is held: its sums are not needed
-      shift += terms::shifting_sum<Dim>(kernel_.W(q.r), W_dr_, R_, n_shift_, q.gradW, P.V[j]);
+      shift += terms::shifting_sum<Dim>(kernel_.W(q.r), k_.W_dr, k_.R, k_.n_shift, q.gradW, P.V[j]);
       max_u = std::max(max_u, u_ji.norm());
     });
     pairs += count;
@@ -160,10 +185,10 @@ template <int Dim> void DeltaLesSph<Dim>::gradient_pass(Particles<Dim>& P) {
     // (9): du* = -U_max l sum, limited to min(|du*|, max_j |u_ij| / 2, U_max / 2).
     if (hold_shifting_) continue; // du is the one of the step's first stage
     Vec<Dim> du = Vec<Dim>::Zero();
-    if (shifting_) {
-      const Vec<Dim> du_star = -U_max_ * l_ * shift;
+    if (k_.shifting) {
+      const Vec<Dim> du_star = -k_.U_max * k_.l * shift;
       const double mag = du_star.norm();
-      if (mag > 0) du = std::min({mag, 0.5 * max_u, 0.5 * U_max_}) / mag * du_star;
+      if (mag > 0) du = std::min({mag, 0.5 * max_u, 0.5 * k_.U_max}) / mag * du_star;
     }
     P.du[i] = du;
   }
@@ -182,7 +207,7 @@ template <int Dim> void DeltaLesSph<Dim>::surface_pass(Particles<Dim>& P, const 
     for_each_pair(P, i, [&](const Pair& q) { s += (P.lambda[q.j] - P.lambda[i]) * P.V[q.j] * q.gradW; });
     const Vec<Dim> grad_lambda = unpack(L_inv_[i]) * s;
     const double norm = grad_lambda.norm();
-    P.normal[i] = norm * l_ > 0.05 ? Vec<Dim>(-grad_lambda / norm) : Vec<Dim>::Zero();
+    P.normal[i] = norm * k_.l > 0.05 ? Vec<Dim>(-grad_lambda / norm) : Vec<Dim>::Zero();
   }
   // (b) free-surface flag: lambda below the surface threshold, or in the middle band with an
   // empty scan region (cone of half-angle 45 degrees, then the disc around r_i + h n_i).
@@ -190,8 +215,8 @@ template <int Dim> void DeltaLesSph<Dim>::surface_pass(Particles<Dim>& P, const 
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const double lam = P.lambda[i];
-    bool fs = lam < lam_surface_;
-    if (!fs && lam < lam_interior_ && P.normal[i].squaredNorm() > 0) {
+    bool fs = lam < k_.lam_surface;
+    if (!fs && lam < k_.lam_interior && P.normal[i].squaredNorm() > 0) {
       fs = true;
       const Vec<Dim> T = P.r[i] + h * P.normal[i];
       for_each_pair(P, i, [&](const Pair& q) {
@@ -213,25 +238,25 @@ template <int Dim> void DeltaLesSph<Dim>::surface_pass(Particles<Dim>& P, const 
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     Vec<Dim> du = P.du[i];
-    if (shifting_) {
+    if (k_.shifting) {
       bool region = P.free_surface[i] != 0;
       bool aligned = true; // kappa = 1: no neighbouring surface normal deviates by > 15 degrees
       const Vec<Dim>& n_i = P.normal[i];
       const bool has_normal = n_i.squaredNorm() > 0;
       for (std::size_t k = nl_.begin(i); k < nl_.end(i); ++k) {
         const std::size_t j = nl_[k];
-        if (!P.free_surface[j] || (P.r[j] - P.r[i]).squaredNorm() >= l2_) continue;
+        if (!P.free_surface[j] || (P.r[j] - P.r[i]).squaredNorm() >= k_.l2) continue;
         region = true;
-        if (P.normal[j].squaredNorm() > 0 && has_normal && n_i.dot(P.normal[j]) < cos_normal_) aligned = false;
+        if (P.normal[j].squaredNorm() > 0 && has_normal && n_i.dot(P.normal[j]) < k_.cos_normal) aligned = false;
       }
-      const bool fringe = P.lambda[i] < lam_freeze_;
+      const bool fringe = P.lambda[i] < k_.lam_freeze;
       if (region) {
-        if (fringe || (!has_normal && !keep_inward_)) {
+        if (fringe || (!has_normal && !k_.keep_inward)) {
           du.setZero(); // too truncated a kernel, or no surface direction to shift along
-        } else if (!(keep_inward_ && n_i.dot(du) < 0)) { // the diagnostic old rule keeps an inward du
+        } else if (!(k_.keep_inward && n_i.dot(du) < 0)) { // the diagnostic old rule keeps an inward du
           du = aligned ? Vec<Dim>(du - n_i * n_i.dot(du)) : Vec<Dim>::Zero(); // (I - n n) du, kappa
         }
-      } else if (freeze_outside_ && fringe) {
+      } else if (k_.freeze_outside && fringe) {
         du.setZero(); // an isolated fringe that the scan test did not flag
       }
     }
@@ -252,7 +277,7 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, do
   const std::size_t n_blocks = (n + reduction_block - 1) / reduction_block;
   std::vector<BlockSums>& blocks = scratch_.blocks;
   blocks.assign(n_blocks, BlockSums{});
-  if (diagnostics_) {
+  if (k_.diagnostics) {
     diag_.wall_power.resize(n);
     diag_.shift_power.resize(n);
     diag_.stiffness.resize(n);
@@ -266,7 +291,7 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, do
       const Vec<Dim>& u_i = P.u[i];
       const Vec<Dim>& du_i = P.du[i];
       const double mu_T_i = mu_T(P.normD[i]);
-      const double nu_d_i = Cd_l2_ * P.normD[i];
+      const double nu_d_i = k_.Cd_l2 * P.normD[i];
       double drho_conv = 0, drho_ale = 0, drho_diff = 0;
       Vec<Dim> f_p = Vec<Dim>::Zero(), f_ale = Vec<Dim>::Zero(), f_v = Vec<Dim>::Zero(), f_t = Vec<Dim>::Zero();
       PowerArray w{};
@@ -282,25 +307,25 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, do
         const bool ghost = !fluid(P, j); // a wall pair: booked as wall power and load
         // The velocity the inviscid terms see: a ghost's free-slip (mirrored) velocity unless
         // no_slip_continuity (then its no-slip velocity, as the viscous terms).
-        const Vec<Dim>& u_j_inv = (ghost && !no_slip_continuity_) ? P.u_slip[j] : P.u[j];
+        const Vec<Dim>& u_j_inv = (ghost && !k_.no_slip_continuity) ? P.u_slip[j] : P.u[j];
         const Vec<Dim> u_ji_inv = u_j_inv - u_i;
         // (5) continuity, Lagrangian and ALE parts.
-        const auto c = terms::continuity<Dim>(rho_i, P.rho[j], u_ji_inv, du_i, P.du[j], gradW, V_j, ale_difference_);
+        const auto c = terms::continuity<Dim>(rho_i, P.rho[j], u_ji_inv, du_i, P.du[j], gradW, V_j, k_.ale_difference);
         // (6) density diffusion with the LES coefficient delta_ij (capped).
         double d = 0, delta_ij = 0;
-        if (diffusion_) {
-          delta_ij = std::min(terms::harmonic_mean(nu_d_i, Cd_l2_ * P.normD[j]), delta_max_);
+        if (k_.diffusion) {
+          delta_ij = std::min(terms::harmonic_mean(nu_d_i, k_.Cd_l2 * P.normD[j]), k_.delta_max);
           d = terms::density_diffusion<Dim>(delta_ij, rho_i, P.rho[j], P.grad_rho[i], P.grad_rho[j], r_ji, r2, gradW,
                                             V_j);
         }
         // (5) momentum: pressure and ALE parts; (8) viscous force, mu and mu^T_ij (capped) parts.
         const Vec<Dim> fp = terms::pressure_force<Dim>(p_i, P.p[j], gradW, V_j);
         const Vec<Dim> fa =
-            shifting_ ? terms::ale_momentum<Dim>(rho0_, u_i, u_j_inv, du_i, P.du[j], gradW, V_j) : Vec<Dim>::Zero();
-        const Vec<Dim> fv = terms::viscous_force<Dim>(K_, mu_, u_ji, r_ji, r2, gradW, V_j);
-        const double mu_T_ij = std::min(terms::harmonic_mean(mu_T_i, mu_T(P.normD[j])), mu_T_max_);
-        const Vec<Dim> ft = terms::viscous_force<Dim>(K_, mu_T_ij, u_ji, r_ji, r2, gradW, V_j);
-        stiffness += F * V_j * (2.0 * delta_ij + K_ * (mu_ + mu_T_ij) / rho_i);
+            k_.shifting ? terms::ale_momentum<Dim>(k_.rho0, u_i, u_j_inv, du_i, P.du[j], gradW, V_j) : Vec<Dim>::Zero();
+        const Vec<Dim> fv = terms::viscous_force<Dim>(k_.K, k_.mu, u_ji, r_ji, r2, gradW, V_j);
+        const double mu_T_ij = std::min(terms::harmonic_mean(mu_T_i, mu_T(P.normD[j])), k_.mu_T_max);
+        const Vec<Dim> ft = terms::viscous_force<Dim>(k_.K, mu_T_ij, u_ji, r_ji, r2, gradW, V_j);
+        stiffness += F * V_j * (2.0 * delta_ij + k_.K * (k_.mu + mu_T_ij) / rho_i);
         drho_conv += c.convective;
         drho_ale += c.ale;
         drho_diff += d;
@@ -330,11 +355,11 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, do
       const double m_i = P.m[i];
       for (auto& x : w) x *= V_i;
       // Particles moving with u + du change E_P = sum m g z by m g dw as well (part of P(du)).
-      w[P_shifting] += m_i * g_ * du_i[z];
-      w[P_shift_potential] = m_i * g_ * du_i[z];
+      w[P_shifting] += m_i * k_.g * du_i[z];
+      w[P_shift_potential] = m_i * k_.g * du_i[z];
       w[P_non_inertial] = -m_i * a_tank * u_i[z];
       for (std::size_t k = 0; k < n_powers; ++k) sum.powers[k] += w[k];
-      if (diagnostics_) {
+      if (k_.diagnostics) {
         diag_.wall_power[i] = w[P_wall_pressure];
         diag_.shift_power[i] = w[P_shifting];
         diag_.stiffness[i] = stiffness;
@@ -344,7 +369,7 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, do
       sum.M += m_i;
       sum.m_dw += m_i * rates.du[i][z];
       sum.max_acc = std::max(sum.max_acc, rates.du[i].norm());
-      sum.max_visc = std::max(sum.max_visc, mu_ + mu_T_i);
+      sum.max_visc = std::max(sum.max_visc, k_.mu + mu_T_i);
       sum.max_stiffness = std::max(sum.max_stiffness, stiffness);
       sum.n_free_surface += P.free_surface[i] ? 1 : 0;
       if (sum.bad == SIZE_MAX && !(std::isfinite(rates.drho[i]) && rates.du[i].allFinite() && rates.dr[i].allFinite()))
@@ -371,7 +396,7 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, do
   }
   // The liquid pushes the tank with minus the force the ghosts exert on it.
   rep.Fz_pairs = -f_ghost_z;
-  rep.Fz_momentum = -M * (g_ + a_tank) - sum_m_dw;
+  rep.Fz_momentum = -M * (k_.g + a_tank) - sum_m_dw;
   report = rep;
 }
 
@@ -389,7 +414,7 @@ template <int Dim> void DeltaLesSph<Dim>::reframe(const Particles<Dim>& P, doubl
     max_acc = std::max(max_acc, rates.du[i].norm());
   }
   rep.powers[P_non_inertial] = -a_to * sum_m_w;
-  rep.Fz_momentum = -M * (g_ + a_to) - sum_m_dw;
+  rep.Fz_momentum = -M * (k_.g + a_to) - sum_m_dw;
   rep.max_acc = max_acc;
 }
 

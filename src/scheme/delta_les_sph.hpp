@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace sloshsph {
@@ -58,6 +59,22 @@ struct StageReport {
   TankState tank; // the tank state the stage was evaluated with (set by the simulation)
 };
 
+// The run's constants of the scheme (SI units), one trivially copyable value: what a pass needs
+// besides the particles, so that a device kernel can take it by value.
+struct SchemeConstants {
+  double dr, l, l2, skin;         // m: particle spacing, kernel support, l^2 (m^2), neighbour-list skin
+  double rho0, c0, p_min;         // eq. (3): reference density, sound speed, pressure floor
+  double mu, g, K;                // dynamic viscosity, gravity, the constant 2 (dim + 2) of eq. (8)
+  double CS_l2, Cd_l2;            // (C_S l)^2 and (C_delta l)^2 of the LES coefficients (6), (8)
+  double mu_T_max, delta_max;     // the caps of mu^T_ij and delta_ij after eq. (8)
+  double U_max, R, n_shift, W_dr; // eq. (9): the shifting speed, R, n and W(dr)
+  bool shifting, diffusion, les, no_slip_continuity, ale_difference, diagnostics;
+  double lam_surface, lam_interior, lam_freeze, cos_normal; // the free-surface detection and du rule
+  bool freeze_outside, keep_inward;
+};
+static_assert(std::is_trivially_copyable_v<SchemeConstants>);
+SchemeConstants scheme_constants(const Config& cfg);
+
 template <int Dim> class DeltaLesSph {
  public:
   explicit DeltaLesSph(const Config& cfg);
@@ -73,7 +90,7 @@ template <int Dim> class DeltaLesSph {
   void reframe(const Particles<Dim>& P, double a_from, double a_to, Rates<Dim>& rates, StageReport& report) const;
 
   // Effective gravity in the tank frame: g_eff = -(g + a_tank) e_z.
-  Vec<Dim> g_eff(double a_tank) const { return -(g_ + a_tank) * e_z<Dim>(); }
+  Vec<Dim> g_eff(double a_tank) const { return -(k_.g + a_tank) * e_z<Dim>(); }
 
   // hold = true: the next evaluations keep the shifting velocity du, the free-surface flags and
   // the normals of the last evaluation instead of computing them again (the RK4 stages 2 to 4 of
@@ -126,12 +143,12 @@ template <int Dim> class DeltaLesSph {
     Vec<Dim> gradW; // grad_i W_ij = F r_ji
   };
   template <class Fn> void for_each_pair(const Particles<Dim>& P, std::size_t i, Fn&& fn) const {
-    const double r2_min = 1e-18 * dr_ * dr_;
+    const double r2_min = 1e-18 * k_.dr * k_.dr;
     for (std::size_t k = nl_.begin(i); k < nl_.end(i); ++k) {
       const std::size_t j = nl_[k];
       const Vec<Dim> r_ji = P.r[j] - P.r[i];
       const double r2 = r_ji.squaredNorm();
-      if (r2 < r2_min || r2 >= l2_) continue; // coincident, or in the list's skin only
+      if (r2 < r2_min || r2 >= k_.l2) continue; // coincident, or in the list's skin only
       const double r = std::sqrt(r2);
       const double F = kernel_.F(r);
       fn(Pair{j, r_ji, r2, r, F, F * r_ji});
@@ -142,13 +159,7 @@ template <int Dim> class DeltaLesSph {
     S.noalias() += ((P.u[q.j] - P.u[i]) * q.gradW.transpose()) * P.V[q.j];
   }
 
-  // Constants of the run (SI).
-  double dr_, l_, l2_, skin_, rho0_, c0_, p_min_, mu_, g_, K_;
-  double CS_l2_, Cd_l2_, mu_T_max_, delta_max_;
-  double U_max_, R_, n_shift_, W_dr_;
-  bool shifting_, diffusion_, les_, no_slip_continuity_, ale_difference_, diagnostics_;
-  double lam_surface_, lam_interior_, lam_freeze_, cos_normal_;
-  bool freeze_outside_, keep_inward_;
+  SchemeConstants k_; // the run's constants (W_dr set once the kernel is known)
   WendlandC2<Dim> kernel_;
   NeighbourList<Dim> nl_;
   // Scratch of the owned particles, kept between calls to avoid reallocation.
