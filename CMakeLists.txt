@@ -18,6 +18,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(pugixml 1.11 REQUIRED)
 
 # -fno-math-errno lets GCC vectorise sqrt; no -ffast-math: results must stay IEEE-reproducible.
 set(SLOSHSPH_FLAGS -Wall -Wextra -Wpedantic -fno-math-errno)
@@ -50,7 +51,7 @@ function(sloshsph_library name)
   target_link_libraries(${name} PUBLIC ${ARG_DEPS})
 endfunction()
 
-sloshsph_library(sloshsph_io DIRS io DEPS fmt::fmt tomlplusplus::tomlplusplus ${HDF5_C_LIBRARIES})
+sloshsph_library(sloshsph_io DIRS io DEPS fmt::fmt tomlplusplus::tomlplusplus pugixml::pugixml ${HDF5_C_LIBRARIES})
 target_include_directories(sloshsph_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 sloshsph_library(sloshsph_tank DIRS tank DEPS fmt::fmt)
 sloshsph_library(sloshsph_core

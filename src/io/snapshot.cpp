@@ -18,6 +18,7 @@
 #include <utility>
 
 #include <fmt/format.h>
+#include <pugixml.hpp>
 #include <hdf5.h>
 #include <unistd.h>
 
@@ -124,203 +125,6 @@ std::string xdmf_text(int dim, const std::vector<SnapshotRecord>& records) {
   return x;
 }
 
-struct XmlElement {
-  std::string tag;
-  std::vector<std::pair<std::string, std::string>> attributes;
-  std::string text;
-  std::vector<XmlElement> children;
-
-  const std::string* attribute(std::string_view name) const {
-    for (const auto& [k, v] : attributes)
-      if (k == name) return &v;
-    return nullptr;
-  }
-};
-
-// A small XML reader, enough for the files this writer produces (and hand-edited variants of them):
-// elements, attributes, text, comments, CDATA, processing instructions, a DOCTYPE with an internal subset.
-class XmlParser {
- public:
-  XmlParser(const std::string& text, const std::string& file) : s_(text), file_(file) {}
-
-  XmlElement parse() {
-    skip_misc();
-    if (!starts_with("<")) fail("no root element");
-    XmlElement root = element(0);
-    skip_misc();
-    if (p_ != s_.size()) fail("text after the root element");
-    return root;
-  }
-
- private:
-  [[noreturn]] void fail(std::string_view why) const {
-    throw std::runtime_error(fmt::format("'{}' is not valid XML (byte {}): {}", file_, p_, why));
-  }
-  bool starts_with(std::string_view t) const { return std::string_view(s_).substr(p_).substr(0, t.size()) == t; }
-  static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
-  static bool is_name_char(char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == ':' ||
-           c == '-' || c == '.' || static_cast<unsigned char>(c) >= 0x80;
-  }
-  void skip_ws() {
-    while (p_ < s_.size() && is_space(s_[p_])) ++p_;
-  }
-  void skip_past(std::string_view t) {
-    const std::size_t q = s_.find(t, p_);
-    if (q == std::string::npos) fail(fmt::format("missing '{}'", t));
-    p_ = q + t.size();
-  }
-  void skip_doctype() {
-    p_ += 9; // <!DOCTYPE
-    int depth = 0;
-    char quote = 0;
-    while (p_ < s_.size()) {
-      const char c = s_[p_++];
-      if (quote != 0) {
-        if (c == quote) quote = 0;
-      } else if (c == '"' || c == '\'') {
-        quote = c;
-      } else if (c == '[') {
-        ++depth;
-      } else if (c == ']') {
-        --depth;
-      } else if (c == '>' && depth <= 0) {
-        return;
-      }
-    }
-    fail("unterminated DOCTYPE");
-  }
-  void skip_misc() {
-    for (;;) {
-      skip_ws();
-      if (starts_with("<?")) {
-        skip_past("?>");
-      } else if (starts_with("<!--")) {
-        skip_past("-->");
-      } else if (starts_with("<!DOCTYPE")) {
-        skip_doctype();
-      } else {
-        return;
-      }
-    }
-  }
-  std::string name() {
-    const std::size_t b = p_;
-    while (p_ < s_.size() && is_name_char(s_[p_])) ++p_;
-    if (b == p_) fail("expected a name");
-    return s_.substr(b, p_ - b);
-  }
-  static void append_utf8(std::string& out, unsigned long cp) {
-    if (cp < 0x80) {
-      out += static_cast<char>(cp);
-    } else if (cp < 0x800) {
-      out += static_cast<char>(0xC0 | (cp >> 6));
-      out += static_cast<char>(0x80 | (cp & 0x3F));
-    } else if (cp < 0x10000) {
-      out += static_cast<char>(0xE0 | (cp >> 12));
-      out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-      out += static_cast<char>(0x80 | (cp & 0x3F));
-    } else {
-      out += static_cast<char>(0xF0 | (cp >> 18));
-      out += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
-      out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-      out += static_cast<char>(0x80 | (cp & 0x3F));
-    }
-  }
-  std::string decode(std::string_view raw) const {
-    std::string out;
-    for (std::size_t i = 0; i < raw.size(); ++i) {
-      if (raw[i] != '&') {
-        out += raw[i];
-        continue;
-      }
-      const std::size_t semi = raw.find(';', i);
-      if (semi == std::string_view::npos) fail("unterminated entity");
-      const std::string_view ent = raw.substr(i + 1, semi - i - 1);
-      if (ent == "amp") out += '&';
-      else if (ent == "lt") out += '<';
-      else if (ent == "gt") out += '>';
-      else if (ent == "quot") out += '"';
-      else if (ent == "apos") out += '\'';
-      else if (ent.size() > 1 && ent[0] == '#') {
-        const bool hex = ent[1] == 'x' || ent[1] == 'X';
-        const std::string_view digits = ent.substr(hex ? 2 : 1);
-        unsigned long cp = 0;
-        const auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), cp, hex ? 16 : 10);
-        if (ec != std::errc() || ptr != digits.data() + digits.size() || digits.empty() || cp > 0x10FFFF)
-          fail("bad character reference");
-        append_utf8(out, cp);
-      } else {
-        fail(fmt::format("unknown entity '&{};'", ent));
-      }
-      i = semi;
-    }
-    return out;
-  }
-  XmlElement element(int depth) {
-    if (depth > 64) fail("elements nested too deeply");
-    ++p_; // '<'
-    XmlElement e;
-    e.tag = name();
-    for (;;) {
-      skip_ws();
-      if (starts_with("/>")) {
-        p_ += 2;
-        return e;
-      }
-      if (starts_with(">")) {
-        ++p_;
-        break;
-      }
-      std::string key = name();
-      skip_ws();
-      if (!starts_with("=")) fail(fmt::format("expected '=' after attribute '{}'", key));
-      ++p_;
-      skip_ws();
-      if (p_ >= s_.size() || (s_[p_] != '"' && s_[p_] != '\'')) fail("expected a quoted attribute value");
-      const char quote = s_[p_++];
-      const std::size_t end = s_.find(quote, p_);
-      if (end == std::string::npos) fail("unterminated attribute value");
-      e.attributes.emplace_back(std::move(key), decode(std::string_view(s_).substr(p_, end - p_)));
-      p_ = end + 1;
-    }
-    for (;;) {
-      if (p_ >= s_.size()) fail(fmt::format("<{}> is not closed", e.tag));
-      if (starts_with("</")) {
-        p_ += 2;
-        const std::string closing = name();
-        if (closing != e.tag) fail(fmt::format("</{}> closes <{}>", closing, e.tag));
-        skip_ws();
-        if (!starts_with(">")) fail("expected '>'");
-        ++p_;
-        return e;
-      }
-      if (starts_with("<!--")) {
-        skip_past("-->");
-      } else if (starts_with("<![CDATA[")) {
-        p_ += 9;
-        const std::size_t end = s_.find("]]>", p_);
-        if (end == std::string::npos) fail("unterminated CDATA");
-        e.text.append(s_, p_, end - p_);
-        p_ = end + 3;
-      } else if (starts_with("<?")) {
-        skip_past("?>");
-      } else if (starts_with("<")) {
-        e.children.push_back(element(depth + 1));
-      } else {
-        std::size_t end = s_.find('<', p_);
-        if (end == std::string::npos) end = s_.size();
-        e.text += decode(std::string_view(s_).substr(p_, end - p_));
-        p_ = end;
-      }
-    }
-  }
-
-  const std::string& s_;
-  const std::string& file_;
-  std::size_t p_ = 0;
-};
-
 std::string_view trim(std::string_view s) {
   const auto b = s.find_first_not_of(" \t\r\n");
   if (b == std::string_view::npos) return {};
@@ -337,25 +141,17 @@ template <class T> T parse_number(std::string_view text, const std::string& file
   return value;
 }
 
-const std::string& require_attribute(const XmlElement& e, std::string_view name, const std::string& file) {
-  const std::string* v = e.attribute(name);
-  if (v == nullptr) throw std::runtime_error(fmt::format("'{}': <{}> has no attribute {}", file, e.tag, name));
-  return *v;
+std::string require_attribute(pugi::xml_node e, const char* name, const std::string& file) {
+  const pugi::xml_attribute a = e.attribute(name);
+  if (!a) throw std::runtime_error(fmt::format("'{}': <{}> has no attribute {}", file, e.name(), name));
+  return a.value();
 }
 
-const XmlElement* find_child(const XmlElement& e, std::string_view tag) {
-  for (const XmlElement& c : e.children)
-    if (c.tag == tag) return &c;
-  return nullptr;
-}
-
-const std::string* information(const XmlElement& e, std::string_view name) {
-  for (const XmlElement& c : e.children)
-    if (c.tag == "Information") {
-      const std::string* n = c.attribute("Name");
-      if (n != nullptr && *n == name) return c.attribute("Value");
-    }
-  return nullptr;
+// The Value of the child <Information Name="name" Value="..."/>, or nullptr.
+const char* information(pugi::xml_node e, const char* name) {
+  const pugi::xml_node info = e.find_child_by_attribute("Information", "Name", name);
+  const pugi::xml_attribute v = info.attribute("Value");
+  return v ? v.value() : nullptr;
 }
 
 // "snap_000001.h5:/velocity" -> {"snap_000001.h5", "velocity"}
@@ -368,14 +164,13 @@ std::pair<std::string, std::string> split_hdf_reference(std::string_view text, c
 }
 
 // The DataItem of a Geometry or Attribute: components (1 for "n", c for "n c") after checking n.
-int data_item_components(const XmlElement& parent, std::size_t n, const std::string& file,
-                         const XmlElement** item_out) {
-  const XmlElement* item = find_child(parent, "DataItem");
-  if (item == nullptr) throw std::runtime_error(fmt::format("'{}': <{}> has no DataItem", file, parent.tag));
-  std::istringstream dims(require_attribute(*item, "Dimensions", file));
+int data_item_components(pugi::xml_node parent, std::size_t n, const std::string& file, pugi::xml_node* item_out) {
+  const pugi::xml_node item = parent.child("DataItem");
+  if (!item) throw std::runtime_error(fmt::format("'{}': <{}> has no DataItem", file, parent.name()));
+  std::istringstream dims(require_attribute(item, "Dimensions", file));
   std::vector<std::string> tokens{std::istream_iterator<std::string>(dims), std::istream_iterator<std::string>()};
   if (tokens.empty() || tokens.size() > 2)
-    throw std::runtime_error(fmt::format("'{}': unexpected DataItem Dimensions in <{}>", file, parent.tag));
+    throw std::runtime_error(fmt::format("'{}': unexpected DataItem Dimensions in <{}>", file, parent.name()));
   if (parse_number<std::size_t>(tokens[0], file, "DataItem Dimensions") != n)
     throw std::runtime_error(
         fmt::format("'{}': DataItem Dimensions '{}' do not match {} particles", file, tokens[0], n));
@@ -508,61 +303,53 @@ void SnapshotWriter::write(int index, double time, long step, std::size_t n, con
 void SnapshotWriter::write_xdmf() const { write_file_atomically(xdmf_path(), xdmf_text(dim_, records_)); }
 
 SnapshotIndex SnapshotWriter::read_index(const std::string& xdmf_path) {
-  std::string text;
-  {
-    std::ifstream in(xdmf_path, std::ios::binary);
-    if (!in) throw std::runtime_error(fmt::format("cannot open the snapshot index '{}'", xdmf_path));
-    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    if (in.bad()) throw std::runtime_error(fmt::format("cannot read the snapshot index '{}'", xdmf_path));
-  }
-  const XmlElement root = XmlParser(text, xdmf_path).parse();
+  pugi::xml_document doc;
+  if (!fs::exists(xdmf_path)) throw std::runtime_error(fmt::format("cannot open the snapshot index '{}'", xdmf_path));
+  if (const pugi::xml_parse_result parsed = doc.load_file(xdmf_path.c_str()); !parsed)
+    throw std::runtime_error(
+        fmt::format("'{}': not well-formed XML at byte {}: {}", xdmf_path, parsed.offset, parsed.description()));
   const auto bad = [&](const std::string& why) {
     return std::runtime_error(fmt::format("'{}' is not a sloshsph snapshot index: {}", xdmf_path, why));
   };
-  if (root.tag != "Xdmf") throw bad("the root element is not <Xdmf>");
-  const XmlElement* domain = find_child(root, "Domain");
-  if (domain == nullptr) throw bad("no <Domain>");
+  const pugi::xml_node root = doc.document_element();
+  if (std::string_view(root.name()) != "Xdmf") throw bad("the root element is not <Xdmf>");
+  const pugi::xml_node domain = root.child("Domain");
+  if (!domain) throw bad("no <Domain>");
 
   SnapshotIndex index;
-  const std::string* dim = information(*domain, "dim");
+  const char* dim = information(domain, "dim");
   if (dim == nullptr) throw bad("no <Information Name=\"dim\">");
-  index.dim = parse_number<int>(*dim, xdmf_path, "dim");
+  index.dim = parse_number<int>(dim, xdmf_path, "dim");
 
-  const XmlElement* collection = nullptr;
-  for (const XmlElement& c : domain->children) {
-    const std::string* type = c.attribute("GridType");
-    if (c.tag == "Grid" && type != nullptr && *type == "Collection") collection = &c;
-  }
-  if (collection == nullptr) throw bad("no temporal collection <Grid GridType=\"Collection\">");
+  const pugi::xml_node collection = domain.find_child_by_attribute("Grid", "GridType", "Collection");
+  if (!collection) throw bad("no temporal collection <Grid GridType=\"Collection\">");
 
-  for (const XmlElement& g : collection->children) {
-    if (g.tag != "Grid") continue;
+  for (const pugi::xml_node g : collection.children("Grid")) {
     SnapshotRecord r;
-    const XmlElement* time = find_child(g, "Time");
-    if (time == nullptr) throw bad("a snapshot grid has no <Time>");
-    r.time = parse_number<double>(require_attribute(*time, "Value", xdmf_path), xdmf_path, "Time Value");
-    const std::string* idx = information(g, "index");
-    const std::string* step = information(g, "step");
+    const pugi::xml_node time = g.child("Time");
+    if (!time) throw bad("a snapshot grid has no <Time>");
+    r.time = parse_number<double>(require_attribute(time, "Value", xdmf_path), xdmf_path, "Time Value");
+    const char* idx = information(g, "index");
+    const char* step = information(g, "step");
     if (idx == nullptr || step == nullptr) throw bad("a snapshot grid has no index or step <Information>");
-    r.index = parse_number<int>(*idx, xdmf_path, "index");
-    r.step = parse_number<long>(*step, xdmf_path, "step");
-    const XmlElement* topology = find_child(g, "Topology");
-    if (topology == nullptr) throw bad("a snapshot grid has no <Topology>");
-    r.n = parse_number<std::size_t>(require_attribute(*topology, "NumberOfElements", xdmf_path), xdmf_path,
+    r.index = parse_number<int>(idx, xdmf_path, "index");
+    r.step = parse_number<long>(step, xdmf_path, "step");
+    const pugi::xml_node topology = g.child("Topology");
+    if (!topology) throw bad("a snapshot grid has no <Topology>");
+    r.n = parse_number<std::size_t>(require_attribute(topology, "NumberOfElements", xdmf_path), xdmf_path,
                                     "NumberOfElements");
-    const XmlElement* geometry = find_child(g, "Geometry");
-    if (geometry == nullptr) throw bad("a snapshot grid has no <Geometry>");
-    const XmlElement* item = nullptr;
-    if (data_item_components(*geometry, r.n, xdmf_path, &item) != 3) throw bad("the geometry is not n x 3");
-    r.file = split_hdf_reference(item->text, xdmf_path).first;
-    for (const XmlElement& a : g.children) {
-      if (a.tag != "Attribute") continue;
+    const pugi::xml_node geometry = g.child("Geometry");
+    if (!geometry) throw bad("a snapshot grid has no <Geometry>");
+    pugi::xml_node item;
+    if (data_item_components(geometry, r.n, xdmf_path, &item) != 3) throw bad("the geometry is not n x 3");
+    r.file = split_hdf_reference(item.text().get(), xdmf_path).first;
+    for (const pugi::xml_node a : g.children("Attribute")) {
       SnapshotArray array;
       array.name = require_attribute(a, "Name", xdmf_path);
       array.components = data_item_components(a, r.n, xdmf_path, &item);
-      const std::string* type = item->attribute("NumberType");
-      if (type == nullptr) type = item->attribute("DataType");
-      array.integer = type != nullptr && (*type == "Int" || *type == "UInt");
+      pugi::xml_attribute type = item.attribute("NumberType");
+      if (!type) type = item.attribute("DataType");
+      array.integer = type && (std::string_view(type.value()) == "Int" || std::string_view(type.value()) == "UInt");
       r.arrays.push_back(std::move(array));
     }
     index.records.push_back(std::move(r));

@@ -426,6 +426,38 @@ TEST_F(OutputTest, SnapshotXdmfListsTheSeries) {
             std::string::npos);
 }
 
+// The index is read with an XML parser (pugixml), so a hand-edited one reads the same: a comment,
+// a DOCTYPE with an internal subset, CDATA around a reference; one that is not XML is named.
+TEST_F(OutputTest, SnapshotIndexReadsHandEditedXml) {
+  SnapshotWriter w(dir_.string(), 2);
+  write_snapshot(w, 0, 0.0, 0);
+  write_snapshot(w, 1, 0.0154, 120);
+  std::string x;
+  {
+    std::ifstream in(w.xdmf_path());
+    x.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::size_t root = x.find("<Xdmf");
+  ASSERT_NE(root, std::string::npos);
+  x.insert(root, "<!DOCTYPE Xdmf [ <!ENTITY e \"x\"> ]>\n<!-- edited by hand -->\n");
+  const std::size_t ref = x.find("snap_000001.h5:/position");
+  ASSERT_NE(ref, std::string::npos) << x;
+  x.replace(ref, std::string("snap_000001.h5:/position").size(), "<![CDATA[snap_000001.h5:/position]]>");
+  const fs::path edited = dir_ / "edited.xdmf";
+  std::ofstream(edited) << x;
+  const SnapshotIndex index = SnapshotWriter::read_index(edited.string());
+  ASSERT_EQ(index.records.size(), 2u);
+  EXPECT_EQ(index.records[1].file, "snap_000001.h5");
+  EXPECT_EQ(index.records[1].step, 120);
+  std::ofstream(dir_ / "broken.xdmf") << "<Xdmf><Domain>";
+  try {
+    SnapshotWriter::read_index((dir_ / "broken.xdmf").string());
+    FAIL() << "a broken index was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("broken.xdmf': not well-formed XML"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(OutputTest, SnapshotXdmfIsWellFormedForPython) {
   if (!python_has("h5py")) GTEST_SKIP() << "/usr/bin/python3 with h5py is not available";
   SnapshotWriter w(dir_.string(), 3);
