@@ -120,7 +120,22 @@ constexpr Named<WallType> kWalls[] = {{"free_slip", WallType::FreeSlip}, {"no_sl
 constexpr Named<TableEnd> kTableEnds[] = {{"error", TableEnd::Error}, {"hold", TableEnd::Hold}};
 constexpr Named<AleDivergence> kAleDivergences[] = {{"sum", AleDivergence::Sum},
                                                     {"difference", AleDivergence::Difference}};
-constexpr std::string_view kPresets[] = {"water", "oil", "custom"};
+// The liquids a case can name (fluid.preset), as data: the paper's water and oil, and the wall
+// condition the paper uses with each. "custom" takes fluid.rho0 and fluid.nu from the case.
+struct FluidPreset {
+  std::string_view name;
+  double rho0, nu, surface_tension; // kg/m^3, m^2/s, N/m
+  WallType walls;
+};
+constexpr FluidPreset kFluidPresets[] = {
+    {"water", 1000.0, 1e-6, 0.072, WallType::FreeSlip},
+    {"oil", 900.0, 5e-5, 0.03, WallType::NoSlip},
+};
+const FluidPreset* find_preset(std::string_view name) {
+  for (const FluidPreset& f : kFluidPresets)
+    if (f.name == name) return &f;
+  return nullptr;
+}
 
 template <class E, std::size_t K> std::string_view name_of(const Named<E> (&names)[K], E v) {
   for (const auto& n : names)
@@ -623,17 +638,17 @@ Config Reader::read() {
   // ---- fluid and walls ----
   const Item preset = item("fluid", "preset");
   std::string p = c.fluid.preset;
-  if (get(preset, p) && std::find(std::begin(kPresets), std::end(kPresets), p) == std::end(kPresets))
-    fail_value(preset, quote(p), "must be one of \"water\", \"oil\", \"custom\"");
+  if (get(preset, p) && find_preset(p) == nullptr && p != "custom") {
+    std::string names;
+    for (const FluidPreset& f : kFluidPresets) names += quote(f.name) + ", ";
+    fail_value(preset, quote(p), "must be one of " + names + "\"custom\"");
+  }
   c.fluid.preset = p;
-  if (p == "water") {
-    c.fluid.rho0 = 1000.0;
-    c.fluid.nu = 1e-6;
-    c.fluid.surface_tension = 0.072;
-  } else if (p == "oil") {
-    c.fluid.rho0 = 900.0;
-    c.fluid.nu = 5e-5;
-    c.fluid.surface_tension = 0.03;
+  const FluidPreset* fluid = find_preset(p); // nullptr: custom
+  if (fluid) {
+    c.fluid.rho0 = fluid->rho0;
+    c.fluid.nu = fluid->nu;
+    c.fluid.surface_tension = fluid->surface_tension;
   }
   const std::string custom_note = " (required when fluid.preset = \"custom\")";
   const Item rho0 = item("fluid", "rho0");
@@ -644,7 +659,7 @@ Config Reader::read() {
   else if (p == "custom") fail_missing("fluid", "nu", custom_note);
   nonneg_key("fluid", "surface_tension", c.fluid.surface_tension);
 
-  c.walls = p == "water" ? WallType::FreeSlip : WallType::NoSlip;
+  c.walls = fluid ? fluid->walls : WallType::NoSlip;
   get_enum(item("walls", "type"), kWalls, c.walls);
 
   // ---- tank ----
