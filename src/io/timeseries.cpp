@@ -192,12 +192,16 @@ void TimeSeriesWriter::close_quietly() noexcept {
 
 std::string TimeSeriesWriter::sidecar_path() const { return sidecar_path_for(path_); }
 
-void TimeSeriesWriter::write_sidecar() const {
-  std::string md = fmt::format("# Columns of `{}`\n\n", fs::path(path_).filename().string());
-  md += "| name | unit | description |\n| --- | --- | --- |\n";
-  for (const Column& c : columns_)
+std::string TimeSeriesWriter::markdown_table(const std::vector<Column>& columns) {
+  std::string md = "| name | unit | description |\n| --- | --- | --- |\n";
+  for (const Column& c : columns)
     md += fmt::format("| {} | {} | {} |\n", c.name, markdown_cell(unit_text(c.unit)), markdown_cell(c.description));
-  write_file_atomically(sidecar_path(), md);
+  return md;
+}
+
+void TimeSeriesWriter::write_sidecar() const {
+  write_file_atomically(sidecar_path(), fmt::format("# Columns of `{}`\n\n", fs::path(path_).filename().string()) +
+                                            markdown_table(columns_));
 }
 
 // Writes `text` (whole rows) at the end of the file. A partial write is cut back off: a full disk

@@ -49,6 +49,8 @@ class TimeSeriesWriter {
   static std::string sidecar_path_for(const std::string& csv_path);
   // The names line written first in the file: "time,x,y".
   static std::string header_line(const std::vector<Column>& columns);
+  // The columns as a Markdown table `| name | unit | description |` (the sidecar's, and docs/outputs.md's).
+  static std::string markdown_table(const std::vector<Column>& columns);
 
  private:
   void write_text(const std::string& text, const char* what);
