@@ -15,6 +15,7 @@
 #include <string>
 
 #include "../support/read_text.hpp"
+#include "../support/run_cli.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -23,14 +24,9 @@
 
 namespace fs = std::filesystem;
 using sloshsph::test_support::read_text;
+constexpr auto run = sloshsph::test_support::run_cli;
 
-namespace {
-int run(const std::string& args, const fs::path& log) {
-  const std::string cmd = std::string(SLOSHSPH_BINARY) + " " + args + " > " + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-} // namespace
+namespace {} // namespace
 
 TEST(Cli, RunWritesTheDocumentedOutputs) {
   const fs::path out = fs::temp_directory_path() / "sloshsph_cli_run";

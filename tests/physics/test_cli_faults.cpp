@@ -15,23 +15,20 @@
 #include <vector>
 
 #include "../support/read_text.hpp"
+#include "../support/run_cli.hpp"
 #include "io/checkpoint.hpp"
 #include "io/timeseries.hpp"
 
 namespace fs = std::filesystem;
 using sloshsph::test_support::read_text;
+constexpr auto run = sloshsph::test_support::run_cli;
 
 namespace {
 
 const std::string kCase = std::string(SLOSHSPH_SOURCE_DIR) + "/cases/test/paper_2d_lowres.toml";
 
-// Exit status of the command, -1 when a signal ended it (the segfault of item 3).
-int sh(const std::string& cmd, const fs::path& log) {
-  const std::string full = "(" + cmd + ") > " + log.string() + " 2>&1";
-  const int status = std::system(full.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-int run(const std::string& args, const fs::path& log) { return sh(std::string(SLOSHSPH_BINARY) + " " + args, log); }
+// Exit status -1: a signal ended it (the segfault of item 3).
+const auto& sh = sloshsph::test_support::run_shell;
 // The same under a 1 GB address-space limit: a command that allocates the particles of a huge
 // case fails (std::bad_alloc, exit 2) instead of answering from the case alone.
 int run_small(const std::string& args, const fs::path& log) {

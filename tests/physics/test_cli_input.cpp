@@ -11,17 +11,14 @@
 #include <vector>
 
 #include "../support/read_text.hpp"
+#include "../support/run_cli.hpp"
 #include "io/checkpoint.hpp"
 
 namespace fs = std::filesystem;
 using sloshsph::test_support::read_text;
+constexpr auto run = sloshsph::test_support::run_cli;
 
 namespace {
-int run(const std::string& args, const fs::path& log) {
-  const std::string cmd = std::string(SLOSHSPH_BINARY) + " " + args + " > " + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 // A fresh folder for the test under the system's temporary directory.
 fs::path fresh_dir() {
