@@ -67,10 +67,10 @@ template <int Dim> void check_restart(const Config& cfg, long at, long end) {
 }
 } // namespace
 
-// Steps 2620 -> 2700 of the paper's 2D case are past the first impacts; at step 2620 the ghost
+// Steps 2620 -> 2920 of the paper's 2D case are past the first impacts; at step 2620 the ghost
 // ranges of the two runs differ (the previous list build was at step 2600).
 TEST(Restart, Bitwise2DThroughImpacts) {
-  check_restart<2>(test_support::test_case("cases/test/paper_2d_lowres.toml"), 2620, 2700);
+  check_restart<2>(test_support::test_case("cases/test/paper_2d_lowres.toml"), 2620, 2920);
 }
 
 // The tank on springs, with viscous damping and Coulomb friction: its state (z, w) and the
