@@ -4,9 +4,9 @@
 // method creates and fills them is its own business. A general-geometry method (fixed ghosts with
 // interpolation, dummy particles) implements the same calls; make_wall_model (below) is the one
 // place that chooses and builds the model of a case.
+#include "boundary/geometry.hpp"
 #include "core/config.hpp"
 #include "core/types.hpp"
-#include "particles/initial_state.hpp"
 #include "particles/particles.hpp"
 #include "physics/terms.hpp"
 
@@ -15,6 +15,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 
 namespace sloshsph {
 
@@ -232,11 +233,21 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
   unsigned periodic_;
 };
 
-// The wall model of a case: mirror ghosts across the tank's walls (none along a periodic axis).
+// The wall model of a case in its tank: mirror ghosts across the walls of the box (none along a
+// periodic axis). Mirror ghosts need a box with a corner at the origin: another shape is refused.
+template <int Dim>
+std::unique_ptr<WallModel<Dim>> make_wall_model(const Config& cfg, const TankGeometry<Dim>& geometry) {
+  const BoundingBox<Dim> box = geometry.bounding_box();
+  if (!geometry.is_box() || box.lo != Vec<Dim>::Zero())
+    throw std::invalid_argument("mirror walls need a box tank [0, L] x [0, W] x [0, D]");
+  return std::make_unique<MirrorWalls<Dim>>(box.hi, cfg.walls, cfg.fluid.rho0, cfg.scheme.c0,
+                                            cfg.scheme.ghost_tension_at_surface, geometry.periodic(),
+                                            cfg.scheme.wall_suction, cfg.scheme.min_pressure);
+}
+
+// The same in the case's own tank (make_tank_geometry).
 template <int Dim> std::unique_ptr<WallModel<Dim>> make_wall_model(const Config& cfg) {
-  return std::make_unique<MirrorWalls<Dim>>(tank_box<Dim>(cfg), cfg.walls, cfg.fluid.rho0, cfg.scheme.c0,
-                                            cfg.scheme.ghost_tension_at_surface, cfg.periodic, cfg.scheme.wall_suction,
-                                            cfg.scheme.min_pressure);
+  return make_wall_model<Dim>(cfg, *make_tank_geometry<Dim>(cfg));
 }
 
 } // namespace sloshsph

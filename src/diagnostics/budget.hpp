@@ -1,6 +1,7 @@
 #pragma once
 // Energy budget and tank loads (paper section V, eqs. 11-19; docs/scheme.md, section 6), built from
 // the state, the first-stage report and the RK4-integrated powers. No neighbour loop here.
+#include "boundary/geometry.hpp"
 #include "core/config.hpp"
 #include "diagnostics/powers.hpp"
 #include "particles/particles.hpp"
@@ -44,11 +45,11 @@ struct TankEnergy {
 template <int Dim> class EnergyBudget {
  public:
   EnergyBudget() = default;
-  EnergyBudget(const Config& cfg, double stroke)
+  EnergyBudget(const Config& cfg, const TankGeometry<Dim>& geometry, double stroke)
       : rho0_(cfg.fluid.rho0), c0_(cfg.scheme.c0), p_min_(cfg.scheme.min_pressure), g_(cfg.scheme.gravity) {
-    const double W = Dim == 3 ? cfg.tank.width : 1.0;
-    // dE = rho0 g L W H 2A (paper, section VI); with no stroke, 2A is replaced by H.
-    dE_ = rho0_ * g_ * cfg.tank.length * W * cfg.fill.height * (stroke > 0 ? stroke : cfg.fill.height);
+    // dE = rho0 g L W H 2A (paper, section VI), L W H the tank's volume below the fill height; with
+    // no stroke, 2A is replaced by H.
+    dE_ = geometry.volume_below(cfg.fill.height, rho0_ * g_) * (stroke > 0 ? stroke : cfg.fill.height);
   }
 
   // Call once with the state at t = 0 (the tank at rest), and the tank's energies when it is on springs.

@@ -10,22 +10,14 @@
 
 namespace sloshsph {
 
-template <int Dim> Vec<Dim> tank_box(const Config& cfg) {
-  Vec<Dim> b;
-  b[0] = cfg.tank.length;
-  if constexpr (Dim == 3) b[1] = cfg.tank.width;
-  b[z_axis<Dim>] = cfg.tank.height;
-  return b;
-}
-
-template <int Dim> double initial_surface(const Config& cfg, const Vec<Dim>& x) {
+template <int Dim> double initial_surface(const Config& cfg, const TankGeometry<Dim>& geometry, const Vec<Dim>& x) {
   if (cfg.fill.block) return cfg.fill.block_max[Dim - 1];
   double rise = 0.0;
   if (cfg.fill.meniscus) {
     // Near an edge the higher of the two walls' profiles (docs/scheme.md, section 7.3).
     const Meniscus men{cfg.fluid.surface_tension, cfg.fluid.rho0, cfg.scheme.gravity, cfg.fill.contact_angle};
-    const Vec<Dim> box = tank_box<Dim>(cfg);
-    for (int a = 0; a < Dim - 1; ++a) rise = std::max({rise, men.rise(x[a]), men.rise(box[a] - x[a])});
+    const BoundingBox<Dim> box = geometry.bounding_box();
+    for (int a = 0; a < Dim - 1; ++a) rise = std::max({rise, men.rise(x[a] - box.lo[a]), men.rise(box.hi[a] - x[a])});
   }
   return cfg.fill.height + rise;
 }
@@ -59,15 +51,17 @@ template <int Dim> InitialFlowValue<Dim> initial_flow(const Config& cfg, const V
   return v;
 }
 
-template <int Dim> Lattice<Dim> fill_lattice(const Config& cfg) {
+template <int Dim> Lattice<Dim> fill_lattice(const Config& cfg, const TankGeometry<Dim>& geometry) {
   const double dr = cfg.dr();
-  const Vec<Dim> box = tank_box<Dim>(cfg);
+  const BoundingBox<Dim> bounds = geometry.bounding_box();
+  const Vec<Dim> box = bounds.hi - bounds.lo;
   Lattice<Dim> lat;
+  lat.origin = bounds.lo;
   lat.cell_volume = std::pow(dr, Dim);
   for (int a = 0; a < Dim; ++a) {
     // The vertical spacing stays dr, so that N layers fill H exactly; a horizontal axis (and a
     // periodic vertical one) gets the whole number of columns nearest to L / dr, spread over L.
-    const bool fit = a != z_axis<Dim> || ((cfg.periodic >> a) & 1u);
+    const bool fit = a != z_axis<Dim> || ((geometry.periodic() >> a) & 1u);
     const double n = std::max(1.0, std::round(box[a] / dr));
     lat.count[a] = static_cast<std::int64_t>(fit ? n : std::floor(box[a] / dr + 1e-9));
     // A whole L / dr keeps dr itself, bit for bit.
@@ -80,16 +74,12 @@ template <int Dim> Lattice<Dim> fill_lattice(const Config& cfg) {
   return lat;
 }
 
-template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank0) {
-  const Vec<Dim> box = tank_box<Dim>(cfg);
-  const Lattice<Dim> lat = fill_lattice<Dim>(cfg);
-  Vec<Dim> lo = Vec<Dim>::Zero(), hi = box;
-  if (cfg.fill.block) {
-    for (int a = 0; a < Dim; ++a) {
-      lo[a] = cfg.fill.block_min[a];
-      hi[a] = cfg.fill.block_max[a];
-    }
-  }
+template <int Dim> Lattice<Dim> fill_lattice(const Config& cfg) {
+  return fill_lattice<Dim>(cfg, *make_tank_geometry<Dim>(cfg));
+}
+
+template <int Dim> Particles<Dim> initial_state(const Config& cfg, const TankGeometry<Dim>& geometry, double a_tank0) {
+  const Lattice<Dim> lat = fill_lattice<Dim>(cfg, geometry);
   const double g = cfg.scheme.gravity + a_tank0; // |g_eff| at t = 0
   const double rho0 = cfg.fluid.rho0, c0 = cfg.scheme.c0;
   Particles<Dim> P;
@@ -98,10 +88,11 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank
   for (k[0] = 0; k[0] < lat.count[0]; ++k[0])
     for (k[1] = 0; k[1] < lat.count[1]; ++k[1])
       for (k[2] = 0; k[2] < lat.count[2]; ++k[2]) {
-        for (int a = 0; a < Dim; ++a) x[a] = (k[a] + 0.5) * lat.spacing[a];
-        bool inside = true;
-        for (int a = 0; a < Dim; ++a) inside = inside && x[a] > lo[a] && x[a] < hi[a];
-        const double surface = initial_surface<Dim>(cfg, x);
+        for (int a = 0; a < Dim; ++a) x[a] = lat.coord(k[a], a);
+        bool inside = geometry.inside(x);
+        if (cfg.fill.block)
+          for (int a = 0; a < Dim; ++a) inside = inside && x[a] > cfg.fill.block_min[a] && x[a] < cfg.fill.block_max[a];
+        const double surface = initial_surface<Dim>(cfg, geometry, x);
         if (!inside || x[z_axis<Dim>] >= surface) continue;
         const InitialFlowValue<Dim> flow = initial_flow<Dim>(cfg, x);
         const double p = rho0 * g * (surface - x[z_axis<Dim>]) + flow.p;
@@ -124,14 +115,20 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank
   return P;
 }
 
-template Vec<2> tank_box<2>(const Config&);
-template Vec<3> tank_box<3>(const Config&);
-template double initial_surface<2>(const Config&, const Vec<2>&);
-template double initial_surface<3>(const Config&, const Vec<3>&);
+template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank0) {
+  return initial_state<Dim>(cfg, *make_tank_geometry<Dim>(cfg), a_tank0);
+}
+
+template double initial_surface<2>(const Config&, const TankGeometry<2>&, const Vec<2>&);
+template double initial_surface<3>(const Config&, const TankGeometry<3>&, const Vec<3>&);
 template InitialFlowValue<2> initial_flow<2>(const Config&, const Vec<2>&);
 template InitialFlowValue<3> initial_flow<3>(const Config&, const Vec<3>&);
+template Lattice<2> fill_lattice<2>(const Config&, const TankGeometry<2>&);
+template Lattice<3> fill_lattice<3>(const Config&, const TankGeometry<3>&);
 template Lattice<2> fill_lattice<2>(const Config&);
 template Lattice<3> fill_lattice<3>(const Config&);
+template Particles<2> initial_state<2>(const Config&, const TankGeometry<2>&, double);
+template Particles<3> initial_state<3>(const Config&, const TankGeometry<3>&, double);
 template Particles<2> initial_state<2>(const Config&, double);
 template Particles<3> initial_state<3>(const Config&, double);
 

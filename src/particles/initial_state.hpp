@@ -1,11 +1,13 @@
 #pragma once
-// The liquid at t = 0 (docs/scheme.md, section 7.3): particles on a Cartesian lattice fitted to the box
+// The liquid at t = 0 (docs/scheme.md, section 7.3): particles on a Cartesian lattice fitted to the
+// tank's bounding box (TankGeometry, boundary/geometry.hpp), kept where the tank is (inside)
 // (fill_lattice: spacing dr vertically, L / round(L / dr) along the other axes, so that every
 // wall is half a spacing from the first layer and no gap is left where L / dr is not whole),
 // filling the layer below the free surface (flat at H, with the static meniscus at every lateral
 // wall) or a block. Hydrostatic pressure from the local surface height with the effective gravity
 // at t = 0, plus the initial flow's own pressure, density from (3), mass = rho times the lattice
 // cell's volume.
+#include "boundary/geometry.hpp"
 #include "core/config.hpp"
 #include "particles/particles.hpp"
 
@@ -13,11 +15,11 @@
 
 namespace sloshsph {
 
-// The tank box in the solver's axes: (L, D) in 2D, (L, W, D) in 3D.
-template <int Dim> Vec<Dim> tank_box(const Config& cfg);
+// tank_box (the box of [tank] in the solver's axes) lives in boundary/geometry.hpp.
 
-// Height of the initial free surface above the tank bottom at lateral position x (m).
-template <int Dim> double initial_surface(const Config& cfg, const Vec<Dim>& x);
+// Height of the initial free surface above the tank bottom at lateral position x (m); the
+// meniscus rises at the faces of the tank's bounding box.
+template <int Dim> double initial_surface(const Config& cfg, const TankGeometry<Dim>& geometry, const Vec<Dim>& x);
 
 // The velocity (m/s) and the extra pressure (Pa, added to the hydrostatic one) of cfg.initial at
 // position x (docs/case_file.md, [initial]):
@@ -33,18 +35,24 @@ template <int Dim> struct InitialFlowValue {
 };
 template <int Dim> InitialFlowValue<Dim> initial_flow(const Config& cfg, const Vec<Dim>& x);
 
-// The fill lattice: particles per axis over the whole box (1 on the unused third axis in 2D),
-// their spacing (m) and the volume of one lattice cell (m^n); particle k of axis a sits at
-// (k + 1/2) spacing[a].
+// The fill lattice: particles per axis over the tank's whole bounding box (1 on the unused third
+// axis in 2D), their spacing (m) and the volume of one lattice cell (m^n); particle k of axis a
+// sits at coord(k, a) = origin[a] + (k + 1/2) spacing[a], origin the bounding box's low corner.
 template <int Dim> struct Lattice {
   std::int64_t count[3] = {1, 1, 1}; // 64-bit: a huge resolution.N must not wrap (issue 56)
+  Vec<Dim> origin;
   Vec<Dim> spacing;
   double cell_volume;
+  double coord(std::int64_t k, int a) const { return origin[a] + (k + 0.5) * spacing[a]; }
 };
+template <int Dim> Lattice<Dim> fill_lattice(const Config& cfg, const TankGeometry<Dim>& geometry);
+// The same in the case's own tank (make_tank_geometry).
 template <int Dim> Lattice<Dim> fill_lattice(const Config& cfg);
 
-// Fills P with the owned fluid particles (ids 0..n-1 in lattice order); a_tank0 is the tank
-// acceleration at t = 0 (m/s^2).
+// Fills P with the owned fluid particles inside the tank (ids 0..n-1 in lattice order); a_tank0
+// is the tank acceleration at t = 0 (m/s^2).
+template <int Dim> Particles<Dim> initial_state(const Config& cfg, const TankGeometry<Dim>& geometry, double a_tank0);
+// The same in the case's own tank (make_tank_geometry).
 template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank0);
 
 } // namespace sloshsph

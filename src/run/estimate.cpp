@@ -53,7 +53,7 @@ template <int Dim> RunEstimate estimate_run(const Config& cfg, int threads) {
   RunEstimate e;
   e.machine_memory = mem_available();
   // Counted from the lattice formula, not built: the memory check must come first, at any N.
-  const FillCount fc = count_fill<Dim>(cfg, cfg.l() * (1 + cfg.scheme.neighbour_skin));
+  const FillCount fc = count_fill<Dim>(cfg, *make_tank_geometry<Dim>(cfg), cfg.l() * (1 + cfg.scheme.neighbour_skin));
   e.n_fluid = fc.fluid;
   e.n_ghost = fc.ghosts;
   e.counts_exact = fc.exact;

@@ -7,13 +7,15 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 #include <vector>
 
 namespace sloshsph {
 
 namespace {
 
-// The coordinate of lattice index k along an axis, computed as initial_state computes it.
+// The coordinate of lattice index k along an axis, computed as initial_state computes it
+// (Lattice::coord with the box's origin 0).
 double coord(std::int64_t k, double spacing) { return (k + 0.5) * spacing; }
 
 // The first k in [0, n] for which pred(k) holds, pred being false then true along k.
@@ -72,10 +74,14 @@ std::vector<Run> lateral_runs(const Config& cfg, std::int64_t n, double s, doubl
 
 } // namespace
 
-template <int Dim> FillCount count_fill(const Config& cfg, double reach, long max_explicit) {
+template <int Dim>
+FillCount count_fill(const Config& cfg, const TankGeometry<Dim>& geometry, double reach, long max_explicit) {
   constexpr int z = Dim - 1;
-  const Lattice<Dim> lat = fill_lattice<Dim>(cfg);
-  const Vec<Dim> box = tank_box<Dim>(cfg);
+  const BoundingBox<Dim> bounds = geometry.bounding_box();
+  if (!geometry.is_box() || bounds.lo != Vec<Dim>::Zero())
+    throw std::invalid_argument("count_fill: the fill is counted in a box tank [0, L] x [0, W] x [0, D] only");
+  const Lattice<Dim> lat = fill_lattice<Dim>(cfg, geometry);
+  const Vec<Dim> box = bounds.hi;
   std::optional<Meniscus> men;
   if (cfg.fill.meniscus && !cfg.fill.block)
     men = Meniscus{cfg.fluid.surface_tension, cfg.fluid.rho0, cfg.scheme.gravity, cfg.fill.contact_angle};
@@ -136,6 +142,12 @@ template <int Dim> FillCount count_fill(const Config& cfg, double reach, long ma
   return out;
 }
 
+template <int Dim> FillCount count_fill(const Config& cfg, double reach, long max_explicit) {
+  return count_fill<Dim>(cfg, *make_tank_geometry<Dim>(cfg), reach, max_explicit);
+}
+
+template FillCount count_fill<2>(const Config&, const TankGeometry<2>&, double, long);
+template FillCount count_fill<3>(const Config&, const TankGeometry<3>&, double, long);
 template FillCount count_fill<2>(const Config&, double, long);
 template FillCount count_fill<3>(const Config&, double, long);
 

@@ -6,7 +6,9 @@
 // (same meniscus rise, same walls within reach), the columns' heights come from the vertical
 // axis by bisection, so the cost grows with the width of the wall bands only. Where a band holds
 // more than `max_explicit` columns (a huge N with a meniscus) every few columns stand for their
-// neighbours and the count is approximate.
+// neighbours and the count is approximate. The count is that of a box tank (TankGeometry::is_box,
+// boundary/geometry.hpp): another shape is refused (std::invalid_argument).
+#include "boundary/geometry.hpp"
 #include "core/config.hpp"
 
 namespace sloshsph {
@@ -17,6 +19,9 @@ struct FillCount {
   bool exact = true; // false where wall bands were sampled
 };
 
+template <int Dim>
+FillCount count_fill(const Config& cfg, const TankGeometry<Dim>& geometry, double reach, long max_explicit = 1L << 15);
+// The same in the case's own tank (make_tank_geometry).
 template <int Dim> FillCount count_fill(const Config& cfg, double reach, long max_explicit = 1L << 15);
 
 } // namespace sloshsph

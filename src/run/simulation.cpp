@@ -54,9 +54,10 @@ double initial_acceleration(const MotionLaw* law, const Config& cfg) {
 } // namespace
 
 template <int Dim> Simulation<Dim>::Simulation(const Config& cfg)
-    : cfg_(cfg), motion_(coupled(cfg) ? nullptr : make_motion_law(cfg)), walls_(make_wall_model<Dim>(cfg)),
-      scheme_(cfg), P_(initial_state<Dim>(cfg, initial_acceleration(motion_.get(), cfg))),
-      budget_(cfg, stroke(motion_.get(), cfg)) {
+    : cfg_(cfg), motion_(coupled(cfg) ? nullptr : make_motion_law(cfg)), geometry_(make_tank_geometry<Dim>(cfg)),
+      walls_(make_wall_model<Dim>(cfg, *geometry_)), scheme_(cfg),
+      P_(initial_state<Dim>(cfg, *geometry_, initial_acceleration(motion_.get(), cfg))),
+      budget_(cfg, *geometry_, stroke(motion_.get(), cfg)) {
   sort_by_cell();
   if (coupled(cfg)) {
     double M_l = 0;
@@ -70,19 +71,20 @@ template <int Dim> Simulation<Dim>::Simulation(const Config& cfg)
 }
 
 // Particles that are neighbours in space become neighbours in memory: owned particles are sorted
-// by the cell (of size l) they lie in, stably, so the order is deterministic. Only the state and
-// the free-surface flags carry over between steps; everything else is recomputed.
+// by the cell (of size l) of the tank's bounding box they lie in, stably, so the order is
+// deterministic. Only the state and the free-surface flags carry over between steps; everything
+// else is recomputed.
 template <int Dim> void Simulation<Dim>::sort_by_cell() {
   const std::size_t n = P_.n_owned;
   const double cell = cfg_.l();
-  const Vec<Dim> box = tank_box<Dim>(cfg_);
+  const BoundingBox<Dim> box = geometry_->bounding_box();
   std::array<long, 3> dims{1, 1, 1};
-  for (int a = 0; a < Dim; ++a) dims[a] = long(std::ceil(box[a] / cell)) + 2;
+  for (int a = 0; a < Dim; ++a) dims[a] = long(std::ceil((box.hi[a] - box.lo[a]) / cell)) + 2;
   std::vector<std::pair<long, std::size_t>> key(n);
   for (std::size_t i = 0; i < n; ++i) {
     long k = 0;
     for (int a = 0; a < Dim; ++a)
-      k = k * dims[a] + std::clamp(long(std::floor(P_.r[i][a] / cell)) + 1, 0L, dims[a] - 1);
+      k = k * dims[a] + std::clamp(long(std::floor((P_.r[i][a] - box.lo[a]) / cell)) + 1, 0L, dims[a] - 1);
     key[i] = {k, i};
   }
   std::sort(key.begin(), key.end()); // (cell, index): a total order, so deterministic
@@ -215,33 +217,19 @@ template <int Dim> StepSize Simulation<Dim>::advance() {
 
 // Mirror ghosts repel a particle that approaches a wall but do not forbid crossing it when a
 // jet hits a wall at a speed comparable to c0 / 10 at coarse resolution. A particle found outside
-// is reflected back inside and loses its normal velocity; the energy this removes is booked in
-// the budget (E_wall_clip), so the closure stays exact and the event is visible. Along a periodic
-// axis a particle that left the box re-enters on the other side, with nothing to book.
+// is reflected back inside (closer than 0.05 dr to the wall: about that surface, kept within
+// dr / 2 of the wall) and loses its normal velocity (TankGeometry::put_back); the energy this
+// removes is booked in the budget (E_wall_clip), so the closure stays exact and the event is
+// visible. Along a periodic axis a particle that left the box re-enters on the other side, with
+// nothing to book.
 template <int Dim> void Simulation<Dim>::keep_inside() {
-  const Vec<Dim> box = tank_box<Dim>(cfg_);
   constexpr int z = z_axis<Dim>;
-  const double margin = 0.05 * cfg_.dr();
+  const double margin = 0.05 * cfg_.dr(), depth = 0.5 * cfg_.dr();
   double dE = 0, dmw = 0;
   for (std::size_t i = 0; i < P_.n_owned; ++i) {
     const double before = 0.5 * P_.m[i] * P_.u[i].squaredNorm() + P_.m[i] * cfg_.scheme.gravity * P_.r[i][z];
     const double w_before = P_.u[i][z];
-    bool moved = false;
-    for (int a = 0; a < Dim; ++a) {
-      if (cfg_.periodic & (1u << a)) { // no wall: back into [0, L) by whole periods
-        P_.r[i][a] -= box[a] * std::floor(P_.r[i][a] / box[a]);
-        if (P_.r[i][a] >= box[a]) P_.r[i][a] = 0.0; // -tiny + L rounds to L
-      } else if (P_.r[i][a] < margin) {
-        P_.r[i][a] = std::min(2 * margin - P_.r[i][a], 0.5 * cfg_.dr());
-        P_.u[i][a] = std::max(P_.u[i][a], 0.0);
-        moved = true;
-      } else if (P_.r[i][a] > box[a] - margin) {
-        P_.r[i][a] = std::max(box[a] - (P_.r[i][a] - (box[a] - margin)) - margin, box[a] - 0.5 * cfg_.dr());
-        P_.u[i][a] = std::min(P_.u[i][a], 0.0);
-        moved = true;
-      }
-    }
-    if (moved) {
+    if (geometry_->put_back(P_.r[i], P_.u[i], margin, depth)) {
       ++clipped_;
       dE += 0.5 * P_.m[i] * P_.u[i].squaredNorm() + P_.m[i] * cfg_.scheme.gravity * P_.r[i][z] - before;
       dmw += P_.m[i] * (P_.u[i][z] - w_before);

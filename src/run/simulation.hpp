@@ -1,6 +1,7 @@
 #pragma once
-// A run of one case: owns the particles, the walls, the scheme, the integrator and the
-// observers, and advances the time loop (ARCHITECTURE.md describes the step).
+// A run of one case: owns the particles, the tank's shape, the walls, the scheme, the integrator
+// and the observers, and advances the time loop (ARCHITECTURE.md describes the step).
+#include "boundary/geometry.hpp"
 #include "boundary/walls.hpp"
 #include "core/config.hpp"
 #include "diagnostics/budget.hpp"
@@ -66,6 +67,8 @@ template <int Dim> class Simulation {
   // the list was built, so a restarted run would report another; this one depends on the state alone.
   std::size_t interacting_ghosts() const { return walls_->count_images(P_, cfg_.l()); }
   const Config& config() const { return cfg_; }
+  // The tank's shape (make_tank_geometry): the fill, keep_inside, sort_by_cell and dE use it.
+  const TankGeometry<Dim>& geometry() const { return *geometry_; }
   const DeltaLesSph<Dim>& scheme() const { return scheme_; }
   // The tank motion: a prescribed law, or the spring-mounted tank (coupled; then spring() is set).
   std::string describe_motion() const { return spring_ ? spring_->describe() : motion_->describe(); }
@@ -112,6 +115,8 @@ template <int Dim> class Simulation {
                                        // the ghosts' hydrostatic correction of a coupled stage
   double last_Fz_ = 0;                 // N, F_z of the last stage evaluated (stick rule)
   double w_step_start_ = 0;            // m/s, tank_.w at the start of the step (stick rule)
+  // The tank's shape: declared before walls_, P_ and budget_, which are made from it.
+  std::unique_ptr<const TankGeometry<Dim>> geometry_;
   std::unique_ptr<WallModel<Dim>> walls_;
   DeltaLesSph<Dim> scheme_;
   RK4<Dim> rk4_;
