@@ -119,8 +119,8 @@ template <int Dim> class BoxTank final : public TankGeometry<Dim> {
   unsigned periodic() const override { return periodic_; }
   bool is_box() const override { return true; }
 
-  // Axis by axis, as the box's walls are planes; the operations are those of the earlier
-  // Simulation::keep_inside, so that the bits stay.
+  // Axis by axis, as the box's walls are planes. The floating-point operations and their order are
+  // part of the results (a run's bits depend on them): keep them as they are.
   bool put_back(Vec<Dim>& x, Vec<Dim>& u, double margin, double depth) const override {
     bool moved = false;
     for (int a = 0; a < Dim; ++a) {
