@@ -1,7 +1,7 @@
 #pragma once
 // The TOML case file: reading (with command-line overrides and validation) and writing the
 // effective parameters back. The layout, every key with its unit, default and range, is in
-// docs/case_file.md.
+// docs/case_file.md; the keys themselves are one table, io/case_schema.hpp.
 #include "core/config.hpp"
 
 #include <stdexcept>

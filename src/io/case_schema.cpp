@@ -218,12 +218,12 @@ std::optional<std::string> write_periodic(const Config& c) {
   return list + "]";
 }
 
+// The Config member a key sets (a member of a nested struct has no pointer-to-member of Config).
 #define AT(member) \
   [](Config & c) -> auto& { return c.member; }
 
 constexpr Range kPositive{[](double v) { return v > 0; }, "> 0"};
 constexpr Range kNonNegative{[](double v) { return v >= 0; }, ">= 0"};
-constexpr Range kAny{};
 std::string non_empty(const std::string& s) { return s.empty() ? "must not be empty" : ""; }
 std::string a_preset(const std::string& s) {
   if (find_preset(s) || s == "custom") return "";
@@ -347,6 +347,7 @@ std::vector<CaseKey> make_keys() {
   };
   // clang-format on
 }
+#undef AT
 
 } // namespace
 

@@ -3,7 +3,8 @@
 // unit, range and the comment case.toml gives it. The reader (the known keys, the plain values and
 // their ranges), to_toml and the docs test (docs/case_file.md) all walk this one table; the
 // defaults are Config's own (core/config.hpp), or a key's `otherwise` where they follow from other
-// keys. Adding a plain key: its field in Config and one line in case_keys() (case_schema.cpp).
+// keys. Adding a plain key: its field in Config, one line in case_keys() (case_schema.cpp) and its
+// row in docs/case_file.md (test Docs.CaseFileListsEveryKeyInItsSection).
 #include "core/config.hpp"
 
 #include <functional>

@@ -6,7 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -47,6 +50,7 @@ TEST(Docs, CaseFileListsEveryKeyInItsSection) {
   // The key tables of "## Keys": one per "### Top level" or "### `[section]`" heading, whose header
   // is "| key | type | unit | default | range / meaning |"; "section: | `key` | type | unit |".
   std::vector<std::string> documented;
+  std::map<std::string, std::string> default_of; // "section.key" -> its default column
   std::string section;
   bool in_keys = false, in_table = false;
   std::istringstream lines(doc);
@@ -63,11 +67,13 @@ TEST(Docs, CaseFileListsEveryKeyInItsSection) {
       in_table = false;
     } else if (in_table && line.rfind("|---", 0) != 0) {
       std::vector<std::string> cells;
-      for (std::size_t b = 1, e; cells.size() < 3 && (e = line.find('|', b)) != std::string::npos; b = e + 1)
+      for (std::size_t b = 1, e; cells.size() < 4 && (e = line.find('|', b)) != std::string::npos; b = e + 1)
         cells.push_back(trim(line.substr(b, e - b)));
-      ASSERT_EQ(cells.size(), 3u) << line;
+      ASSERT_EQ(cells.size(), 4u) << line;
       ASSERT_TRUE(cells[0].size() > 2 && cells[0].front() == '`' && cells[0].back() == '`') << line;
-      documented.push_back(section + ": " + row(cells[0].substr(1, cells[0].size() - 2), cells[1], cells[2]));
+      const std::string key = cells[0].substr(1, cells[0].size() - 2);
+      documented.push_back(section + ": " + row(key, cells[1], cells[2]));
+      default_of[section + "." + key] = cells[3];
     }
   }
   // Every key of the reader's table (src/io/case_schema.cpp), in its order, with its type and unit.
@@ -80,4 +86,23 @@ TEST(Docs, CaseFileListsEveryKeyInItsSection) {
   for (const std::string& r : documented)
     EXPECT_TRUE(in_schema.count(r)) << "docs/case_file.md documents a key the case file does not have:\n  " << r;
   EXPECT_EQ(documented, schema) << "docs/case_file.md lists the keys of a section in another order than the schema";
+
+  // Where the default column starts with a number or true/false, it is Config's default, as
+  // to_toml writes it ("**required**", "from the preset" and the like are not checked).
+  const sloshsph::Config defaults;
+  for (const sloshsph::CaseKey& k : sloshsph::case_keys()) {
+    const std::string cell = default_of[std::string(k.section) + "." + std::string(k.name)];
+    const std::optional<std::string> written = k.write(defaults);
+    if (!written) continue;
+    if (k.type == sloshsph::KeyType::Float || k.type == sloshsph::KeyType::Integer) {
+      char* end = nullptr;
+      const double documented_value = std::strtod(cell.c_str(), &end);
+      if (end != cell.c_str()) {
+        EXPECT_EQ(documented_value, std::strtod(written->c_str(), nullptr))
+            << k.section << "." << k.name << ": docs/case_file.md gives the default " << cell;
+      }
+    } else if (k.type == sloshsph::KeyType::Boolean && (cell == "true" || cell == "false")) {
+      EXPECT_EQ(cell, *written) << k.section << "." << k.name << ": docs/case_file.md gives the default " << cell;
+    }
+  }
 }
