@@ -83,13 +83,12 @@ template <class T> const T& value(Member<T> m, const Config& c) { return m(const
 // writes it.
 template <class T> CaseKey plain(sv section, sv name, KeyType type, sv unit, sv comment, Member<T> m, Range range,
                                  Need need, std::string (*text)(const T&)) {
-  CaseKey k{section, name, type, unit, comment};
-  k.read = [=](const CaseReader& r, const CaseItem& it, Config& c) {
+  auto read = [=](const CaseReader& r, const CaseItem& it, Config& c) {
     if (!r.get(it, m(c))) return when_absent(r, section, name, need, c);
     if constexpr (std::is_arithmetic_v<T>) in_range(r, it, static_cast<double>(m(c)), range);
   };
-  k.write = [=](const Config& c) -> std::optional<std::string> { return text(value(m, c)); };
-  return k;
+  auto write = [=](const Config& c) -> std::optional<std::string> { return text(value(m, c)); };
+  return {section, name, type, unit, comment, read, write};
 }
 
 CaseKey real(sv section, sv name, sv unit, sv comment, Member<double> m, Range range = {}, Need need = {}) {
@@ -116,20 +115,19 @@ CaseKey reals(sv section, sv name, sv unit, sv comment, Member<std::vector<doubl
 // A string; `check` gives the rule it breaks, "" when it keeps them.
 CaseKey text(sv section, sv name, sv comment, Member<std::string> m, std::string (*check)(const std::string&),
              Need need = {}) {
-  CaseKey k = plain<std::string>(section, name, KeyType::String, "", comment, m, {}, need,
-                                 [](const std::string& v) { return quote(v); });
-  k.read = [=, read = k.read](const CaseReader& r, const CaseItem& it, Config& c) {
+  const CaseKey k = plain<std::string>(section, name, KeyType::String, "", comment, m, {}, need,
+                                       [](const std::string& v) { return quote(v); });
+  auto read = [=, read = k.read](const CaseReader& r, const CaseItem& it, Config& c) {
     read(r, it, c);
     if (const std::string rule = it ? check(m(c)) : ""; !rule.empty()) r.fail_value(it, quote(m(c)), rule);
   };
-  return k;
+  return {section, name, KeyType::String, "", comment, read, k.write};
 }
 
 // An enumeration, by its names.
 template <class E, std::size_t K> CaseKey choice(sv section, sv name, sv comment, std::type_identity_t<Member<E>> m,
                                                  const Named<E> (&names)[K], Need need = {}) {
-  CaseKey k{section, name, KeyType::String, "", comment};
-  k.read = [=, &names](const CaseReader& r, const CaseItem& it, Config& c) {
+  auto read = [=, &names](const CaseReader& r, const CaseItem& it, Config& c) {
     std::string s;
     if (!r.get(it, s)) return when_absent(r, section, name, need, c);
     for (const auto& n : names)
@@ -138,12 +136,12 @@ template <class E, std::size_t K> CaseKey choice(sv section, sv name, sv comment
     for (std::size_t i = 0; i < K; ++i) list += (i ? ", " : "") + quote(names[i].text);
     r.fail_value(it, quote(s), "must be one of " + list);
   };
-  k.write = [=, &names](const Config& c) -> std::optional<std::string> {
+  auto write = [=, &names](const Config& c) -> std::optional<std::string> {
     for (const auto& n : names)
       if (n.value == value(m, c)) return quote(n.text);
     return quote("?");
   };
-  return k;
+  return {section, name, KeyType::String, "", comment, read, write};
 }
 
 CaseKey written_after(CaseKey k, sv previous) {
@@ -317,12 +315,11 @@ std::vector<CaseKey> make_keys() {
     flag("scheme", "wall_suction", "", AT(scheme.wall_suction)),
     // Written only when given: absent is the paper's uncut (3), -inf, which a case cannot give.
     [] {
-      CaseKey k = real("scheme", "min_pressure", "Pa", "Pa, cut of the state equation (3), a diagnostic", AT(scheme.min_pressure), {[](double v) { return v <= 0; }, "<= 0 Pa (a cut of the tension; a positive value would cut the hydrostatic pressure)"});
-      k.write = [w = k.write](const Config& c) -> std::optional<std::string> {
+      const CaseKey k = real("scheme", "min_pressure", "Pa", "Pa, cut of the state equation (3), a diagnostic", AT(scheme.min_pressure), {[](double v) { return v <= 0; }, "<= 0 Pa (a cut of the tension; a positive value would cut the hydrostatic pressure)"});
+      return CaseKey{k.section, k.name, k.type, k.unit, k.comment, k.read, [w = k.write](const Config& c) -> std::optional<std::string> {
         if (std::isfinite(c.scheme.min_pressure)) return w(c);
         return std::nullopt;
-      };
-      return k;
+      }};
     }(),
     flag("scheme", "no_slip_continuity", "", AT(scheme.no_slip_continuity)),
     choice("scheme", "ale_divergence", "\"sum\" (eq. 5) or \"difference\" (diagnostic)", AT(scheme.ale_divergence), kAleDivergences),
@@ -392,6 +389,7 @@ const std::vector<std::string_view>& case_key_names(std::string_view section) {
 }
 
 std::vector<CaseProblem> validate(const Config& c) {
+  if (c.dim != 2 && c.dim != 3) return {{"dim", std::to_string(c.dim), "must be 2 or 3"}}; // a Config built in code
   const std::vector<sv> axis = axis_names(c.dim);
   const std::vector<double> extent = extents(c);
   if (c.fill.height > c.tank.height)
