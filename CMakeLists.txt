@@ -20,8 +20,9 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(pugixml 1.11 REQUIRED)
 
-# -fno-math-errno lets GCC vectorise sqrt; no -ffast-math: results must stay IEEE-reproducible.
-set(SLOSHSPH_FLAGS -Wall -Wextra -Wpedantic -fno-math-errno)
+# -fno-math-errno lets GCC vectorise sqrt; no -ffast-math and no FMA contraction: results must stay
+# IEEE-reproducible, the same bits on every instruction set (scheme/pair_kernels.hpp).
+set(SLOSHSPH_FLAGS -Wall -Wextra -Wpedantic -fno-math-errno -ffp-contract=off)
 if(SLOSHSPH_WERROR)
   list(APPEND SLOSHSPH_FLAGS -Werror)
 endif()
@@ -58,6 +59,11 @@ sloshsph_library(sloshsph_core
   DIRS core kernel particles neighbours physics boundary scheme time diagnostics run
   DEPS sloshsph_io sloshsph_tank Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 target_compile_definitions(sloshsph_core PUBLIC EIGEN_DONT_PARALLELIZE)
+# The vectorised kernels, one build per instruction set (scheme/isa.hpp chooses at run time).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/scheme/pair_kernels_x86_64_v3.cpp PROPERTIES
+  COMPILE_OPTIONS "-march=x86-64-v3")
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/scheme/pair_kernels_x86_64_v4.cpp PROPERTIES
+  COMPILE_OPTIONS "-march=x86-64-v4;-mprefer-vector-width=512")
 
 add_executable(sloshsph src/app/main.cpp)
 target_compile_options(sloshsph PRIVATE ${SLOSHSPH_FLAGS})

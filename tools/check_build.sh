@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(clang clang-format clang-tidy libomp-dev)
 bash tools/install_packages.sh "${packages[@]}"
-git ls-files -z 'src/*.cpp' 'src/*.hpp' 'tests/*.cpp' 'tests/*.hpp' | xargs -0 clang-format --dry-run --Werror
+git ls-files -z 'src/*.cpp' 'src/*.hpp' 'src/*.ipp' 'tests/*.cpp' 'tests/*.hpp' | xargs -0 clang-format --dry-run --Werror
 CC=clang CXX=clang++ cmake -S . -B build-check -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
   -DSLOSHSPH_SANITIZE=ON
 cmake --build build-check -j"$(nproc)"

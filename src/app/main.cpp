@@ -5,6 +5,7 @@
 #include "run/estimate.hpp"
 #include "run/output.hpp"
 #include "run/simulation.hpp"
+#include "scheme/isa.hpp"
 #include "tank/motion.hpp"
 #include "version.hpp"
 
@@ -225,10 +226,11 @@ template <int Dim> int bench_case(const Config& cfg, long warmup, long steps) {
       "{{\"case\": \"{}\", \"dim\": {}, \"N\": {}, \"particles\": {}, \"ghosts\": {}, \"threads\": {}, "
       "\"steps\": {}, \"wall_s\": {:.4f}, \"particle_steps_per_s\": {:.1f}, "
       "\"particle_steps_per_core_s\": {:.1f}, \"pair_interactions_per_s\": {:.4g}, "
-      "\"neighbour_builds_per_step\": {:.3f}, \"peak_rss_bytes_per_particle\": {:.0f}, \"stage_share\": {{",
+      "\"neighbour_builds_per_step\": {:.3f}, \"peak_rss_bytes_per_particle\": {:.0f}, \"instruction_set\": \"{}\", "
+      "\"stage_share\": {{",
       cfg.name, Dim, cfg.N, sim.particles().n_owned, sim.particles().n_ghost(), threads, steps, wall, n * steps / wall,
       n * steps / wall / threads, (sim.pair_count() - pairs_before) / wall, builds / double(steps),
-      double(ru.ru_maxrss) * 1024.0 / n);
+      double(ru.ru_maxrss) * 1024.0 / n, isa_name(active_isa()));
   double total = 0;
   for (std::size_t k = 0; k < n_stages; ++k) total += after[k] - before[k];
   for (std::size_t k = 0; k < n_stages; ++k)
@@ -336,6 +338,7 @@ int main(int argc, char** argv) {
     // A broken motion table, or one that ends before end_time, is bad input like a bad key: every
     // command refuses it here (exit 1), before anything is estimated or written.
     if (cfg.motion.law != MotionLawKind::SpringMass) make_motion_law(cfg);
+    active_isa(); // an unknown or unsupported SLOSHSPH_ISA is refused here, like a bad key
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 1;

@@ -10,6 +10,7 @@ namespace sloshsph {
 enum class WallType { FreeSlip, NoSlip };
 // The discrete div(rho du) of the ALE continuity (5): the paper's sum or the difference form.
 enum class AleDivergence { Sum, Difference };
+enum class PairPrecision { Single, Double };
 enum class MotionLawKind { Rest, Constant, Release, Table, SpringMass };
 enum class EnvelopeKind { Exponential, Linear };
 enum class TableColumn { Displacement, Acceleration };
@@ -122,6 +123,10 @@ struct SchemeConfig {
   // or as the difference (rho_j du_j - rho_i du_i), which is exact for uniform fields and does not
   // conserve it (docs/notes/shifting_source.md).
   AleDivergence ale_divergence = AleDivergence::Sum;
+  // Not physics: the precision of the pair arithmetic (scheme/pair_kernels.hpp). Single is the
+  // fast default (docs/performance.md, its error budget); double gives the pair sums to double
+  // round-off (verification, the round-off tests). The state and all sums over particles are double.
+  PairPrecision pair_precision = PairPrecision::Single;
   // Not in the paper: true = the shifting velocity du (9), the free-surface flags and normals are
   // computed at the first stage of each RK4 step and kept through its other stages, so that the
   // right-hand side is smooth within a step and the energy budget closes; false = recomputed at

@@ -41,6 +41,7 @@ constexpr Named<InitialFlow> kFlows[] = {{"rest", InitialFlow::Rest},
                                          {"standing_wave", InitialFlow::StandingWave}};
 constexpr Named<WallType> kWalls[] = {{"free_slip", WallType::FreeSlip}, {"no_slip", WallType::NoSlip}};
 constexpr Named<TableEnd> kTableEnds[] = {{"error", TableEnd::Error}, {"hold", TableEnd::Hold}};
+constexpr Named<PairPrecision> kPrecisions[] = {{"single", PairPrecision::Single}, {"double", PairPrecision::Double}};
 constexpr Named<AleDivergence> kAleDivergences[] = {{"sum", AleDivergence::Sum},
                                                     {"difference", AleDivergence::Difference}};
 
@@ -323,6 +324,7 @@ std::vector<CaseKey> make_keys() {
     }(),
     flag("scheme", "no_slip_continuity", "", AT(scheme.no_slip_continuity)),
     choice("scheme", "ale_divergence", "\"sum\" (eq. 5) or \"difference\" (diagnostic)", AT(scheme.ale_divergence), kAleDivergences),
+    choice("scheme", "pair_precision", "\"single\" (fast) or \"double\" (pair sums to double round-off)", AT(scheme.pair_precision), kPrecisions),
     flag("scheme", "shifting_per_step", "", AT(scheme.shifting_per_step)),
     real("scheme", "dt_max", "s", "s, 0 = none", AT(scheme.dt_max), kNonNegative),
     real("scheme", "neighbour_skin", "", "fraction of l; 0 = neighbour list rebuilt at every RK stage", AT(scheme.neighbour_skin), {[](double v) { return v >= 0 && v <= 1; }, "in [0, 1] (a fraction of l)"}),

@@ -121,6 +121,10 @@ template <int Dim> class NeighbourList {
   std::size_t count(std::size_t i) const { return offsets_[i + 1] - offsets_[i]; }
   unsigned operator[](std::size_t k) const { return indices_[k]; }
   std::size_t total() const { return indices_.size(); }
+  // The CSR arrays themselves (for kernels that take plain pointers): row i is
+  // indices()[offsets()[i], offsets()[i + 1]).
+  const std::size_t* offsets() const { return offsets_.data(); }
+  const unsigned* indices() const { return indices_.data(); }
   double radius() const { return radius_; } // the interaction radius; the list reaches radius + skin
   double skin() const { return skin_; }
   double cell_size() const { return cell_; }

@@ -1,5 +1,7 @@
 #pragma once
-// The per-pair formulas of the δ-LES-SPH scheme: pure functions, no loops, no I/O.
+// The per-pair formulas of the δ-LES-SPH scheme: pure functions, no loops, no I/O. The state
+// equation and e_C serve the scheme; the pair terms are the double-precision reference, written as
+// the paper writes them, that the tests hold the vectorised kernels (scheme/pair_kernels.ipp) to.
 // Notation (docs/scheme.md, section 1): i is updated, j is the neighbour, x_ji = x_j - x_i,
 // gradW = grad_i W_ij (points from i towards j), V_j = m_j / rho_j.
 // Each function returns the pair's contribution to a sum over j; the caller multiplies by V_i

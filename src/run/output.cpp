@@ -1,5 +1,7 @@
 #include "run/output.hpp"
 
+#include "scheme/isa.hpp"
+
 #include <omp.h>
 
 #include "io/atomic_file.hpp"
@@ -433,7 +435,7 @@ template <int Dim> void RunOutput<Dim>::finish(const Observation<Dim>& last, con
        step_start_ > 0 ? fmt::format(", all processes of the run; this one: {:.1f} s from step {}", wall, step_start_)
                        : ""},
       {"particle_steps_per_second", "particle-steps per second", rate, fmt::format("{:.4g}", rate), "1/s",
-       fmt::format(", this process, {} thread(s)", omp_get_max_threads())},
+       fmt::format(", this process, {} thread(s), pair kernels for {}", omp_get_max_threads(), isa_name(active_isa()))},
       {"dE", "dE = rho0 g L W H 2A", dE, g6(dE), "J", ""},
       {"E_D_V", "E_D resolved viscous", b.E_D_viscous, g6(b.E_D_viscous), "J", of_dE(b.E_D_viscous)},
       {"E_D_turb", "E_D sub-grid", b.E_D_turbulent, g6(b.E_D_turbulent), "J", of_dE(b.E_D_turbulent)},
@@ -454,7 +456,8 @@ template <int Dim> void RunOutput<Dim>::finish(const Observation<Dim>& last, con
        fmt::format("(eq. 4 wants >= 10{})", min_wc_ratio_ < 10 ? ": VIOLATED" : "")},
   };
   std::string md = fmt::format("# Summary of run `{}`\n\nstatus: {}\n\n", cfg.name, status) + markdown(rows);
-  nlohmann::ordered_json j = {{"name", cfg.name}, {"status", status}, {"quantities", json(rows)}};
+  nlohmann::ordered_json j = {
+      {"name", cfg.name}, {"status", status}, {"instruction_set", isa_name(active_isa())}, {"quantities", json(rows)}};
   if (sim_.spring()) {
     const double E_tank0 = sim_.budget().E_tank0(), E_tank = b.E_K_tank + b.E_spring;
     const double share = E_tank0 - E_tank != 0 ? b.E_D_total / (E_tank0 - E_tank) : 0.0;

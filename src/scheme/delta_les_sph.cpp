@@ -1,6 +1,7 @@
 #include "scheme/delta_les_sph.hpp"
 
 #include "physics/terms.hpp"
+#include "scheme/isa.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -89,11 +90,48 @@ template <int Dim> DeltaLesSph<Dim>::DeltaLesSph(const Config& cfg) : k_(scheme_
   if (cfg.dim != Dim)
     throw std::invalid_argument(fmt::format("DeltaLesSph<{}> built for a case with dim = {}", Dim, cfg.dim));
   k_.W_dr = kernel_.W(k_.dr);
+  double_pairs_ = cfg.scheme.pair_precision == PairPrecision::Double;
+  init_pairs(pairs_single_);
+  init_pairs(pairs_double_);
+}
+
+// The kernels' constants rounded to Real: F(r) = c_F t^3 and W(r) = a_n t^4 (2q + 1),
+// t = 1 - r / (2h), kernel/wendland.hpp's with the constants folded.
+template <int Dim> template <class Real> void DeltaLesSph<Dim>::init_pairs(PairStore<Real>& st) {
+  const double h = kernel_.h(), l2 = k_.l2, r2_min = 1e-18 * k_.dr * k_.dr;
+  auto real = [](double x) { return static_cast<Real>(x); };
+  st.gradient = {.inv_h = real(1.0 / h),
+                 .c_F = real(kernel_.F(0.0)),
+                 .W_ratio = real(kernel_.W(0.0) / k_.W_dr),
+                 .R = real(k_.R),
+                 .n_shift = real(k_.n_shift),
+                 .l2_d = l2,
+                 .r2_min_d = r2_min};
+  st.rates = {.inv_h = real(1.0 / h),
+              .c_F = real(kernel_.F(0.0)),
+              .l2_d = l2,
+              .r2_min_d = r2_min,
+              .K = real(k_.K),
+              .mu = real(k_.mu),
+              .rho0 = real(k_.rho0),
+              .delta_max = real(k_.delta_max),
+              .mu_T_max = real(k_.mu_T_max),
+              .ale_self = real(k_.ale_difference ? 0.0 : 2.0),
+              .diffusion = k_.diffusion,
+              .shifting = k_.shifting};
 }
 
 template <int Dim> Mat<Dim> DeltaLesSph<Dim>::velocity_gradient(const Particles<Dim>& P, std::size_t i) const {
-  Mat<Dim> S = Mat<Dim>::Zero();
-  for_each_pair(P, i, [&](const Pair& q) { add_velocity_gradient_sum(P, i, q, S); });
+  // The gradient kernel's own sum for row i (the pass's bits), on the float copies of the last evaluate.
+  GradientSums<Dim> q;
+  with_pairs([&](const auto& st) {
+    using Real = typename std::decay_t<decltype(st)>::Real;
+    gradient_rows_for<Dim, Real>(active_isa())(st.fields(P), st.gradient, false, nl_.offsets(), nl_.indices(), i, i + 1,
+                                               &q);
+  });
+  Mat<Dim> S;
+  for (int a = 0; a < Dim; ++a)
+    for (int b = 0; b < Dim; ++b) S(a, b) = q.S[a][b];
   return S * unpack(L_inv_[i]);
 }
 
@@ -150,47 +188,54 @@ template <int Dim> void DeltaLesSph<Dim>::equation_of_state(Particles<Dim>& P) c
 
 // Renormalisation matrix and renormalised gradients (7); ||D|| for (6) and (8); the shifting
 // velocity (9) with its limiter, into du (the surface pass then applies the free-surface treatment).
+// The pair sums come from the gradient kernel (scheme/pair_kernels.hpp); what follows per particle is double.
 template <int Dim> void DeltaLesSph<Dim>::gradient_pass(Particles<Dim>& P) {
   const std::size_t n = P.n_owned;
   L_inv_.resize(n);
+  fill_state_inputs(P);
+  const Isa isa = active_isa();
+  const bool shifting_sums = !hold_shifting_ && k_.shifting; // a held du needs none
+  const std::size_t n_blocks = (n + reduction_block - 1) / reduction_block;
   std::size_t pairs = 0;
 #pragma omp parallel for schedule(static) reduction(+ : pairs)
-  for (std::size_t i = 0; i < n; ++i) {
-    Mat<Dim> L = Mat<Dim>::Zero();     // sum_j r_ji (x) gradW V_j (symmetric for a radial kernel)
-    Mat<Dim> S = Mat<Dim>::Zero();     // sum_j u_ji (x) gradW V_j
-    Vec<Dim> s_rho = Vec<Dim>::Zero(); // sum_j (rho_j - rho_i) gradW V_j
-    Vec<Dim> shift = Vec<Dim>::Zero();
-    double max_u = 0.0;
-    std::size_t count = 0;
-    for_each_pair(P, i, [&](const Pair& q) {
-      ++count;
-      const std::size_t j = q.j;
-      L.noalias() += (q.F * P.V[j]) * (q.r_ji * q.r_ji.transpose());
-      const Vec<Dim> u_ji = P.u[j] - P.u[i];
-      add_velocity_gradient_sum(P, i, q, S);
-      s_rho += (P.rho[j] - P.rho[i]) * P.V[j] * q.gradW;
-      if (hold_shifting_) return; // du is held: its sums are not needed
-      shift += terms::shifting_sum<Dim>(kernel_.W(q.r), k_.W_dr, k_.R, k_.n_shift, q.gradW, P.V[j]);
-      max_u = std::max(max_u, u_ji.norm());
+  for (std::size_t blk = 0; blk < n_blocks; ++blk) {
+    const std::size_t i0 = blk * reduction_block, i1 = std::min(n, (blk + 1) * reduction_block);
+    std::array<GradientSums<Dim>, reduction_block> row;
+    with_pairs([&](const auto& st) {
+      using Real = typename std::decay_t<decltype(st)>::Real;
+      gradient_rows_for<Dim, Real>(isa)(st.fields(P), st.gradient, shifting_sums, nl_.offsets(), nl_.indices(), i0, i1,
+                                        row.data());
     });
-    pairs += count;
-    const double lam = count > static_cast<std::size_t>(Dim) ? smallest_eigenvalue<Dim>(L) : 0.0;
-    L_inv_[i] = pack(lam > lambda_renormalise_min ? Mat<Dim>(L.inverse()) : Mat<Dim>::Identity());
-    const Mat<Dim> L_inv = unpack(L_inv_[i]);
-    P.lambda[i] = std::max(lam, 0.0);
-    P.grad_rho[i] = L_inv * s_rho;
-    const Mat<Dim> G = S * L_inv; // G(a,b) = d u_a / d x_b, exact for linear u
-    const Mat<Dim> D = 0.5 * (G + G.transpose());
-    P.normD[i] = std::sqrt(2.0 * D.squaredNorm());
-    // (9): du* = -U_max l sum, limited to min(|du*|, max_j |u_ij| / 2, U_max / 2).
-    if (hold_shifting_) continue; // du is the one of the step's first stage
-    Vec<Dim> du = Vec<Dim>::Zero();
-    if (k_.shifting) {
-      const Vec<Dim> du_star = -k_.U_max * k_.l * shift;
-      const double mag = du_star.norm();
-      if (mag > 0) du = std::min({mag, 0.5 * max_u, 0.5 * k_.U_max}) / mag * du_star;
+    for (std::size_t i = i0; i < i1; ++i) {
+      const GradientSums<Dim>& q = row[i - i0];
+      pairs += q.count;
+      Mat<Dim> L, S;
+      Vec<Dim> s_rho, shift;
+      std::size_t c = 0;
+      for (int a = 0; a < Dim; ++a) {
+        for (int b = a; b < Dim; ++b) L(a, b) = L(b, a) = q.L[c++];
+        for (int b = 0; b < Dim; ++b) S(a, b) = q.S[a][b];
+        s_rho[a] = q.s_rho[a];
+        shift[a] = q.shift[a];
+      }
+      const double lam = q.count > static_cast<std::size_t>(Dim) ? smallest_eigenvalue<Dim>(L) : 0.0;
+      L_inv_[i] = pack(lam > lambda_renormalise_min ? Mat<Dim>(L.inverse()) : Mat<Dim>::Identity());
+      const Mat<Dim> L_inv = unpack(L_inv_[i]);
+      P.lambda[i] = std::max(lam, 0.0);
+      P.grad_rho[i] = L_inv * s_rho;
+      const Mat<Dim> G = S * L_inv; // G(a,b) = d u_a / d x_b, exact for linear u
+      const Mat<Dim> D = 0.5 * (G + G.transpose());
+      P.normD[i] = std::sqrt(2.0 * D.squaredNorm());
+      // (9): du* = -U_max l sum, limited to min(|du*|, max_j |u_ij| / 2, U_max / 2).
+      if (hold_shifting_) continue; // du is the one of the step's first stage
+      Vec<Dim> du = Vec<Dim>::Zero();
+      if (k_.shifting) {
+        const Vec<Dim> du_star = -k_.U_max * k_.l * shift;
+        const double mag = du_star.norm();
+        if (mag > 0) du = std::min({mag, 0.5 * q.max_u, 0.5 * k_.U_max}) / mag * du_star;
+      }
+      P.du[i] = du;
     }
-    P.du[i] = du;
   }
   pair_count_ += static_cast<double>(pairs);
 }
@@ -264,14 +309,61 @@ template <int Dim> void DeltaLesSph<Dim>::surface_pass(Particles<Dim>& P, const 
   }
 }
 
-// Continuity and momentum (5) with density diffusion (6) and viscosity (8); the powers of
-// docs/scheme.md section 6 and the wall loads from the same numbers.
+// The float copies of what the pair kernels read of every particle (scheme/pair_kernels.hpp): the
+// state and the wall condition, before the gradient pass.
+template <int Dim> void DeltaLesSph<Dim>::fill_state_inputs(const Particles<Dim>& P) const {
+  with_pairs([&](auto& st) {
+    using Real = typename std::decay_t<decltype(st)>::Real;
+    const std::size_t N = P.size();
+    PairInputs<Dim, Real>& in = st.in;
+    in.for_each_array([N](std::vector<Real>& v) { resize_with_headroom(v, N); });
+#pragma omp parallel for schedule(static)
+    for (std::size_t j = 0; j < N; ++j) {
+      const bool wall = !fluid(P, j);
+      // A wall image's free-slip velocity unless no_slip_continuity (then its no-slip one, as the
+      // viscous terms see it).
+      const Vec<Dim>& u_inv = (wall && !k_.no_slip_continuity) ? P.u_slip[j] : P.u[j];
+      for (int a = 0; a < Dim; ++a) {
+        in.u[a][j] = static_cast<Real>(P.u[j][a]);
+        in.u_inv[a][j] = static_cast<Real>(u_inv[a]);
+      }
+      in.rho_dev[j] = static_cast<Real>(P.rho[j] - k_.rho0);
+      in.p[j] = static_cast<Real>(P.p[j]);
+      in.V[j] = static_cast<Real>(P.V[j]);
+      in.wall[j] = wall ? Real(1) : Real(0);
+    }
+  });
+}
+
+// ... and what the gradient and surface passes made, before the rates pass.
+template <int Dim> void DeltaLesSph<Dim>::fill_gradient_inputs(const Particles<Dim>& P) const {
+  with_pairs([&](auto& st) {
+    using Real = typename std::decay_t<decltype(st)>::Real;
+    const std::size_t N = P.size();
+    PairInputs<Dim, Real>& in = st.in;
+#pragma omp parallel for schedule(static)
+    for (std::size_t j = 0; j < N; ++j) {
+      for (int a = 0; a < Dim; ++a) {
+        in.du[a][j] = static_cast<Real>(P.du[j][a]);
+        in.grad_rho[a][j] = static_cast<Real>(P.grad_rho[j][a]);
+      }
+      in.mu_T[j] = static_cast<Real>(mu_T(P.normD[j]));
+      in.nu_d[j] = static_cast<Real>(k_.Cd_l2 * P.normD[j]);
+    }
+  });
+}
+
+// Continuity and momentum (5) with density diffusion (6) and viscosity (8): the pair sums from the
+// rates kernel; from them the rates, the powers of docs/scheme.md section 6 (each is linear in
+// the sums: u_i . f and (p_i / rho_i) drho/dt per term, fluid and wall pairs apart) and the wall loads.
 template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<Dim>& rates,
                                                      StageReport& report) const {
   const std::size_t n = P.n_owned;
   rates.resize(n);
   const Vec<Dim> g = g_eff(a_tank);
   constexpr int z = z_axis<Dim>;
+  fill_gradient_inputs(P);
+  const Isa isa = active_isa();
   // Sums over fixed blocks of particles, then over the blocks in order: deterministic whatever
   // the thread count, without a per-particle copy of every power.
   const std::size_t n_blocks = (n + reduction_block - 1) / reduction_block;
@@ -286,72 +378,36 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, do
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < n_blocks; ++b) {
     BlockSums& sum = blocks[b];
-    for (std::size_t i = b * reduction_block; i < std::min(n, (b + 1) * reduction_block); ++i) {
-      const double rho_i = P.rho[i], p_i = P.p[i], V_i = P.V[i];
+    const std::size_t i0 = b * reduction_block, i1 = std::min(n, (b + 1) * reduction_block);
+    std::array<RowSums<Dim>, reduction_block> row;
+    with_pairs([&](const auto& st) {
+      using Real = typename std::decay_t<decltype(st)>::Real;
+      rates_rows_for<Dim, Real>(isa)(st.fields(P), st.rates, nl_.offsets(), nl_.indices(), i0, i1, row.data());
+    });
+    for (std::size_t i = i0; i < i1; ++i) {
+      const RowSums<Dim>& q = row[i - i0];
+      using V = Eigen::Map<const Vec<Dim>>;
+      const V fp_fluid(q.fp_fluid), fp_wall(q.fp_wall), fa_fluid(q.fa_fluid), fa_wall(q.fa_wall);
+      const V fv_fluid(q.fv_fluid), fv_wall(q.fv_wall), ft_fluid(q.ft_fluid), ft_wall(q.ft_wall);
+      const double rho_i = P.rho[i], V_i = P.V[i], e_i = P.p[i] / rho_i;
       const Vec<Dim>& u_i = P.u[i];
       const Vec<Dim>& du_i = P.du[i];
-      const double mu_T_i = mu_T(P.normD[i]);
-      const double nu_d_i = k_.Cd_l2 * P.normD[i];
-      double drho_conv = 0, drho_ale = 0, drho_diff = 0;
-      Vec<Dim> f_p = Vec<Dim>::Zero(), f_ale = Vec<Dim>::Zero(), f_v = Vec<Dim>::Zero(), f_t = Vec<Dim>::Zero();
-      PowerArray w{};
-      Vec<Dim> f_wall = Vec<Dim>::Zero();
-      double stiffness = 0; // diagonal rate of the diffusive terms (6) and (8), 1/s
-      for_each_pair(P, i, [&](const Pair& q) {
-        const std::size_t j = q.j;
-        const Vec<Dim>& r_ji = q.r_ji;
-        const Vec<Dim>& gradW = q.gradW;
-        const double r2 = q.r2, F = q.F;
-        const double V_j = P.V[j];
-        const Vec<Dim> u_ji = P.u[j] - u_i;
-        const bool ghost = !fluid(P, j); // a wall pair: booked as wall power and load
-        // The velocity the inviscid terms see: a ghost's free-slip (mirrored) velocity unless
-        // no_slip_continuity (then its no-slip velocity, as the viscous terms).
-        const Vec<Dim>& u_j_inv = (ghost && !k_.no_slip_continuity) ? P.u_slip[j] : P.u[j];
-        const Vec<Dim> u_ji_inv = u_j_inv - u_i;
-        // (5) continuity, Lagrangian and ALE parts.
-        const auto c = terms::continuity<Dim>(rho_i, P.rho[j], u_ji_inv, du_i, P.du[j], gradW, V_j, k_.ale_difference);
-        // (6) density diffusion with the LES coefficient delta_ij (capped).
-        double d = 0, delta_ij = 0;
-        if (k_.diffusion) {
-          delta_ij = std::min(terms::harmonic_mean(nu_d_i, k_.Cd_l2 * P.normD[j]), k_.delta_max);
-          d = terms::density_diffusion<Dim>(delta_ij, rho_i, P.rho[j], P.grad_rho[i], P.grad_rho[j], r_ji, r2, gradW,
-                                            V_j);
-        }
-        // (5) momentum: pressure and ALE parts; (8) viscous force, mu and mu^T_ij (capped) parts.
-        const Vec<Dim> fp = terms::pressure_force<Dim>(p_i, P.p[j], gradW, V_j);
-        const Vec<Dim> fa =
-            k_.shifting ? terms::ale_momentum<Dim>(k_.rho0, u_i, u_j_inv, du_i, P.du[j], gradW, V_j) : Vec<Dim>::Zero();
-        const Vec<Dim> fv = terms::viscous_force<Dim>(k_.K, k_.mu, u_ji, r_ji, r2, gradW, V_j);
-        const double mu_T_ij = std::min(terms::harmonic_mean(mu_T_i, mu_T(P.normD[j])), k_.mu_T_max);
-        const Vec<Dim> ft = terms::viscous_force<Dim>(k_.K, mu_T_ij, u_ji, r_ji, r2, gradW, V_j);
-        stiffness += F * V_j * (2.0 * delta_ij + k_.K * (k_.mu + mu_T_ij) / rho_i);
-        drho_conv += c.convective;
-        drho_ale += c.ale;
-        drho_diff += d;
-        f_p += fp;
-        f_ale += fa;
-        f_v += fv;
-        f_t += ft;
-        // Powers (per V_i): d(E_K)/dt = m u . du/dt = V_i u . f, d(E_C)/dt = V_i (p/rho) drho/dt.
-        const double inviscid = u_i.dot(fp) + p_i / rho_i * c.convective;
-        if (!ghost) {
-          w[P_inviscid_fluid] += inviscid;
-        } else {
-          w[P_wall_pressure] += inviscid;
-          w[P_viscous_wall] += u_i.dot(fv + ft);
-          f_wall += fp + fa + fv + ft;
-        }
-        w[P_viscous] += u_i.dot(fv);
-        w[P_turbulent] += u_i.dot(ft);
-        w[P_diffusion] += p_i / rho_i * d;
-        w[P_shifting] += u_i.dot(fa) + p_i / rho_i * c.ale;
-        w[P_shift_mass] += p_i / rho_i * c.ale;
-      });
-      const Vec<Dim> f = f_p + f_ale + f_v + f_t;
-      rates.drho[i] = drho_conv + drho_ale + drho_diff;
+      const Vec<Dim> fv = fv_fluid + fv_wall, ft = ft_fluid + ft_wall, fa = fa_fluid + fa_wall;
+      const Vec<Dim> f_wall = fp_wall + fa_wall + fv_wall + ft_wall;
+      const Vec<Dim> f = (fp_fluid + fp_wall) + fa + fv + ft;
+      rates.drho[i] = (q.conv_fluid + q.conv_wall) + q.ale + q.diffusion;
       rates.du[i] = f / rho_i + g;
       rates.dr[i] = u_i + du_i;
+      // Powers (per V_i): d(E_K)/dt = m u . du/dt = V_i u . f, d(E_C)/dt = V_i (p/rho) drho/dt.
+      PowerArray w{};
+      w[P_inviscid_fluid] = u_i.dot(fp_fluid) + e_i * q.conv_fluid;
+      w[P_wall_pressure] = u_i.dot(fp_wall) + e_i * q.conv_wall;
+      w[P_viscous_wall] = u_i.dot(fv_wall + ft_wall);
+      w[P_viscous] = u_i.dot(fv);
+      w[P_turbulent] = u_i.dot(ft);
+      w[P_diffusion] = e_i * q.diffusion;
+      w[P_shifting] = u_i.dot(fa) + e_i * q.ale;
+      w[P_shift_mass] = e_i * q.ale;
       const double m_i = P.m[i];
       for (auto& x : w) x *= V_i;
       // Particles moving with u + du change E_P = sum m g z by m g dw as well (part of P(du)).
@@ -359,10 +415,11 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, do
       w[P_shift_potential] = m_i * k_.g * du_i[z];
       w[P_non_inertial] = -m_i * a_tank * u_i[z];
       for (std::size_t k = 0; k < n_powers; ++k) sum.powers[k] += w[k];
+      const double mu_T_i = mu_T(P.normD[i]);
       if (k_.diagnostics) {
         diag_.wall_power[i] = w[P_wall_pressure];
         diag_.shift_power[i] = w[P_shifting];
-        diag_.stiffness[i] = stiffness;
+        diag_.stiffness[i] = q.stiffness;
         diag_.acceleration[i] = rates.du[i].norm();
       }
       sum.f_ghost_z += V_i * f_wall[z];
@@ -370,7 +427,7 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, do
       sum.m_dw += m_i * rates.du[i][z];
       sum.max_acc = std::max(sum.max_acc, rates.du[i].norm());
       sum.max_visc = std::max(sum.max_visc, k_.mu + mu_T_i);
-      sum.max_stiffness = std::max(sum.max_stiffness, stiffness);
+      sum.max_stiffness = std::max(sum.max_stiffness, q.stiffness);
       sum.n_free_surface += P.free_surface[i] ? 1 : 0;
       if (sum.bad == SIZE_MAX && !(std::isfinite(rates.drho[i]) && rates.du[i].allFinite() && rates.dr[i].allFinite()))
         sum.bad = i;

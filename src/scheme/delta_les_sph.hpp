@@ -14,6 +14,7 @@
 #include "kernel/wendland.hpp"
 #include "neighbours/neighbour_list.hpp"
 #include "particles/particles.hpp"
+#include "scheme/pair_kernels.hpp"
 #include "tank/motion.hpp"
 
 #include <array>
@@ -154,11 +155,6 @@ template <int Dim> class DeltaLesSph {
       fn(Pair{j, r_ji, r2, r, F, F * r_ji});
     }
   }
-  // S += u_ji (x) grad_i W_ij V_j, the sum of <grad u>^L_i = S L_i^-1 (7), written once.
-  static void add_velocity_gradient_sum(const Particles<Dim>& P, std::size_t i, const Pair& q, Mat<Dim>& S) {
-    S.noalias() += ((P.u[q.j] - P.u[i]) * q.gradW.transpose()) * P.V[q.j];
-  }
-
   SchemeConstants k_; // the run's constants (W_dr set once the kernel is known)
   WendlandC2<Dim> kernel_;
   NeighbourList<Dim> nl_;
@@ -181,6 +177,27 @@ template <int Dim> class DeltaLesSph {
   struct RatesScratch {
     std::vector<BlockSums> blocks;
   };
+  // What the pair kernels of one precision read (scheme/pair_kernels.hpp): the per-stage copies of
+  // every particle and the constants rounded to that precision.
+  template <class R> struct PairStore {
+    using Real = R;
+    PairInputs<Dim, Real> in;
+    GradientKernelConstants<Real> gradient{};
+    RatesKernelConstants<Real> rates{};
+    PairFields<Dim, Real> fields(const Particles<Dim>& P) const {
+      return in.view(P.r.empty() ? nullptr : P.r[0].data(), P.rho.data());
+    }
+  };
+  // Calls fn with the store of the case's scheme.pair_precision.
+  template <class Fn> decltype(auto) with_pairs(Fn&& fn) const {
+    return double_pairs_ ? fn(pairs_double_) : fn(pairs_single_);
+  }
+  template <class Real> void init_pairs(PairStore<Real>& st);
+  void fill_state_inputs(const Particles<Dim>& P) const;
+  void fill_gradient_inputs(const Particles<Dim>& P) const;
+  bool double_pairs_ = false;
+  mutable PairStore<float> pairs_single_;
+  mutable PairStore<double> pairs_double_;
   mutable RatesScratch scratch_;
   mutable ParticleDiagnostics diag_;
 };

@@ -107,6 +107,7 @@ ghost_tension_at_surface = true
 min_pressure = -500.0
 no_slip_continuity = true
 ale_divergence = "difference"
+pair_precision = "double"
 shifting_per_step = false
 neighbour_skin = 0.2
 dt_max = 1e-4
@@ -200,6 +201,7 @@ void expect_same(const Config& a, const Config& b) {
   EXPECT_EQ(s.ghost_tension_at_surface, t.ghost_tension_at_surface);
   EXPECT_EQ(s.no_slip_continuity, t.no_slip_continuity);
   EXPECT_EQ(s.ale_divergence, t.ale_divergence);
+  EXPECT_EQ(s.pair_precision, t.pair_precision);
   EXPECT_EQ(s.shifting_per_step, t.shifting_per_step);
   EXPECT_EQ(s.neighbour_skin, t.neighbour_skin);
   EXPECT_EQ(s.dt_max, t.dt_max);
@@ -309,6 +311,7 @@ TEST(CaseFile, FullFileSetsEveryField) {
   EXPECT_EQ(s.min_pressure, -500.0);
   EXPECT_TRUE(s.no_slip_continuity);
   EXPECT_EQ(s.ale_divergence, AleDivergence::Difference);
+  EXPECT_EQ(s.pair_precision, PairPrecision::Double);
   EXPECT_FALSE(s.shifting_per_step);
   EXPECT_EQ(s.neighbour_skin, 0.2);
   EXPECT_EQ(s.dt_max, 1e-4);

@@ -159,3 +159,24 @@ TEST(CliInput, ACaseOrTableThatIsNotARegularFileIsRefused) {
   EXPECT_HAS(read_text(dir / "log"), "key 'motion.file' = \"/dev/zero\": '/dev/zero' is not a regular file");
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
+
+// SLOSHSPH_ISA names an instruction set the binary and the CPU can run, or the run is refused
+// with the choices, before anything is written.
+TEST(CliInput, AnUnknownInstructionSetIsRefused) {
+  const fs::path dir = fresh_dir();
+  const fs::path log = dir / "log.txt";
+  const std::string c = std::string(SLOSHSPH_SOURCE_DIR) + "/cases/test/hydrostatic_2d.toml";
+  EXPECT_EQ(sloshsph::test_support::run_shell("SLOSHSPH_ISA=avx9000 " + std::string(SLOSHSPH_BINARY) + " run " + c +
+                                                  " --max-steps 1 --output " + (dir / "out").string(),
+                                              log),
+            1);
+  const std::string text = read_text(log);
+  EXPECT_NE(text.find("SLOSHSPH_ISA = 'avx9000'"), std::string::npos) << text;
+  EXPECT_NE(text.find("'x86-64-v2'"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  EXPECT_EQ(sloshsph::test_support::run_shell("SLOSHSPH_ISA=x86-64-v2 " + std::string(SLOSHSPH_BINARY) + " run " + c +
+                                                  " --max-steps 1 --output " + (dir / "out").string(),
+                                              log),
+            0)
+      << read_text(log);
+}

@@ -20,9 +20,10 @@ Config periodic_case(std::vector<std::string> overrides) {
 } // namespace
 
 // At rest on the lattice of a fully periodic box every particle sees the same neighbourhood:
-// no free surface, no rate at all (to round-off), whatever the position in the box.
+// no free surface, no rate at all (to double round-off, with double pair arithmetic), whatever the
+// position in the box.
 TEST(Periodic, LatticeAtRestHasNoBoundary) {
-  const Config cfg = periodic_case({"resolution.N=20", "initial.flow=rest"});
+  const Config cfg = periodic_case({"resolution.N=20", "initial.flow=rest", "scheme.pair_precision=\"double\""});
   Simulation<2> sim(cfg);
   const auto& P = sim.particles();
   ASSERT_EQ(P.n_owned, 400u);

@@ -1,5 +1,6 @@
 // Results must not depend on the number of OpenMP threads, nor on the neighbour list's skin (when
 // it is rebuilt): bitwise, for the same build.
+#include "scheme/isa.hpp"
 #include "support/run_case.hpp"
 
 #include <gtest/gtest.h>
@@ -66,4 +67,47 @@ TEST(NeighbourSkin, BitwiseIndependent3D) {
   const auto a = run_with<3>(cfg, 2, 20);
   cfg.scheme.neighbour_skin = 0.2;
   expect_bitwise_equal(a, run_with<3>(cfg, 2, 20));
+}
+
+// The pair kernels give the same bits on every instruction set this binary and CPU can run
+// (scheme/isa.hpp): the state and the stage's powers, loads and bounds, through the release.
+template <int Dim> void expect_same_on_every_isa(const Config& cfg, long steps) {
+  const Isa chosen = active_isa();
+  std::vector<Particles<Dim>> states;
+  std::vector<StageReport> reports;
+  for (Isa isa : supported_isas()) {
+    select_isa(isa);
+    Simulation<Dim> sim(cfg);
+    sim.run(nullptr, steps);
+    states.push_back(sim.particles());
+    reports.push_back(sim.report());
+  }
+  select_isa(chosen);
+  for (std::size_t k = 1; k < states.size(); ++k) {
+    SCOPED_TRACE(std::string(isa_name(supported_isas()[k])) + " against " + std::string(isa_name(supported_isas()[0])));
+    expect_bitwise_equal(states[0], states[k]);
+    const StageReport &a = reports[0], &b = reports[k];
+    EXPECT_EQ(std::memcmp(a.powers.data(), b.powers.data(), sizeof(a.powers)), 0);
+    for (auto [x, y] : {std::pair{a.Fz_pairs, b.Fz_pairs}, {a.max_acc, b.max_acc}, {a.max_stiffness, b.max_stiffness}})
+      EXPECT_EQ(std::memcmp(&x, &y, sizeof(double)), 0);
+  }
+}
+
+TEST(InstructionSets, BitwiseIdentical2D) {
+  // This machine should run more than the baseline, else the test compares nothing.
+  if (supported_isas().size() < 2) GTEST_SKIP() << "this CPU runs only " << isa_name(supported_isas()[0]);
+  expect_same_on_every_isa<2>(test_support::test_case("cases/test/paper_2d_lowres.toml", {"end_time=0.2"}), 300);
+}
+
+TEST(InstructionSets, BitwiseIdentical3D) {
+  if (supported_isas().size() < 2) GTEST_SKIP() << "this CPU runs only " << isa_name(supported_isas()[0]);
+  expect_same_on_every_isa<3>(test_support::test_case("cases/test/hydrostatic_3d.toml", {"motion.law=\"release\""}),
+                              20);
+}
+
+// An unknown SLOSHSPH_ISA is named, with the choices.
+TEST(InstructionSets, NamesAreTheOnesTheEnvironmentTakes) {
+  EXPECT_EQ(isa_name(Isa::x86_64_v2), "x86-64-v2");
+  EXPECT_EQ(isa_name(Isa::x86_64_v4), "x86-64-v4");
+  EXPECT_EQ(supported_isas()[0], Isa::x86_64_v2);
 }

@@ -23,9 +23,12 @@ namespace sloshsph::test {
 // Typed tests over the dimension: TypeParam::value is 2 or 3.
 using Dims = ::testing::Types<std::integral_constant<int, 2>, std::integral_constant<int, 3>>;
 
-// A config with dim = Dim, water (rho0 = 1000, nu = 1e-6), and dr() = H / N.
+// A config with dim = Dim, water (rho0 = 1000, nu = 1e-6), and dr() = H / N. The pair
+// arithmetic is double (scheme.pair_precision): these tests check operators and conservation to
+// double round-off; test_pair_precision.cpp measures what single precision changes.
 template <int Dim> Config make_config(int N = 20, double H = 0.02) {
   Config cfg;
+  cfg.scheme.pair_precision = PairPrecision::Double;
   cfg.dim = Dim;
   cfg.N = N;
   cfg.fill.height = H;

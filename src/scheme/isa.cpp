@@ -1,0 +1,127 @@
+#include "scheme/isa.hpp"
+
+#include <array>
+#include <cstdlib>
+#include <fmt/format.h>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace sloshsph {
+
+#define SLOSHSPH_DECLARE_KERNELS(ns)                                                                                \
+  namespace ns {                                                                                                    \
+  template <int Dim, class Real> void rates_rows(const PairFields<Dim, Real>&, const RatesKernelConstants<Real>&,   \
+                                                 const std::size_t*, const unsigned*, std::size_t, std::size_t,     \
+                                                 RowSums<Dim>*);                                                    \
+  template <int Dim, class Real> void gradient_rows(const PairFields<Dim, Real>&,                                   \
+                                                    const GradientKernelConstants<Real>&, bool, const std::size_t*, \
+                                                    const unsigned*, std::size_t, std::size_t, GradientSums<Dim>*); \
+  }
+SLOSHSPH_DECLARE_KERNELS(isa_x86_64_v2)
+SLOSHSPH_DECLARE_KERNELS(isa_x86_64_v3)
+SLOSHSPH_DECLARE_KERNELS(isa_x86_64_v4)
+#undef SLOSHSPH_DECLARE_KERNELS
+
+namespace {
+
+constexpr std::array<Isa, 3> all = {Isa::x86_64_v2, Isa::x86_64_v3, Isa::x86_64_v4};
+
+bool cpu_has(Isa isa) {
+  __builtin_cpu_init();
+  switch (isa) {
+    case Isa::x86_64_v2:
+      return true; // the binary's own baseline
+    case Isa::x86_64_v3:
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2");
+    case Isa::x86_64_v4:
+      return cpu_has(Isa::x86_64_v3) && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+             __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
+             __builtin_cpu_supports("avx512cd");
+  }
+  return false;
+}
+
+const std::vector<Isa>& supported() {
+  static const std::vector<Isa> s = [] {
+    std::vector<Isa> v;
+    for (Isa isa : all)
+      if (cpu_has(isa)) v.push_back(isa);
+    return v;
+  }();
+  return s;
+}
+
+Isa from_environment() {
+  const char* name = std::getenv("SLOSHSPH_ISA");
+  if (!name || !*name) return supported().back();
+  std::string choices;
+  for (Isa isa : supported()) {
+    if (isa_name(isa) == name) return isa;
+    choices += fmt::format("{}'{}'", choices.empty() ? "" : ", ", isa_name(isa));
+  }
+  throw std::runtime_error(fmt::format(
+      "SLOSHSPH_ISA = '{}' is not an instruction set this binary and CPU can run (choices: {})", name, choices));
+}
+
+Isa& current() {
+  static Isa isa = from_environment();
+  return isa;
+}
+
+} // namespace
+
+std::string_view isa_name(Isa isa) {
+  switch (isa) {
+    case Isa::x86_64_v2:
+      return "x86-64-v2";
+    case Isa::x86_64_v3:
+      return "x86-64-v3";
+    case Isa::x86_64_v4:
+      return "x86-64-v4";
+  }
+  return "?";
+}
+
+std::span<const Isa> supported_isas() { return supported(); }
+Isa active_isa() { return current(); }
+
+void select_isa(Isa isa) {
+  if (!cpu_has(isa)) throw std::runtime_error(fmt::format("this CPU cannot run {}", isa_name(isa)));
+  current() = isa;
+}
+
+template <int Dim, class Real> RatesRowsFn<Dim, Real> rates_rows_for(Isa isa) {
+  switch (isa) {
+    case Isa::x86_64_v2:
+      return &isa_x86_64_v2::rates_rows<Dim, Real>;
+    case Isa::x86_64_v3:
+      return &isa_x86_64_v3::rates_rows<Dim, Real>;
+    case Isa::x86_64_v4:
+      return &isa_x86_64_v4::rates_rows<Dim, Real>;
+  }
+  return &isa_x86_64_v2::rates_rows<Dim, Real>;
+}
+
+template <int Dim, class Real> GradientRowsFn<Dim, Real> gradient_rows_for(Isa isa) {
+  switch (isa) {
+    case Isa::x86_64_v2:
+      return &isa_x86_64_v2::gradient_rows<Dim, Real>;
+    case Isa::x86_64_v3:
+      return &isa_x86_64_v3::gradient_rows<Dim, Real>;
+    case Isa::x86_64_v4:
+      return &isa_x86_64_v4::gradient_rows<Dim, Real>;
+  }
+  return &isa_x86_64_v2::gradient_rows<Dim, Real>;
+}
+
+template RatesRowsFn<2, float> rates_rows_for<2, float>(Isa);
+template RatesRowsFn<3, float> rates_rows_for<3, float>(Isa);
+template RatesRowsFn<2, double> rates_rows_for<2, double>(Isa);
+template RatesRowsFn<3, double> rates_rows_for<3, double>(Isa);
+template GradientRowsFn<2, float> gradient_rows_for<2, float>(Isa);
+template GradientRowsFn<3, float> gradient_rows_for<3, float>(Isa);
+template GradientRowsFn<2, double> gradient_rows_for<2, double>(Isa);
+template GradientRowsFn<3, double> gradient_rows_for<3, double>(Isa);
+
+} // namespace sloshsph

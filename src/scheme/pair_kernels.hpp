@@ -1,0 +1,124 @@
+#pragma once
+// The pair arithmetic of the gradient pass (7), (9) and of the rates pass (5), (6), (8), in single
+// precision and vectorised across neighbours (docs/performance.md, "The pair kernels"). What they
+// read of every particle (owned and ghosts) is a float copy made once per stage, field by field
+// (PairFields, filled in two steps: the state before the gradient pass, the gradients and du
+// before the rates pass); positions
+// are differenced in double and then rounded. Each row's sums are kept per lane (16 lanes, the
+// row's k-th neighbour in lane k mod 16) and summed over the lanes in double, in lane order, so the
+// result is the same bits whatever instruction set runs it: the kernel is compiled once per
+// instruction set (pair_kernels_<isa>.cpp, no FMA contraction) and chosen at run time (isa.hpp).
+// Plain arrays only: no Eigen, no virtual calls, nothing a device kernel could not take.
+#include <cstddef>
+#include <vector>
+
+namespace sloshsph {
+
+inline constexpr int rates_lanes = 16;
+
+// Pointers into the per-stage float copies (PairInputs owns them); index = particle.
+template <int Dim, class Real> struct PairFields {
+  const double* r = nullptr;   // m, positions, Dim per particle (the particles' own array)
+  const double* rho = nullptr; // kg/m^3 (the particles' own array; read for i only)
+  const Real* u[Dim]{};        // m/s, the velocity the viscous terms see (a ghost's wall condition)
+  const Real* u_inv[Dim]{};    // m/s, the velocity the inviscid terms see (a wall ghost's free-slip image)
+  const Real* du[Dim]{};       // m/s, shifting velocity (9)
+  const Real* grad_rho[Dim]{};
+  const Real* rho_dev = nullptr; // kg/m^3, rho - rho0 (differences of nearby densities keep their digits)
+  const Real* p = nullptr;       // Pa
+  const Real* V = nullptr;       // m^3
+  const Real* mu_T = nullptr;    // Pa s, capped mu^T of (8); 0 without LES
+  const Real* nu_d = nullptr;    // m^2/s, (C_delta l)^2 ||D|| of (6)
+  const Real* wall = nullptr;    // 1 for a wall image (mirrored on an axis), 0 for fluid and periodic images
+};
+
+// The gradient kernel's constants, rounded to float once.
+template <class Real> struct GradientKernelConstants {
+  Real inv_h, c_F;       // as below
+  Real W_ratio;          // a_n / W(dr): W(r) / W(dr) = W_ratio t^4 (2 q + 1), q = r / h
+  Real R, n_shift;       // eq. (9)
+  double l2_d, r2_min_d; // m^2: the support squared; pairs closer than sqrt(r2_min) are skipped
+};
+
+// One row's sums of the gradient pass (double, summed over lanes), for particle i.
+template <int Dim> struct GradientSums {
+  double L[Dim * (Dim + 1) / 2]; // sum F V_j x_ji (x) x_ji, upper triangle row by row
+  double S[Dim][Dim];            // sum u_ji (x) gradW V_j: S[a][b] = sum u_ji,a gradW_b V_j
+  double s_rho[Dim];             // sum (rho_j - rho_i) gradW V_j
+  double shift[Dim];             // sum [1 + R (W_ij / W(dr))^n] gradW V_j (with the shifting sums)
+  double max_u;                  // max_j |u_ji| (with the shifting sums)
+  std::size_t count;             // pairs within the support
+};
+
+// The rows of particles [i0, i1) into out[0, i1 - i0); shifting = false leaves shift and max_u
+// zero (du is held, or there is no shifting).
+template <int Dim, class Real> using GradientRowsFn = void (*)(const PairFields<Dim, Real>& f,
+                                                               const GradientKernelConstants<Real>& k, bool shifting,
+                                                               const std::size_t* offsets, const unsigned* indices,
+                                                               std::size_t i0, std::size_t i1, GradientSums<Dim>* out);
+
+// The rates kernel's constants, rounded to float once.
+template <class Real> struct RatesKernelConstants {
+  Real inv_h, c_F;       // 1/h and 5 a_n / h^2: F(r) = c_F (1 - r / (2 h))^3 (kernel/wendland.hpp)
+  double l2_d, r2_min_d; // as above
+  Real K, mu, rho0;      // eq. (8) constant, dynamic viscosity, reference density
+  Real delta_max, mu_T_max;
+  Real ale_self; // 2 (eq. 5 as written) or 0 (scheme.ale_divergence = "difference"): see the kernel
+  bool diffusion, shifting;
+};
+
+// One row's sums over its neighbours j of the terms of particle i (double, summed over lanes),
+// split into fluid pairs (owned and periodic images) and wall pairs where the powers and the
+// loads need it. Not yet multiplied by anything of i's own beyond what each term contains.
+template <int Dim> struct RowSums {
+  double conv_fluid, conv_wall;       // Lagrangian continuity -rho_i u_ji . gradW V_j
+  double ale, diffusion;              // ALE continuity and density diffusion (6)
+  double stiffness;                   // sum F V_j (2 delta_ij + K (mu + mu^T_ij) / rho_i), 1/s
+  double fp_fluid[Dim], fp_wall[Dim]; // pressure force -(p_i + p_j) gradW V_j
+  double fa_fluid[Dim], fa_wall[Dim]; // ALE momentum
+  double fv_fluid[Dim], fv_wall[Dim]; // viscous force, mu part
+  double ft_fluid[Dim], ft_wall[Dim]; // viscous force, mu^T_ij part
+};
+
+// The rows of particles [i0, i1) of a CSR neighbour list (offsets, indices) into out[0, i1 - i0).
+template <int Dim, class Real> using RatesRowsFn = void (*)(const PairFields<Dim, Real>& f,
+                                                            const RatesKernelConstants<Real>& k,
+                                                            const std::size_t* offsets, const unsigned* indices,
+                                                            std::size_t i0, std::size_t i1, RowSums<Dim>* out);
+
+// The per-stage copies behind PairFields.
+template <int Dim, class Real> struct PairInputs {
+  std::vector<Real> u[Dim], u_inv[Dim], du[Dim], grad_rho[Dim];
+  std::vector<Real> rho_dev, p, V, mu_T, nu_d, wall;
+
+  template <class Fn> void for_each_array(Fn&& fn) {
+    for (int a = 0; a < Dim; ++a) {
+      fn(u[a]);
+      fn(u_inv[a]);
+      fn(du[a]);
+      fn(grad_rho[a]);
+    }
+    for (auto* v : {&rho_dev, &p, &V, &mu_T, &nu_d, &wall}) fn(*v);
+  }
+  // r and rho: the particles' own double arrays.
+  PairFields<Dim, Real> view(const double* r, const double* rho) const {
+    PairFields<Dim, Real> f;
+    f.r = r;
+    f.rho = rho;
+    for (int a = 0; a < Dim; ++a) {
+      f.u[a] = u[a].data();
+      f.u_inv[a] = u_inv[a].data();
+      f.du[a] = du[a].data();
+      f.grad_rho[a] = grad_rho[a].data();
+    }
+    f.rho_dev = rho_dev.data();
+    f.p = p.data();
+    f.V = V.data();
+    f.mu_T = mu_T.data();
+    f.nu_d = nu_d.data();
+    f.wall = wall.data();
+    return f;
+  }
+};
+
+} // namespace sloshsph
