@@ -52,7 +52,7 @@ template <int Dim> int next_block(const double* pos, const double (&x_i)[Dim], d
       r2 += d * d;
     }
     idx[m] = j;
-    m += (r2 >= r2_min) & (r2 < l2) ? 1 : 0;
+    m += (r2 >= r2_min && r2 < l2) ? 1 : 0;
   }
   for (int l = m; l < W; ++l) idx[l] = static_cast<unsigned>(i);
   return m;
