@@ -26,6 +26,11 @@ set(SLOSHSPH_FLAGS -Wall -Wextra -Wpedantic -fno-math-errno -ffp-contract=off)
 if(SLOSHSPH_WERROR)
   list(APPEND SLOSHSPH_FLAGS -Werror)
 endif()
+# `#pragma omp simd` asks for vectorisation; where clang cannot (the checking build at -O1 with
+# sanitizers), the loop runs lane by lane with the same bits, so that is not an error.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  list(APPEND SLOSHSPH_FLAGS -Wno-pass-failed)
+endif()
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   list(APPEND SLOSHSPH_FLAGS -O3 -march=x86-64-v2)
 endif()
