@@ -65,10 +65,13 @@ sloshsph_library(sloshsph_core
   DEPS sloshsph_io sloshsph_tank Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 target_compile_definitions(sloshsph_core PUBLIC EIGEN_DONT_PARALLELIZE)
 # The vectorised kernels, one build per instruction set (scheme/isa.hpp chooses at run time).
-set_source_files_properties(${PROJECT_SOURCE_DIR}/src/scheme/pair_kernels_x86_64_v3.cpp PROPERTIES
-  COMPILE_OPTIONS "-march=x86-64-v3")
-set_source_files_properties(${PROJECT_SOURCE_DIR}/src/scheme/pair_kernels_x86_64_v4.cpp PROPERTIES
-  COMPILE_OPTIONS "-march=x86-64-v4;-mprefer-vector-width=512")
+# -fno-trapping-math lets the lanes' selects be computed without masked units (AVX2); it changes
+# no result (InstructionSets.* compare the bits of every build).
+set(SLOSHSPH_KERNELS ${PROJECT_SOURCE_DIR}/src/scheme/pair_kernels_x86_64)
+set_source_files_properties(${SLOSHSPH_KERNELS}_v2.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
+set_source_files_properties(${SLOSHSPH_KERNELS}_v3.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64-v3;-fno-trapping-math")
+set_source_files_properties(${SLOSHSPH_KERNELS}_v4.cpp PROPERTIES
+  COMPILE_OPTIONS "-march=x86-64-v4;-mprefer-vector-width=512;-fno-trapping-math")
 
 add_executable(sloshsph src/app/main.cpp)
 target_compile_options(sloshsph PRIVATE ${SLOSHSPH_FLAGS})

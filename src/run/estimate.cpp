@@ -1,5 +1,7 @@
 #include "run/estimate.hpp"
 
+#include "scheme/isa.hpp"
+
 #include "kernel/wendland.hpp"
 #include "run/fill_count.hpp"
 #include "run/output.hpp"
@@ -15,10 +17,14 @@
 namespace sloshsph {
 
 namespace {
-// Measured by bench/run_benchmark.sh (docs/performance.md, 2-core AMD EPYC VM, 2026-12-13):
-// particle-steps per core-second and peak resident bytes per particle.
-constexpr double throughput_3d = 45000, throughput_2d = 100000;
-constexpr double bytes_per_particle_3d = 1100, bytes_per_particle_2d = 1000, bytes_base = 50e6;
+// Measured by bench/run_benchmark.sh (docs/performance.md, 2-core AMD EPYC VM, 2026-12-24, the
+// pair kernels in single precision on AVX-512; rounded down from the 2-thread rows, 170 000 and
+// 285 000): particle-steps per core-second and peak resident bytes per particle.
+constexpr double throughput_3d = 160000, throughput_2d = 270000;
+// The same on the other instruction sets, one thread, 3D N = 22: x86-64-v3 (AVX2) 163 000,
+// x86-64-v2 134 000, against 174 000 on x86-64-v4: slower by these factors.
+double slowdown(Isa isa) { return isa == Isa::x86_64_v4 ? 1.0 : isa == Isa::x86_64_v3 ? 1.1 : 1.3; }
+constexpr double bytes_per_particle_3d = 1200, bytes_per_particle_2d = 1100, bytes_base = 50e6;
 // One snapshot row: position (3) + 19 double components + 3 int64 (id, flag, connectivity).
 constexpr double snapshot_bytes_per_particle = (3 + 19 + 3) * 8.0;
 constexpr double csv_bytes_per_value = 24;
@@ -100,7 +106,7 @@ template <int Dim> RunEstimate estimate_run(const Config& cfg, int threads) {
   e.dt_capped = s.cfl_diffusion > 0 && sum_F * diffusivity > 0 ? s.cfl_diffusion / (sum_F * diffusivity) : INFINITY;
   e.steps_max = std::ceil(cfg.end_time / std::min(e.dt0, e.dt_capped));
   e.threads = std::max(1, threads);
-  e.throughput = Dim == 3 ? throughput_3d : throughput_2d;
+  e.throughput = (Dim == 3 ? throughput_3d : throughput_2d) / slowdown(active_isa());
   e.wall_s_min = n * e.steps_min / (e.throughput * e.threads);
   e.wall_s_max = n * e.steps_max / (e.throughput * e.threads);
   e.snapshots =
@@ -135,8 +141,10 @@ std::string describe(const RunEstimate& e, const Config& cfg) {
   s += fmt::format("wall time: {:.0f} s ({:.2f} h) at the sound bound", e.wall_s_min, e.wall_s_min / 3600);
   if (capped)
     s += fmt::format(", {:.0f} s ({:.2f} h) at the capped diffusion bound", e.wall_s_max, e.wall_s_max / 3600);
-  s += fmt::format(", on {} thread(s) at {:.0f} particle-steps per core-second (docs/performance.md)\n", e.threads,
-                   e.throughput);
+  s += fmt::format(
+      ", on {} thread(s) at {:.0f} particle-steps per core-second with the pair kernels for {} "
+      "(docs/performance.md)\n",
+      e.threads, e.throughput, isa_name(active_isa()));
   s += fmt::format("output: {} snapshots, {:.2f} GiB; time series {:.3f} GiB\n", e.snapshots, gib(e.snapshot_bytes),
                    gib(e.timeseries_bytes));
   const std::string absurd = absurd_cost(e, cfg);

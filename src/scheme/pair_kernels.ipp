@@ -19,7 +19,10 @@ constexpr int W = rates_lanes;
 // 2ab / (a + b), zero when both are zero (eqs. 6 and 8), as terms::harmonic_mean.
 template <class Real> inline Real harmonic_mean(Real a, Real b) {
   const Real s = a + b;
-  return s > Real(0) ? Real(2) * a * b / (s > Real(0) ? s : Real(1)) : Real(0);
+  // Divided unconditionally (by 1 where s = 0), then selected: a division under a condition is
+  // control flow that only masked vector units (AVX-512) can vectorise.
+  const Real h = Real(2) * a * b / (s > Real(0) ? s : Real(1));
+  return s > Real(0) ? h : Real(0);
 }
 
 // Per-lane partial sums of one row.
@@ -94,7 +97,7 @@ void gradient_row(const PairFields<Dim, Real>& f, const GradientKernelConstants<
         r2 = r2 + r[a] * r[a];
       }
       const bool in = l < m; // else padding
-      const Real q = in ? std::sqrt(r2) * inv_h : Real(2.0);
+      const Real q = in ? std::sqrt(r2) * inv_h : Real(2.0); // sqrt(0) = 0 for padding: no trap
       const Real t = std::max(Real(1.0) - Real(0.5) * q, Real(0.0)); // 0 for padding
       const Real F = c_F * (t * t * t);
       const Real V_j = Vv[j];
@@ -132,7 +135,8 @@ void gradient_row(const PairFields<Dim, Real>& f, const GradientKernelConstants<
           s.shift[a][l] += c9 * gW[a];
           u2 = u2 + u_ji[a] * u_ji[a];
         }
-        s.max_u[l] = std::max(s.max_u[l], in ? std::sqrt(u2) : Real(0.0));
+        const Real u_norm = std::sqrt(u2);
+        s.max_u[l] = std::max(s.max_u[l], in ? u_norm : Real(0.0));
       }
     }
   }
@@ -213,7 +217,8 @@ void rates_row(const PairFields<Dim, Real>& f, const RatesKernelConstants<Real>&
       // Padding lanes have F = 0: every term below is zero.
       const bool in = l < m;
       const Real r2_safe = in ? r2 : Real(1.0);
-      const Real t = in ? std::max(Real(1.0) - Real(0.5) * (std::sqrt(r2_safe) * inv_h), Real(0.0)) : Real(0.0);
+      const Real r_safe = std::sqrt(r2_safe);
+      const Real t = in ? std::max(Real(1.0) - Real(0.5) * (r_safe * inv_h), Real(0.0)) : Real(0.0);
       const Real F = c_F * (t * t * t); // -W'(r)/r, kernel/wendland.hpp
       const Real inv_r2 = Real(1.0) / r2_safe;
       const Real V_j = Vv[j], wall = wv[j], fluid = Real(1.0) - wall;
