@@ -16,6 +16,7 @@
 
 #include "../support/read_text.hpp"
 #include "../support/run_cli.hpp"
+#include "scheme/isa.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -44,6 +45,10 @@ TEST(Cli, RunWritesTheDocumentedOutputs) {
   const auto j = nlohmann::json::parse(read_text(out / "summary.json"));
   EXPECT_EQ(j["status"], "completed");
   EXPECT_EQ(j["quantities"]["steps"]["value"], 20);
+  // The instruction set the pair kernels ran with, as the start-up chose it.
+  EXPECT_EQ(j["instruction_set"], std::string(sloshsph::isa_name(sloshsph::active_isa())));
+  EXPECT_NE(md.find(std::string("pair kernels for ") + std::string(sloshsph::isa_name(sloshsph::active_isa()))),
+            std::string::npos);
   std::size_t rows = 0;
   for (const auto& [key, q] : j["quantities"].items()) {
     const std::string label = q["label"];
