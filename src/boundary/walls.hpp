@@ -1,7 +1,7 @@
 #pragma once
 // Wall treatment behind one interface (docs/scheme.md, section 5). The fluid scheme only sees neighbour
-// particles in the range [n_owned, size()) with the same fields as fluid particles; how a wall
-// method creates and fills them is its own business. A general-geometry method (fixed ghosts with
+// particles in the wall range [wall_begin(), size()) with the same fields as fluid particles; how a
+// wall method creates and fills them is its own business. A general-geometry method (fixed ghosts with
 // interpolation, dummy particles) implements the same calls; make_wall_model (below) is the one
 // place that chooses and builds the model of a case.
 #include "boundary/geometry.hpp"
@@ -46,7 +46,7 @@ template <int Dim> class WallModel {
 // No walls at all: an unbounded patch of fluid (conservation tests, free drops).
 template <int Dim> class NoWalls final : public WallModel<Dim> {
  public:
-  void make_ghosts(Particles<Dim>& P, double) const override { P.resize(P.n_owned); }
+  void make_ghosts(Particles<Dim>& P, double) const override { P.resize(P.wall_begin()); }
   std::size_t count_images(const Particles<Dim>&, double) const override { return 0; }
   void move_ghosts(Particles<Dim>&) const override {}
   void update_state(Particles<Dim>&, const Vec<Dim>&) const override {}
@@ -76,9 +76,9 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
 
   void make_ghosts(Particles<Dim>& P, double reach) const override {
     const std::size_t n = P.n_owned;
-    // Count first so the ghost range is allocated once, then fill in source order (deterministic).
-    P.resize(n + count_images(P, reach));
-    std::size_t g = n;
+    // Count first so the wall range is allocated once, then fill in source order (deterministic).
+    P.resize(P.wall_begin() + count_images(P, reach));
+    std::size_t g = P.wall_begin();
     for (std::size_t i = 0; i < n; ++i) {
       const Near nw = near_walls(P.r[i], reach);
       const unsigned combos = 1u << nw.count;
@@ -109,7 +109,7 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
   // along a periodic axis the ghost's old offset from its source tells the direction of the shift.
   void move_ghosts(Particles<Dim>& P) const override {
 #pragma omp parallel for schedule(static)
-    for (std::size_t g = P.n_owned; g < P.size(); ++g) {
+    for (std::size_t g = P.wall_begin(); g < P.size(); ++g) {
       const Vec<Dim>& s = P.r[P.source[g]];
       Vec<Dim> x = s;
       for (int a = 0; a < Dim; ++a) {
@@ -126,7 +126,7 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
 
   void update_state(Particles<Dim>& P, const Vec<Dim>& g_eff) const override {
 #pragma omp parallel for schedule(static)
-    for (std::size_t g = P.n_owned; g < P.size(); ++g) {
+    for (std::size_t g = P.wall_begin(); g < P.size(); ++g) {
       const std::size_t s = P.source[g];
       const unsigned mask = P.flip[g];
       // Free-slip reflects the normal components; no-slip reverses the whole velocity once per
@@ -166,7 +166,7 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
     // gradient is M (grad rho_s - grad rho_h) + grad rho_h with grad rho_h = rho0 g_eff / c0^2.
     const Vec<Dim> grad_h = rho0_ * g_eff / (c0_ * c0_);
 #pragma omp parallel for schedule(static)
-    for (std::size_t g = P.n_owned; g < P.size(); ++g) {
+    for (std::size_t g = P.wall_begin(); g < P.size(); ++g) {
       const std::size_t s = P.source[g];
       const unsigned mask = P.flip[g];
       P.grad_rho[g] = reflect(P.grad_rho[s] - grad_h, mask) + grad_h;
@@ -177,7 +177,7 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
 
   void update_surface(Particles<Dim>& P) const override {
 #pragma omp parallel for schedule(static)
-    for (std::size_t g = P.n_owned; g < P.size(); ++g) {
+    for (std::size_t g = P.wall_begin(); g < P.size(); ++g) {
       const std::size_t s = P.source[g];
       P.normal[g] = reflect(P.normal[s], P.flip[g]);
       P.free_surface[g] = P.free_surface[s];
@@ -186,7 +186,7 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
 
   void update_shifting(Particles<Dim>& P) const override {
 #pragma omp parallel for schedule(static)
-    for (std::size_t g = P.n_owned; g < P.size(); ++g) P.du[g] = reflect(P.du[P.source[g]], P.flip[g]);
+    for (std::size_t g = P.wall_begin(); g < P.size(); ++g) P.du[g] = reflect(P.du[P.source[g]], P.flip[g]);
   }
 
   bool no_slip() const override { return no_slip_; }

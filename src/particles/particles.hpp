@@ -1,10 +1,11 @@
 #pragma once
 // Particle storage: one array per field (structure of arrays).
 //
-// Index ranges: [0, n_owned) are the fluid particles this process integrates; [n_owned, size())
-// are copies that only act as neighbours: wall ghosts now, MPI halo copies later. Every array
-// that a pair loop reads for a neighbour j spans the whole range; arrays only the owner needs
-// (rates, RK4 registers) live in the scheme and the integrator.
+// Index ranges, in this order: [0, n_owned) the fluid particles this process integrates (owned);
+// [n_owned, wall_begin()) halo copies of other processes' particles (MPI; none yet, n_halo = 0);
+// [wall_begin(), size()) the wall model's images (ghosts). Halo and wall particles only act as
+// neighbours. Every array that a pair loop reads for a neighbour j spans the whole range; arrays
+// only the owner needs (rates, RK4 registers) live in the scheme and the integrator.
 //
 // Who writes what in a stage (see ARCHITECTURE.md):
 //   integrator      -> r, u, rho (owned)             the state
@@ -43,9 +44,12 @@ template <int Dim> struct Particles {
   std::vector<unsigned> flip;      // bit a set: mirrored across a wall normal to axis a
 
   std::size_t n_owned = 0;
+  std::size_t n_halo = 0; // copies of particles owned elsewhere (MPI); none yet
 
   std::size_t size() const { return r.size(); }
-  std::size_t n_ghost() const { return size() - n_owned; }
+  std::size_t wall_begin() const { return n_owned + n_halo; }
+  std::size_t n_wall() const { return size() - wall_begin(); }
+  std::size_t n_ghost() const { return size() - n_owned; } // halo and wall: every neighbour-only particle
 
   // Resizes every per-particle array; keeps [0, min(old, n)).
   void resize(std::size_t n) {

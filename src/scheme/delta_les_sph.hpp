@@ -131,8 +131,8 @@ template <int Dim> class DeltaLesSph {
   void rates_pass(const Particles<Dim>& P, double a_tank, Rates<Dim>& rates, StageReport& report) const;
 
  private:
-  // An owned particle or a purely periodic image (no mirrored axis): a fluid-fluid pair.
-  static bool fluid(const Particles<Dim>& P, std::size_t j) { return j < P.n_owned || P.flip[j] == 0; }
+  // An owned or halo particle, or a purely periodic image (no mirrored axis): a fluid-fluid pair.
+  static bool fluid(const Particles<Dim>& P, std::size_t j) { return j < P.wall_begin() || P.flip[j] == 0; }
 
   // The neighbour loop, written once: calls fn(pair) for every neighbour j of i with the pair's
   // geometry. Pairs closer than ~1e-9 dr (coincident particles, no direction) are skipped.
