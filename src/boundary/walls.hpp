@@ -30,9 +30,9 @@ template <int Dim> class WallModel {
   // Moves the existing ghosts with their sources (while the neighbour list is reused): the same
   // ghosts, in the same order, at the positions make_ghosts would give them, bit for bit.
   virtual void move_ghosts(Particles<Dim>& P) const = 0;
-  // Fills the ghosts' u, u_slip, rho, p, V, m from their sources; g_eff is the effective gravity
-  // vector. u is what the viscous terms see (the wall condition), u_slip the impermeable-wall
-  // velocity that the inviscid terms see (scheme.no_slip_continuity = false).
+  // Fills the wall range's u, u_inviscid, rho, p, V, m from their sources; g_eff is the effective
+  // gravity vector. u is what the viscous terms see (the wall condition), u_inviscid what the
+  // inviscid terms see (the impermeable wall's; the no-slip u with scheme.no_slip_continuity).
   virtual void update_state(Particles<Dim>& P, const Vec<Dim>& g_eff) const = 0;
   // Fills grad_rho, normD, lambda after the gradient pass (G is not needed on ghosts).
   virtual void update_gradients(Particles<Dim>& P, const Vec<Dim>& g_eff) const = 0;
@@ -59,14 +59,16 @@ template <int Dim> class NoWalls final : public WallModel<Dim> {
 // Mirror ghosts across the six (four in 2D) walls of the box [0, size], with edge and corner
 // images: a particle within `reach` of k boundaries gets 2^k - 1 images. An axis in `periodic`
 // has no walls: its images are copies shifted by the period, with the source's state unchanged
-// (flip keeps only the mirrored axes, so a pair with a purely periodic image is a fluid pair).
+// (flip keeps only the mirrored axes; kind says PeriodicImage, so its pairs are fluid pairs).
+// no_slip_continuity (a diagnostic): the inviscid terms see the no-slip image's velocity too.
 template <int Dim> class MirrorWalls final : public WallModel<Dim> {
  public:
   MirrorWalls(const Vec<Dim>& box, WallType type, double rho0, double c0, bool ghost_tension_at_surface = false,
               unsigned periodic = 0, bool wall_suction = true,
-              double min_pressure = -std::numeric_limits<double>::infinity())
+              double min_pressure = -std::numeric_limits<double>::infinity(), bool no_slip_continuity = false)
       : box_(box), no_slip_(type == WallType::NoSlip), rho0_(rho0), c0_(c0), p_min_(min_pressure),
-        surface_tension_(ghost_tension_at_surface), suction_(wall_suction), periodic_(periodic) {}
+        surface_tension_(ghost_tension_at_surface), suction_(wall_suction), no_slip_continuity_(no_slip_continuity),
+        periodic_(periodic) {}
 
   std::size_t count_images(const Particles<Dim>& P, double reach) const override {
     std::size_t n_ghost = 0;
@@ -99,6 +101,7 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
         P.r[g] = x;
         P.source[g] = i;
         P.flip[g] = mask;
+        P.kind[g] = mask ? WallImage : PeriodicImage;
         ++g;
       }
     }
@@ -133,8 +136,9 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
       // wall, so the mean of a fluid-ghost pair vanishes on every wall (also at edges/corners).
       // The free-slip image also serves the inviscid terms of no-slip walls: a wall at rest then
       // does no pressure work (docs/notes/blowup_investigation.md).
-      P.u_slip[g] = reflect(P.u[s], mask);
-      P.u[g] = no_slip_ ? (std::popcount(mask) % 2 ? -1.0 : 1.0) * P.u[s] : P.u_slip[g];
+      const Vec<Dim> u_slip = reflect(P.u[s], mask);
+      P.u[g] = no_slip_ ? (std::popcount(mask) % 2 ? -1.0 : 1.0) * P.u[s] : u_slip;
+      P.u_inviscid[g] = no_slip_continuity_ ? P.u[g] : u_slip;
       // Hydrostatic correction with the effective gravity: p_g = p_s + rho0 g_eff . (r_g - r_s).
       // For a free-surface source (flag of the last surface pass) the correction is kept only
       // where it raises the ghost pressure: liquid in contact with air holds on to no wall, and
@@ -229,7 +233,7 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
   Vec<Dim> box_;
   bool no_slip_;
   double rho0_, c0_, p_min_;
-  bool surface_tension_, suction_;
+  bool surface_tension_, suction_, no_slip_continuity_;
   unsigned periodic_;
 };
 
@@ -240,9 +244,9 @@ std::unique_ptr<WallModel<Dim>> make_wall_model(const Config& cfg, const TankGeo
   const BoundingBox<Dim> box = geometry.bounding_box();
   if (!geometry.is_box() || box.lo != Vec<Dim>::Zero())
     throw std::invalid_argument("mirror walls need a box tank [0, L] x [0, W] x [0, D]");
-  return std::make_unique<MirrorWalls<Dim>>(box.hi, cfg.walls, cfg.fluid.rho0, cfg.scheme.c0,
-                                            cfg.scheme.ghost_tension_at_surface, geometry.periodic(),
-                                            cfg.scheme.wall_suction, cfg.scheme.min_pressure);
+  return std::make_unique<MirrorWalls<Dim>>(
+      box.hi, cfg.walls, cfg.fluid.rho0, cfg.scheme.c0, cfg.scheme.ghost_tension_at_surface, geometry.periodic(),
+      cfg.scheme.wall_suction, cfg.scheme.min_pressure, cfg.scheme.no_slip_continuity);
 }
 
 // The same in the case's own tank (make_tank_geometry).

@@ -21,6 +21,10 @@
 
 namespace sloshsph {
 
+// What a neighbour is to the scheme: a fluid particle (owned or halo), a periodic image of one
+// (a fluid pair too), or a wall image (its pairs are the wall's pressure work, friction and load).
+enum NeighbourKind : char { Fluid = 0, PeriodicImage = 1, WallImage = 2 };
+
 template <int Dim> struct Particles {
   // ---- identity and state (integrated) ----
   std::vector<Id> id;      // stable global id; ghosts carry their source's id
@@ -29,19 +33,20 @@ template <int Dim> struct Particles {
   std::vector<double> rho; // kg/m^3
   std::vector<double> m;   // kg, constant
   // ---- derived per stage ----
-  std::vector<double> p;          // Pa, state equation (3)
-  std::vector<double> V;          // m^3, m / rho
-  std::vector<Vec<Dim>> grad_rho; // kg/m^4, <grad rho>^L, eq. (7)
-  std::vector<double> normD;      // 1/s, ||D|| = sqrt(2 D:D)
-  std::vector<double> lambda;     // smallest eigenvalue of L, eq. (7)
-  std::vector<Vec<Dim>> normal;   // outward free-surface normal (0 where undefined)
-  std::vector<char> free_surface; // 1 on the free surface (docs/scheme.md, section 3)
-  std::vector<Vec<Dim>> du;       // m/s, shifting velocity, eq. (9)
-  std::vector<Vec<Dim>> u_slip;   // m/s, ghost range only: the free-slip velocity of a wall image,
-                                  // which the inviscid terms see (= u at free-slip walls)
+  std::vector<double> p;            // Pa, state equation (3)
+  std::vector<double> V;            // m^3, m / rho
+  std::vector<Vec<Dim>> grad_rho;   // kg/m^4, <grad rho>^L, eq. (7)
+  std::vector<double> normD;        // 1/s, ||D|| = sqrt(2 D:D)
+  std::vector<double> lambda;       // smallest eigenvalue of L, eq. (7)
+  std::vector<Vec<Dim>> normal;     // outward free-surface normal (0 where undefined)
+  std::vector<char> free_surface;   // 1 on the free surface (docs/scheme.md, section 3)
+  std::vector<Vec<Dim>> du;         // m/s, shifting velocity, eq. (9)
+  std::vector<Vec<Dim>> u_inviscid; // m/s, wall range only: the velocity the inviscid terms see,
+                                    // as the wall model sets it (a mirror image's free-slip one)
   // ---- ghost bookkeeping (range [n_owned, size())) ----
   std::vector<std::size_t> source; // owned particle a ghost images
   std::vector<unsigned> flip;      // bit a set: mirrored across a wall normal to axis a
+  std::vector<char> kind;          // NeighbourKind: how the scheme books a pair with this particle
 
   std::size_t n_owned = 0;
   std::size_t n_halo = 0; // copies of particles owned elsewhere (MPI); none yet
@@ -75,9 +80,10 @@ template <int Dim> struct Particles {
     fn(normal);
     fn(free_surface);
     fn(du);
-    fn(u_slip);
+    fn(u_inviscid);
     fn(source);
     fn(flip);
+    fn(kind);
   }
 };
 

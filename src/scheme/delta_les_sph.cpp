@@ -74,7 +74,6 @@ SchemeConstants scheme_constants(const Config& cfg) {
   k.shifting = cfg.scheme.shifting;
   k.diffusion = cfg.scheme.density_diffusion;
   k.les = cfg.scheme.les;
-  k.no_slip_continuity = cfg.scheme.no_slip_continuity;
   k.ale_difference = cfg.scheme.ale_divergence == AleDivergence::Difference;
   k.diagnostics = cfg.output.particle_powers;
   k.lam_surface = cfg.scheme.fs_lambda_surface;
@@ -320,9 +319,8 @@ template <int Dim> void DeltaLesSph<Dim>::fill_state_inputs(const Particles<Dim>
 #pragma omp parallel for schedule(static)
     for (std::size_t j = 0; j < N; ++j) {
       const bool wall = !fluid(P, j);
-      // A wall image's free-slip velocity unless no_slip_continuity (then its no-slip one, as the
-      // viscous terms see it).
-      const Vec<Dim>& u_inv = (wall && !k_.no_slip_continuity) ? P.u_slip[j] : P.u[j];
+      // The velocity the inviscid terms see: in the wall range, the one the wall model chose.
+      const Vec<Dim>& u_inv = j >= P.wall_begin() ? P.u_inviscid[j] : P.u[j];
       for (int a = 0; a < Dim; ++a) {
         in.u[a][j] = static_cast<Real>(P.u[j][a]);
         in.u_inv[a][j] = static_cast<Real>(u_inv[a]);

@@ -69,7 +69,7 @@ struct SchemeConstants {
   double CS_l2, Cd_l2;            // (C_S l)^2 and (C_delta l)^2 of the LES coefficients (6), (8)
   double mu_T_max, delta_max;     // the caps of mu^T_ij and delta_ij after eq. (8)
   double U_max, R, n_shift, W_dr; // eq. (9): the shifting speed, R, n and W(dr)
-  bool shifting, diffusion, les, no_slip_continuity, ale_difference, diagnostics;
+  bool shifting, diffusion, les, ale_difference, diagnostics;
   double lam_surface, lam_interior, lam_freeze, cos_normal; // the free-surface detection and du rule
   bool freeze_outside, keep_inward;
 };
@@ -132,7 +132,7 @@ template <int Dim> class DeltaLesSph {
 
  private:
   // An owned or halo particle, or a purely periodic image (no mirrored axis): a fluid-fluid pair.
-  static bool fluid(const Particles<Dim>& P, std::size_t j) { return j < P.wall_begin() || P.flip[j] == 0; }
+  static bool fluid(const Particles<Dim>& P, std::size_t j) { return j < P.wall_begin() || P.kind[j] != WallImage; }
 
   // The neighbour loop, written once: calls fn(pair) for every neighbour j of i with the pair's
   // geometry. Pairs closer than ~1e-9 dr (coincident particles, no direction) are skipped.

@@ -324,8 +324,9 @@ TYPED_TEST(ConservationTest, WallPressureDoesNoWorkWithoutGravity) {
       for (bool shifting : {false, true}) {
         SCOPED_TRACE(::testing::Message() << (type == WallType::NoSlip ? "no-slip" : "free-slip")
                                           << (shifting ? ", shifting" : "") << ", min_pressure " << p_min);
-        MirrorWalls<Dim> walls(box, type, this->rho0, this->cfg.scheme.c0, false, 0, true, p_min);
         auto power = [&](bool no_slip_continuity) {
+          // The wall model chooses the velocity the inviscid terms see (scheme.no_slip_continuity).
+          MirrorWalls<Dim> walls(box, type, this->rho0, this->cfg.scheme.c0, false, 0, true, p_min, no_slip_continuity);
           Config cfg = this->cfg;
           cfg.scheme.shifting = shifting;
           cfg.scheme.min_pressure = p_min;

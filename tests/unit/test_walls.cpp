@@ -225,7 +225,7 @@ TYPED_TEST(WallTest, FreeSlipReflectsTheNormalVelocityOnly) {
       const double expected = (P.flip[g] & (1u << a)) ? -P.u[0][a] : P.u[0][a];
       EXPECT_EQ(P.u[g][a], expected) << "mask " << P.flip[g] << " axis " << a;
     }
-    EXPECT_EQ(P.u_slip[g], P.u[g]) << "mask " << P.flip[g]; // the inviscid terms see the same
+    EXPECT_EQ(P.u_inviscid[g], P.u[g]) << "mask " << P.flip[g]; // the inviscid terms see the same
     // The pair mean has no normal component across each mirrored wall.
     for (int a = 0; a < Dim; ++a) {
       if (P.flip[g] & (1u << a)) {
@@ -250,7 +250,7 @@ TYPED_TEST(WallTest, NoSlipReversesTheVelocityOncePerWall) {
     EXPECT_EQ(P.u[g], expected) << "mask " << P.flip[g];
     // The inviscid terms see the free-slip image: normal components reflected, tangential kept.
     for (int a = 0; a < Dim; ++a)
-      EXPECT_EQ(P.u_slip[g][a], (P.flip[g] & (1u << a)) ? -P.u[0][a] : P.u[0][a]) << "mask " << P.flip[g];
+      EXPECT_EQ(P.u_inviscid[g][a], (P.flip[g] & (1u << a)) ? -P.u[0][a] : P.u[0][a]) << "mask " << P.flip[g];
   }
 }
 
