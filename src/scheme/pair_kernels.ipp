@@ -96,8 +96,8 @@ void gradient_row(const PairFields<Dim, Real>& f, const GradientKernelConstants<
         r[a] = static_cast<Real>(pos[std::size_t{j} * Dim + a] - x_i[a]);
         r2 = r2 + r[a] * r[a];
       }
-      const bool in = l < m; // else padding
-      const Real q = in ? std::sqrt(r2) * inv_h : Real(2.0); // sqrt(0) = 0 for padding: no trap
+      const bool in = l < m;                                         // else padding
+      const Real q = in ? std::sqrt(r2) * inv_h : Real(2.0);         // sqrt(0) = 0 for padding: no trap
       const Real t = std::max(Real(1.0) - Real(0.5) * q, Real(0.0)); // 0 for padding
       const Real F = c_F * (t * t * t);
       const Real V_j = Vv[j];
