@@ -1,7 +1,8 @@
 #pragma once
 // Cell-list neighbour search with a skin (a Verlet list). For each query particle i in
 // [0, n_query) it lists every j in [0, positions.size()), j != i, with |r_j - r_i| < radius + skin,
-// as a CSR structure, each row sorted by j. The list stays complete for the radius as long as no
+// as a CSR structure of bytes, each row sorted by j and stored as the gaps between its indices
+// (row_codec.hpp: a quarter of the memory of 32-bit indices). The list stays complete for the radius as long as no
 // query particle has moved more than skin / 2 since the build (`valid`); the pair loops skip the
 // pairs beyond the radius. Because rows are sorted by index, the pairs within the radius are visited
 // in the same order whenever the list was built: results do not depend on the rebuild times (a
@@ -9,10 +10,12 @@
 // The search is done twice (count, then fill) so that every thread writes only its own rows:
 // the result does not depend on the number of OpenMP threads.
 #include "core/types.hpp"
+#include "neighbours/row_codec.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <vector>
@@ -74,30 +77,43 @@ template <int Dim> class NeighbourList {
     std::copy(cell_start_.begin(), cell_start_.end() - 1, cell_fill_.begin());
     for (std::size_t i = 0; i < n; ++i) cell_particles_[cell_fill_[cell_index(pos[i])]++] = static_cast<unsigned>(i);
 
-    // Pass 1: count; pass 2: fill.
+    // Pass 1: the bytes of each row; pass 2: the rows (neighbours/row_codec.hpp).
     resize_with_headroom(offsets_, n_query + 1);
     offsets_[0] = 0;
     const double r2max = radius * radius;
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n_query; ++i) {
-      std::size_t count = 0;
-      for_each_candidate(pos, i, [&](std::size_t j) {
-        const double d2 = (pos[j] - pos[i]).squaredNorm();
-        if (j != i && d2 < r2max) ++count;
-      });
-      offsets_[i + 1] = count;
+    std::size_t entries = 0;
+#pragma omp parallel reduction(+ : entries)
+    {
+      std::vector<unsigned> row; // this thread's row, gathered and sorted
+#pragma omp for schedule(static)
+      for (std::size_t i = 0; i < n_query; ++i) {
+        gather_row(pos, i, r2max, row);
+        std::size_t bytes = 0;
+        unsigned last = 0;
+        for (unsigned j : row) {
+          bytes += gap_bytes(j - last);
+          last = j;
+        }
+        offsets_[i + 1] = bytes;
+        entries += row.size();
+      }
     }
+    entries_ = entries;
     for (std::size_t i = 0; i < n_query; ++i) offsets_[i + 1] += offsets_[i];
-    resize_with_headroom(indices_, offsets_[n_query]);
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n_query; ++i) {
-      std::size_t k = offsets_[i];
-      for_each_candidate(pos, i, [&](std::size_t j) {
-        const double d2 = (pos[j] - pos[i]).squaredNorm();
-        if (j != i && d2 < r2max) indices_[k++] = static_cast<unsigned>(j);
-      });
-      std::sort(indices_.begin() + static_cast<std::ptrdiff_t>(offsets_[i]),
-                indices_.begin() + static_cast<std::ptrdiff_t>(k));
+    resize_with_headroom(bytes_, offsets_[n_query]);
+#pragma omp parallel
+    {
+      std::vector<unsigned> row;
+#pragma omp for schedule(static)
+      for (std::size_t i = 0; i < n_query; ++i) {
+        gather_row(pos, i, r2max, row);
+        std::uint8_t* p = bytes_.data() + offsets_[i];
+        unsigned last = 0;
+        for (unsigned j : row) {
+          p = put_gap(p, j - last);
+          last = j;
+        }
+      }
     }
   }
 
@@ -116,15 +132,27 @@ template <int Dim> class NeighbourList {
   void invalidate() { built_ = false; }
 
   std::size_t n_query() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
-  std::size_t begin(std::size_t i) const { return offsets_[i]; }
-  std::size_t end(std::size_t i) const { return offsets_[i + 1]; }
-  std::size_t count(std::size_t i) const { return offsets_[i + 1] - offsets_[i]; }
-  unsigned operator[](std::size_t k) const { return indices_[k]; }
-  std::size_t total() const { return indices_.size(); }
-  // The CSR arrays themselves (for kernels that take plain pointers): row i is
-  // indices()[offsets()[i], offsets()[i + 1]).
+  // Row i, in increasing j: `NeighbourRow r = nl.row(i); for (unsigned j; r.next(j);)`.
+  NeighbourRow row(std::size_t i) const {
+    return NeighbourRow(bytes_.data() + offsets_[i], bytes_.data() + offsets_[i + 1]);
+  }
+  std::size_t count(std::size_t i) const { // decodes the row
+    std::size_t c = 0;
+    NeighbourRow r = row(i);
+    for (unsigned j; r.next(j);) ++c;
+    return c;
+  }
+  std::vector<unsigned> neighbours(std::size_t i) const { // row i decoded (tests, diagnostics)
+    std::vector<unsigned> v;
+    NeighbourRow r = row(i);
+    for (unsigned j; r.next(j);) v.push_back(j);
+    return v;
+  }
+  std::size_t total() const { return entries_; } // neighbours in all rows
+  // The rows themselves (for kernels that take plain pointers): row i is the bytes
+  // [offsets()[i], offsets()[i + 1]) of rows().
   const std::size_t* offsets() const { return offsets_.data(); }
-  const unsigned* indices() const { return indices_.data(); }
+  const std::uint8_t* rows() const { return bytes_.data(); }
   double radius() const { return radius_; } // the interaction radius; the list reaches radius + skin
   double skin() const { return skin_; }
   double cell_size() const { return cell_; }
@@ -138,6 +166,15 @@ template <int Dim> class NeighbourList {
       c = c * static_cast<std::size_t>(dims_[a]) + static_cast<std::size_t>(k);
     }
     return c;
+  }
+
+  // The neighbours of i within r2max (squared), sorted.
+  void gather_row(const std::vector<Vec<Dim>>& pos, std::size_t i, double r2max, std::vector<unsigned>& row) const {
+    row.clear();
+    for_each_candidate(pos, i, [&](std::size_t j) {
+      if (j != i && (pos[j] - pos[i]).squaredNorm() < r2max) row.push_back(static_cast<unsigned>(j));
+    });
+    std::sort(row.begin(), row.end());
   }
 
   template <class Fn> void for_each_candidate(const std::vector<Vec<Dim>>& pos, std::size_t i, Fn&& fn) const {
@@ -167,8 +204,9 @@ template <int Dim> class NeighbourList {
   int dims_[3] = {1, 1, 1};
   std::vector<std::size_t> cell_start_, cell_fill_;
   std::vector<unsigned> cell_particles_;
-  std::vector<std::size_t> offsets_;
-  std::vector<unsigned> indices_;
+  std::vector<std::size_t> offsets_; // byte offsets of the rows in bytes_
+  std::vector<std::uint8_t> bytes_;  // the rows, as gaps (row_codec.hpp)
+  std::size_t entries_ = 0;
 };
 
 } // namespace sloshsph

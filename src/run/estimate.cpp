@@ -24,7 +24,8 @@ constexpr double throughput_3d = 160000, throughput_2d = 270000;
 // The same on the other instruction sets, one thread, 3D N = 22: x86-64-v3 (AVX2) 163 000,
 // x86-64-v2 134 000, against 174 000 on x86-64-v4: slower by these factors.
 double slowdown(Isa isa) { return isa == Isa::x86_64_v4 ? 1.0 : isa == Isa::x86_64_v3 ? 1.1 : 1.3; }
-constexpr double bytes_per_particle_3d = 1200, bytes_per_particle_2d = 1100, bytes_base = 50e6;
+// Bytes: above the measured 936 (3D N = 22, of which 176 fixed) and ~500 (2D N = 50 less the fixed size).
+constexpr double bytes_per_particle_3d = 950, bytes_per_particle_2d = 700, bytes_base = 50e6;
 // One snapshot row: position (3) + 19 double components + 3 int64 (id, flag, connectivity).
 constexpr double snapshot_bytes_per_particle = (3 + 19 + 3) * 8.0;
 constexpr double csv_bytes_per_value = 24;

@@ -125,7 +125,7 @@ template <int Dim> Mat<Dim> DeltaLesSph<Dim>::velocity_gradient(const Particles<
   GradientSums<Dim> q;
   with_pairs([&](const auto& st) {
     using Real = typename std::decay_t<decltype(st)>::Real;
-    gradient_rows_for<Dim, Real>(active_isa())(st.fields(P), st.gradient, false, nl_.offsets(), nl_.indices(), i, i + 1,
+    gradient_rows_for<Dim, Real>(active_isa())(st.fields(P), st.gradient, false, nl_.offsets(), nl_.rows(), i, i + 1,
                                                &q);
   });
   Mat<Dim> S;
@@ -202,7 +202,7 @@ template <int Dim> void DeltaLesSph<Dim>::gradient_pass(Particles<Dim>& P) {
     std::array<GradientSums<Dim>, reduction_block> row;
     with_pairs([&](const auto& st) {
       using Real = typename std::decay_t<decltype(st)>::Real;
-      gradient_rows_for<Dim, Real>(isa)(st.fields(P), st.gradient, shifting_sums, nl_.offsets(), nl_.indices(), i0, i1,
+      gradient_rows_for<Dim, Real>(isa)(st.fields(P), st.gradient, shifting_sums, nl_.offsets(), nl_.rows(), i0, i1,
                                         row.data());
     });
     for (std::size_t i = i0; i < i1; ++i) {
@@ -287,8 +287,8 @@ template <int Dim> void DeltaLesSph<Dim>::surface_pass(Particles<Dim>& P, const 
       bool aligned = true; // kappa = 1: no neighbouring surface normal deviates by > 15 degrees
       const Vec<Dim>& n_i = P.normal[i];
       const bool has_normal = n_i.squaredNorm() > 0;
-      for (std::size_t k = nl_.begin(i); k < nl_.end(i); ++k) {
-        const std::size_t j = nl_[k];
+      NeighbourRow row = nl_.row(i);
+      for (unsigned j; row.next(j);) {
         if (!P.free_surface[j] || (P.r[j] - P.r[i]).squaredNorm() >= k_.l2) continue;
         region = true;
         if (P.normal[j].squaredNorm() > 0 && has_normal && n_i.dot(P.normal[j]) < k_.cos_normal) aligned = false;
@@ -380,7 +380,7 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, do
     std::array<RowSums<Dim>, reduction_block> row;
     with_pairs([&](const auto& st) {
       using Real = typename std::decay_t<decltype(st)>::Real;
-      rates_rows_for<Dim, Real>(isa)(st.fields(P), st.rates, nl_.offsets(), nl_.indices(), i0, i1, row.data());
+      rates_rows_for<Dim, Real>(isa)(st.fields(P), st.rates, nl_.offsets(), nl_.rows(), i0, i1, row.data());
     });
     for (std::size_t i = i0; i < i1; ++i) {
       const RowSums<Dim>& q = row[i - i0];

@@ -145,8 +145,8 @@ template <int Dim> class DeltaLesSph {
   };
   template <class Fn> void for_each_pair(const Particles<Dim>& P, std::size_t i, Fn&& fn) const {
     const double r2_min = 1e-18 * k_.dr * k_.dr;
-    for (std::size_t k = nl_.begin(i); k < nl_.end(i); ++k) {
-      const std::size_t j = nl_[k];
+    NeighbourRow row = nl_.row(i);
+    for (unsigned j; row.next(j);) {
       const Vec<Dim> r_ji = P.r[j] - P.r[i];
       const double r2 = r_ji.squaredNorm();
       if (r2 < r2_min || r2 >= k_.l2) continue; // coincident, or in the list's skin only

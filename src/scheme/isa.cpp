@@ -12,11 +12,11 @@ namespace sloshsph {
 #define SLOSHSPH_DECLARE_KERNELS(ns)                                                                                \
   namespace ns {                                                                                                    \
   template <int Dim, class Real> void rates_rows(const PairFields<Dim, Real>&, const RatesKernelConstants<Real>&,   \
-                                                 const std::size_t*, const unsigned*, std::size_t, std::size_t,     \
+                                                 const std::size_t*, const std::uint8_t*, std::size_t, std::size_t, \
                                                  RowSums<Dim>*);                                                    \
-  template <int Dim, class Real> void gradient_rows(const PairFields<Dim, Real>&,                                   \
-                                                    const GradientKernelConstants<Real>&, bool, const std::size_t*, \
-                                                    const unsigned*, std::size_t, std::size_t, GradientSums<Dim>*); \
+  template <int Dim, class Real>                                                                                    \
+  void gradient_rows(const PairFields<Dim, Real>&, const GradientKernelConstants<Real>&, bool, const std::size_t*,  \
+                     const std::uint8_t*, std::size_t, std::size_t, GradientSums<Dim>*);                            \
   }
 SLOSHSPH_DECLARE_KERNELS(isa_x86_64_v2)
 SLOSHSPH_DECLARE_KERNELS(isa_x86_64_v3)

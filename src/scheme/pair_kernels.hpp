@@ -9,7 +9,10 @@
 // result is the same bits whatever instruction set runs it: the kernel is compiled once per
 // instruction set (pair_kernels_<isa>.cpp, no FMA contraction) and chosen at run time (isa.hpp).
 // Plain arrays only: no Eigen, no virtual calls, nothing a device kernel could not take.
+#include "neighbours/row_codec.hpp"
+
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace sloshsph {
@@ -54,7 +57,7 @@ template <int Dim> struct GradientSums {
 // zero (du is held, or there is no shifting).
 template <int Dim, class Real> using GradientRowsFn = void (*)(const PairFields<Dim, Real>& f,
                                                                const GradientKernelConstants<Real>& k, bool shifting,
-                                                               const std::size_t* offsets, const unsigned* indices,
+                                                               const std::size_t* offsets, const std::uint8_t* rows,
                                                                std::size_t i0, std::size_t i1, GradientSums<Dim>* out);
 
 // The rates kernel's constants, rounded to float once.
@@ -80,10 +83,10 @@ template <int Dim> struct RowSums {
   double ft_fluid[Dim], ft_wall[Dim]; // viscous force, mu^T_ij part
 };
 
-// The rows of particles [i0, i1) of a CSR neighbour list (offsets, indices) into out[0, i1 - i0).
+// The rows of particles [i0, i1) of the neighbour list (offsets, rows: NeighbourList) into out[0, i1 - i0).
 template <int Dim, class Real> using RatesRowsFn = void (*)(const PairFields<Dim, Real>& f,
                                                             const RatesKernelConstants<Real>& k,
-                                                            const std::size_t* offsets, const unsigned* indices,
+                                                            const std::size_t* offsets, const std::uint8_t* rows,
                                                             std::size_t i0, std::size_t i1, RowSums<Dim>* out);
 
 // The per-stage copies behind PairFields.

@@ -44,11 +44,11 @@ template <class Real> inline double lane_sum(const Real (&x)[W]) {
 // particles' own positions, the pass loops' test before the kernels, so the lane each pair lands
 // in depends only on the pairs within the support: not on the list's skin, nor on when it was built
 // (restarts stay bitwise), and the skin shell costs no lane.
-template <int Dim> int next_block(const double* pos, const double (&x_i)[Dim], double r2_min, double l2, std::size_t i,
-                                  const unsigned* nb, std::size_t n, std::size_t& k, unsigned (&idx)[W]) {
+template <int Dim> [[gnu::always_inline]] inline int next_block(const double* pos, const double (&x_i)[Dim],
+                                                                double r2_min, double l2, std::size_t i,
+                                                                NeighbourRow& row, unsigned (&idx)[W]) {
   int m = 0;
-  while (m < W && k < n) {
-    const unsigned j = nb[k++];
+  for (unsigned j; m < W && row.next(j);) {
     double r2 = 0;
     for (int a = 0; a < Dim; ++a) {
       const double d = pos[std::size_t{j} * Dim + a] - x_i[a];
@@ -68,7 +68,7 @@ template <int Dim, class Real> struct GradientLanes {
 
 template <int Dim, class Real, bool Shifting, bool N4>
 void gradient_row(const PairFields<Dim, Real>& f, const GradientKernelConstants<Real>& k, std::size_t i,
-                  const unsigned* nb, std::size_t n, GradientSums<Dim>& out) {
+                  NeighbourRow row, GradientSums<Dim>& out) {
   double x_i[Dim];
   Real u_i[Dim];
   const Real* uv[Dim];
@@ -84,8 +84,8 @@ void gradient_row(const PairFields<Dim, Real>& f, const GradientKernelConstants<
   const Real n_shift = k.n_shift;
   GradientLanes<Dim, Real> s{};
   unsigned idx[W];
-  std::size_t count = 0, k_row = 0;
-  for (int m; (m = next_block<Dim>(pos, x_i, k.r2_min_d, k.l2_d, i, nb, n, k_row, idx)) > 0;) {
+  std::size_t count = 0;
+  for (int m; (m = next_block<Dim>(pos, x_i, k.r2_min_d, k.l2_d, i, row, idx)) > 0;) {
     count += static_cast<std::size_t>(m);
 #pragma omp simd
     for (int l = 0; l < W; ++l) {
@@ -154,29 +154,29 @@ void gradient_row(const PairFields<Dim, Real>& f, const GradientKernelConstants<
 
 template <int Dim, class Real, bool Shifting, bool N4 = true>
 void gradient_rows_of(const PairFields<Dim, Real>& f, const GradientKernelConstants<Real>& k,
-                      const std::size_t* offsets, const unsigned* indices, std::size_t i0, std::size_t i1,
+                      const std::size_t* offsets, const std::uint8_t* rows, std::size_t i0, std::size_t i1,
                       GradientSums<Dim>* out) {
   for (std::size_t i = i0; i < i1; ++i)
-    gradient_row<Dim, Real, Shifting, N4>(f, k, i, indices + offsets[i], offsets[i + 1] - offsets[i], out[i - i0]);
+    gradient_row<Dim, Real, Shifting, N4>(f, k, i, NeighbourRow(rows + offsets[i], rows + offsets[i + 1]), out[i - i0]);
 }
 
 } // namespace
 
 template <int Dim, class Real> void gradient_rows(const PairFields<Dim, Real>& f,
                                                   const GradientKernelConstants<Real>& k, bool shifting,
-                                                  const std::size_t* offsets, const unsigned* indices, std::size_t i0,
+                                                  const std::size_t* offsets, const std::uint8_t* rows, std::size_t i0,
                                                   std::size_t i1, GradientSums<Dim>* out) {
   const auto kernel = !shifting              ? gradient_rows_of<Dim, Real, false>
                       : k.n_shift == Real(4) ? gradient_rows_of<Dim, Real, true, true>
                                              : gradient_rows_of<Dim, Real, true, false>;
-  kernel(f, k, offsets, indices, i0, i1, out);
+  kernel(f, k, offsets, rows, i0, i1, out);
 }
 
 namespace {
 
 template <int Dim, class Real, bool Diffusion, bool Shifting>
-void rates_row(const PairFields<Dim, Real>& f, const RatesKernelConstants<Real>& k, std::size_t i, const unsigned* nb,
-               std::size_t n, RowSums<Dim>& out) {
+void rates_row(const PairFields<Dim, Real>& f, const RatesKernelConstants<Real>& k, std::size_t i, NeighbourRow row,
+               RowSums<Dim>& out) {
   double x_i[Dim];
   Real u_i[Dim], du_i[Dim], gr_i[Dim];
   for (int a = 0; a < Dim; ++a) {
@@ -203,8 +203,7 @@ void rates_row(const PairFields<Dim, Real>& f, const RatesKernelConstants<Real>&
   const Real delta_max = k.delta_max, mu_T_max = k.mu_T_max, ale_self = k.ale_self;
   Lanes<Dim, Real> s{};
   unsigned idx[W];
-  std::size_t k_row = 0;
-  for (int m; (m = next_block<Dim>(pos, x_i, k.r2_min_d, k.l2_d, i, nb, n, k_row, idx)) > 0;) {
+  for (int m; (m = next_block<Dim>(pos, x_i, k.r2_min_d, k.l2_d, i, row, idx)) > 0;) {
 #pragma omp simd
     for (int l = 0; l < W; ++l) {
       const unsigned j = idx[l];
@@ -301,31 +300,33 @@ void rates_row(const PairFields<Dim, Real>& f, const RatesKernelConstants<Real>&
 
 template <int Dim, class Real, bool Diffusion, bool Shifting>
 void rates_rows_of(const PairFields<Dim, Real>& f, const RatesKernelConstants<Real>& k, const std::size_t* offsets,
-                   const unsigned* indices, std::size_t i0, std::size_t i1, RowSums<Dim>* out) {
+                   const std::uint8_t* rows, std::size_t i0, std::size_t i1, RowSums<Dim>* out) {
   for (std::size_t i = i0; i < i1; ++i)
-    rates_row<Dim, Real, Diffusion, Shifting>(f, k, i, indices + offsets[i], offsets[i + 1] - offsets[i], out[i - i0]);
+    rates_row<Dim, Real, Diffusion, Shifting>(f, k, i, NeighbourRow(rows + offsets[i], rows + offsets[i + 1]),
+                                              out[i - i0]);
 }
 
 } // namespace
 
 // The term set is chosen once per call: an absent term is a variant without it, not a test per pair.
 template <int Dim, class Real> void rates_rows(const PairFields<Dim, Real>& f, const RatesKernelConstants<Real>& k,
-                                               const std::size_t* offsets, const unsigned* indices, std::size_t i0,
+                                               const std::size_t* offsets, const std::uint8_t* rows, std::size_t i0,
                                                std::size_t i1, RowSums<Dim>* out) {
   if (k.diffusion)
-    (k.shifting ? rates_rows_of<Dim, Real, true, true> : rates_rows_of<Dim, Real, true, false>)(f, k, offsets, indices,
-                                                                                                i0, i1, out);
+    (k.shifting ? rates_rows_of<Dim, Real, true, true> : rates_rows_of<Dim, Real, true, false>)(f, k, offsets, rows, i0,
+                                                                                                i1, out);
   else
-    (k.shifting ? rates_rows_of<Dim, Real, false, true> : rates_rows_of<Dim, Real, false, false>)(f, k, offsets,
-                                                                                                  indices, i0, i1, out);
+    (k.shifting ? rates_rows_of<Dim, Real, false, true> : rates_rows_of<Dim, Real, false, false>)(f, k, offsets, rows,
+                                                                                                  i0, i1, out);
 }
 
 #define SLOSHSPH_INSTANTIATE(Dim, Real)                                                                            \
   template void gradient_rows<Dim, Real>(const PairFields<Dim, Real>&, const GradientKernelConstants<Real>&, bool, \
-                                         const std::size_t*, const unsigned*, std::size_t, std::size_t,            \
+                                         const std::size_t*, const std::uint8_t*, std::size_t, std::size_t,        \
                                          GradientSums<Dim>*);                                                      \
   template void rates_rows<Dim, Real>(const PairFields<Dim, Real>&, const RatesKernelConstants<Real>&,             \
-                                      const std::size_t*, const unsigned*, std::size_t, std::size_t, RowSums<Dim>*);
+                                      const std::size_t*, const std::uint8_t*, std::size_t, std::size_t,           \
+                                      RowSums<Dim>*);
 SLOSHSPH_INSTANTIATE(2, float)
 SLOSHSPH_INSTANTIATE(3, float)
 SLOSHSPH_INSTANTIATE(2, double)

@@ -131,8 +131,7 @@ TYPED_TEST(ConservationTest, InviscidPowerIsRoundOff) {
     const auto& nl = scheme.neighbours();
     double scale = 0;
     for (std::size_t i = 0; i < P.n_owned; ++i) {
-      for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
-        const std::size_t j = nl[k];
+      for (const std::size_t j : nl.neighbours(i)) {
         const Vec<Dim> r_ji = P.r[j] - P.r[i];
         const Vec<Dim> gW = scheme.kernel().grad(r_ji, r_ji.norm());
         const Vec<Dim> fp = terms::pressure_force<Dim>(P.p[i], P.p[j], gW, P.V[j]);
@@ -162,8 +161,7 @@ TYPED_TEST(ConservationTest, AleDivergenceForms) {
   const Vec<Dim> d = Vec<Dim>::Constant(0.3), zero = Vec<Dim>::Zero();
   double total = 0, scale = 0, uniform_difference = 0, uniform_sum = 0;
   for (std::size_t i = 0; i < P.n_owned; ++i)
-    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
-      const std::size_t j = nl[k];
+    for (const std::size_t j : nl.neighbours(i)) {
       const Vec<Dim> r_ji = P.r[j] - P.r[i];
       const Vec<Dim> gW = scheme.kernel().grad(r_ji, r_ji.norm());
       // div(rho du) alone: the ALE part minus its -rho_i du_ji . gradW V_j.
@@ -195,8 +193,7 @@ TYPED_TEST(ConservationTest, ViscousPowersAreDissipative) {
   const double K = 2.0 * (Dim + 2), mu = this->cfg.mu();
   double P_V = 0;
   for (std::size_t i = 0; i < P.n_owned; ++i)
-    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
-      const std::size_t j = nl[k];
+    for (const std::size_t j : nl.neighbours(i)) {
       const Vec<Dim> r_ji = P.r[j] - P.r[i];
       const double r2 = r_ji.squaredNorm(), ur = (P.u[j] - P.u[i]).dot(r_ji);
       P_V -= 0.5 * K * mu * P.V[i] * P.V[j] * scheme.kernel().F(std::sqrt(r2)) * ur * ur / r2;

@@ -57,8 +57,8 @@ template <class T> class FreeSurfaceTest : public ::testing::Test {
   static bool in_region(const DeltaLesSph<Dim>& scheme, const Particles<Dim>& P, std::size_t i, double l) {
     if (P.free_surface[i]) return true;
     const auto& nl = scheme.neighbours();
-    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k)
-      if (P.free_surface[nl[k]] && (P.r[nl[k]] - P.r[i]).norm() < l) return true;
+    for (const unsigned j : nl.neighbours(i))
+      if (P.free_surface[j] && (P.r[j] - P.r[i]).norm() < l) return true;
     return false;
   }
 

@@ -35,7 +35,8 @@ std::vector<std::vector<unsigned>> brute_force(const std::vector<Vec<Dim>>& pos,
 
 template <int Dim> std::vector<unsigned> row(const NeighbourList<Dim>& nl, std::size_t i) {
   std::vector<unsigned> v;
-  for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) v.push_back(nl[k]);
+  NeighbourRow r = nl.row(i);
+  for (unsigned j; r.next(j);) v.push_back(j);
   return v;
 }
 
@@ -64,10 +65,9 @@ template <int Dim> void expect_identical(const NeighbourList<Dim>& a, const Neig
   ASSERT_EQ(a.n_query(), b.n_query());
   ASSERT_EQ(a.total(), b.total());
   for (std::size_t i = 0; i < a.n_query(); ++i) {
-    ASSERT_EQ(a.begin(i), b.begin(i));
-    ASSERT_EQ(a.end(i), b.end(i));
+    ASSERT_EQ(a.offsets()[i + 1], b.offsets()[i + 1]) << "row " << i;
+    ASSERT_EQ(row(a, i), row(b, i)) << "row " << i;
   }
-  for (std::size_t k = 0; k < a.total(); ++k) ASSERT_EQ(a[k], b[k]) << "entry " << k;
 }
 
 template <int Dim>
@@ -196,9 +196,9 @@ TYPED_TEST(NeighbourListTest, IsSymmetricInsideTheQueryRange) {
   NeighbourList<Dim> nl;
   nl.build(pos, pos.size(), radius);
   for (std::size_t i = 0; i < pos.size(); ++i)
-    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
-      const auto r = row(nl, nl[k]);
-      EXPECT_NE(std::find(r.begin(), r.end(), static_cast<unsigned>(i)), r.end()) << i << " -> " << nl[k];
+    for (const unsigned j : row(nl, i)) {
+      const auto r = row(nl, j);
+      EXPECT_NE(std::find(r.begin(), r.end(), static_cast<unsigned>(i)), r.end()) << i << " -> " << j;
     }
 }
 
@@ -296,6 +296,39 @@ TYPED_TEST(NeighbourListTest, SkinListsTheWiderShellAndKnowsWhenItIsStale) {
   NeighbourList<Dim> no_skin;
   no_skin.build(pos, 1000, radius);
   EXPECT_FALSE(no_skin.valid(pos, 1000)); // without a skin a list serves one evaluation only
+}
+
+// The row's gaps round-trip at every length of their encoding (1 to 5 bytes), and a row of them
+// decodes to the indices it was made of.
+TEST(NeighbourRowCodec, GapsOfEveryLengthRoundTrip) {
+  const std::vector<unsigned> gaps = {0u,       1u,       127u,       128u,       16383u,     16384u,
+                                      2097151u, 2097152u, 268435455u, 268435456u, 4294967295u};
+  const std::vector<std::size_t> bytes = {1, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5};
+  for (std::size_t k = 0; k < gaps.size(); ++k) EXPECT_EQ(gap_bytes(gaps[k]), bytes[k]) << gaps[k];
+  // A sorted row whose gaps take every length: 0, 127, 128 + 127, ... (unsigned arithmetic wraps
+  // nowhere: the sum of the gaps below stays under 2^32).
+  const std::vector<unsigned> row = {0u, 127u, 255u, 16638u, 33022u, 2130174u, 270565630u, 4000000000u};
+  std::vector<std::uint8_t> buf(64);
+  std::uint8_t* p = buf.data();
+  unsigned last = 0;
+  for (unsigned j : row) {
+    p = put_gap(p, j - last);
+    last = j;
+  }
+  NeighbourRow r(buf.data(), p);
+  std::vector<unsigned> got;
+  for (unsigned j; r.next(j);) got.push_back(j);
+  EXPECT_EQ(got, row);
+  for (unsigned g : gaps) { // each alone
+    std::uint8_t one[8];
+    std::uint8_t* e = put_gap(one, g);
+    EXPECT_EQ(static_cast<std::size_t>(e - one), gap_bytes(g));
+    NeighbourRow s(one, e);
+    unsigned j = 0;
+    ASSERT_TRUE(s.next(j));
+    EXPECT_EQ(j, g);
+    EXPECT_FALSE(s.next(j));
+  }
 }
 
 } // namespace

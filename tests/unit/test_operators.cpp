@@ -187,8 +187,7 @@ TYPED_TEST(OperatorTest, DensityDiffusionVanishesForLinearDensity) {
   for (std::size_t i : inner) {
     ASSERT_GT(P.normD[i], 0.0);
     double scale = 0;
-    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
-      const std::size_t j = nl[k];
+    for (const std::size_t j : nl.neighbours(i)) {
       scale += delta_max * 2.0 * std::abs(P.rho[j] - P.rho[i]) * with.kernel().F((P.r[j] - P.r[i]).norm()) * P.V[j];
     }
     const double D_i = on_eval.rates.drho[i] - off_eval.rates.drho[i];
@@ -244,7 +243,7 @@ TYPED_TEST(OperatorTest, ShiftingRespectsItsLimiter) {
   const double U = this->cfg.scheme.U_max;
   for (std::size_t i = 0; i < P.n_owned; ++i) {
     double max_u = 0;
-    for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) max_u = std::max(max_u, (P.u[nl[k]] - P.u[i]).norm());
+    for (const unsigned j : nl.neighbours(i)) max_u = std::max(max_u, (P.u[j] - P.u[i]).norm());
     EXPECT_LE(P.du[i].norm(), 0.5 * U * (1 + 1e-14)) << i;
     EXPECT_LE(P.du[i].norm(), 0.5 * max_u * (1 + 1e-14)) << i;
   }

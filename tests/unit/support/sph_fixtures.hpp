@@ -137,8 +137,7 @@ Mat<Dim> renormalisation_matrix(const DeltaLesSph<Dim>& scheme, const Particles<
   const auto& nl = scheme.neighbours();
   const auto& W = scheme.kernel();
   Mat<Dim> L = Mat<Dim>::Zero();
-  for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
-    const std::size_t j = nl[k];
+  for (const std::size_t j : nl.neighbours(i)) {
     const Vec<Dim> r_ji = P.r[j] - P.r[i];
     const double r = r_ji.norm();
     if (r == 0.0) continue;
