@@ -17,6 +17,32 @@ namespace fs = std::filesystem;
 
 inline std::string os_error(int err) { return err != 0 ? std::string(std::strerror(err)) : std::string("I/O error"); }
 
+// Renames the complete file tmp over path (readers see the old file or the new one); on failure
+// tmp is removed and the error thrown.
+inline void rename_over(const std::string& tmp, const std::string& path) {
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw std::runtime_error(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, ec.message()));
+  }
+}
+
+// Calls write(tmp) to make the file under the name <path>.tmp, then renames it over path. A failed
+// write (a full disk) leaves no partial file behind, under either name, and passes its error on.
+template <class Write> void replace_atomically(const std::string& path, Write&& write) {
+  const std::string tmp = path + ".tmp";
+  try {
+    write(tmp);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw;
+  }
+  rename_over(tmp, path);
+}
+
 // Writes `content` to <path>.tmp, syncs it and renames it over `path`: readers see the old or the new file.
 inline void write_file_atomically(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp";
@@ -39,12 +65,7 @@ inline void write_file_atomically(const std::string& path, const std::string& co
     fs::remove(tmp, ec);
     throw std::runtime_error(fmt::format("cannot write '{}': {}", tmp, os_error(err)));
   }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw std::runtime_error(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, ec.message()));
-  }
+  rename_over(tmp, path);
 }
 
 } // namespace sloshsph::fileutil

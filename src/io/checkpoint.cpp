@@ -109,8 +109,9 @@ void fsync_path(const std::string& path) {
 } // namespace
 
 void write_checkpoint(const std::string& path, const CheckpointData& d) {
-  const std::string tmp = path + ".tmp";
-  try {
+  // A failed write (a full disk) leaves no partial file behind to take the space of the next one;
+  // the previous checkpoints are untouched.
+  fileutil::replace_atomically(path, [&](const std::string& tmp) {
     H5Quiet quiet;
     const H5Check c{tmp};
     H5Id file(c.id(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "creating", ""), H5Fclose);
@@ -129,20 +130,7 @@ void write_checkpoint(const std::string& path, const CheckpointData& d) {
     write_scalar_attribute(c, file.get(), "checksum", H5T_STD_U64LE, H5T_NATIVE_UINT64, &sum);
     c.ok(file.close(), "closing", "");
     fsync_path(tmp);
-  } catch (...) {
-    // A failed write (a full disk) leaves no partial file behind to take the space of the next one;
-    // the previous checkpoints are untouched.
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw;
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw std::runtime_error(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, ec.message()));
-  }
+  });
 }
 
 CheckpointData read_checkpoint(const std::string& path) {

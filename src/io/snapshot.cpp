@@ -245,8 +245,7 @@ void SnapshotWriter::write(int index, double time, long step, std::size_t n, con
 
   // The file is written under a temporary name and renamed when complete: a crash never leaves a partial
   // snap_*.h5 behind under its real name.
-  const std::string tmp = path + ".tmp";
-  try {
+  fileutil::replace_atomically(path, [&](const std::string& tmp) {
     H5Quiet quiet;
     const H5Check c{tmp};
     H5Id file(c.id(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "creating the file", ""), H5Fclose);
@@ -273,18 +272,7 @@ void SnapshotWriter::write(int index, double time, long step, std::size_t n, con
     }
     c.ok(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flushing the file", "");
     c.ok(file.close(), "closing the file", "");
-  } catch (...) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw;
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw std::runtime_error(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, ec.message()));
-  }
+  });
 
   SnapshotRecord record;
   record.index = index;
