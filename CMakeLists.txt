@@ -60,8 +60,12 @@ endfunction()
 sloshsph_library(sloshsph_io DIRS io DEPS fmt::fmt tomlplusplus::tomlplusplus pugixml::pugixml ${HDF5_C_LIBRARIES})
 target_include_directories(sloshsph_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 sloshsph_library(sloshsph_tank DIRS tank DEPS fmt::fmt)
+# Open MPI (Debian's libopenmpi-dev): the processes of a run and their reductions (issue 53).
+find_package(MPI REQUIRED COMPONENTS C)
+sloshsph_library(sloshsph_parallel DIRS parallel DEPS MPI::MPI_C)
+target_compile_definitions(sloshsph_parallel PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX) # the C API only
 sloshsph_library(sloshsph_core
-  DIRS core kernel particles neighbours parallel physics boundary scheme time diagnostics run
+  DIRS core kernel particles neighbours physics boundary scheme time diagnostics run
   DEPS sloshsph_io sloshsph_tank Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 target_compile_definitions(sloshsph_core PUBLIC EIGEN_DONT_PARALLELIZE)
 # The vectorised kernels, one build per instruction set (scheme/isa.hpp chooses at run time).

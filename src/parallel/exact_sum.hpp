@@ -123,6 +123,9 @@ class ExactSum {
   // normalise(); the non-finite part goes separately).
   std::array<std::int64_t, n_limbs>& limbs() { return limb_; }
 
+  // The sum of the non-finite terms (inf or nan), 0 when there were none.
+  double non_finite() const { return has_special_ ? special_ : 0.0; }
+
   // Carries propagated: limbs 0..n-2 in [0, 2^32), the sign in the last one.
   void normalise() {
     for (int k = 0; k < n_limbs - 1; ++k) {
