@@ -4,6 +4,7 @@
 #include "boundary/geometry.hpp"
 #include "core/config.hpp"
 #include "diagnostics/powers.hpp"
+#include "parallel/exact_sum.hpp"
 #include "particles/particles.hpp"
 #include "physics/terms.hpp"
 #include "scheme/delta_les_sph.hpp"
@@ -58,8 +59,9 @@ template <int Dim> class EnergyBudget {
     const BudgetRow r = measure(P);
     E0_ = r.E_total;
     V0_ = r.volume;
-    M_ = 0;
-    for (std::size_t i = 0; i < P.n_owned; ++i) M_ += P.m[i];
+    ExactSum M;
+    for (std::size_t i = 0; i < P.n_owned; ++i) M.add(P.m[i]);
+    M_ = M.value();
     E_tank0_ = tank ? tank->E_K_tank + tank->E_spring : 0.0;
   }
 
@@ -111,8 +113,9 @@ template <int Dim> class EnergyBudget {
       // Tank + spring + liquid in the inertial frame (docs/motion_laws.md, eq. S2): E_total plus
       // the frame's share of the liquid's kinetic energy, v sum m w + M v^2 / 2, plus the tank's.
       constexpr int z = z_axis<Dim>;
-      double sum_m_w = 0;
-      for (std::size_t i = 0; i < P.n_owned; ++i) sum_m_w += P.m[i] * P.u[i][z];
+      ExactSum m_w;
+      for (std::size_t i = 0; i < P.n_owned; ++i) m_w.add(P.m[i] * P.u[i][z]);
+      const double sum_m_w = m_w.value();
       r.E_K_tank = structure->E_K_tank;
       r.E_spring = structure->E_spring;
       r.E_K_frame = tank.v * sum_m_w + 0.5 * M_ * tank.v * tank.v;
@@ -130,22 +133,29 @@ template <int Dim> class EnergyBudget {
   }
 
  private:
+  // The sums over particles are exact (parallel/exact_sum.hpp): their bits do not depend on the
+  // order of the particles, nor, with MPI, on how they are split among ranks.
   BudgetRow measure(const Particles<Dim>& P) const {
     BudgetRow r;
     r.max_p = -INFINITY;
     r.min_p = INFINITY;
     constexpr int z = z_axis<Dim>;
+    ExactSum E_K, E_P, E_C, volume;
     for (std::size_t i = 0; i < P.n_owned; ++i) {
       const double m = P.m[i], rho = P.rho[i];
-      r.E_K += 0.5 * m * P.u[i].squaredNorm();
-      r.E_P += m * g_ * P.r[i][z];
-      r.E_C += m * terms::elastic_energy(rho, rho0_, c0_, p_min_); // (12), E_C(rho0) = 0
-      r.volume += m / rho;
+      E_K.add(0.5 * m * P.u[i].squaredNorm());
+      E_P.add(m * g_ * P.r[i][z]);
+      E_C.add(m * terms::elastic_energy(rho, rho0_, c0_, p_min_)); // (12), E_C(rho0) = 0
+      volume.add(m / rho);
       r.max_speed = std::max(r.max_speed, P.u[i].norm());
       const double p = terms::pressure(rho, rho0_, c0_, p_min_);
       r.max_p = std::max(r.max_p, p);
       r.min_p = std::min(r.min_p, p);
     }
+    r.E_K = E_K.value();
+    r.E_P = E_P.value();
+    r.E_C = E_C.value();
+    r.volume = volume.value();
     r.E_total = r.E_K + r.E_P + r.E_C;
     return r;
   }
