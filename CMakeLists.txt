@@ -60,9 +60,12 @@ endfunction()
 sloshsph_library(sloshsph_io DIRS io DEPS fmt::fmt tomlplusplus::tomlplusplus pugixml::pugixml ${HDF5_C_LIBRARIES})
 target_include_directories(sloshsph_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 sloshsph_library(sloshsph_tank DIRS tank DEPS fmt::fmt)
-# Open MPI (Debian's libopenmpi-dev): the processes of a run and their reductions (issue 53).
+# Open MPI (Debian's libopenmpi-dev): the processes of a run and their reductions (issue 53);
+# Zoltan (libtrilinos-zoltan-dev): the recursive coordinate bisection of the particles.
 find_package(MPI REQUIRED COMPONENTS C)
-sloshsph_library(sloshsph_parallel DIRS parallel DEPS MPI::MPI_C)
+find_package(Zoltan CONFIG REQUIRED)
+sloshsph_library(sloshsph_parallel DIRS parallel DEPS MPI::MPI_C ${Zoltan_LIBRARIES})
+target_include_directories(sloshsph_parallel SYSTEM PRIVATE ${Zoltan_INCLUDE_DIRS})
 target_compile_definitions(sloshsph_parallel PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX) # the C API only
 sloshsph_library(sloshsph_core
   DIRS core kernel particles neighbours physics boundary scheme time diagnostics run

@@ -24,16 +24,22 @@ foreach(test_src ${SLOSHSPH_TESTS})
   gtest_discover_tests(${test_name} PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=passive DISCOVERY_TIMEOUT 60)
 endforeach()
 
-# The reductions across MPI ranks (src/parallel): the same bits for 1, 2 and 3 ranks. mpirun refuses
+# src/parallel under mpirun with 1, 2 and 3 ranks: the reductions (the same bits as one process) and
+# the decomposition (RCB, migration). mpirun refuses
 # root unless told (CI runs as root); --oversubscribe lets 3 ranks share 2 cores.
 add_executable(mpi_reductions ${CMAKE_CURRENT_SOURCE_DIR}/parallel/mpi_reductions.cpp)
 target_compile_options(mpi_reductions PRIVATE ${SLOSHSPH_FLAGS})
 target_link_libraries(mpi_reductions PRIVATE sloshsph_parallel)
-foreach(np 1 2 3)
-  add_test(NAME parallel.reductions_${np}_ranks
-           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe $<TARGET_FILE:mpi_reductions>)
-  set_tests_properties(parallel.reductions_${np}_ranks PROPERTIES LABELS parallel
-    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+add_executable(mpi_decomposition ${CMAKE_CURRENT_SOURCE_DIR}/parallel/mpi_decomposition.cpp)
+target_compile_options(mpi_decomposition PRIVATE ${SLOSHSPH_FLAGS})
+target_link_libraries(mpi_decomposition PRIVATE sloshsph_parallel)
+foreach(check reductions decomposition)
+  foreach(np 1 2 3)
+    add_test(NAME parallel.${check}_${np}_ranks
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe $<TARGET_FILE:mpi_${check}>)
+    set_tests_properties(parallel.${check}_${np}_ranks PROPERTIES LABELS parallel
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  endforeach()
 endforeach()
 
 # The post-processing (Python with Debian's numpy, matplotlib and h5py).

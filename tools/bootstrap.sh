@@ -3,7 +3,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(g++ cmake make libtomlplusplus-dev libcli11-dev libhdf5-dev libeigen3-dev libfmt-dev
-          nlohmann-json3-dev libpugixml-dev libopenmpi-dev openmpi-bin libgtest-dev libgmock-dev libbenchmark-dev python3-numpy python3-matplotlib python3-h5py)
+          nlohmann-json3-dev libpugixml-dev libopenmpi-dev openmpi-bin libtrilinos-zoltan-dev libptscotch-dev libscotch-dev
+          libgtest-dev libgmock-dev libbenchmark-dev python3-numpy python3-matplotlib python3-h5py)
 bash tools/install_packages.sh "${packages[@]}"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
