@@ -66,7 +66,7 @@ find_package(MPI REQUIRED COMPONENTS C)
 find_package(Zoltan CONFIG REQUIRED)
 sloshsph_library(sloshsph_parallel DIRS parallel DEPS MPI::MPI_C ${Zoltan_LIBRARIES})
 target_include_directories(sloshsph_parallel SYSTEM PRIVATE ${Zoltan_INCLUDE_DIRS})
-target_compile_definitions(sloshsph_parallel PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX) # the C API only
+target_compile_definitions(sloshsph_parallel PUBLIC OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX) # the C API only
 sloshsph_library(sloshsph_core
   DIRS core kernel particles neighbours physics boundary scheme time diagnostics run
   DEPS sloshsph_io sloshsph_tank Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

@@ -24,16 +24,15 @@ foreach(test_src ${SLOSHSPH_TESTS})
   gtest_discover_tests(${test_name} PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=passive DISCOVERY_TIMEOUT 60)
 endforeach()
 
-# src/parallel under mpirun with 1, 2 and 3 ranks: the reductions (the same bits as one process) and
-# the decomposition (RCB, migration). mpirun refuses
+# src/parallel under mpirun with 1, 2 and 3 ranks: the reductions (the same bits as one process),
+# the decomposition (RCB, migration) and the halo. mpirun refuses
 # root unless told (CI runs as root); --oversubscribe lets 3 ranks share 2 cores.
-add_executable(mpi_reductions ${CMAKE_CURRENT_SOURCE_DIR}/parallel/mpi_reductions.cpp)
-target_compile_options(mpi_reductions PRIVATE ${SLOSHSPH_FLAGS})
-target_link_libraries(mpi_reductions PRIVATE sloshsph_parallel)
-add_executable(mpi_decomposition ${CMAKE_CURRENT_SOURCE_DIR}/parallel/mpi_decomposition.cpp)
-target_compile_options(mpi_decomposition PRIVATE ${SLOSHSPH_FLAGS})
-target_link_libraries(mpi_decomposition PRIVATE sloshsph_parallel)
-foreach(check reductions decomposition)
+foreach(check reductions decomposition halo)
+  add_executable(mpi_${check} ${CMAKE_CURRENT_SOURCE_DIR}/parallel/mpi_${check}.cpp)
+  target_compile_options(mpi_${check} PRIVATE ${SLOSHSPH_FLAGS})
+  target_link_libraries(mpi_${check} PRIVATE sloshsph_parallel)
+endforeach()
+foreach(check reductions decomposition halo)
   foreach(np 1 2 3)
     add_test(NAME parallel.${check}_${np}_ranks
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe $<TARGET_FILE:mpi_${check}>)

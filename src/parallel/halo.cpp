@@ -1,0 +1,87 @@
+#include "parallel/halo.hpp"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace sloshsph {
+
+namespace {
+void check_mpi(int rc, const char* what) {
+  if (rc != MPI_SUCCESS) throw std::runtime_error(std::string("MPI: ") + what + " failed");
+}
+
+// Squared distance from x to the box [lo, hi] (0 inside).
+double distance2(const double* x, int dim, const double* lo, const double* hi) {
+  double d2 = 0;
+  for (int a = 0; a < dim; ++a) {
+    const double d = x[a] < lo[a] ? lo[a] - x[a] : (x[a] > hi[a] ? x[a] - hi[a] : 0.0);
+    d2 += d * d;
+  }
+  return d2;
+}
+} // namespace
+
+std::size_t HaloPlan::received() const {
+  return static_cast<std::size_t>(std::accumulate(recv_count.begin(), recv_count.end(), 0L));
+}
+
+HaloPlan plan_halo(const Communicator& comm, const Decomposition& dec, const std::vector<double>& xyz, int dim,
+                   double width) {
+  const int P = comm.size();
+  const std::size_t n = xyz.size() / static_cast<std::size_t>(dim);
+  // Every rank's box.
+  std::array<double, 6> mine{};
+  dec.box(mine.data(), mine.data() + 3);
+  std::vector<double> boxes(static_cast<std::size_t>(P) * 6);
+  check_mpi(MPI_Allgather(mine.data(), 6, MPI_DOUBLE, boxes.data(), 6, MPI_DOUBLE, MPI_COMM_WORLD), "Allgather");
+  HaloPlan plan;
+  plan.send_count.assign(static_cast<std::size_t>(P), 0);
+  plan.recv_count.assign(static_cast<std::size_t>(P), 0);
+  const double w2 = width * width;
+  for (int q = 0; q < P; ++q) { // by destination, each in index order
+    if (q == comm.rank()) continue;
+    const double* lo = &boxes[static_cast<std::size_t>(q) * 6];
+    for (std::size_t i = 0; i < n; ++i)
+      if (distance2(&xyz[i * static_cast<std::size_t>(dim)], dim, lo, lo + 3) < w2) {
+        plan.send_index.push_back(i);
+        ++plan.send_count[static_cast<std::size_t>(q)];
+      }
+  }
+  check_mpi(MPI_Alltoall(plan.send_count.data(), 1, MPI_INT, plan.recv_count.data(), 1, MPI_INT, MPI_COMM_WORLD),
+            "Alltoall");
+  return plan;
+}
+
+std::vector<std::uint8_t> exchange(const Communicator& comm, const HaloPlan& plan,
+                                   const std::vector<std::uint8_t>& records, std::size_t record_size) {
+  const std::size_t P = static_cast<std::size_t>(comm.size());
+  std::vector<std::uint8_t> out(plan.send_index.size() * record_size);
+  for (std::size_t k = 0; k < plan.send_index.size(); ++k) {
+    const std::size_t i = plan.send_index[k];
+    if ((i + 1) * record_size > records.size()) throw std::invalid_argument("exchange: a record per local particle");
+    std::copy_n(records.begin() + static_cast<std::ptrdiff_t>(i * record_size), record_size,
+                out.begin() + static_cast<std::ptrdiff_t>(k * record_size));
+  }
+  std::vector<int> sc(P), sd(P), rc(P), rd(P);
+  std::size_t s_at = 0, r_at = 0;
+  for (std::size_t r = 0; r < P; ++r) {
+    sc[r] = static_cast<int>(static_cast<std::size_t>(plan.send_count[r]) * record_size);
+    sd[r] = static_cast<int>(s_at);
+    s_at += static_cast<std::size_t>(sc[r]);
+    rc[r] = static_cast<int>(static_cast<std::size_t>(plan.recv_count[r]) * record_size);
+    rd[r] = static_cast<int>(r_at);
+    r_at += static_cast<std::size_t>(rc[r]);
+  }
+  std::vector<std::uint8_t> in(r_at);
+  check_mpi(MPI_Alltoallv(out.data(), sc.data(), sd.data(), MPI_BYTE, in.data(), rc.data(), rd.data(), MPI_BYTE,
+                          MPI_COMM_WORLD),
+            "Alltoallv");
+  return in;
+}
+
+} // namespace sloshsph
