@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <tuple>
 #include <utility>
 #include <chrono>
 #include <cmath>
@@ -80,17 +81,19 @@ template <int Dim> void Simulation<Dim>::sort_by_cell() {
   const BoundingBox<Dim> box = geometry_->bounding_box();
   std::array<long, 3> dims{1, 1, 1};
   for (int a = 0; a < Dim; ++a) dims[a] = long(std::ceil((box.hi[a] - box.lo[a]) / cell)) + 2;
-  std::vector<std::pair<long, std::size_t>> key(n);
+  std::vector<std::tuple<long, Id, std::size_t>> key(n);
   for (std::size_t i = 0; i < n; ++i) {
     long k = 0;
     for (int a = 0; a < Dim; ++a)
       k = k * dims[a] + std::clamp(long(std::floor((P_.r[i][a] - box.lo[a]) / cell)) + 1, 0L, dims[a] - 1);
-    key[i] = {k, i};
+    key[i] = {k, P_.id[i], i};
   }
-  std::sort(key.begin(), key.end()); // (cell, index): a total order, so deterministic
+  // (cell, id): a total order that depends on the particles only, not on their current indices, so
+  // any split of them over processes sorts to the same order (docs/notes/mpi_design.md).
+  std::sort(key.begin(), key.end());
   auto permute = [&](auto& v) {
     auto old = v;
-    for (std::size_t i = 0; i < n; ++i) v[i] = old[key[i].second];
+    for (std::size_t i = 0; i < n; ++i) v[i] = old[std::get<2>(key[i])];
   };
   permute(P_.id);
   permute(P_.r);
