@@ -72,7 +72,7 @@ template <int Dim> Simulation<Dim>::Simulation(const Config& cfg)
 }
 
 // Particles that are neighbours in space become neighbours in memory: owned particles are sorted
-// by the cell (of size l) of the tank's bounding box they lie in, stably, so the order is
+// by the cell (of size l) of the tank's bounding box they lie in, then by id, so the order is
 // deterministic. Only the state and the free-surface flags carry over between steps; everything
 // else is recomputed.
 template <int Dim> void Simulation<Dim>::sort_by_cell() {
