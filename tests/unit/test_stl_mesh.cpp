@@ -1,0 +1,179 @@
+// STL walls (boundary/stl_mesh.hpp): ASCII and binary files read to the same closed mesh, its volume
+// and inside test, and every kind of bad file or mesh refused with a message that says where.
+#include "boundary/stl_mesh.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace sloshsph {
+namespace {
+
+namespace fs = std::filesystem;
+using Tri = std::array<Vec<3>, 3>;
+
+// The prism of a counter-clockwise polygon (fan-triangulated from its first vertex, which must see
+// the whole polygon) between z0 and z1, every triangle counter-clockwise seen from outside.
+std::vector<Tri> prism(const std::vector<std::pair<double, double>>& poly, double z0, double z1) {
+  std::vector<Tri> t;
+  auto at = [&](std::size_t i, double z) { return Vec<3>(poly[i].first, poly[i].second, z); };
+  for (std::size_t i = 1; i + 1 < poly.size(); ++i) {
+    t.push_back({at(0, z1), at(i, z1), at(i + 1, z1)}); // top, seen from +z
+    t.push_back({at(0, z0), at(i + 1, z0), at(i, z0)}); // bottom, seen from -z
+  }
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const std::size_t j = (i + 1) % poly.size();
+    t.push_back({at(i, z0), at(j, z0), at(j, z1)});
+    t.push_back({at(i, z0), at(j, z1), at(i, z1)});
+  }
+  return t;
+}
+std::vector<Tri> unit_cube() { return prism({{0, 0}, {1, 0}, {1, 1}, {0, 1}}, 0, 1); }
+std::vector<Tri> l_prism() { return prism({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}, 0, 1); }
+
+class StlMesh : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("sloshsph_stl_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string ascii(const std::vector<Tri>& t, const std::string& name = "wall.stl") const {
+    const std::string path = (dir_ / name).string();
+    std::ofstream f(path);
+    f << "solid test\n";
+    for (const Tri& tri : t) {
+      f << "  facet normal 0 0 0\n    outer loop\n";
+      for (const Vec<3>& v : tri) f << "      vertex " << v[0] << " " << v[1] << " " << v[2] << "\n";
+      f << "    endloop\n  endfacet\n";
+    }
+    f << "endsolid test\n";
+    return path;
+  }
+  std::string binary(const std::vector<Tri>& t, const std::string& header = "binary test", std::size_t cut = 0) const {
+    const std::string path = (dir_ / "wall_binary.stl").string();
+    std::string b(80, '\0');
+    std::memcpy(b.data(), header.data(), std::min<std::size_t>(80, header.size()));
+    const auto n = static_cast<std::uint32_t>(t.size());
+    b.append(reinterpret_cast<const char*>(&n), 4);
+    for (const Tri& tri : t) {
+      const float normal[3] = {0, 0, 0};
+      b.append(reinterpret_cast<const char*>(normal), 12);
+      for (const Vec<3>& v : tri)
+        for (int a = 0; a < 3; ++a) {
+          const auto x = static_cast<float>(v[a]);
+          b.append(reinterpret_cast<const char*>(&x), 4);
+        }
+      b.append(2, '\0');
+    }
+    b.resize(b.size() - cut);
+    std::ofstream(path, std::ios::binary) << b;
+    return path;
+  }
+  static std::string error_of(const std::string& path) {
+    try {
+      read_stl(path);
+    } catch (const MeshError& e) {
+      return e.what();
+    }
+    return "";
+  }
+  fs::path dir_;
+};
+
+TEST_F(StlMesh, AsciiAndBinaryGiveTheSameClosedMesh) {
+  for (const std::string& path : {ascii(unit_cube()), binary(unit_cube()), binary(unit_cube(), "solid but binary")}) {
+    const TriangleMesh m = read_stl(path);
+    EXPECT_EQ(m.vertices.size(), 8u) << path; // the repeated corners welded
+    EXPECT_EQ(m.triangles.size(), 12u);
+    EXPECT_NEAR(m.volume(), 1.0, 1e-12);
+    Vec<3> lo, hi;
+    m.bounds(lo, hi);
+    EXPECT_EQ(lo, Vec<3>(0, 0, 0));
+    EXPECT_EQ(hi, Vec<3>(1, 1, 1));
+    EXPECT_NEAR(m.winding_number(Vec<3>(0.5, 0.5, 0.5)), 1.0, 1e-12);
+    EXPECT_NEAR(m.winding_number(Vec<3>(0.01, 0.99, 0.02)), 1.0, 1e-9);
+    EXPECT_NEAR(m.winding_number(Vec<3>(1.5, 0.5, 0.5)), 0.0, 1e-12);
+    EXPECT_NEAR(m.winding_number(Vec<3>(-3, 7, 2)), 0.0, 1e-12);
+  }
+}
+
+// A tank that is not convex: inside and outside are told apart in the notch of an L.
+TEST_F(StlMesh, TheInsideOfANonConvexTank) {
+  const TriangleMesh m = read_stl(ascii(l_prism()));
+  EXPECT_NEAR(m.volume(), 3.0, 1e-12);
+  EXPECT_NEAR(m.winding_number(Vec<3>(1.5, 0.5, 0.5)), 1.0, 1e-12);
+  EXPECT_NEAR(m.winding_number(Vec<3>(0.5, 1.5, 0.5)), 1.0, 1e-12);
+  EXPECT_NEAR(m.winding_number(Vec<3>(1.5, 1.5, 0.5)), 0.0, 1e-12); // the notch
+  EXPECT_NEAR(m.winding_number(Vec<3>(1.0, 1.5, 0.5)), 0.5, 1e-12); // on the wall
+}
+
+TEST_F(StlMesh, AnOpenMeshIsRefusedNamingTheEdge) {
+  auto t = unit_cube();
+  t.pop_back();
+  const std::string e = error_of(ascii(t));
+  EXPECT_NE(e.find("not closed"), std::string::npos) << e;
+  EXPECT_NE(e.find("the edge from ("), std::string::npos) << e;
+  EXPECT_NE(e.find("(line "), std::string::npos) << e;
+}
+
+TEST_F(StlMesh, AFlippedTriangleIsRefusedNamingBoth) {
+  auto t = unit_cube();
+  std::swap(t[3][1], t[3][2]);
+  const std::string e = error_of(ascii(t));
+  EXPECT_NE(e.find("same direction"), std::string::npos) << e;
+  EXPECT_NE(e.find("triangle 4 (line 23)"), std::string::npos) << e; // facet 4 starts on line 2 + 3 * 7
+}
+
+TEST_F(StlMesh, InwardNormalsAreRefused) {
+  auto t = unit_cube();
+  for (Tri& tri : t) std::swap(tri[1], tri[2]);
+  const std::string e = error_of(binary(t));
+  EXPECT_NE(e.find("normals point inward"), std::string::npos) << e;
+  EXPECT_NE(e.find("-1 m^3"), std::string::npos) << e;
+}
+
+TEST_F(StlMesh, ADegenerateTriangleIsRefusedWithItsLine) {
+  auto t = unit_cube();
+  t.insert(t.begin() + 1, Tri{Vec<3>(0, 0, 0), Vec<3>(0.5, 0, 0), Vec<3>(1, 0, 0)}); // on one line
+  const std::string e = error_of(ascii(t));
+  EXPECT_NE(e.find("triangle 2 (line 9) is degenerate"), std::string::npos) << e;
+}
+
+TEST_F(StlMesh, TwoTanksTouchingAtAnEdgeAreRefused) {
+  auto t = unit_cube();
+  for (Tri tri : prism({{1, 1}, {2, 1}, {2, 2}, {1, 2}}, 0, 1)) t.push_back(tri); // shares the edge x = y = 1
+  const std::string e = error_of(ascii(t));
+  EXPECT_NE(e.find("is shared by 4 triangles"), std::string::npos) << e;
+}
+
+TEST_F(StlMesh, BadFilesAreRefusedWithFileAndLine) {
+  const std::string path = (dir_ / "bad.stl").string();
+  std::ofstream(path) << "solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 zero\n";
+  EXPECT_EQ(error_of(path), path + ":4: 'zero' is not a finite number");
+  std::ofstream(path) << "solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 nan\n";
+  EXPECT_EQ(error_of(path), path + ":4: 'nan' is not a finite number");
+  std::ofstream(path) << "solid x\n facet normal 0 0 1\n  inner loop\n";
+  EXPECT_EQ(error_of(path), path + ":3: expected 'outer loop', found '  inner loop'");
+  std::ofstream(path) << "solid x\n facet normal 0 0 1\n  outer loop\n";
+  EXPECT_EQ(error_of(path), path + ": the file ends where 'vertex x y z' was expected");
+  std::ofstream(path) << "not an stl file at all";
+  EXPECT_NE(error_of(path).find("not an STL file"), std::string::npos);
+  EXPECT_NE(error_of(binary(unit_cube(), "binary", 7)).find("not an STL file"), std::string::npos); // truncated
+  EXPECT_NE(error_of((dir_ / "absent.stl").string()).find("cannot open"), std::string::npos);
+  std::ofstream(path) << "solid empty\nendsolid empty\n";
+  EXPECT_EQ(error_of(path), path + ": no triangles");
+}
+
+} // namespace
+} // namespace sloshsph
