@@ -1,5 +1,6 @@
 // STL walls (boundary/stl_mesh.hpp): ASCII and binary files read to the same closed mesh, its volume
 // and inside test, and every kind of bad file or mesh refused with a message that says where.
+#include "boundary/mesh_tank.hpp"
 #include "boundary/stl_mesh.hpp"
 
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -173,6 +175,79 @@ TEST_F(StlMesh, BadFilesAreRefusedWithFileAndLine) {
   EXPECT_NE(error_of((dir_ / "absent.stl").string()).find("cannot open"), std::string::npos);
   std::ofstream(path) << "solid empty\nendsolid empty\n";
   EXPECT_EQ(error_of(path), path + ": no triangles");
+}
+
+TriangleMesh mesh_of(const std::vector<Tri>& t) {
+  TriangleMesh m;
+  for (const Tri& tri : t) {
+    std::array<std::size_t, 3> idx{};
+    for (std::size_t v = 0; v < 3; ++v) {
+      std::size_t k = 0;
+      while (k < m.vertices.size() && m.vertices[k] != tri[v]) ++k;
+      if (k == m.vertices.size()) m.vertices.push_back(tri[v]);
+      idx[v] = k;
+    }
+    m.triangles.push_back(idx);
+  }
+  return m;
+}
+
+// On the unit cube the mesh tank is the box tank: the same inside test, distances, normals,
+// volumes below a height and put-backs (away from the edges, where the box pushes along two axes).
+TEST(MeshTank, OnACubeItIsTheBoxTank) {
+  const MeshTank mesh(mesh_of(unit_cube()));
+  const BoxTank<3> box(Vec<3>(1, 1, 1));
+  EXPECT_NEAR(mesh.volume(), box.volume(), 1e-14);
+  EXPECT_EQ(mesh.bounding_box().lo, box.bounding_box().lo);
+  EXPECT_EQ(mesh.bounding_box().hi, box.bounding_box().hi);
+  EXPECT_FALSE(mesh.is_box());
+  for (double z : {-0.1, 0.0, 0.3, 0.999, 1.0, 1.2})
+    EXPECT_NEAR(mesh.volume_below(z, 2.5), box.volume_below(z, 2.5), 1e-14) << z;
+  std::mt19937_64 gen(55);
+  std::uniform_real_distribution<double> u(-0.5, 1.5);
+  int compared_normals = 0, compared_put_backs = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Vec<3> x(u(gen), u(gen), u(gen));
+    std::array<double, 6> face{x[0], 1 - x[0], x[1], 1 - x[1], x[2], 1 - x[2]};
+    std::sort(face.begin(), face.end());
+    if (std::abs(face[0]) < 1e-9) continue; // on a wall
+    EXPECT_EQ(mesh.inside(x), box.inside(x)) << x.transpose();
+    EXPECT_NEAR(mesh.signed_distance(x), box.signed_distance(x), 1e-12) << x.transpose();
+    if (!box.inside(x) || face[1] - face[0] > 1e-6) {
+      // Outside, the normal is the direction from the nearest point: rounding of order eps / d.
+      EXPECT_LT((mesh.normal(x) - box.normal(x)).norm(), 1e-12 + 1e-15 / std::abs(box.signed_distance(x)))
+          << x.transpose();
+      ++compared_normals;
+    }
+    // Near one wall only: both put the particle back the same way.
+    if (face[0] > -0.02 && face[0] < 0.05 && face[1] > 0.1) {
+      Vec<3> xm = x, xb = x, um(0.3, -0.2, 0.1), ub = um;
+      const bool moved_m = mesh.put_back(xm, um, 0.05, 0.08), moved_b = box.put_back(xb, ub, 0.05, 0.08);
+      EXPECT_EQ(moved_m, moved_b) << x.transpose();
+      EXPECT_LT((xm - xb).norm(), 1e-12) << x.transpose();
+      EXPECT_LT((um - ub).norm(), 1e-12) << x.transpose();
+      ++compared_put_backs;
+    }
+  }
+  EXPECT_GT(compared_normals, 1000);
+  EXPECT_GT(compared_put_backs, 20);
+}
+
+TEST(MeshTank, VolumeBelowAHeightOfANonConvexTank) {
+  const MeshTank l(mesh_of(l_prism()));
+  EXPECT_NEAR(l.volume(), 3.0, 1e-13);
+  EXPECT_NEAR(l.volume_below(0.25, 1.0), 0.75, 1e-13);
+  // Turned on its side (y up): the L's arm above y = 1 is a 1 x 1 x 1 block.
+  std::vector<Tri> t = l_prism();
+  for (Tri& tri : t)
+    for (Vec<3>& v : tri) v = Vec<3>(v[0], -v[2], v[1]); // (x, y, z) -> (x, -z, y): a rotation
+  const MeshTank side(mesh_of(t));
+  EXPECT_NEAR(side.volume(), 3.0, 1e-13);
+  EXPECT_NEAR(side.volume_below(1.0, 1.0), 2.0, 1e-13);
+  EXPECT_NEAR(side.volume_below(1.5, 1.0), 2.5, 1e-13);
+  EXPECT_FALSE(side.inside(Vec<3>(1.5, -0.5, 1.5))); // the notch
+  EXPECT_TRUE(side.inside(Vec<3>(0.5, -0.5, 1.5)));
+  EXPECT_NEAR(side.signed_distance(Vec<3>(1.5, -0.5, 1.5)), 0.5, 1e-14);
 }
 
 } // namespace

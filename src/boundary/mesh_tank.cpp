@@ -1,0 +1,113 @@
+#include "boundary/mesh_tank.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace sloshsph {
+
+namespace {
+
+// The point of triangle abc nearest to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Vec<3> closest_on_triangle(const Vec<3>& p, const Vec<3>& a, const Vec<3>& b, const Vec<3>& c) {
+  const Vec<3> ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vec<3> bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Vec<3> cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+// The integral of (z' - z) n_z dA over the part of triangle abc (counter-clockwise seen from
+// outside) below z: the triangle clipped by the plane, as a fan of triangles.
+double below_integral(const Vec<3>& a, const Vec<3>& b, const Vec<3>& c, double z) {
+  const Vec<3> v[3] = {a, b, c};
+  Vec<3> poly[4];
+  int n = 0;
+  for (int k = 0; k < 3; ++k) { // Sutherland-Hodgman against z' <= z
+    const Vec<3>&p = v[k], &q = v[(k + 1) % 3];
+    const bool p_in = p[2] <= z, q_in = q[2] <= z;
+    if (p_in) poly[n++] = p;
+    if (p_in != q_in) poly[n++] = p + (z - p[2]) / (q[2] - p[2]) * (q - p);
+  }
+  double s = 0;
+  for (int k = 1; k + 1 < n; ++k) {
+    const Vec<3>&p = poly[0], &q = poly[k], &r = poly[k + 1];
+    const double area_z = 0.5 * ((q - p).cross(r - p))[2];
+    s += area_z * ((p[2] + q[2] + r[2]) / 3.0 - z);
+  }
+  return s;
+}
+
+} // namespace
+
+MeshTank::MeshTank(TriangleMesh mesh) : mesh_(std::move(mesh)) {
+  check_closed_mesh(mesh_, "the tank's mesh");
+  volume_ = mesh_.volume();
+  mesh_.bounds(box_.lo, box_.hi);
+}
+
+// The winding number is 1 inside, 0 outside and 1/2 on the wall, which is not inside.
+bool MeshTank::inside(const Vec<3>& x) const { return mesh_.winding_number(x) > 0.5; }
+
+Vec<3> MeshTank::closest_point(const Vec<3>& x) const {
+  Vec<3> best = x;
+  double d2 = std::numeric_limits<double>::infinity();
+  for (const auto& t : mesh_.triangles) {
+    const Vec<3> p = closest_on_triangle(x, mesh_.vertices[t[0]], mesh_.vertices[t[1]], mesh_.vertices[t[2]]);
+    const double e = (p - x).squaredNorm();
+    if (e < d2) {
+      d2 = e;
+      best = p;
+    }
+  }
+  return best;
+}
+
+double MeshTank::signed_distance(const Vec<3>& x) const {
+  const double d = (closest_point(x) - x).norm();
+  return mesh_.winding_number(x) > 0.5 ? -d : d;
+}
+
+Vec<3> MeshTank::normal(const Vec<3>& x) const {
+  const Vec<3> p = closest_point(x);
+  const Vec<3> away = x - p;
+  const double d = away.norm();
+  if (d > 0) return (mesh_.winding_number(x) > 0.5 ? -away : away) / d;
+  // On the wall: the normal of the first triangle through p (a face's, or an edge's neighbour's).
+  for (const auto& t : mesh_.triangles) {
+    const Vec<3>&a = mesh_.vertices[t[0]], &b = mesh_.vertices[t[1]], &c = mesh_.vertices[t[2]];
+    if ((closest_on_triangle(p, a, b, c) - p).squaredNorm() == 0) return (b - a).cross(c - a).normalized();
+  }
+  return Vec<3>::Zero();
+}
+
+double MeshTank::volume_below(double z, double factor) const {
+  double v = 0;
+  for (const auto& t : mesh_.triangles)
+    v += below_integral(mesh_.vertices[t[0]], mesh_.vertices[t[1]], mesh_.vertices[t[2]], z);
+  return factor * v;
+}
+
+bool MeshTank::put_back(Vec<3>& x, Vec<3>& u, double margin, double depth) const {
+  const double inward = -signed_distance(x); // distance to the wall, negative outside
+  if (inward >= margin) return false;
+  const Vec<3> n = normal(x); // outward
+  const double target = std::min(2 * margin - inward, depth);
+  x -= (target - inward) * n;
+  u -= std::max(u.dot(n), 0.0) * n;
+  return true;
+}
+
+} // namespace sloshsph

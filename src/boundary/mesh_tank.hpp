@@ -1,0 +1,40 @@
+#pragma once
+// A 3D tank whose walls are a closed triangle mesh (an STL file: stl_mesh.hpp), as a TankGeometry
+// (issue 55). Exact for any closed shape, not fast: signed_distance and normal look at every
+// triangle (a bounding-volume tree is the step before meshes of many triangles are run). No
+// periodic axes; not a box, so mirror ghosts cannot serve it (its wall model is issue 55's).
+#include "boundary/geometry.hpp"
+#include "boundary/stl_mesh.hpp"
+
+namespace sloshsph {
+
+class MeshTank final : public TankGeometry<3> {
+ public:
+  explicit MeshTank(TriangleMesh mesh); // checked: check_closed_mesh
+
+  bool inside(const Vec<3>& x) const override;
+  double signed_distance(const Vec<3>& x) const override;
+  Vec<3> normal(const Vec<3>& x) const override;
+  double volume() const override { return volume_; }
+  // The volume of the part below z, from the divergence theorem with F = (0, 0, z' - z): the cut
+  // face at z' = z adds nothing, so it is a sum over the triangles' parts below z.
+  double volume_below(double z, double factor) const override;
+  BoundingBox<3> bounding_box() const override { return box_; }
+  unsigned periodic() const override { return 0; }
+  bool is_box() const override { return false; }
+  // As BoxTank's, about the nearest point of the walls: a particle closer than margin (or
+  // outside) is reflected about the surface margin inside, kept at most depth from the wall, and
+  // loses its velocity into the wall.
+  bool put_back(Vec<3>& x, Vec<3>& u, double margin, double depth) const override;
+
+  const TriangleMesh& mesh() const { return mesh_; }
+
+ private:
+  // The point of the walls nearest to x.
+  Vec<3> closest_point(const Vec<3>& x) const;
+  TriangleMesh mesh_;
+  double volume_;
+  BoundingBox<3> box_;
+};
+
+} // namespace sloshsph
