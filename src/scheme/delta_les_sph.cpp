@@ -2,6 +2,7 @@
 
 #include "physics/terms.hpp"
 #include "scheme/isa.hpp"
+#include "scheme/terms/particle_rates.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -110,14 +111,12 @@ template <int Dim> template <class Real> void DeltaLesSph<Dim>::init_pairs(PairS
               .c_F = real(kernel_.F(0.0)),
               .l2_d = l2,
               .r2_min_d = r2_min,
-              .K = real(k_.K),
-              .mu = real(k_.mu),
-              .rho0 = real(k_.rho0),
-              .delta_max = real(k_.delta_max),
-              .mu_T_max = real(k_.mu_T_max),
-              .ale_self = real(k_.ale_difference ? 0.0 : 2.0),
-              .diffusion = k_.diffusion,
-              .shifting = k_.shifting};
+              .terms = {.K = real(k_.K),
+                        .mu = real(k_.mu),
+                        .rho0 = real(k_.rho0),
+                        .delta_max = real(k_.delta_max),
+                        .mu_T_max = real(k_.mu_T_max),
+                        .ale_self = real(k_.ale_difference ? 0.0 : 2.0)}};
 }
 
 template <int Dim> Mat<Dim> DeltaLesSph<Dim>::velocity_gradient(const Particles<Dim>& P, std::size_t i) const {
@@ -351,17 +350,62 @@ template <int Dim> void DeltaLesSph<Dim>::fill_gradient_inputs(const Particles<D
   });
 }
 
-// Continuity and momentum (5) with density diffusion (6) and viscosity (8): the pair sums from the
-// rates kernel; from them the rates, the powers of docs/scheme.md section 6 (each is linear in
-// the sums: u_i . f and (p_i / rho_i) drho/dt per term, fluid and wall pairs apart) and the wall loads.
+// The rates pass's blocks for one list of terms: each block's rows from the rates kernel, then per
+// particle its rates and powers into the block's sums.
+template <int Dim> template <class Terms, class Store>
+void DeltaLesSph<Dim>::rates_blocks(const Store& st, const Particles<Dim>& P, double a_tank, Rates<Dim>& rates) const {
+  const std::size_t n = P.n_owned;
+  const Vec<Dim> g = g_eff(a_tank);
+  constexpr int z = z_axis<Dim>;
+  const RatesRowsFn<Terms> kernel = rates_rows_for<Terms>(active_isa());
+  std::vector<BlockSums>& blocks = scratch_.blocks;
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    BlockSums& sum = blocks[b];
+    const std::size_t i0 = b * reduction_block, i1 = std::min(n, (b + 1) * reduction_block);
+    std::array<typename Terms::Sums, reduction_block> row;
+    kernel(st.fields(P), st.rates, nl_.offsets(), nl_.indices(), i0, i1, row.data());
+    for (std::size_t i = i0; i < i1; ++i) {
+      const typename Terms::Sums& q = row[i - i0];
+      const double rho_i = P.rho[i], V_i = P.V[i], e_i = P.p[i] / rho_i, m_i = P.m[i];
+      const Vec<Dim>& u_i = P.u[i];
+      const Vec<Dim>& du_i = P.du[i];
+      const terms::ParticleRates<Dim> t = terms::particle_rates(Terms{}, q, {u_i, e_i, V_i, m_i, k_.g, du_i[z]});
+      rates.drho[i] = t.drho;
+      rates.du[i] = t.f / rho_i + g;
+      rates.dr[i] = u_i + du_i;
+      PowerArray w = t.w;
+      w[P_non_inertial] = -m_i * a_tank * u_i[z];
+      for (std::size_t k = 0; k < n_powers; ++k) sum.powers[k] += w[k];
+      const double mu_T_i = mu_T(P.normD[i]);
+      if (k_.diagnostics) {
+        diag_.wall_power[i] = w[P_wall_pressure];
+        diag_.shift_power[i] = w[P_shifting];
+        diag_.stiffness[i] = q.stiffness;
+        diag_.acceleration[i] = rates.du[i].norm();
+      }
+      sum.f_ghost_z += V_i * t.f_wall[z];
+      sum.M += m_i;
+      sum.m_dw += m_i * rates.du[i][z];
+      sum.max_acc = std::max(sum.max_acc, rates.du[i].norm());
+      sum.max_visc = std::max(sum.max_visc, k_.mu + mu_T_i);
+      sum.max_stiffness = std::max(sum.max_stiffness, q.stiffness);
+      sum.n_free_surface += P.free_surface[i] ? 1 : 0;
+      if (sum.bad == SIZE_MAX && !(std::isfinite(rates.drho[i]) && rates.du[i].allFinite() && rates.dr[i].allFinite()))
+        sum.bad = i;
+    }
+  }
+}
+
+// Continuity and momentum (5) with density diffusion (6) and viscosity (8): the pair sums of each
+// term (scheme/terms/rates_terms.hpp) from the rates kernel; from them, per particle, the rates,
+// the powers of docs/scheme.md section 6 (each term's u_i . f and (p_i / rho_i) drho/dt, fluid and
+// wall pairs apart where it says) and the wall loads (terms::particle_rates).
 template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<Dim>& rates,
                                                      StageReport& report) const {
   const std::size_t n = P.n_owned;
   rates.resize(n);
-  const Vec<Dim> g = g_eff(a_tank);
-  constexpr int z = z_axis<Dim>;
   fill_gradient_inputs(P);
-  const Isa isa = active_isa();
   // Sums over fixed blocks of particles, then over the blocks in order: deterministic whatever
   // the thread count, without a per-particle copy of every power.
   const std::size_t n_blocks = (n + reduction_block - 1) / reduction_block;
@@ -373,64 +417,17 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, do
     diag_.stiffness.resize(n);
     diag_.acceleration.resize(n);
   }
-#pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < n_blocks; ++b) {
-    BlockSums& sum = blocks[b];
-    const std::size_t i0 = b * reduction_block, i1 = std::min(n, (b + 1) * reduction_block);
-    std::array<RowSums<Dim>, reduction_block> row;
-    with_pairs([&](const auto& st) {
-      using Real = typename std::decay_t<decltype(st)>::Real;
-      rates_rows_for<Dim, Real>(isa)(st.fields(P), st.rates, nl_.offsets(), nl_.indices(), i0, i1, row.data());
-    });
-    for (std::size_t i = i0; i < i1; ++i) {
-      const RowSums<Dim>& q = row[i - i0];
-      using V = Eigen::Map<const Vec<Dim>>;
-      const V fp_fluid(q.fp_fluid), fp_wall(q.fp_wall), fa_fluid(q.fa_fluid), fa_wall(q.fa_wall);
-      const V fv_fluid(q.fv_fluid), fv_wall(q.fv_wall), ft_fluid(q.ft_fluid), ft_wall(q.ft_wall);
-      const double rho_i = P.rho[i], V_i = P.V[i], e_i = P.p[i] / rho_i;
-      const Vec<Dim>& u_i = P.u[i];
-      const Vec<Dim>& du_i = P.du[i];
-      const Vec<Dim> fv = fv_fluid + fv_wall, ft = ft_fluid + ft_wall, fa = fa_fluid + fa_wall;
-      const Vec<Dim> f_wall = fp_wall + fa_wall + fv_wall + ft_wall;
-      const Vec<Dim> f = (fp_fluid + fp_wall) + fa + fv + ft;
-      rates.drho[i] = (q.conv_fluid + q.conv_wall) + q.ale + q.diffusion;
-      rates.du[i] = f / rho_i + g;
-      rates.dr[i] = u_i + du_i;
-      // Powers (per V_i): d(E_K)/dt = m u . du/dt = V_i u . f, d(E_C)/dt = V_i (p/rho) drho/dt.
-      PowerArray w{};
-      w[P_inviscid_fluid] = u_i.dot(fp_fluid) + e_i * q.conv_fluid;
-      w[P_wall_pressure] = u_i.dot(fp_wall) + e_i * q.conv_wall;
-      w[P_viscous_wall] = u_i.dot(fv_wall + ft_wall);
-      w[P_viscous] = u_i.dot(fv);
-      w[P_turbulent] = u_i.dot(ft);
-      w[P_diffusion] = e_i * q.diffusion;
-      w[P_shifting] = u_i.dot(fa) + e_i * q.ale;
-      w[P_shift_mass] = e_i * q.ale;
-      const double m_i = P.m[i];
-      for (auto& x : w) x *= V_i;
-      // Particles moving with u + du change E_P = sum m g z by m g dw as well (part of P(du)).
-      w[P_shifting] += m_i * k_.g * du_i[z];
-      w[P_shift_potential] = m_i * k_.g * du_i[z];
-      w[P_non_inertial] = -m_i * a_tank * u_i[z];
-      for (std::size_t k = 0; k < n_powers; ++k) sum.powers[k] += w[k];
-      const double mu_T_i = mu_T(P.normD[i]);
-      if (k_.diagnostics) {
-        diag_.wall_power[i] = w[P_wall_pressure];
-        diag_.shift_power[i] = w[P_shifting];
-        diag_.stiffness[i] = q.stiffness;
-        diag_.acceleration[i] = rates.du[i].norm();
-      }
-      sum.f_ghost_z += V_i * f_wall[z];
-      sum.M += m_i;
-      sum.m_dw += m_i * rates.du[i][z];
-      sum.max_acc = std::max(sum.max_acc, rates.du[i].norm());
-      sum.max_visc = std::max(sum.max_visc, k_.mu + mu_T_i);
-      sum.max_stiffness = std::max(sum.max_stiffness, q.stiffness);
-      sum.n_free_surface += P.free_surface[i] ? 1 : 0;
-      if (sum.bad == SIZE_MAX && !(std::isfinite(rates.drho[i]) && rates.du[i].allFinite() && rates.dr[i].allFinite()))
-        sum.bad = i;
+  // The terms are chosen once per call: density diffusion and shifting on or off.
+  with_pairs([&](const auto& st) {
+    using Real = typename std::decay_t<decltype(st)>::Real;
+    if (k_.diffusion) {
+      if (k_.shifting) rates_blocks<terms::RatesTerms<Dim, Real, true, true>>(st, P, a_tank, rates);
+      else rates_blocks<terms::RatesTerms<Dim, Real, true, false>>(st, P, a_tank, rates);
+    } else {
+      if (k_.shifting) rates_blocks<terms::RatesTerms<Dim, Real, false, true>>(st, P, a_tank, rates);
+      else rates_blocks<terms::RatesTerms<Dim, Real, false, false>>(st, P, a_tank, rates);
     }
-  }
+  });
   StageReport rep;
   double M = 0, sum_m_dw = 0, f_ghost_z = 0;
   for (const BlockSums& sum : blocks) {

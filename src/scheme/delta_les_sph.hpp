@@ -193,6 +193,9 @@ template <int Dim> class DeltaLesSph {
     return double_pairs_ ? fn(pairs_double_) : fn(pairs_single_);
   }
   template <class Real> void init_pairs(PairStore<Real>& st);
+  // The rates pass for the terms of Terms (a terms::RatesTerms), with the store of its precision.
+  template <class Terms, class Store>
+  void rates_blocks(const Store& st, const Particles<Dim>& P, double a_tank, Rates<Dim>& rates) const;
   void fill_state_inputs(const Particles<Dim>& P) const;
   void fill_gradient_inputs(const Particles<Dim>& P) const;
   bool double_pairs_ = false;

@@ -11,9 +11,9 @@ namespace sloshsph {
 
 #define SLOSHSPH_DECLARE_KERNELS(ns)                                                                                \
   namespace ns {                                                                                                    \
-  template <int Dim, class Real> void rates_rows(const PairFields<Dim, Real>&, const RatesKernelConstants<Real>&,   \
-                                                 const std::size_t*, const unsigned*, std::size_t, std::size_t,     \
-                                                 RowSums<Dim>*);                                                    \
+  template <class Terms> void rates_rows(const PairFields<Terms::dim, typename Terms::Real>&,                       \
+                                         const RatesKernelConstants<typename Terms::Real>&, const std::size_t*,     \
+                                         const unsigned*, std::size_t, std::size_t, typename Terms::Sums*);         \
   template <int Dim, class Real> void gradient_rows(const PairFields<Dim, Real>&,                                   \
                                                     const GradientKernelConstants<Real>&, bool, const std::size_t*, \
                                                     const unsigned*, std::size_t, std::size_t, GradientSums<Dim>*); \
@@ -91,16 +91,16 @@ void select_isa(Isa isa) {
   current() = isa;
 }
 
-template <int Dim, class Real> RatesRowsFn<Dim, Real> rates_rows_for(Isa isa) {
+template <class Terms> RatesRowsFn<Terms> rates_rows_for(Isa isa) {
   switch (isa) {
     case Isa::x86_64_v2:
-      return &isa_x86_64_v2::rates_rows<Dim, Real>;
+      return &isa_x86_64_v2::rates_rows<Terms>;
     case Isa::x86_64_v3:
-      return &isa_x86_64_v3::rates_rows<Dim, Real>;
+      return &isa_x86_64_v3::rates_rows<Terms>;
     case Isa::x86_64_v4:
-      return &isa_x86_64_v4::rates_rows<Dim, Real>;
+      return &isa_x86_64_v4::rates_rows<Terms>;
   }
-  return &isa_x86_64_v2::rates_rows<Dim, Real>;
+  return &isa_x86_64_v2::rates_rows<Terms>;
 }
 
 template <int Dim, class Real> GradientRowsFn<Dim, Real> gradient_rows_for(Isa isa) {
@@ -115,10 +115,18 @@ template <int Dim, class Real> GradientRowsFn<Dim, Real> gradient_rows_for(Isa i
   return &isa_x86_64_v2::gradient_rows<Dim, Real>;
 }
 
-template RatesRowsFn<2, float> rates_rows_for<2, float>(Isa);
-template RatesRowsFn<3, float> rates_rows_for<3, float>(Isa);
-template RatesRowsFn<2, double> rates_rows_for<2, double>(Isa);
-template RatesRowsFn<3, double> rates_rows_for<3, double>(Isa);
+#define SLOSHSPH_INSTANTIATE(...) template RatesRowsFn<__VA_ARGS__> rates_rows_for<__VA_ARGS__>(Isa);
+#define SLOSHSPH_INSTANTIATE_RATES(Dim, Real)                                                                      \
+  SLOSHSPH_INSTANTIATE(terms::RatesTerms<Dim, Real, false, false>)                                                 \
+  SLOSHSPH_INSTANTIATE(terms::RatesTerms<Dim, Real, false, true>)                                                  \
+  SLOSHSPH_INSTANTIATE(terms::RatesTerms<Dim, Real, true, false>)                                                  \
+  SLOSHSPH_INSTANTIATE(terms::RatesTerms<Dim, Real, true, true>)
+SLOSHSPH_INSTANTIATE_RATES(2, float)
+SLOSHSPH_INSTANTIATE_RATES(3, float)
+SLOSHSPH_INSTANTIATE_RATES(2, double)
+SLOSHSPH_INSTANTIATE_RATES(3, double)
+#undef SLOSHSPH_INSTANTIATE_RATES
+#undef SLOSHSPH_INSTANTIATE
 template GradientRowsFn<2, float> gradient_rows_for<2, float>(Isa);
 template GradientRowsFn<3, float> gradient_rows_for<3, float>(Isa);
 template GradientRowsFn<2, double> gradient_rows_for<2, double>(Isa);

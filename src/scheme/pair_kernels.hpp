@@ -1,5 +1,6 @@
 #pragma once
-// The pair arithmetic of the gradient pass (7), (9) and of the rates pass (5), (6), (8), in single
+// The pair arithmetic of the gradient pass (7), (9) and of the rates pass (5), (6), (8) (its terms:
+// scheme/terms/rates_terms.hpp), in single
 // precision and vectorised across neighbours (docs/performance.md, "The pair kernels"). What they
 // read of every particle (owned and ghosts) is a float copy made once per stage, field by field
 // (PairFields, filled in two steps: the state before the gradient pass, the gradients and du
@@ -9,7 +10,10 @@
 // result is the same bits whatever instruction set runs it: the kernel is compiled once per
 // instruction set (pair_kernels_<isa>.cpp, no FMA contraction) and chosen at run time (isa.hpp).
 // Plain arrays only: no Eigen, no virtual calls, nothing a device kernel could not take.
+#include "scheme/terms/rates_terms.hpp"
+
 #include <cstddef>
+#include <type_traits>
 #include <vector>
 
 namespace sloshsph {
@@ -59,32 +63,22 @@ template <int Dim, class Real> using GradientRowsFn = void (*)(const PairFields<
 
 // The rates kernel's constants, rounded to float once.
 template <class Real> struct RatesKernelConstants {
-  Real inv_h, c_F;       // 1/h and 5 a_n / h^2: F(r) = c_F (1 - r / (2 h))^3 (kernel/wendland.hpp)
-  double l2_d, r2_min_d; // as above
-  Real K, mu, rho0;      // eq. (8) constant, dynamic viscosity, reference density
-  Real delta_max, mu_T_max;
-  Real ale_self; // 2 (eq. 5 as written) or 0 (scheme.ale_divergence = "difference"): see the kernel
-  bool diffusion, shifting;
+  Real inv_h, c_F;            // 1/h and 5 a_n / h^2: F(r) = c_F (1 - r / (2 h))^3 (kernel/wendland.hpp)
+  double l2_d, r2_min_d;      // as above
+  terms::Constants<Real> terms; // what the terms read (scheme/terms/term_list.hpp)
 };
+static_assert(std::is_trivially_copyable_v<GradientKernelConstants<float>> &&
+              std::is_trivially_copyable_v<GradientKernelConstants<double>> &&
+              std::is_trivially_copyable_v<RatesKernelConstants<float>> &&
+              std::is_trivially_copyable_v<RatesKernelConstants<double>>);
 
-// One row's sums over its neighbours j of the terms of particle i (double, summed over lanes),
-// split into fluid pairs (owned and periodic images) and wall pairs where the powers and the
-// loads need it. Not yet multiplied by anything of i's own beyond what each term contains.
-template <int Dim> struct RowSums {
-  double conv_fluid, conv_wall;       // Lagrangian continuity -rho_i u_ji . gradW V_j
-  double ale, diffusion;              // ALE continuity and density diffusion (6)
-  double stiffness;                   // sum F V_j (2 delta_ij + K (mu + mu^T_ij) / rho_i), 1/s
-  double fp_fluid[Dim], fp_wall[Dim]; // pressure force -(p_i + p_j) gradW V_j
-  double fa_fluid[Dim], fa_wall[Dim]; // ALE momentum
-  double fv_fluid[Dim], fv_wall[Dim]; // viscous force, mu part
-  double ft_fluid[Dim], ft_wall[Dim]; // viscous force, mu^T_ij part
-};
-
-// The rows of particles [i0, i1) of a CSR neighbour list (offsets, indices) into out[0, i1 - i0).
-template <int Dim, class Real> using RatesRowsFn = void (*)(const PairFields<Dim, Real>& f,
-                                                            const RatesKernelConstants<Real>& k,
-                                                            const std::size_t* offsets, const unsigned* indices,
-                                                            std::size_t i0, std::size_t i1, RowSums<Dim>* out);
+// The rows of particles [i0, i1) of a CSR neighbour list (offsets, indices) into out[0, i1 - i0):
+// each row's sums of the terms of Terms (a terms::TermList, e.g. terms::RatesTerms), fluid and wall
+// pairs apart where a term says so (scheme/terms/term_list.hpp).
+template <class Terms> using RatesRowsFn = void (*)(const PairFields<Terms::dim, typename Terms::Real>& f,
+                                                    const RatesKernelConstants<typename Terms::Real>& k,
+                                                    const std::size_t* offsets, const unsigned* indices,
+                                                    std::size_t i0, std::size_t i1, typename Terms::Sums* out);
 
 // The per-stage copies behind PairFields.
 template <int Dim, class Real> struct PairInputs {

@@ -16,22 +16,6 @@ namespace {
 
 constexpr int W = rates_lanes;
 
-// 2ab / (a + b), zero when both are zero (eqs. 6 and 8), as terms::harmonic_mean.
-template <class Real> inline Real harmonic_mean(Real a, Real b) {
-  const Real s = a + b;
-  // Divided unconditionally (by 1 where s = 0), then selected: a division under a condition is
-  // control flow that only masked vector units (AVX-512) can vectorise.
-  const Real h = Real(2) * a * b / (s > Real(0) ? s : Real(1));
-  return s > Real(0) ? h : Real(0);
-}
-
-// Per-lane partial sums of one row.
-template <int Dim, class Real> struct Lanes {
-  Real conv_fluid[W], conv_wall[W], ale[W], diffusion[W], stiffness[W];
-  Real fp_fluid[Dim][W], fp_wall[Dim][W], fa_fluid[Dim][W], fa_wall[Dim][W];
-  Real fv_fluid[Dim][W], fv_wall[Dim][W], ft_fluid[Dim][W], ft_wall[Dim][W];
-};
-
 // Sums the lanes in double, in lane order (the same on every instruction set).
 template <class Real> inline double lane_sum(const Real (&x)[W]) {
   double s = 0;
@@ -174,19 +158,74 @@ template <int Dim, class Real> void gradient_rows(const PairFields<Dim, Real>& f
 
 namespace {
 
-template <int Dim, class Real, bool Diffusion, bool Shifting>
-void rates_row(const PairFields<Dim, Real>& f, const RatesKernelConstants<Real>& k, std::size_t i, const unsigned* nb,
-               std::size_t n, RowSums<Dim>& out) {
+// The lanes of one part of a term's sums (terms::Sum), and how a pair value joins them.
+template <class Real, int N, terms::Sum S> struct LaneChannel {};
+template <class Real, int N> struct LaneChannel<Real, N, terms::Sum::all> {
+  Real all[N][W];
+};
+template <class Real, int N> struct LaneChannel<Real, N, terms::Sum::split> {
+  Real fluid[N][W], wall[N][W];
+};
+template <class Real, int N, terms::Sum S>
+inline void add(LaneChannel<Real, N, S>& c, int l, const Real* v, Real fluid, Real wall) {
+  if constexpr (S == terms::Sum::all) {
+#pragma GCC unroll 3
+    for (int n = 0; n < N; ++n) c.all[n][l] += v[n];
+  } else if constexpr (S == terms::Sum::split) {
+#pragma GCC unroll 3
+    for (int n = 0; n < N; ++n) {
+      c.fluid[n][l] += v[n] * fluid;
+      c.wall[n][l] += v[n] * wall;
+    }
+  }
+}
+template <int N, terms::Sum S, class Real>
+inline void sum_lanes(const LaneChannel<Real, N, S>& c, terms::ChannelSums<N, S>& out) {
+  for (int n = 0; n < N; ++n) {
+    if constexpr (S == terms::Sum::all) out.all[n] = lane_sum(c.all[n]);
+    if constexpr (S == terms::Sum::split) {
+      out.fluid[n] = lane_sum(c.fluid[n]);
+      out.wall[n] = lane_sum(c.wall[n]);
+    }
+  }
+}
+
+// Per-lane partial sums of one term over a row.
+template <class Term, class Real> struct TermLanes {
+  [[no_unique_address]] LaneChannel<Real, 1, Term::drho_sum> drho;
+  [[no_unique_address]] LaneChannel<Real, Term::dim, Term::force_sum> force;
+};
+template <class Term, int Dim, class Real>
+inline void add_pair(TermLanes<Term, Real>& s, int l, const terms::Constants<Real>& k, const terms::Row<Dim, Real>& i,
+                     const terms::Pair<Dim, Real>& j, Real fluid, Real wall) {
+  if constexpr (Term::drho_sum != terms::Sum::none || Term::force_sum != terms::Sum::none) {
+    const terms::PairValue<Dim, Real> v = Term::pair(k, i, j);
+    add(s.drho, l, &v.drho, fluid, wall);
+    add(s.force, l, v.f, fluid, wall);
+  }
+}
+
+// The row loop of the rates pass, written once for every list of terms: the row's pairs within the
+// support in blocks of W (next_block), each term's pair value into its lanes, then the lanes summed.
+template <int Dim, class Real, class... Terms>
+void rates_row(const terms::TermList<Dim, Real, Terms...>&, const PairFields<Dim, Real>& f,
+               const RatesKernelConstants<Real>& k, std::size_t i, const unsigned* nb, std::size_t n,
+               typename terms::TermList<Dim, Real, Terms...>::Sums& out) {
+  using List = terms::TermList<Dim, Real, Terms...>;
   double x_i[Dim];
-  Real u_i[Dim], du_i[Dim], gr_i[Dim];
+  terms::Row<Dim, Real> row;
   for (int a = 0; a < Dim; ++a) {
     x_i[a] = f.r[i * Dim + a];
-    u_i[a] = f.u[a][i];
-    du_i[a] = f.du[a][i];
-    gr_i[a] = f.grad_rho[a][i];
+    row.u[a] = f.u[a][i];
+    row.du[a] = f.du[a][i];
+    row.grad_rho[a] = f.grad_rho[a][i];
   }
-  const Real rho_i = static_cast<Real>(f.rho[i]), dev_i = f.rho_dev[i], p_i = f.p[i];
-  const Real inv_rho_i = Real(1.0) / rho_i, mu_T_i = f.mu_T[i], nu_d_i = f.nu_d[i];
+  row.rho = static_cast<Real>(f.rho[i]);
+  row.inv_rho = Real(1.0) / row.rho;
+  row.p = f.p[i];
+  row.mu_T = f.mu_T[i];
+  row.nu_d = f.nu_d[i];
+  const Real dev_i = f.rho_dev[i];
   // The field pointers as locals: loop-invariant for the vectoriser.
   const double* const pos = f.r;
   const Real *uv[Dim], *ui[Dim], *dv[Dim], *gv[Dim];
@@ -199,137 +238,82 @@ void rates_row(const PairFields<Dim, Real>& f, const RatesKernelConstants<Real>&
   const Real *const dev = f.rho_dev, *const pv = f.p, *const Vv = f.V, *const mtv = f.mu_T, *const ndv = f.nu_d,
                     *const wv = f.wall;
   // The constants as locals too (a load through k inside a condition would be a masked load).
-  const Real inv_h = k.inv_h, c_F = k.c_F, K = k.K, mu = k.mu, rho0 = k.rho0;
-  const Real delta_max = k.delta_max, mu_T_max = k.mu_T_max, ale_self = k.ale_self;
-  Lanes<Dim, Real> s{};
+  const Real inv_h = k.inv_h, c_F = k.c_F;
+  const terms::Constants<Real> kt = k.terms;
+  terms::Each<TermLanes<Terms, Real>...> s{};
+  Real stiffness[W]{};
   unsigned idx[W];
   std::size_t k_row = 0;
   for (int m; (m = next_block<Dim>(pos, x_i, k.r2_min_d, k.l2_d, i, nb, n, k_row, idx)) > 0;) {
 #pragma omp simd
     for (int l = 0; l < W; ++l) {
       const unsigned j = idx[l];
-      Real r[Dim], r2 = Real(0.0);
+      terms::Pair<Dim, Real> q;
+      Real r2 = Real(0.0);
 #pragma GCC unroll 3
       for (int a = 0; a < Dim; ++a) {
-        r[a] = static_cast<Real>(pos[std::size_t{j} * Dim + a] - x_i[a]); // x_ji, differenced in double
-        r2 = r2 + r[a] * r[a];
+        q.r[a] = static_cast<Real>(pos[std::size_t{j} * Dim + a] - x_i[a]); // x_ji, differenced in double
+        r2 = r2 + q.r[a] * q.r[a];
       }
-      // Padding lanes have F = 0: every term below is zero.
+      // Padding lanes have F = 0: every term is zero.
       const bool in = l < m;
       const Real r2_safe = in ? r2 : Real(1.0);
       const Real r_safe = std::sqrt(r2_safe);
       const Real t = in ? std::max(Real(1.0) - Real(0.5) * (r_safe * inv_h), Real(0.0)) : Real(0.0);
-      const Real F = c_F * (t * t * t); // -W'(r)/r, kernel/wendland.hpp
-      const Real inv_r2 = Real(1.0) / r2_safe;
-      const Real V_j = Vv[j], wall = wv[j], fluid = Real(1.0) - wall;
-      Real gW[Dim];
-#pragma GCC unroll 3
-      for (int a = 0; a < Dim; ++a) gW[a] = F * r[a];
-      // (5) continuity, Lagrangian part, with the inviscid velocity u_j_inv - u_i.
-      Real uinv_gW = Real(0.0), uji_r = Real(0.0);
+      q.F = c_F * (t * t * t); // -W'(r)/r, kernel/wendland.hpp
+      q.inv_r2 = Real(1.0) / r2_safe;
+      q.V = Vv[j];
+      const Real wall = wv[j], fluid = Real(1.0) - wall;
 #pragma GCC unroll 3
       for (int a = 0; a < Dim; ++a) {
-        uinv_gW = uinv_gW + (ui[a][j] - u_i[a]) * gW[a];
-        uji_r = uji_r + (uv[a][j] - u_i[a]) * r[a];
+        q.gW[a] = q.F * q.r[a];
+        q.u[a] = uv[a][j];
+        q.u_inv[a] = ui[a][j];
+        q.du[a] = dv[a][j];
+        q.grad_rho[a] = gv[a][j];
       }
-      const Real conv = -rho_i * uinv_gW * V_j;
-      s.conv_fluid[l] += conv * fluid;
-      s.conv_wall[l] += conv * wall;
-      const Real drho_ji = dev[j] - dev_i; // rho_j - rho_i
-      // (6): delta_ij psi_ji . gradW V_j, with psi_ji . gradW = 2 jump F (r_ji . r_ji / r^2 = 1).
-      Real delta = Real(0.0);
-      if constexpr (Diffusion) {
-        delta = std::min(harmonic_mean(nu_d_i, ndv[j]), delta_max);
-        Real gr_r = Real(0.0);
-#pragma GCC unroll 3
-        for (int a = 0; a < Dim; ++a) gr_r = gr_r + (gr_i[a] + gv[a][j]) * r[a];
-        const Real jump = drho_ji - Real(0.5) * gr_r;
-        s.diffusion[l] += delta * Real(2.0) * jump * F * V_j;
-      }
-      // (5) momentum, pressure part: -(p_i + p_j) gradW V_j.
-      const Real pV = -(p_i + pv[j]) * V_j;
-      // (8): K visc pi_ij gradW V_j with pi_ij = u_ji . r_ji / r^2, for mu and for mu^T_ij (capped).
-      const Real mu_T_ij = std::min(harmonic_mean(mu_T_i, mtv[j]), mu_T_max);
-      const Real pi_V = uji_r * inv_r2 * V_j;
-      const Real cv = K * mu * pi_V, ct = K * mu_T_ij * pi_V;
-      s.stiffness[l] += F * V_j * (Real(2.0) * delta + K * (mu + mu_T_ij) * inv_rho_i);
-      // (5) ALE parts: continuity [-rho_i du_ji + rho_j du_j + rho_i du_i] . gradW V_j, written as
-      // [(rho_j - rho_i) du_j + ale_self rho_i du_i] . gradW V_j (ale_self = 2); momentum
-      // rho0 (u_j (du_j . gradW) + u_i (du_i . gradW)) V_j with the inviscid u_j.
-      Real du_j_gW = Real(0.0), du_i_gW = Real(0.0);
-      if constexpr (Shifting) {
-#pragma GCC unroll 3
-        for (int a = 0; a < Dim; ++a) {
-          du_j_gW = du_j_gW + dv[a][j] * gW[a];
-          du_i_gW = du_i_gW + du_i[a] * gW[a];
-        }
-        s.ale[l] += (drho_ji * du_j_gW + ale_self * rho_i * du_i_gW) * V_j;
-      }
-#pragma GCC unroll 3
-      for (int a = 0; a < Dim; ++a) {
-        const Real fp = pV * gW[a], fv = cv * gW[a], ft = ct * gW[a];
-        s.fp_fluid[a][l] += fp * fluid;
-        s.fp_wall[a][l] += fp * wall;
-        s.fv_fluid[a][l] += fv * fluid;
-        s.fv_wall[a][l] += fv * wall;
-        s.ft_fluid[a][l] += ft * fluid;
-        s.ft_wall[a][l] += ft * wall;
-        if constexpr (Shifting) {
-          const Real fa = rho0 * V_j * (ui[a][j] * du_j_gW + u_i[a] * du_i_gW);
-          s.fa_fluid[a][l] += fa * fluid;
-          s.fa_wall[a][l] += fa * wall;
-        }
-      }
+      q.drho = dev[j] - dev_i; // rho_j - rho_i
+      q.p = pv[j];
+      q.mu_T = mtv[j];
+      q.nu_d = ndv[j];
+      (add_pair<Terms>(terms::get<TermLanes<Terms, Real>>(s), l, kt, row, q, fluid, wall), ...);
+      stiffness[l] += List::stiffness(kt, row, q);
     }
   }
-  out.conv_fluid = lane_sum(s.conv_fluid);
-  out.conv_wall = lane_sum(s.conv_wall);
-  out.ale = lane_sum(s.ale);
-  out.diffusion = lane_sum(s.diffusion);
-  out.stiffness = lane_sum(s.stiffness);
-  for (int a = 0; a < Dim; ++a) {
-    out.fp_fluid[a] = lane_sum(s.fp_fluid[a]);
-    out.fp_wall[a] = lane_sum(s.fp_wall[a]);
-    out.fa_fluid[a] = lane_sum(s.fa_fluid[a]);
-    out.fa_wall[a] = lane_sum(s.fa_wall[a]);
-    out.fv_fluid[a] = lane_sum(s.fv_fluid[a]);
-    out.fv_wall[a] = lane_sum(s.fv_wall[a]);
-    out.ft_fluid[a] = lane_sum(s.ft_fluid[a]);
-    out.ft_wall[a] = lane_sum(s.ft_wall[a]);
-  }
-}
-
-template <int Dim, class Real, bool Diffusion, bool Shifting>
-void rates_rows_of(const PairFields<Dim, Real>& f, const RatesKernelConstants<Real>& k, const std::size_t* offsets,
-                   const unsigned* indices, std::size_t i0, std::size_t i1, RowSums<Dim>* out) {
-  for (std::size_t i = i0; i < i1; ++i)
-    rates_row<Dim, Real, Diffusion, Shifting>(f, k, i, indices + offsets[i], offsets[i + 1] - offsets[i], out[i - i0]);
+  (sum_lanes(terms::get<TermLanes<Terms, Real>>(s).drho, terms::get<terms::TermSums<Terms>>(out.terms).drho), ...);
+  (sum_lanes(terms::get<TermLanes<Terms, Real>>(s).force, terms::get<terms::TermSums<Terms>>(out.terms).force), ...);
+  out.stiffness = lane_sum(stiffness);
 }
 
 } // namespace
 
-// The term set is chosen once per call: an absent term is a variant without it, not a test per pair.
-template <int Dim, class Real> void rates_rows(const PairFields<Dim, Real>& f, const RatesKernelConstants<Real>& k,
-                                               const std::size_t* offsets, const unsigned* indices, std::size_t i0,
-                                               std::size_t i1, RowSums<Dim>* out) {
-  if (k.diffusion)
-    (k.shifting ? rates_rows_of<Dim, Real, true, true> : rates_rows_of<Dim, Real, true, false>)(f, k, offsets, indices,
-                                                                                                i0, i1, out);
-  else
-    (k.shifting ? rates_rows_of<Dim, Real, false, true> : rates_rows_of<Dim, Real, false, false>)(f, k, offsets,
-                                                                                                  indices, i0, i1, out);
+// The term set is chosen once per call (the rates pass picks Terms): an absent term is a list without
+// it, not a test per pair.
+template <class Terms> void rates_rows(const PairFields<Terms::dim, typename Terms::Real>& f,
+                                       const RatesKernelConstants<typename Terms::Real>& k, const std::size_t* offsets,
+                                       const unsigned* indices, std::size_t i0, std::size_t i1,
+                                       typename Terms::Sums* out) {
+  for (std::size_t i = i0; i < i1; ++i)
+    rates_row(Terms{}, f, k, i, indices + offsets[i], offsets[i + 1] - offsets[i], out[i - i0]);
 }
 
 #define SLOSHSPH_INSTANTIATE(Dim, Real)                                                                            \
   template void gradient_rows<Dim, Real>(const PairFields<Dim, Real>&, const GradientKernelConstants<Real>&, bool, \
                                          const std::size_t*, const unsigned*, std::size_t, std::size_t,            \
                                          GradientSums<Dim>*);                                                      \
-  template void rates_rows<Dim, Real>(const PairFields<Dim, Real>&, const RatesKernelConstants<Real>&,             \
-                                      const std::size_t*, const unsigned*, std::size_t, std::size_t, RowSums<Dim>*);
+  SLOSHSPH_INSTANTIATE_RATES(terms::RatesTerms<Dim, Real, false, false>)                                           \
+  SLOSHSPH_INSTANTIATE_RATES(terms::RatesTerms<Dim, Real, false, true>)                                            \
+  SLOSHSPH_INSTANTIATE_RATES(terms::RatesTerms<Dim, Real, true, false>)                                            \
+  SLOSHSPH_INSTANTIATE_RATES(terms::RatesTerms<Dim, Real, true, true>)
+#define SLOSHSPH_INSTANTIATE_RATES(...)                                                                            \
+  template void rates_rows<__VA_ARGS__>(const PairFields<__VA_ARGS__::dim, __VA_ARGS__::Real>&,                    \
+                                        const RatesKernelConstants<__VA_ARGS__::Real>&, const std::size_t*,        \
+                                        const unsigned*, std::size_t, std::size_t, __VA_ARGS__::Sums*);
 SLOSHSPH_INSTANTIATE(2, float)
 SLOSHSPH_INSTANTIATE(3, float)
 SLOSHSPH_INSTANTIATE(2, double)
 SLOSHSPH_INSTANTIATE(3, double)
 #undef SLOSHSPH_INSTANTIATE
+#undef SLOSHSPH_INSTANTIATE_RATES
 
 } // namespace sloshsph::SLOSHSPH_ISA_NS
