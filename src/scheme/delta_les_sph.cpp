@@ -370,11 +370,11 @@ void DeltaLesSph<Dim>::rates_blocks(const Store& st, const Particles<Dim>& P, do
       const double rho_i = P.rho[i], V_i = P.V[i], e_i = P.p[i] / rho_i, m_i = P.m[i];
       const Vec<Dim>& u_i = P.u[i];
       const Vec<Dim>& du_i = P.du[i];
-      const terms::ParticleRates<Dim> t = terms::particle_rates(Terms{}, q, {u_i, e_i, V_i, m_i, k_.g, du_i[z]});
+      terms::ParticleRates<Dim> t = terms::particle_rates(Terms{}, q, {u_i, e_i, V_i, m_i, k_.g, du_i[z]});
       rates.drho[i] = t.drho;
       rates.du[i] = t.f / rho_i + g;
       rates.dr[i] = u_i + du_i;
-      PowerArray w = t.w;
+      PowerArray& w = t.w;
       w[P_non_inertial] = -m_i * a_tank * u_i[z];
       for (std::size_t k = 0; k < n_powers; ++k) sum.powers[k] += w[k];
       const double mu_T_i = mu_T(P.normD[i]);

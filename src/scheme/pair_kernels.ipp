@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #ifndef SLOSHSPH_ISA_NS
 #error "define SLOSHSPH_ISA_NS before including pair_kernels.ipp"
@@ -158,51 +159,55 @@ template <int Dim, class Real> void gradient_rows(const PairFields<Dim, Real>& f
 
 namespace {
 
-// The lanes of one part of a term's sums (terms::Sum), and how a pair value joins them.
-template <class Real, int N, terms::Sum S> struct LaneChannel {};
-template <class Real, int N> struct LaneChannel<Real, N, terms::Sum::all> {
-  Real all[N][W];
-};
-template <class Real, int N> struct LaneChannel<Real, N, terms::Sum::split> {
-  Real fluid[N][W], wall[N][W];
-};
-template <class Real, int N, terms::Sum S>
-inline void add(LaneChannel<Real, N, S>& c, int l, const Real* v, Real fluid, Real wall) {
-  if constexpr (S == terms::Sum::all) {
+// The lanes of a row: one array of W per part of a term's sums, the terms' parts one after the
+// other in the list's order (one plain array, as the vectoriser likes it).
+constexpr int lane_rows(terms::Sum s, int n) { return s == terms::Sum::all ? n : s == terms::Sum::split ? 2 * n : 0; }
+template <class Term> constexpr int term_rows = lane_rows(Term::drho_sum, 1) + lane_rows(Term::force_sum, Term::dim);
+template <class... Terms> constexpr int lane_rows_of = (0 + ... + term_rows<Terms>);
+// The first row of term T of the list Terms.
+template <class T, class... Terms> constexpr int first_row() {
+  int r = 0;
+  bool found = false;
+  ((found = found || std::is_same_v<T, Terms>, r += found ? 0 : term_rows<Terms>), ...);
+  return r;
+}
+
+// One part's values into its lanes (rows [row, row + N), or [row, row + 2N) for fluid, then wall).
+template <terms::Sum S, int N, class Real, class Value>
+inline void add(Real (*s)[W], int row, int l, const Value& v, Real fluid, Real wall) {
 #pragma GCC unroll 3
-    for (int n = 0; n < N; ++n) c.all[n][l] += v[n];
-  } else if constexpr (S == terms::Sum::split) {
-#pragma GCC unroll 3
-    for (int n = 0; n < N; ++n) {
-      c.fluid[n][l] += v[n] * fluid;
-      c.wall[n][l] += v[n] * wall;
+  for (int n = 0; n < N; ++n) {
+    if constexpr (S == terms::Sum::all) s[row + n][l] += v[n];
+    if constexpr (S == terms::Sum::split) {
+      s[row + n][l] += v[n] * fluid;
+      s[row + N + n][l] += v[n] * wall;
     }
   }
 }
-template <int N, terms::Sum S, class Real>
-inline void sum_lanes(const LaneChannel<Real, N, S>& c, terms::ChannelSums<N, S>& out) {
+template <terms::Sum S, int N, class Real>
+inline void sum_lanes(const Real (*s)[W], int row, terms::ChannelSums<N, S>& out) {
   for (int n = 0; n < N; ++n) {
-    if constexpr (S == terms::Sum::all) out.all[n] = lane_sum(c.all[n]);
+    if constexpr (S == terms::Sum::all) out.all[n] = lane_sum(s[row + n]);
     if constexpr (S == terms::Sum::split) {
-      out.fluid[n] = lane_sum(c.fluid[n]);
-      out.wall[n] = lane_sum(c.wall[n]);
+      out.fluid[n] = lane_sum(s[row + n]);
+      out.wall[n] = lane_sum(s[row + N + n]);
     }
   }
 }
 
-// Per-lane partial sums of one term over a row.
-template <class Term, class Real> struct TermLanes {
-  [[no_unique_address]] LaneChannel<Real, 1, Term::drho_sum> drho;
-  [[no_unique_address]] LaneChannel<Real, Term::dim, Term::force_sum> force;
-};
 template <class Term, int Dim, class Real>
-inline void add_pair(TermLanes<Term, Real>& s, int l, const terms::Constants<Real>& k, const terms::Row<Dim, Real>& i,
+inline void add_pair(Real (*s)[W], int row, int l, const terms::Constants<Real>& k, const terms::Row<Dim, Real>& i,
                      const terms::Pair<Dim, Real>& j, Real fluid, Real wall) {
-  if constexpr (Term::drho_sum != terms::Sum::none || Term::force_sum != terms::Sum::none) {
+  if constexpr (term_rows<Term> > 0) {
     const terms::PairValue<Dim, Real> v = Term::pair(k, i, j);
-    add(s.drho, l, &v.drho, fluid, wall);
-    add(s.force, l, v.f, fluid, wall);
+    add<Term::drho_sum, 1>(s, row, l, &v.drho, fluid, wall);
+    add<Term::force_sum, Dim>(s, row + lane_rows(Term::drho_sum, 1), l, v.f, fluid, wall);
   }
+}
+template <class Term, int Dim, class Real>
+inline void sum_term(const Real (*s)[W], int row, terms::TermSums<Term>& out) {
+  sum_lanes(s, row, out.drho);
+  sum_lanes(s, row + lane_rows(Term::drho_sum, 1), out.force);
 }
 
 // The row loop of the rates pass, written once for every list of terms: the row's pairs within the
@@ -240,8 +245,8 @@ void rates_row(const terms::TermList<Dim, Real, Terms...>&, const PairFields<Dim
   // The constants as locals too (a load through k inside a condition would be a masked load).
   const Real inv_h = k.inv_h, c_F = k.c_F;
   const terms::Constants<Real> kt = k.terms;
-  terms::Each<TermLanes<Terms, Real>...> s{};
-  Real stiffness[W]{};
+  constexpr int stiffness = lane_rows_of<Terms...>;
+  Real s[stiffness + 1][W]{}; // the terms' rows, then the stiffness
   unsigned idx[W];
   std::size_t k_row = 0;
   for (int m; (m = next_block<Dim>(pos, x_i, k.r2_min_d, k.l2_d, i, nb, n, k_row, idx)) > 0;) {
@@ -276,13 +281,12 @@ void rates_row(const terms::TermList<Dim, Real, Terms...>&, const PairFields<Dim
       q.p = pv[j];
       q.mu_T = mtv[j];
       q.nu_d = ndv[j];
-      (add_pair<Terms>(terms::get<TermLanes<Terms, Real>>(s), l, kt, row, q, fluid, wall), ...);
-      stiffness[l] += List::stiffness(kt, row, q);
+      (add_pair<Terms>(s, first_row<Terms, Terms...>(), l, kt, row, q, fluid, wall), ...);
+      s[stiffness][l] += List::stiffness(kt, row, q);
     }
   }
-  (sum_lanes(terms::get<TermLanes<Terms, Real>>(s).drho, terms::get<terms::TermSums<Terms>>(out.terms).drho), ...);
-  (sum_lanes(terms::get<TermLanes<Terms, Real>>(s).force, terms::get<terms::TermSums<Terms>>(out.terms).force), ...);
-  out.stiffness = lane_sum(stiffness);
+  (sum_term<Terms, Dim>(s, first_row<Terms, Terms...>(), terms::get<terms::TermSums<Terms>>(out.terms)), ...);
+  out.stiffness = lane_sum(s[stiffness]);
 }
 
 } // namespace
