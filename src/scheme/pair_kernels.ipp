@@ -249,7 +249,10 @@ void rates_row(const terms::TermList<Dim, Real, Terms...>&, const PairFields<Dim
   Real s[stiffness + 1][W]{}; // the terms' rows, then the stiffness
   unsigned idx[W];
   std::size_t k_row = 0;
-  for (int m; (m = next_block<Dim>(pos, x_i, k.r2_min_d, k.l2_d, i, nb, n, k_row, idx)) > 0;) {
+  // The block's lanes first, the next block's search after: every pass of this loop adds to the
+  // lanes, so that the compiler may keep them in registers from block to block.
+  for (int m = next_block<Dim>(pos, x_i, k.r2_min_d, k.l2_d, i, nb, n, k_row, idx); m > 0;
+       m = next_block<Dim>(pos, x_i, k.r2_min_d, k.l2_d, i, nb, n, k_row, idx)) {
 #pragma omp simd
     for (int l = 0; l < W; ++l) {
       const unsigned j = idx[l];
@@ -281,8 +284,8 @@ void rates_row(const terms::TermList<Dim, Real, Terms...>&, const PairFields<Dim
       q.p = pv[j];
       q.mu_T = mtv[j];
       q.nu_d = ndv[j];
-      (add_pair<Terms>(s, first_row<Terms, Terms...>(), l, kt, row, q, fluid, wall), ...);
       s[stiffness][l] += List::stiffness(kt, row, q);
+      (add_pair<Terms>(s, first_row<Terms, Terms...>(), l, kt, row, q, fluid, wall), ...);
     }
   }
   (sum_term<Terms, Dim>(s, first_row<Terms, Terms...>(), terms::get<terms::TermSums<Terms>>(out.terms)), ...);
