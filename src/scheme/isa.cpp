@@ -116,10 +116,10 @@ template <int Dim, class Real> GradientRowsFn<Dim, Real> gradient_rows_for(Isa i
 }
 
 #define SLOSHSPH_INSTANTIATE(...) template RatesRowsFn<__VA_ARGS__> rates_rows_for<__VA_ARGS__>(Isa);
-#define SLOSHSPH_INSTANTIATE_RATES(Dim, Real)                                                                      \
-  SLOSHSPH_INSTANTIATE(terms::RatesTerms<Dim, Real, false, false>)                                                 \
-  SLOSHSPH_INSTANTIATE(terms::RatesTerms<Dim, Real, false, true>)                                                  \
-  SLOSHSPH_INSTANTIATE(terms::RatesTerms<Dim, Real, true, false>)                                                  \
+#define SLOSHSPH_INSTANTIATE_RATES(Dim, Real)                      \
+  SLOSHSPH_INSTANTIATE(terms::RatesTerms<Dim, Real, false, false>) \
+  SLOSHSPH_INSTANTIATE(terms::RatesTerms<Dim, Real, false, true>)  \
+  SLOSHSPH_INSTANTIATE(terms::RatesTerms<Dim, Real, true, false>)  \
   SLOSHSPH_INSTANTIATE(terms::RatesTerms<Dim, Real, true, true>)
 SLOSHSPH_INSTANTIATE_RATES(2, float)
 SLOSHSPH_INSTANTIATE_RATES(3, float)

@@ -63,8 +63,8 @@ template <int Dim, class Real> using GradientRowsFn = void (*)(const PairFields<
 
 // The rates kernel's constants, rounded to float once.
 template <class Real> struct RatesKernelConstants {
-  Real inv_h, c_F;            // 1/h and 5 a_n / h^2: F(r) = c_F (1 - r / (2 h))^3 (kernel/wendland.hpp)
-  double l2_d, r2_min_d;      // as above
+  Real inv_h, c_F;              // 1/h and 5 a_n / h^2: F(r) = c_F (1 - r / (2 h))^3 (kernel/wendland.hpp)
+  double l2_d, r2_min_d;        // as above
   terms::Constants<Real> terms; // what the terms read (scheme/terms/term_list.hpp)
 };
 static_assert(std::is_trivially_copyable_v<GradientKernelConstants<float>> &&
@@ -77,8 +77,8 @@ static_assert(std::is_trivially_copyable_v<GradientKernelConstants<float>> &&
 // pairs apart where a term says so (scheme/terms/term_list.hpp).
 template <class Terms> using RatesRowsFn = void (*)(const PairFields<Terms::dim, typename Terms::Real>& f,
                                                     const RatesKernelConstants<typename Terms::Real>& k,
-                                                    const std::size_t* offsets, const unsigned* indices,
-                                                    std::size_t i0, std::size_t i1, typename Terms::Sums* out);
+                                                    const std::size_t* offsets, const unsigned* indices, std::size_t i0,
+                                                    std::size_t i1, typename Terms::Sums* out);
 
 // The per-stage copies behind PairFields.
 template <int Dim, class Real> struct PairInputs {

@@ -196,11 +196,13 @@ inline void sum_lanes(const Real (*s)[W], int row, terms::ChannelSums<N, S>& out
 }
 
 // Phase 0: the terms of drho/dt alone; 1: of both; 2: of the force alone.
-template <class Term> constexpr int phase = Term::force_sum == terms::Sum::none ? 0 : Term::drho_sum == terms::Sum::none ? 2 : 1;
+template <class Term> constexpr int phase = Term::force_sum == terms::Sum::none  ? 0
+                                            : Term::drho_sum == terms::Sum::none ? 2
+                                                                                 : 1;
 template <class Term, int Phase, int Dim, class Real>
 inline void add_pair(Real (*s)[W], int row, int l, const terms::Constants<Real>& k, const terms::Row<Dim, Real>& i,
                      const terms::Pair<Dim, Real>& j, Real fluid, Real wall) {
-  if constexpr (term_rows<Term> > 0 && phase<Term> == Phase) {
+  if constexpr (term_rows < Term >> 0 && phase<Term> == Phase) {
     const terms::PairValue<Dim, Real> v = Term::pair(k, i, j);
     add<Term::drho_sum, 1>(s, row, l, &v.drho, fluid, wall);
     add<Term::force_sum, Dim>(s, row + lane_rows(Term::drho_sum, 1), l, v.f, fluid, wall);
@@ -318,9 +320,9 @@ template <class Terms> void rates_rows(const PairFields<Terms::dim, typename Ter
   SLOSHSPH_INSTANTIATE_RATES(terms::RatesTerms<Dim, Real, false, true>)                                            \
   SLOSHSPH_INSTANTIATE_RATES(terms::RatesTerms<Dim, Real, true, false>)                                            \
   SLOSHSPH_INSTANTIATE_RATES(terms::RatesTerms<Dim, Real, true, true>)
-#define SLOSHSPH_INSTANTIATE_RATES(...)                                                                            \
-  template void rates_rows<__VA_ARGS__>(const PairFields<__VA_ARGS__::dim, __VA_ARGS__::Real>&,                    \
-                                        const RatesKernelConstants<__VA_ARGS__::Real>&, const std::size_t*,        \
+#define SLOSHSPH_INSTANTIATE_RATES(...)                                                                     \
+  template void rates_rows<__VA_ARGS__>(const PairFields<__VA_ARGS__::dim, __VA_ARGS__::Real>&,             \
+                                        const RatesKernelConstants<__VA_ARGS__::Real>&, const std::size_t*, \
                                         const unsigned*, std::size_t, std::size_t, __VA_ARGS__::Sums*);
 SLOSHSPH_INSTANTIATE(2, float)
 SLOSHSPH_INSTANTIATE(3, float)

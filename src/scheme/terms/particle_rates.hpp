@@ -68,7 +68,8 @@ template <class X> auto plain(const X& x) {
 template <std::size_t k, bool Force, class Term> auto feed_parts(const TermSums<Term>& s) {
   return [&]<std::size_t... n>(std::index_sequence<n...>) {
     return plain((None{} + ... + feed_part<k, Force, Term, n>(s)));
-  }(std::make_index_sequence<Term::feeds.size()>{});
+  }
+  (std::make_index_sequence<Term::feeds.size()>{});
 }
 
 template <class X> auto dot(const Vec<X::RowsAtCompileTime>& u, const X& F) { return u.dot(F); }
@@ -90,7 +91,8 @@ void powers(const Sums& q, const ParticleState<Dim>& p, PowerArray& w, std::inde
 }
 
 template <class Term, int Dim> void add_particle_powers(const ParticleState<Dim>& p, PowerArray& w) {
-  if constexpr (requires { Term::add_particle_powers(p.m, p.g, p.dw, w); }) Term::add_particle_powers(p.m, p.g, p.dw, w);
+  if constexpr (requires { Term::add_particle_powers(p.m, p.g, p.dw, w); })
+    Term::add_particle_powers(p.m, p.g, p.dw, w);
 }
 
 } // namespace detail

@@ -26,7 +26,8 @@ template <class Real> SLOSHSPH_TERM_FN Real harmonic_mean(Real a, Real b) {
 template <int Dim, class Real> struct LagrangianContinuity {
   static constexpr int dim = Dim;
   static constexpr Sum drho_sum = Sum::split, force_sum = Sum::none;
-  static constexpr std::array<Feed, 2> feeds{{{P_inviscid_fluid, Part::drho_fluid}, {P_wall_pressure, Part::drho_wall}}};
+  static constexpr std::array<Feed, 2> feeds{
+      {{P_inviscid_fluid, Part::drho_fluid}, {P_wall_pressure, Part::drho_wall}}};
   SLOSHSPH_TERM_FN static PairValue<Dim, Real> pair(const Constants<Real>&, const Row<Dim, Real>& i,
                                                     const Pair<Dim, Real>& j) {
     PairValue<Dim, Real> v{};
@@ -163,10 +164,10 @@ template <int Dim, class Real> struct SubgridViscousForce {
 
 // The rates pass's terms, in the order of their sums: drho/dt = (continuity) + ALE + diffusion,
 // f = pressure + ALE + mu + mu^T. Diffusion and shifting off are Off<...>: chosen once per call.
-template <int Dim, class Real, bool Diffusion, bool Shifting>
-using RatesTerms = TermList<Dim, Real, LagrangianContinuity<Dim, Real>, PressureForce<Dim, Real>,
-                            std::conditional_t<Shifting, AleShifting<Dim, Real>, Off<AleShifting<Dim, Real>>>,
-                            std::conditional_t<Diffusion, DensityDiffusion<Dim, Real>, Off<DensityDiffusion<Dim, Real>>>,
-                            ViscousForce<Dim, Real>, SubgridViscousForce<Dim, Real>>;
+template <int Dim, class Real, bool Diffusion, bool Shifting> using RatesTerms =
+    TermList<Dim, Real, LagrangianContinuity<Dim, Real>, PressureForce<Dim, Real>,
+             std::conditional_t<Shifting, AleShifting<Dim, Real>, Off<AleShifting<Dim, Real>>>,
+             std::conditional_t<Diffusion, DensityDiffusion<Dim, Real>, Off<DensityDiffusion<Dim, Real>>>,
+             ViscousForce<Dim, Real>, SubgridViscousForce<Dim, Real>>;
 
 } // namespace sloshsph::terms

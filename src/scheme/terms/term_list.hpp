@@ -108,12 +108,8 @@ template <class Term> struct Off {
 
 // A row's sums of one part of a term (double, summed over the lanes in lane order).
 template <int N, Sum S> struct ChannelSums {};
-template <int N> struct ChannelSums<N, Sum::all> {
-  double all[N];
-};
-template <int N> struct ChannelSums<N, Sum::split> {
-  double fluid[N], wall[N];
-};
+template <int N> struct ChannelSums<N, Sum::all> { double all[N]; };
+template <int N> struct ChannelSums<N, Sum::split> { double fluid[N], wall[N]; };
 template <class Term> struct TermSums {
   [[no_unique_address]] ChannelSums<1, Term::drho_sum> drho;
   [[no_unique_address]] ChannelSums<Term::dim, Term::force_sum> force;
