@@ -15,6 +15,7 @@
 #include "boundary/walls.hpp"
 #include "scheme/delta_les_sph.hpp"
 #include "scheme/terms/rates_terms.hpp"
+#include "support/rates_reference.hpp"
 #include "support/sph_fixtures.hpp"
 
 namespace sloshsph {
@@ -50,55 +51,6 @@ template <class T> class ConservationTest : public ::testing::Test {
   NoWalls<Dim> no_walls;
 };
 TYPED_TEST_SUITE(ConservationTest, test::Dims);
-
-// The double reference: the rates kernel's own term types (scheme/terms/rates_terms.hpp) with
-// Real = double, on what they read of i, of the pair (i, j) and of the run, without walls (the
-// inviscid velocity is the velocity).
-template <int Dim> terms::Row<Dim, double> row_of(const Config& cfg, const DeltaLesSph<Dim>& scheme,
-                                                  const Particles<Dim>& P, std::size_t i) {
-  terms::Row<Dim, double> row{};
-  for (int a = 0; a < Dim; ++a) {
-    row.u[a] = P.u[i][a];
-    row.du[a] = P.du[i][a];
-    row.grad_rho[a] = P.grad_rho[i][a];
-  }
-  row.rho = P.rho[i];
-  row.inv_rho = 1.0 / P.rho[i];
-  row.p = P.p[i];
-  row.mu_T = scheme.mu_T(P.normD[i]);
-  row.nu_d = std::pow(cfg.scheme.C_delta * cfg.l(), 2) * P.normD[i];
-  return row;
-}
-template <int Dim> terms::Pair<Dim, double> pair_of(const Config& cfg, const DeltaLesSph<Dim>& scheme,
-                                                    const Particles<Dim>& P, std::size_t i, std::size_t j) {
-  terms::Pair<Dim, double> q{};
-  const Vec<Dim> r_ji = P.r[j] - P.r[i];
-  const Vec<Dim> gW = scheme.kernel().grad(r_ji, r_ji.norm());
-  for (int a = 0; a < Dim; ++a) {
-    q.r[a] = r_ji[a];
-    q.gW[a] = gW[a];
-    q.u[a] = q.u_inv[a] = P.u[j][a];
-    q.du[a] = P.du[j][a];
-    q.grad_rho[a] = P.grad_rho[j][a];
-  }
-  q.F = scheme.kernel().F(r_ji.norm());
-  q.inv_r2 = 1.0 / r_ji.squaredNorm();
-  q.V = P.V[j];
-  q.drho = P.rho[j] - P.rho[i];
-  q.p = P.p[j];
-  q.mu_T = scheme.mu_T(P.normD[j]);
-  q.nu_d = std::pow(cfg.scheme.C_delta * cfg.l(), 2) * P.normD[j];
-  return q;
-}
-// ale_difference: the diagnostic difference form of div(rho du) (scheme.ale_divergence).
-inline terms::Constants<double> constants_of(const Config& cfg, bool ale_difference = false) {
-  return {.K = cfg.K(),
-          .mu = cfg.mu(),
-          .rho0 = cfg.fluid.rho0,
-          .delta_max = cfg.delta_max(),
-          .mu_T_max = cfg.mu_T_max(),
-          .ale_self = ale_difference ? 0.0 : 2.0};
-}
 
 // sum_i m_i (du_i/dt - g_eff) and its scale sum_i |m_i (du_i/dt - g_eff)|.
 template <int Dim>
@@ -178,12 +130,12 @@ TYPED_TEST(ConservationTest, InviscidPowerIsRoundOff) {
     const auto e = test::evaluate<Dim>(scheme, P, this->no_walls, 1.0);
     // The scale: sum_i V_i sum_j (|u_i . f^p_ij| + |p_i / rho_i drho^conv_ij|).
     const auto& nl = scheme.neighbours();
-    const terms::Constants<double> kt = constants_of(this->cfg);
+    const terms::Constants<double> kt = test::constants_of(this->cfg);
     double scale = 0;
     for (std::size_t i = 0; i < P.n_owned; ++i) {
-      const terms::Row<Dim, double> row = row_of<Dim>(this->cfg, scheme, P, i);
+      const terms::Row<Dim, double> row = test::row_of<Dim>(this->cfg, scheme, P, i);
       for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
-        const terms::Pair<Dim, double> q = pair_of<Dim>(this->cfg, scheme, P, i, nl[k]);
+        const terms::Pair<Dim, double> q = test::pair_of<Dim>(this->cfg, scheme, P, i, nl[k]);
         const auto fp = terms::PressureForce<Dim, double>::pair(kt, row, q);
         const auto conv = terms::LagrangianContinuity<Dim, double>::pair(kt, row, q);
         scale +=
@@ -210,17 +162,18 @@ TYPED_TEST(ConservationTest, AleDivergenceForms) {
   test::evaluate<Dim>(scheme, P, this->no_walls, 0.0); // builds the neighbour list and du
   const auto& nl = scheme.neighbours();
   using Ale = terms::AleShifting<Dim, double>;
-  const terms::Constants<double> sum_form = constants_of(this->cfg), difference = constants_of(this->cfg, true);
+  const terms::Constants<double> sum_form = test::constants_of(this->cfg),
+                                 difference = test::constants_of(this->cfg, true);
   double total = 0, scale = 0, uniform_difference = 0, uniform_sum = 0;
   for (std::size_t i = 0; i < P.n_owned; ++i) {
-    const terms::Row<Dim, double> row = row_of<Dim>(this->cfg, scheme, P, i);
+    const terms::Row<Dim, double> row = test::row_of<Dim>(this->cfg, scheme, P, i);
     // Uniform rho = 1000 and du = 0.3 (each component).
     terms::Row<Dim, double> uniform = row;
     uniform.rho = 1000.0;
     for (int a = 0; a < Dim; ++a) uniform.du[a] = 0.3;
     for (std::size_t k = nl.begin(i); k < nl.end(i); ++k) {
       const std::size_t j = nl[k];
-      const terms::Pair<Dim, double> q = pair_of<Dim>(this->cfg, scheme, P, i, j);
+      const terms::Pair<Dim, double> q = test::pair_of<Dim>(this->cfg, scheme, P, i, j);
       const Eigen::Map<const Vec<Dim>> gW(q.gW);
       // div(rho du) alone: the ALE part minus its -rho_i du_ji . gradW V_j.
       const double div = Ale::pair(sum_form, row, q).drho + P.rho[i] * (P.du[j] - P.du[i]).dot(gW) * P.V[j];
