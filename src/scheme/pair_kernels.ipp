@@ -195,14 +195,10 @@ inline void sum_lanes(const Real (*s)[W], int row, terms::ChannelSums<N, S>& out
   }
 }
 
-// Phase 0: the terms of drho/dt alone; 1: of both; 2: of the force alone.
-template <class Term> constexpr int phase = Term::force_sum == terms::Sum::none  ? 0
-                                            : Term::drho_sum == terms::Sum::none ? 2
-                                                                                 : 1;
-template <class Term, int Phase, int Dim, class Real>
+template <class Term, int Dim, class Real>
 inline void add_pair(Real (*s)[W], int row, int l, const terms::Constants<Real>& k, const terms::Row<Dim, Real>& i,
                      const terms::Pair<Dim, Real>& j, Real fluid, Real wall) {
-  if constexpr (term_rows < Term >> 0 && phase<Term> == Phase) {
+  if constexpr (term_rows < Term >> 0) {
     const terms::PairValue<Dim, Real> v = Term::pair(k, i, j);
     add<Term::drho_sum, 1>(s, row, l, &v.drho, fluid, wall);
     add<Term::force_sum, Dim>(s, row + lane_rows(Term::drho_sum, 1), l, v.f, fluid, wall);
@@ -253,10 +249,7 @@ void rates_row(const terms::TermList<Dim, Real, Terms...>&, const PairFields<Dim
   Real s[stiffness + 1][W]{}; // the terms' rows, then the stiffness
   unsigned idx[W];
   std::size_t k_row = 0;
-  // The block's lanes first, the next block's search after: every pass of this loop adds to the
-  // lanes, so that the compiler may keep them in registers from block to block.
-  for (int m = next_block<Dim>(pos, x_i, k.r2_min_d, k.l2_d, i, nb, n, k_row, idx); m > 0;
-       m = next_block<Dim>(pos, x_i, k.r2_min_d, k.l2_d, i, nb, n, k_row, idx)) {
+  for (int m; (m = next_block<Dim>(pos, x_i, k.r2_min_d, k.l2_d, i, nb, n, k_row, idx)) > 0;) {
 #pragma omp simd
     for (int l = 0; l < W; ++l) {
       const unsigned j = idx[l];
@@ -288,12 +281,8 @@ void rates_row(const terms::TermList<Dim, Real, Terms...>&, const PairFields<Dim
       q.p = pv[j];
       q.mu_T = mtv[j];
       q.nu_d = ndv[j];
-      // Into the lanes in any order (each lane sum is its own): the terms of drho alone, the
-      // stiffness, then the others (fewer values held at once, fewer spills).
-      (add_pair<Terms, 0>(s, first_row<Terms, Terms...>(), l, kt, row, q, fluid, wall), ...);
+      (add_pair<Terms>(s, first_row<Terms, Terms...>(), l, kt, row, q, fluid, wall), ...);
       s[stiffness][l] += List::stiffness(kt, row, q);
-      (add_pair<Terms, 1>(s, first_row<Terms, Terms...>(), l, kt, row, q, fluid, wall), ...);
-      (add_pair<Terms, 2>(s, first_row<Terms, Terms...>(), l, kt, row, q, fluid, wall), ...);
     }
   }
   (sum_term<Terms, Dim>(s, first_row<Terms, Terms...>(), terms::get<terms::TermSums<Terms>>(out.terms)), ...);
