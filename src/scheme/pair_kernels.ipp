@@ -198,7 +198,7 @@ inline void sum_lanes(const Real (*s)[W], int row, terms::ChannelSums<N, S>& out
 template <class Term, int Dim, class Real>
 inline void add_pair(Real (*s)[W], int row, int l, const terms::Constants<Real>& k, const terms::Row<Dim, Real>& i,
                      const terms::Pair<Dim, Real>& j, Real fluid, Real wall) {
-  if constexpr (term_rows < Term >> 0) {
+  if constexpr (term_rows<Term> != 0) {
     const terms::PairValue<Dim, Real> v = Term::pair(k, i, j);
     add<Term::drho_sum, 1>(s, row, l, &v.drho, fluid, wall);
     add<Term::force_sum, Dim>(s, row + lane_rows(Term::drho_sum, 1), l, v.f, fluid, wall);
