@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #ifndef SLOSHSPH_ISA_NS
 #error "define SLOSHSPH_ISA_NS before including pair_kernels.ipp"
@@ -15,22 +16,6 @@ namespace sloshsph::SLOSHSPH_ISA_NS {
 namespace {
 
 constexpr int W = rates_lanes;
-
-// 2ab / (a + b), zero when both are zero (eqs. 6 and 8), as terms::harmonic_mean.
-template <class Real> inline Real harmonic_mean(Real a, Real b) {
-  const Real s = a + b;
-  // Divided unconditionally (by 1 where s = 0), then selected: a division under a condition is
-  // control flow that only masked vector units (AVX-512) can vectorise.
-  const Real h = Real(2) * a * b / (s > Real(0) ? s : Real(1));
-  return s > Real(0) ? h : Real(0);
-}
-
-// Per-lane partial sums of one row.
-template <int Dim, class Real> struct Lanes {
-  Real conv_fluid[W], conv_wall[W], ale[W], diffusion[W], stiffness[W];
-  Real fp_fluid[Dim][W], fp_wall[Dim][W], fa_fluid[Dim][W], fa_wall[Dim][W];
-  Real fv_fluid[Dim][W], fv_wall[Dim][W], ft_fluid[Dim][W], ft_wall[Dim][W];
-};
 
 // Sums the lanes in double, in lane order (the same on every instruction set).
 template <class Real> inline double lane_sum(const Real (&x)[W]) {
@@ -174,19 +159,78 @@ template <int Dim, class Real> void gradient_rows(const PairFields<Dim, Real>& f
 
 namespace {
 
-template <int Dim, class Real, bool Diffusion, bool Shifting>
-void rates_row(const PairFields<Dim, Real>& f, const RatesKernelConstants<Real>& k, std::size_t i, NeighbourRow row,
-               RowSums<Dim>& out) {
+// The lanes of a row: one array of W per part of a term's sums, the terms' parts one after the
+// other in the list's order (one plain array, as the vectoriser likes it).
+constexpr int lane_rows(terms::Sum s, int n) { return s == terms::Sum::all ? n : s == terms::Sum::split ? 2 * n : 0; }
+template <class Term> constexpr int term_rows = lane_rows(Term::drho_sum, 1) + lane_rows(Term::force_sum, Term::dim);
+template <class... Terms> constexpr int lane_rows_of = (0 + ... + term_rows<Terms>);
+// The first row of term T of the list Terms.
+template <class T, class... Terms> constexpr int first_row() {
+  int r = 0;
+  bool found = false;
+  ((found = found || std::is_same_v<T, Terms>, r += found ? 0 : term_rows<Terms>), ...);
+  return r;
+}
+
+// One part's values into its lanes (rows [row, row + N), or [row, row + 2N) for fluid, then wall).
+template <terms::Sum S, int N, class Real, class Value>
+inline void add(Real (*s)[W], int row, int l, const Value& v, Real fluid, Real wall) {
+#pragma GCC unroll 3
+  for (int n = 0; n < N; ++n) {
+    if constexpr (S == terms::Sum::all) s[row + n][l] += v[n];
+    if constexpr (S == terms::Sum::split) {
+      s[row + n][l] += v[n] * fluid;
+      s[row + N + n][l] += v[n] * wall;
+    }
+  }
+}
+template <terms::Sum S, int N, class Real>
+inline void sum_lanes(const Real (*s)[W], int row, terms::ChannelSums<N, S>& out) {
+  for (int n = 0; n < N; ++n) {
+    if constexpr (S == terms::Sum::all) out.all[n] = lane_sum(s[row + n]);
+    if constexpr (S == terms::Sum::split) {
+      out.fluid[n] = lane_sum(s[row + n]);
+      out.wall[n] = lane_sum(s[row + N + n]);
+    }
+  }
+}
+
+template <class Term, int Dim, class Real>
+inline void add_pair(Real (*s)[W], int row, int l, const terms::Constants<Real>& k, const terms::Row<Dim, Real>& i,
+                     const terms::Pair<Dim, Real>& j, Real fluid, Real wall) {
+  if constexpr (term_rows<Term> != 0) {
+    const terms::PairValue<Dim, Real> v = Term::pair(k, i, j);
+    add<Term::drho_sum, 1>(s, row, l, &v.drho, fluid, wall);
+    add<Term::force_sum, Dim>(s, row + lane_rows(Term::drho_sum, 1), l, v.f, fluid, wall);
+  }
+}
+template <class Term, int Dim, class Real>
+inline void sum_term(const Real (*s)[W], int row, terms::TermSums<Term>& out) {
+  sum_lanes(s, row, out.drho);
+  sum_lanes(s, row + lane_rows(Term::drho_sum, 1), out.force);
+}
+
+// The row loop of the rates pass, written once for every list of terms: the row's pairs within the
+// support in blocks of W (next_block), each term's pair value into its lanes, then the lanes summed.
+template <int Dim, class Real, class... Terms>
+void rates_row(const terms::TermList<Dim, Real, Terms...>&, const PairFields<Dim, Real>& f,
+               const RatesKernelConstants<Real>& k, std::size_t i, NeighbourRow nbr,
+               typename terms::TermList<Dim, Real, Terms...>::Sums& out) {
+  using List = terms::TermList<Dim, Real, Terms...>;
   double x_i[Dim];
-  Real u_i[Dim], du_i[Dim], gr_i[Dim];
+  terms::Row<Dim, Real> row;
   for (int a = 0; a < Dim; ++a) {
     x_i[a] = f.r[i * Dim + a];
-    u_i[a] = f.u[a][i];
-    du_i[a] = f.du[a][i];
-    gr_i[a] = f.grad_rho[a][i];
+    row.u[a] = f.u[a][i];
+    row.du[a] = f.du[a][i];
+    row.grad_rho[a] = f.grad_rho[a][i];
   }
-  const Real rho_i = static_cast<Real>(f.rho[i]), dev_i = f.rho_dev[i], p_i = f.p[i];
-  const Real inv_rho_i = Real(1.0) / rho_i, mu_T_i = f.mu_T[i], nu_d_i = f.nu_d[i];
+  row.rho = static_cast<Real>(f.rho[i]);
+  row.inv_rho = Real(1.0) / row.rho;
+  row.p = f.p[i];
+  row.mu_T = f.mu_T[i];
+  row.nu_d = f.nu_d[i];
+  const Real dev_i = f.rho_dev[i];
   // The field pointers as locals: loop-invariant for the vectoriser.
   const double* const pos = f.r;
   const Real *uv[Dim], *ui[Dim], *dv[Dim], *gv[Dim];
@@ -199,138 +243,80 @@ void rates_row(const PairFields<Dim, Real>& f, const RatesKernelConstants<Real>&
   const Real *const dev = f.rho_dev, *const pv = f.p, *const Vv = f.V, *const mtv = f.mu_T, *const ndv = f.nu_d,
                     *const wv = f.wall;
   // The constants as locals too (a load through k inside a condition would be a masked load).
-  const Real inv_h = k.inv_h, c_F = k.c_F, K = k.K, mu = k.mu, rho0 = k.rho0;
-  const Real delta_max = k.delta_max, mu_T_max = k.mu_T_max, ale_self = k.ale_self;
-  Lanes<Dim, Real> s{};
+  const Real inv_h = k.inv_h, c_F = k.c_F;
+  const terms::Constants<Real> kt = k.terms;
+  constexpr int stiffness = lane_rows_of<Terms...>;
+  Real s[stiffness + 1][W]{}; // the terms' rows, then the stiffness
   unsigned idx[W];
-  for (int m; (m = next_block<Dim>(pos, x_i, k.r2_min_d, k.l2_d, i, row, idx)) > 0;) {
+  for (int m; (m = next_block<Dim>(pos, x_i, k.r2_min_d, k.l2_d, i, nbr, idx)) > 0;) {
 #pragma omp simd
     for (int l = 0; l < W; ++l) {
       const unsigned j = idx[l];
-      Real r[Dim], r2 = Real(0.0);
+      terms::Pair<Dim, Real> q;
+      Real r2 = Real(0.0);
 #pragma GCC unroll 3
       for (int a = 0; a < Dim; ++a) {
-        r[a] = static_cast<Real>(pos[std::size_t{j} * Dim + a] - x_i[a]); // x_ji, differenced in double
-        r2 = r2 + r[a] * r[a];
+        q.r[a] = static_cast<Real>(pos[std::size_t{j} * Dim + a] - x_i[a]); // x_ji, differenced in double
+        r2 = r2 + q.r[a] * q.r[a];
       }
-      // Padding lanes have F = 0: every term below is zero.
+      // Padding lanes have F = 0: every term is zero.
       const bool in = l < m;
       const Real r2_safe = in ? r2 : Real(1.0);
       const Real r_safe = std::sqrt(r2_safe);
       const Real t = in ? std::max(Real(1.0) - Real(0.5) * (r_safe * inv_h), Real(0.0)) : Real(0.0);
-      const Real F = c_F * (t * t * t); // -W'(r)/r, kernel/wendland.hpp
-      const Real inv_r2 = Real(1.0) / r2_safe;
-      const Real V_j = Vv[j], wall = wv[j], fluid = Real(1.0) - wall;
-      Real gW[Dim];
-#pragma GCC unroll 3
-      for (int a = 0; a < Dim; ++a) gW[a] = F * r[a];
-      // (5) continuity, Lagrangian part, with the inviscid velocity u_j_inv - u_i.
-      Real uinv_gW = Real(0.0), uji_r = Real(0.0);
+      q.F = c_F * (t * t * t); // -W'(r)/r, kernel/wendland.hpp
+      q.inv_r2 = Real(1.0) / r2_safe;
+      q.V = Vv[j];
+      const Real wall = wv[j], fluid = Real(1.0) - wall;
 #pragma GCC unroll 3
       for (int a = 0; a < Dim; ++a) {
-        uinv_gW = uinv_gW + (ui[a][j] - u_i[a]) * gW[a];
-        uji_r = uji_r + (uv[a][j] - u_i[a]) * r[a];
+        q.gW[a] = q.F * q.r[a];
+        q.u[a] = uv[a][j];
+        q.u_inv[a] = ui[a][j];
+        q.du[a] = dv[a][j];
+        q.grad_rho[a] = gv[a][j];
       }
-      const Real conv = -rho_i * uinv_gW * V_j;
-      s.conv_fluid[l] += conv * fluid;
-      s.conv_wall[l] += conv * wall;
-      const Real drho_ji = dev[j] - dev_i; // rho_j - rho_i
-      // (6): delta_ij psi_ji . gradW V_j, with psi_ji . gradW = 2 jump F (r_ji . r_ji / r^2 = 1).
-      Real delta = Real(0.0);
-      if constexpr (Diffusion) {
-        delta = std::min(harmonic_mean(nu_d_i, ndv[j]), delta_max);
-        Real gr_r = Real(0.0);
-#pragma GCC unroll 3
-        for (int a = 0; a < Dim; ++a) gr_r = gr_r + (gr_i[a] + gv[a][j]) * r[a];
-        const Real jump = drho_ji - Real(0.5) * gr_r;
-        s.diffusion[l] += delta * Real(2.0) * jump * F * V_j;
-      }
-      // (5) momentum, pressure part: -(p_i + p_j) gradW V_j.
-      const Real pV = -(p_i + pv[j]) * V_j;
-      // (8): K visc pi_ij gradW V_j with pi_ij = u_ji . r_ji / r^2, for mu and for mu^T_ij (capped).
-      const Real mu_T_ij = std::min(harmonic_mean(mu_T_i, mtv[j]), mu_T_max);
-      const Real pi_V = uji_r * inv_r2 * V_j;
-      const Real cv = K * mu * pi_V, ct = K * mu_T_ij * pi_V;
-      s.stiffness[l] += F * V_j * (Real(2.0) * delta + K * (mu + mu_T_ij) * inv_rho_i);
-      // (5) ALE parts: continuity [-rho_i du_ji + rho_j du_j + rho_i du_i] . gradW V_j, written as
-      // [(rho_j - rho_i) du_j + ale_self rho_i du_i] . gradW V_j (ale_self = 2); momentum
-      // rho0 (u_j (du_j . gradW) + u_i (du_i . gradW)) V_j with the inviscid u_j.
-      Real du_j_gW = Real(0.0), du_i_gW = Real(0.0);
-      if constexpr (Shifting) {
-#pragma GCC unroll 3
-        for (int a = 0; a < Dim; ++a) {
-          du_j_gW = du_j_gW + dv[a][j] * gW[a];
-          du_i_gW = du_i_gW + du_i[a] * gW[a];
-        }
-        s.ale[l] += (drho_ji * du_j_gW + ale_self * rho_i * du_i_gW) * V_j;
-      }
-#pragma GCC unroll 3
-      for (int a = 0; a < Dim; ++a) {
-        const Real fp = pV * gW[a], fv = cv * gW[a], ft = ct * gW[a];
-        s.fp_fluid[a][l] += fp * fluid;
-        s.fp_wall[a][l] += fp * wall;
-        s.fv_fluid[a][l] += fv * fluid;
-        s.fv_wall[a][l] += fv * wall;
-        s.ft_fluid[a][l] += ft * fluid;
-        s.ft_wall[a][l] += ft * wall;
-        if constexpr (Shifting) {
-          const Real fa = rho0 * V_j * (ui[a][j] * du_j_gW + u_i[a] * du_i_gW);
-          s.fa_fluid[a][l] += fa * fluid;
-          s.fa_wall[a][l] += fa * wall;
-        }
-      }
+      q.drho = dev[j] - dev_i; // rho_j - rho_i
+      q.p = pv[j];
+      q.mu_T = mtv[j];
+      q.nu_d = ndv[j];
+      (add_pair<Terms>(s, first_row<Terms, Terms...>(), l, kt, row, q, fluid, wall), ...);
+      s[stiffness][l] += List::stiffness(kt, row, q);
     }
   }
-  out.conv_fluid = lane_sum(s.conv_fluid);
-  out.conv_wall = lane_sum(s.conv_wall);
-  out.ale = lane_sum(s.ale);
-  out.diffusion = lane_sum(s.diffusion);
-  out.stiffness = lane_sum(s.stiffness);
-  for (int a = 0; a < Dim; ++a) {
-    out.fp_fluid[a] = lane_sum(s.fp_fluid[a]);
-    out.fp_wall[a] = lane_sum(s.fp_wall[a]);
-    out.fa_fluid[a] = lane_sum(s.fa_fluid[a]);
-    out.fa_wall[a] = lane_sum(s.fa_wall[a]);
-    out.fv_fluid[a] = lane_sum(s.fv_fluid[a]);
-    out.fv_wall[a] = lane_sum(s.fv_wall[a]);
-    out.ft_fluid[a] = lane_sum(s.ft_fluid[a]);
-    out.ft_wall[a] = lane_sum(s.ft_wall[a]);
-  }
-}
-
-template <int Dim, class Real, bool Diffusion, bool Shifting>
-void rates_rows_of(const PairFields<Dim, Real>& f, const RatesKernelConstants<Real>& k, const std::size_t* offsets,
-                   const std::uint8_t* rows, std::size_t i0, std::size_t i1, RowSums<Dim>* out) {
-  for (std::size_t i = i0; i < i1; ++i)
-    rates_row<Dim, Real, Diffusion, Shifting>(f, k, i, NeighbourRow(rows + offsets[i], rows + offsets[i + 1]),
-                                              out[i - i0]);
+  (sum_term<Terms, Dim>(s, first_row<Terms, Terms...>(), terms::get<terms::TermSums<Terms>>(out.terms)), ...);
+  out.stiffness = lane_sum(s[stiffness]);
 }
 
 } // namespace
 
-// The term set is chosen once per call: an absent term is a variant without it, not a test per pair.
-template <int Dim, class Real> void rates_rows(const PairFields<Dim, Real>& f, const RatesKernelConstants<Real>& k,
-                                               const std::size_t* offsets, const std::uint8_t* rows, std::size_t i0,
-                                               std::size_t i1, RowSums<Dim>* out) {
-  if (k.diffusion)
-    (k.shifting ? rates_rows_of<Dim, Real, true, true> : rates_rows_of<Dim, Real, true, false>)(f, k, offsets, rows, i0,
-                                                                                                i1, out);
-  else
-    (k.shifting ? rates_rows_of<Dim, Real, false, true> : rates_rows_of<Dim, Real, false, false>)(f, k, offsets, rows,
-                                                                                                  i0, i1, out);
+// The term set is chosen once per call (the rates pass picks Terms): an absent term is a list without
+// it, not a test per pair.
+template <class Terms> void rates_rows(const PairFields<Terms::dim, typename Terms::Real>& f,
+                                       const RatesKernelConstants<typename Terms::Real>& k, const std::size_t* offsets,
+                                       const std::uint8_t* rows, std::size_t i0, std::size_t i1,
+                                       typename Terms::Sums* out) {
+  for (std::size_t i = i0; i < i1; ++i)
+    rates_row(Terms{}, f, k, i, NeighbourRow(rows + offsets[i], rows + offsets[i + 1]), out[i - i0]);
 }
 
 #define SLOSHSPH_INSTANTIATE(Dim, Real)                                                                            \
   template void gradient_rows<Dim, Real>(const PairFields<Dim, Real>&, const GradientKernelConstants<Real>&, bool, \
                                          const std::size_t*, const std::uint8_t*, std::size_t, std::size_t,        \
                                          GradientSums<Dim>*);                                                      \
-  template void rates_rows<Dim, Real>(const PairFields<Dim, Real>&, const RatesKernelConstants<Real>&,             \
-                                      const std::size_t*, const std::uint8_t*, std::size_t, std::size_t,           \
-                                      RowSums<Dim>*);
+  SLOSHSPH_INSTANTIATE_RATES(terms::RatesTerms<Dim, Real, false, false>)                                           \
+  SLOSHSPH_INSTANTIATE_RATES(terms::RatesTerms<Dim, Real, false, true>)                                            \
+  SLOSHSPH_INSTANTIATE_RATES(terms::RatesTerms<Dim, Real, true, false>)                                            \
+  SLOSHSPH_INSTANTIATE_RATES(terms::RatesTerms<Dim, Real, true, true>)
+#define SLOSHSPH_INSTANTIATE_RATES(...)                                                                     \
+  template void rates_rows<__VA_ARGS__>(const PairFields<__VA_ARGS__::dim, __VA_ARGS__::Real>&,             \
+                                        const RatesKernelConstants<__VA_ARGS__::Real>&, const std::size_t*, \
+                                        const std::uint8_t*, std::size_t, std::size_t, __VA_ARGS__::Sums*);
 SLOSHSPH_INSTANTIATE(2, float)
 SLOSHSPH_INSTANTIATE(3, float)
 SLOSHSPH_INSTANTIATE(2, double)
 SLOSHSPH_INSTANTIATE(3, double)
 #undef SLOSHSPH_INSTANTIATE
+#undef SLOSHSPH_INSTANTIATE_RATES
 
 } // namespace sloshsph::SLOSHSPH_ISA_NS

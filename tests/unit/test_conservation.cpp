@@ -13,8 +13,9 @@
 #include <vector>
 
 #include "boundary/walls.hpp"
-#include "physics/terms.hpp"
 #include "scheme/delta_les_sph.hpp"
+#include "scheme/terms/rates_terms.hpp"
+#include "support/rates_reference.hpp"
 #include "support/sph_fixtures.hpp"
 
 namespace sloshsph {
@@ -129,14 +130,16 @@ TYPED_TEST(ConservationTest, InviscidPowerIsRoundOff) {
     const auto e = test::evaluate<Dim>(scheme, P, this->no_walls, 1.0);
     // The scale: sum_i V_i sum_j (|u_i . f^p_ij| + |p_i / rho_i drho^conv_ij|).
     const auto& nl = scheme.neighbours();
+    const terms::Constants<double> kt = test::constants_of(this->cfg);
     double scale = 0;
     for (std::size_t i = 0; i < P.n_owned; ++i) {
+      const terms::Row<Dim, double> row = test::row_of<Dim>(this->cfg, scheme, P, i);
       for (const std::size_t j : nl.neighbours(i)) {
-        const Vec<Dim> r_ji = P.r[j] - P.r[i];
-        const Vec<Dim> gW = scheme.kernel().grad(r_ji, r_ji.norm());
-        const Vec<Dim> fp = terms::pressure_force<Dim>(P.p[i], P.p[j], gW, P.V[j]);
-        const auto c = terms::continuity<Dim>(P.rho[i], P.rho[j], P.u[j] - P.u[i], P.du[i], P.du[j], gW, P.V[j]);
-        scale += P.V[i] * (std::abs(P.u[i].dot(fp)) + std::abs(P.p[i] / P.rho[i] * c.convective));
+        const terms::Pair<Dim, double> q = test::pair_of<Dim>(this->cfg, scheme, P, i, j);
+        const auto fp = terms::PressureForce<Dim, double>::pair(kt, row, q);
+        const auto conv = terms::LagrangianContinuity<Dim, double>::pair(kt, row, q);
+        scale +=
+            P.V[i] * (std::abs(P.u[i].dot(Eigen::Map<const Vec<Dim>>(fp.f))) + std::abs(P.p[i] / P.rho[i] * conv.drho));
       }
     }
     ASSERT_GT(scale, 0.0);
@@ -158,20 +161,30 @@ TYPED_TEST(ConservationTest, AleDivergenceForms) {
   DeltaLesSph<Dim> scheme(this->cfg);
   test::evaluate<Dim>(scheme, P, this->no_walls, 0.0); // builds the neighbour list and du
   const auto& nl = scheme.neighbours();
-  const Vec<Dim> d = Vec<Dim>::Constant(0.3), zero = Vec<Dim>::Zero();
+  using Ale = terms::AleShifting<Dim, double>;
+  const terms::Constants<double> sum_form = test::constants_of(this->cfg),
+                                 difference = test::constants_of(this->cfg, true);
   double total = 0, scale = 0, uniform_difference = 0, uniform_sum = 0;
-  for (std::size_t i = 0; i < P.n_owned; ++i)
+  for (std::size_t i = 0; i < P.n_owned; ++i) {
+    const terms::Row<Dim, double> row = test::row_of<Dim>(this->cfg, scheme, P, i);
+    // Uniform rho = 1000 and du = 0.3 (each component).
+    terms::Row<Dim, double> uniform = row;
+    uniform.rho = 1000.0;
+    for (int a = 0; a < Dim; ++a) uniform.du[a] = 0.3;
     for (const std::size_t j : nl.neighbours(i)) {
-      const Vec<Dim> r_ji = P.r[j] - P.r[i];
-      const Vec<Dim> gW = scheme.kernel().grad(r_ji, r_ji.norm());
+      const terms::Pair<Dim, double> q = test::pair_of<Dim>(this->cfg, scheme, P, i, j);
+      const Eigen::Map<const Vec<Dim>> gW(q.gW);
       // div(rho du) alone: the ALE part minus its -rho_i du_ji . gradW V_j.
-      const double div = terms::continuity<Dim>(P.rho[i], P.rho[j], zero, P.du[i], P.du[j], gW, P.V[j]).ale +
-                         P.rho[i] * (P.du[j] - P.du[i]).dot(gW) * P.V[j];
+      const double div = Ale::pair(sum_form, row, q).drho + P.rho[i] * (P.du[j] - P.du[i]).dot(gW) * P.V[j];
       total += P.V[i] * div;
       scale += P.V[i] * std::abs(div);
-      uniform_difference += terms::continuity<Dim>(1000.0, 1000.0, zero, d, d, gW, P.V[j], true).ale;
-      uniform_sum += terms::continuity<Dim>(1000.0, 1000.0, zero, d, d, gW, P.V[j], false).ale;
+      terms::Pair<Dim, double> u = q;
+      u.drho = 0.0;
+      for (int a = 0; a < Dim; ++a) u.du[a] = 0.3;
+      uniform_difference += Ale::pair(difference, uniform, u).drho;
+      uniform_sum += Ale::pair(sum_form, uniform, u).drho;
     }
+  }
   ASSERT_GT(scale, 0.0);
   EXPECT_LT(std::abs(total), 1e-13 * scale) << "scale " << scale;
   EXPECT_EQ(uniform_difference, 0.0);
