@@ -62,6 +62,35 @@ double Communicator::min(double x) const {
   return r;
 }
 
+std::vector<int> Communicator::counts_to_receive(const std::vector<int>& send_count) const {
+  std::vector<int> recv(static_cast<std::size_t>(size_));
+  check(MPI_Alltoall(send_count.data(), 1, MPI_INT, recv.data(), 1, MPI_INT, MPI_COMM_WORLD), "MPI_Alltoall");
+  return recv;
+}
+
+std::vector<std::uint8_t> Communicator::alltoall_records(const std::vector<std::uint8_t>& out, std::size_t record_size,
+                                                         const std::vector<int>& send_count,
+                                                         const std::vector<int>& recv_count) const {
+  // Counts and displacements in bytes (a derived type would lift the int limit: 2^31 bytes a rank).
+  const std::size_t P = static_cast<std::size_t>(size_);
+  std::vector<int> sc(P), sd(P), rc(P), rd(P);
+  std::size_t s_at = 0, r_at = 0;
+  for (std::size_t r = 0; r < P; ++r) {
+    sc[r] = static_cast<int>(static_cast<std::size_t>(send_count[r]) * record_size);
+    sd[r] = static_cast<int>(s_at);
+    s_at += static_cast<std::size_t>(sc[r]);
+    rc[r] = static_cast<int>(static_cast<std::size_t>(recv_count[r]) * record_size);
+    rd[r] = static_cast<int>(r_at);
+    r_at += static_cast<std::size_t>(rc[r]);
+  }
+  if (s_at != out.size()) throw std::invalid_argument("alltoall_records: the counts do not match the records");
+  std::vector<std::uint8_t> in(r_at);
+  check(MPI_Alltoallv(out.data(), sc.data(), sd.data(), MPI_BYTE, in.data(), rc.data(), rd.data(), MPI_BYTE,
+                      MPI_COMM_WORLD),
+        "MPI_Alltoallv");
+  return in;
+}
+
 std::string Communicator::library() {
   char v[MPI_MAX_LIBRARY_VERSION_STRING];
   int len = 0;

@@ -5,7 +5,10 @@
 // Only this file and communicator.cpp see MPI.
 #include "parallel/exact_sum.hpp"
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace sloshsph {
 
@@ -25,6 +28,13 @@ class Communicator {
   double sum(const ExactSum& partial) const;
   double max(double x) const;
   double min(double x) const;
+  // Sends `out` (fixed-size records grouped by destination: send_count[r] of them for rank r) and
+  // returns what arrives (recv_count[r] records from rank r, in rank order). Collective.
+  std::vector<std::uint8_t> alltoall_records(const std::vector<std::uint8_t>& out, std::size_t record_size,
+                                             const std::vector<int>& send_count,
+                                             const std::vector<int>& recv_count) const;
+  // The counts each rank will receive from each (MPI_Alltoall of send_count). Collective.
+  std::vector<int> counts_to_receive(const std::vector<int>& send_count) const;
   // "MPI: <library version>", for the summary and --version.
   static std::string library();
 

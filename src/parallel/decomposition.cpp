@@ -129,7 +129,7 @@ std::vector<std::uint8_t> migrate(const Communicator& comm, const std::vector<st
   const int P = comm.size();
   if (data.size() != dest.size() * record_size) throw std::invalid_argument("migrate: one destination per record");
   // Records grouped by destination, each group in its original order (a stable counting sort).
-  std::vector<int> send_count(static_cast<std::size_t>(P), 0), recv_count(static_cast<std::size_t>(P), 0);
+  std::vector<int> send_count(static_cast<std::size_t>(P), 0);
   for (int d : dest) {
     if (d < 0 || d >= P) throw std::invalid_argument("migrate: destination rank out of range");
     ++send_count[static_cast<std::size_t>(d)];
@@ -143,23 +143,7 @@ std::vector<std::uint8_t> migrate(const Communicator& comm, const std::vector<st
     std::copy_n(data.begin() + static_cast<std::ptrdiff_t>(i * record_size), record_size,
                 out.begin() + static_cast<std::ptrdiff_t>(at * record_size));
   }
-  check_mpi(MPI_Alltoall(send_count.data(), 1, MPI_INT, recv_count.data(), 1, MPI_INT, MPI_COMM_WORLD), "Alltoall");
-  // Counts and displacements in bytes (a derived type would avoid the int limit: 2^31 bytes a rank).
-  std::vector<int> sc(static_cast<std::size_t>(P)), sd(static_cast<std::size_t>(P)), rc(static_cast<std::size_t>(P)),
-      rd(static_cast<std::size_t>(P));
-  std::size_t recv_total = 0;
-  for (std::size_t r = 0; r < static_cast<std::size_t>(P); ++r) {
-    sc[r] = static_cast<int>(static_cast<std::size_t>(send_count[r]) * record_size);
-    sd[r] = static_cast<int>(static_cast<std::size_t>(send_at[r]) * record_size);
-    rc[r] = static_cast<int>(static_cast<std::size_t>(recv_count[r]) * record_size);
-    rd[r] = static_cast<int>(recv_total);
-    recv_total += static_cast<std::size_t>(rc[r]);
-  }
-  std::vector<std::uint8_t> in(recv_total);
-  check_mpi(MPI_Alltoallv(out.data(), sc.data(), sd.data(), MPI_BYTE, in.data(), rc.data(), rd.data(), MPI_BYTE,
-                          MPI_COMM_WORLD),
-            "Alltoallv");
-  return in;
+  return comm.alltoall_records(out, record_size, send_count, comm.counts_to_receive(send_count));
 }
 
 } // namespace sloshsph

@@ -41,7 +41,6 @@ HaloPlan plan_halo(const Communicator& comm, const Decomposition& dec, const std
   check_mpi(MPI_Allgather(mine.data(), 6, MPI_DOUBLE, boxes.data(), 6, MPI_DOUBLE, MPI_COMM_WORLD), "Allgather");
   HaloPlan plan;
   plan.send_count.assign(static_cast<std::size_t>(P), 0);
-  plan.recv_count.assign(static_cast<std::size_t>(P), 0);
   const double w2 = width * width;
   for (int q = 0; q < P; ++q) { // by destination, each in index order
     if (q == comm.rank()) continue;
@@ -52,14 +51,12 @@ HaloPlan plan_halo(const Communicator& comm, const Decomposition& dec, const std
         ++plan.send_count[static_cast<std::size_t>(q)];
       }
   }
-  check_mpi(MPI_Alltoall(plan.send_count.data(), 1, MPI_INT, plan.recv_count.data(), 1, MPI_INT, MPI_COMM_WORLD),
-            "Alltoall");
+  plan.recv_count = comm.counts_to_receive(plan.send_count);
   return plan;
 }
 
 std::vector<std::uint8_t> exchange(const Communicator& comm, const HaloPlan& plan,
                                    const std::vector<std::uint8_t>& records, std::size_t record_size) {
-  const std::size_t P = static_cast<std::size_t>(comm.size());
   std::vector<std::uint8_t> out(plan.send_index.size() * record_size);
   for (std::size_t k = 0; k < plan.send_index.size(); ++k) {
     const std::size_t i = plan.send_index[k];
@@ -67,21 +64,7 @@ std::vector<std::uint8_t> exchange(const Communicator& comm, const HaloPlan& pla
     std::copy_n(records.begin() + static_cast<std::ptrdiff_t>(i * record_size), record_size,
                 out.begin() + static_cast<std::ptrdiff_t>(k * record_size));
   }
-  std::vector<int> sc(P), sd(P), rc(P), rd(P);
-  std::size_t s_at = 0, r_at = 0;
-  for (std::size_t r = 0; r < P; ++r) {
-    sc[r] = static_cast<int>(static_cast<std::size_t>(plan.send_count[r]) * record_size);
-    sd[r] = static_cast<int>(s_at);
-    s_at += static_cast<std::size_t>(sc[r]);
-    rc[r] = static_cast<int>(static_cast<std::size_t>(plan.recv_count[r]) * record_size);
-    rd[r] = static_cast<int>(r_at);
-    r_at += static_cast<std::size_t>(rc[r]);
-  }
-  std::vector<std::uint8_t> in(r_at);
-  check_mpi(MPI_Alltoallv(out.data(), sc.data(), sd.data(), MPI_BYTE, in.data(), rc.data(), rd.data(), MPI_BYTE,
-                          MPI_COMM_WORLD),
-            "Alltoallv");
-  return in;
+  return comm.alltoall_records(out, record_size, plan.send_count, plan.recv_count);
 }
 
 } // namespace sloshsph

@@ -9,14 +9,14 @@
 
 namespace sloshsph {
 
-#define SLOSHSPH_DECLARE_KERNELS(ns)                                                                                \
-  namespace ns {                                                                                                    \
-  template <class Terms> void rates_rows(const PairFields<Terms::dim, typename Terms::Real>&,                       \
-                                         const RatesKernelConstants<typename Terms::Real>&, const std::size_t*,     \
-                                         const std::uint8_t*, std::size_t, std::size_t, typename Terms::Sums*);         \
-  template <int Dim, class Real> void gradient_rows(const PairFields<Dim, Real>&,                                   \
-                                                    const GradientKernelConstants<Real>&, bool, const std::size_t*, \
-                                                    const std::uint8_t*, std::size_t, std::size_t, GradientSums<Dim>*); \
+#define SLOSHSPH_DECLARE_KERNELS(ns)                                                                               \
+  namespace ns {                                                                                                   \
+  template <class Terms> void rates_rows(const PairFields<Terms::dim, typename Terms::Real>&,                      \
+                                         const RatesKernelConstants<typename Terms::Real>&, const std::size_t*,    \
+                                         const std::uint8_t*, std::size_t, std::size_t, typename Terms::Sums*);    \
+  template <int Dim, class Real>                                                                                   \
+  void gradient_rows(const PairFields<Dim, Real>&, const GradientKernelConstants<Real>&, bool, const std::size_t*, \
+                     const std::uint8_t*, std::size_t, std::size_t, GradientSums<Dim>*);                           \
   }
 SLOSHSPH_DECLARE_KERNELS(isa_x86_64_v2)
 SLOSHSPH_DECLARE_KERNELS(isa_x86_64_v3)
@@ -91,28 +91,28 @@ void select_isa(Isa isa) {
   current() = isa;
 }
 
-template <class Terms> RatesRowsFn<Terms> rates_rows_for(Isa isa) {
+// The function of the build for isa, among the three builds' (one switch for every kernel).
+template <class Fn> Fn of_build(Isa isa, Fn v2, Fn v3, Fn v4) {
   switch (isa) {
     case Isa::x86_64_v2:
-      return &isa_x86_64_v2::rates_rows<Terms>;
+      return v2;
     case Isa::x86_64_v3:
-      return &isa_x86_64_v3::rates_rows<Terms>;
+      return v3;
     case Isa::x86_64_v4:
-      return &isa_x86_64_v4::rates_rows<Terms>;
+      return v4;
   }
-  return &isa_x86_64_v2::rates_rows<Terms>;
+  return v2;
+}
+
+template <class Terms> RatesRowsFn<Terms> rates_rows_for(Isa isa) {
+  return of_build<RatesRowsFn<Terms>>(isa, &isa_x86_64_v2::rates_rows<Terms>, &isa_x86_64_v3::rates_rows<Terms>,
+                                      &isa_x86_64_v4::rates_rows<Terms>);
 }
 
 template <int Dim, class Real> GradientRowsFn<Dim, Real> gradient_rows_for(Isa isa) {
-  switch (isa) {
-    case Isa::x86_64_v2:
-      return &isa_x86_64_v2::gradient_rows<Dim, Real>;
-    case Isa::x86_64_v3:
-      return &isa_x86_64_v3::gradient_rows<Dim, Real>;
-    case Isa::x86_64_v4:
-      return &isa_x86_64_v4::gradient_rows<Dim, Real>;
-  }
-  return &isa_x86_64_v2::gradient_rows<Dim, Real>;
+  return of_build<GradientRowsFn<Dim, Real>>(isa, &isa_x86_64_v2::gradient_rows<Dim, Real>,
+                                             &isa_x86_64_v3::gradient_rows<Dim, Real>,
+                                             &isa_x86_64_v4::gradient_rows<Dim, Real>);
 }
 
 #define SLOSHSPH_INSTANTIATE(...) template RatesRowsFn<__VA_ARGS__> rates_rows_for<__VA_ARGS__>(Isa);
