@@ -79,8 +79,8 @@ static_assert(std::is_trivially_copyable_v<GradientKernelConstants<float>> &&
 // pairs apart where a term says so (scheme/terms/term_list.hpp).
 template <class Terms> using RatesRowsFn = void (*)(const PairFields<Terms::dim, typename Terms::Real>& f,
                                                     const RatesKernelConstants<typename Terms::Real>& k,
-                                                    const std::size_t* offsets, const std::uint8_t* rows, std::size_t i0,
-                                                    std::size_t i1, typename Terms::Sums* out);
+                                                    const std::size_t* offsets, const std::uint8_t* rows,
+                                                    std::size_t i0, std::size_t i1, typename Terms::Sums* out);
 
 // The per-stage copies behind PairFields.
 template <int Dim, class Real> struct PairInputs {
