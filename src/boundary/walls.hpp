@@ -98,6 +98,7 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
           }
         }
         P.id[g] = P.id[i];
+        P.order[g] = image_order(P.order[i], c);
         P.r[g] = x;
         P.source[g] = i;
         P.flip[g] = mask;

@@ -1,12 +1,14 @@
 #pragma once
 // Cell-list neighbour search with a skin (a Verlet list). For each query particle i in
 // [0, n_query) it lists every j in [0, positions.size()), j != i, with |r_j - r_i| < radius + skin,
-// as a CSR structure of bytes, each row sorted by j and stored as the gaps between its indices
-// (row_codec.hpp: a quarter of the memory of 32-bit indices). The list stays complete for the radius as long as no
+// as a CSR structure of bytes, each row sorted by the points' keys (`order`, ties and no keys: by j)
+// and stored as the steps between its indices (row_codec.hpp: a quarter of the memory of 32-bit
+// indices). The list stays complete for the radius as long as no
 // query particle has moved more than skin / 2 since the build (`valid`); the pair loops skip the
-// pairs beyond the radius. Because rows are sorted by index, the pairs within the radius are visited
+// pairs beyond the radius. Because rows are sorted by key, the pairs within the radius are visited
 // in the same order whenever the list was built: results do not depend on the rebuild times (a
-// restart is bitwise identical) nor on the skin, provided the indices mean the same particles.
+// restart is bitwise identical) nor on the skin, and with keys that name the particles whatever
+// their local indices (Particles::order) not on how they are split over processes either.
 // The search is done twice (count, then fill) so that every thread writes only its own rows:
 // the result does not depend on the number of OpenMP threads.
 #include "core/types.hpp"
@@ -24,8 +26,11 @@ namespace sloshsph {
 
 template <int Dim> class NeighbourList {
  public:
-  void build(const std::vector<Vec<Dim>>& pos, std::size_t n_query, double radius, double skin = 0.0) {
+  void build(const std::vector<Vec<Dim>>& pos, std::size_t n_query, double radius, double skin = 0.0,
+             const std::uint64_t* order = nullptr) {
+    order_ = order;
     const std::size_t n = pos.size();
+    if (n >= (std::size_t{1} << 31)) throw std::runtime_error("neighbour search: 2^31 points or more on one process");
     radius_ = radius;
     skin_ = skin;
     n_points_ = n;
@@ -91,7 +96,7 @@ template <int Dim> class NeighbourList {
         std::size_t bytes = 0;
         unsigned last = 0;
         for (unsigned j : row) {
-          bytes += gap_bytes(j - last);
+          bytes += gap_bytes(gap(last, j));
           last = j;
         }
         offsets_[i + 1] = bytes;
@@ -110,11 +115,12 @@ template <int Dim> class NeighbourList {
         std::uint8_t* p = bytes_.data() + offsets_[i];
         unsigned last = 0;
         for (unsigned j : row) {
-          p = put_gap(p, j - last);
+          p = put_gap(p, gap(last, j));
           last = j;
         }
       }
     }
+    order_ = nullptr; // the keys are read during the build only
   }
 
   // True when the list can serve the points pos (the same count, the same n_query) for the radius:
@@ -132,7 +138,7 @@ template <int Dim> class NeighbourList {
   void invalidate() { built_ = false; }
 
   std::size_t n_query() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
-  // Row i, in increasing j: `NeighbourRow r = nl.row(i); for (unsigned j; r.next(j);)`.
+  // Row i, in key order: `NeighbourRow r = nl.row(i); for (unsigned j; r.next(j);)`.
   NeighbourRow row(std::size_t i) const {
     return NeighbourRow(bytes_.data() + offsets_[i], bytes_.data() + offsets_[i + 1]);
   }
@@ -168,13 +174,16 @@ template <int Dim> class NeighbourList {
     return c;
   }
 
-  // The neighbours of i within r2max (squared), sorted.
+  // The neighbours of i within r2max (squared), sorted by key, then index.
   void gather_row(const std::vector<Vec<Dim>>& pos, std::size_t i, double r2max, std::vector<unsigned>& row) const {
     row.clear();
     for_each_candidate(pos, i, [&](std::size_t j) {
       if (j != i && (pos[j] - pos[i]).squaredNorm() < r2max) row.push_back(static_cast<unsigned>(j));
     });
-    std::sort(row.begin(), row.end());
+    if (const std::uint64_t* key = order_)
+      std::sort(row.begin(), row.end(),
+                [key](unsigned a, unsigned b) { return key[a] != key[b] ? key[a] < key[b] : a < b; });
+    else std::sort(row.begin(), row.end());
   }
 
   template <class Fn> void for_each_candidate(const std::vector<Vec<Dim>>& pos, std::size_t i, Fn&& fn) const {
@@ -198,6 +207,7 @@ template <int Dim> class NeighbourList {
 
   double radius_ = 0, skin_ = 0, half_skin_ = 0, cell_ = 0;
   bool built_ = false;
+  const std::uint64_t* order_ = nullptr; // the points' keys, during build()
   std::size_t n_points_ = 0;
   std::vector<Eigen::Matrix<float, Dim, 1>> ref_; // query positions at the build (skin > 0)
   Vec<Dim> lo_ = Vec<Dim>::Zero();

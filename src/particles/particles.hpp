@@ -17,6 +17,7 @@
 #include "core/types.hpp"
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace sloshsph {
@@ -25,9 +26,20 @@ namespace sloshsph {
 // (a fluid pair too), or a wall image (its pairs are the wall's pressure work, friction and load).
 enum NeighbourKind : char { Fluid = 0, PeriodicImage = 1, WallImage = 2 };
 
+// The order of a wall or periodic image of a particle of order `source` (below 2^59): after every
+// fluid particle, by source, then by which of the source's images it is (below 16).
+constexpr std::uint64_t image_order_flag = std::uint64_t{1} << 63;
+inline std::uint64_t image_order(std::uint64_t source, unsigned image) {
+  return image_order_flag | (source << 4) | image;
+}
+
 template <int Dim> struct Particles {
   // ---- identity and state (integrated) ----
-  std::vector<Id> id;      // stable global id; ghosts carry their source's id
+  std::vector<Id> id; // stable global id; ghosts carry their source's id
+  // The key neighbour rows are sorted by (NeighbourList), the same on every process whatever the
+  // split: (cell, id) of the last Simulation::sort_by_cell for fluid particles, which on one process
+  // increases with the index; image_order for images. Zero where nothing sets it (tests).
+  std::vector<std::uint64_t> order;
   std::vector<Vec<Dim>> r; // m, position in the tank frame
   std::vector<Vec<Dim>> u; // m/s, velocity in the tank frame
   std::vector<double> rho; // kg/m^3
@@ -68,6 +80,7 @@ template <int Dim> struct Particles {
  private:
   template <class Fn> void for_each_array(Fn&& fn) {
     fn(id);
+    fn(order);
     fn(r);
     fn(u);
     fn(rho);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <tuple>
 #include <utility>
 #include <chrono>
@@ -81,19 +82,27 @@ template <int Dim> void Simulation<Dim>::sort_by_cell() {
   const BoundingBox<Dim> box = geometry_->bounding_box();
   std::array<long, 3> dims{1, 1, 1};
   for (int a = 0; a < Dim; ++a) dims[a] = long(std::ceil((box.hi[a] - box.lo[a]) / cell)) + 2;
-  std::vector<std::tuple<long, Id, std::size_t>> key(n);
+  // The key (cell, id) packed into one integer: the cell above the id's bits, below 2^59 in all
+  // (Particles::image_order needs the top five bits).
+  Id max_id = 0;
+  for (std::size_t i = 0; i < n; ++i) max_id = std::max(max_id, P_.id[i]);
+  const int id_bits = std::bit_width(static_cast<std::uint64_t>(max_id));
+  if (double(dims[0]) * double(dims[1]) * double(dims[2]) >= std::ldexp(1.0, 59 - id_bits))
+    throw std::runtime_error("sort_by_cell: too many cells and particles for a 59-bit key");
+  std::vector<std::pair<std::uint64_t, std::size_t>> key(n);
   for (std::size_t i = 0; i < n; ++i) {
     long k = 0;
     for (int a = 0; a < Dim; ++a)
       k = k * dims[a] + std::clamp(long(std::floor((P_.r[i][a] - box.lo[a]) / cell)) + 1, 0L, dims[a] - 1);
-    key[i] = {k, P_.id[i], i};
+    key[i] = {(static_cast<std::uint64_t>(k) << id_bits) | static_cast<std::uint64_t>(P_.id[i]), i};
   }
   // (cell, id): a total order that depends on the particles only, not on their current indices, so
-  // any split of them over processes sorts to the same order (docs/notes/mpi_design.md).
+  // any split of them over processes sorts to the same order (docs/notes/mpi_design.md). The key
+  // stays the particle's order (Particles::order, which the neighbour rows follow) until the next sort.
   std::sort(key.begin(), key.end());
   auto permute = [&](auto& v) {
     auto old = v;
-    for (std::size_t i = 0; i < n; ++i) v[i] = old[std::get<2>(key[i])];
+    for (std::size_t i = 0; i < n; ++i) v[i] = old[key[i].second];
   };
   permute(P_.id);
   permute(P_.r);
@@ -101,6 +110,7 @@ template <int Dim> void Simulation<Dim>::sort_by_cell() {
   permute(P_.rho);
   permute(P_.m);
   permute(P_.free_surface);
+  for (std::size_t i = 0; i < n; ++i) P_.order[i] = key[i].first;
   scheme_.invalidate_neighbours(); // indices now mean other particles
 }
 
@@ -270,6 +280,7 @@ template <int Dim> void Simulation<Dim>::save(CheckpointData& d) const {
   d.reals["rho"].assign(P_.rho.begin(), P_.rho.begin() + n);
   d.reals["m"].assign(P_.m.begin(), P_.m.begin() + n);
   d.ints["id"].assign(P_.id.begin(), P_.id.begin() + n);
+  d.ints["order"].assign(P_.order.begin(), P_.order.begin() + n); // the bits, as int64
   // The ghosts of the next evaluation read the free-surface flags of the last surface pass.
   d.ints["free_surface"].assign(P_.free_surface.begin(), P_.free_surface.begin() + n);
   d.scalars["dim"] = Dim;
@@ -302,6 +313,12 @@ template <int Dim> std::vector<std::string> Simulation<Dim>::restore(const Check
   std::copy(d.real("rho").begin(), d.real("rho").end(), P_.rho.begin());
   std::copy(d.real("m").begin(), d.real("m").end(), P_.m.begin());
   std::copy(d.integer("id").begin(), d.integer("id").end(), P_.id.begin());
+  // The rows' order. A checkpoint of an older version lacks it: its particles are in the order of
+  // their last sort, which the index then gives (the same rows).
+  if (const auto o = d.ints.find("order"); o != d.ints.end() && o->second.size() == n)
+    std::copy(o->second.begin(), o->second.end(), P_.order.begin());
+  else
+    for (std::size_t i = 0; i < n; ++i) P_.order[i] = i;
   const auto& fs = d.integer("free_surface");
   for (std::size_t i = 0; i < n; ++i) P_.free_surface[i] = static_cast<char>(fs[i]);
   t_ = d.scalar("t");

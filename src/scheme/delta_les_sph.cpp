@@ -149,7 +149,7 @@ template <int Dim> void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const Wall
   walls.update_state(P, g);                     // ghost u, p, rho, V, m
   timer_.mark(S_neighbours);
   if (!reuse) {
-    nl_.build(P.r, P.n_owned, k_.l, k_.skin); // neighbours of the owned particles among all
+    nl_.build(P.r, P.n_owned, k_.l, k_.skin, P.order.data()); // neighbours of the owned among all, by key
     ++builds_;
   }
   timer_.mark(S_gradient);
@@ -350,50 +350,69 @@ template <int Dim> void DeltaLesSph<Dim>::fill_gradient_inputs(const Particles<D
   });
 }
 
-// The rates pass's blocks for one list of terms: each block's rows from the rates kernel, then per
-// particle its rates and powers into the block's sums.
+template <int Dim> void DeltaLesSph<Dim>::StageSums::merge(const StageSums& o) {
+  for (std::size_t k = 0; k < n_powers; ++k) powers[k].merge(o.powers[k]);
+  f_ghost_z.merge(o.f_ghost_z);
+  M.merge(o.M);
+  m_dw.merge(o.m_dw);
+  max_acc = std::max(max_acc, o.max_acc);
+  max_visc = std::max(max_visc, o.max_visc);
+  max_stiffness = std::max(max_stiffness, o.max_stiffness);
+  n_free_surface += o.n_free_surface;
+  bad = std::min(bad, o.bad);
+}
+
+// The rates pass for one list of terms: each block's rows from the rates kernel, then per particle
+// its rates and powers into the thread's sums, merged into total (exact: in any order).
 template <int Dim> template <class Terms, class Store>
-void DeltaLesSph<Dim>::rates_blocks(const Store& st, const Particles<Dim>& P, double a_tank, Rates<Dim>& rates) const {
+void DeltaLesSph<Dim>::rates_blocks(const Store& st, const Particles<Dim>& P, double a_tank, Rates<Dim>& rates,
+                                    StageSums& total) const {
   const std::size_t n = P.n_owned;
   const Vec<Dim> g = g_eff(a_tank);
   constexpr int z = z_axis<Dim>;
   const RatesRowsFn<Terms> kernel = rates_rows_for<Terms>(active_isa());
-  std::vector<BlockSums>& blocks = scratch_.blocks;
-#pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < blocks.size(); ++b) {
-    BlockSums& sum = blocks[b];
-    const std::size_t i0 = b * reduction_block, i1 = std::min(n, (b + 1) * reduction_block);
-    std::array<typename Terms::Sums, reduction_block> row;
-    kernel(st.fields(P), st.rates, nl_.offsets(), nl_.rows(), i0, i1, row.data());
-    for (std::size_t i = i0; i < i1; ++i) {
-      const typename Terms::Sums& q = row[i - i0];
-      const double rho_i = P.rho[i], V_i = P.V[i], e_i = P.p[i] / rho_i, m_i = P.m[i];
-      const Vec<Dim>& u_i = P.u[i];
-      const Vec<Dim>& du_i = P.du[i];
-      terms::ParticleRates<Dim> t = terms::particle_rates(Terms{}, q, {u_i, e_i, V_i, m_i, k_.g, du_i[z]});
-      rates.drho[i] = t.drho;
-      rates.du[i] = t.f / rho_i + g;
-      rates.dr[i] = u_i + du_i;
-      PowerArray& w = t.w;
-      w[P_non_inertial] = -m_i * a_tank * u_i[z];
-      for (std::size_t k = 0; k < n_powers; ++k) sum.powers[k] += w[k];
-      const double mu_T_i = mu_T(P.normD[i]);
-      if (k_.diagnostics) {
-        diag_.wall_power[i] = w[P_wall_pressure];
-        diag_.shift_power[i] = w[P_shifting];
-        diag_.stiffness[i] = q.stiffness;
-        diag_.acceleration[i] = rates.du[i].norm();
+  const std::size_t n_blocks = (n + reduction_block - 1) / reduction_block;
+#pragma omp parallel
+  {
+    StageSums sum;
+#pragma omp for schedule(static)
+    for (std::size_t b = 0; b < n_blocks; ++b) {
+      const std::size_t i0 = b * reduction_block, i1 = std::min(n, (b + 1) * reduction_block);
+      std::array<typename Terms::Sums, reduction_block> row;
+      kernel(st.fields(P), st.rates, nl_.offsets(), nl_.rows(), i0, i1, row.data());
+      for (std::size_t i = i0; i < i1; ++i) {
+        const typename Terms::Sums& q = row[i - i0];
+        const double rho_i = P.rho[i], V_i = P.V[i], e_i = P.p[i] / rho_i, m_i = P.m[i];
+        const Vec<Dim>& u_i = P.u[i];
+        const Vec<Dim>& du_i = P.du[i];
+        terms::ParticleRates<Dim> t = terms::particle_rates(Terms{}, q, {u_i, e_i, V_i, m_i, k_.g, du_i[z]});
+        rates.drho[i] = t.drho;
+        rates.du[i] = t.f / rho_i + g;
+        rates.dr[i] = u_i + du_i;
+        PowerArray& w = t.w;
+        w[P_non_inertial] = -m_i * a_tank * u_i[z];
+        for (std::size_t k = 0; k < n_powers; ++k) sum.powers[k].add(w[k]);
+        const double mu_T_i = mu_T(P.normD[i]);
+        if (k_.diagnostics) {
+          diag_.wall_power[i] = w[P_wall_pressure];
+          diag_.shift_power[i] = w[P_shifting];
+          diag_.stiffness[i] = q.stiffness;
+          diag_.acceleration[i] = rates.du[i].norm();
+        }
+        sum.f_ghost_z.add(V_i * t.f_wall[z]);
+        sum.M.add(m_i);
+        sum.m_dw.add(m_i * rates.du[i][z]);
+        sum.max_acc = std::max(sum.max_acc, rates.du[i].norm());
+        sum.max_visc = std::max(sum.max_visc, k_.mu + mu_T_i);
+        sum.max_stiffness = std::max(sum.max_stiffness, q.stiffness);
+        sum.n_free_surface += P.free_surface[i] ? 1 : 0;
+        if (sum.bad == SIZE_MAX &&
+            !(std::isfinite(rates.drho[i]) && rates.du[i].allFinite() && rates.dr[i].allFinite()))
+          sum.bad = i;
       }
-      sum.f_ghost_z += V_i * t.f_wall[z];
-      sum.M += m_i;
-      sum.m_dw += m_i * rates.du[i][z];
-      sum.max_acc = std::max(sum.max_acc, rates.du[i].norm());
-      sum.max_visc = std::max(sum.max_visc, k_.mu + mu_T_i);
-      sum.max_stiffness = std::max(sum.max_stiffness, q.stiffness);
-      sum.n_free_surface += P.free_surface[i] ? 1 : 0;
-      if (sum.bad == SIZE_MAX && !(std::isfinite(rates.drho[i]) && rates.du[i].allFinite() && rates.dr[i].allFinite()))
-        sum.bad = i;
     }
+#pragma omp critical(sloshsph_rates_sums)
+    total.merge(sum);
   }
 }
 
@@ -406,11 +425,6 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, do
   const std::size_t n = P.n_owned;
   rates.resize(n);
   fill_gradient_inputs(P);
-  // Sums over fixed blocks of particles, then over the blocks in order: deterministic whatever
-  // the thread count, without a per-particle copy of every power.
-  const std::size_t n_blocks = (n + reduction_block - 1) / reduction_block;
-  std::vector<BlockSums>& blocks = scratch_.blocks;
-  blocks.assign(n_blocks, BlockSums{});
   if (k_.diagnostics) {
     diag_.wall_power.resize(n);
     diag_.shift_power.resize(n);
@@ -418,34 +432,30 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, do
     diag_.acceleration.resize(n);
   }
   // The terms are chosen once per call: density diffusion and shifting on or off.
+  StageSums sum;
   with_pairs([&](const auto& st) {
     using Real = typename std::decay_t<decltype(st)>::Real;
     if (k_.diffusion) {
-      if (k_.shifting) rates_blocks<terms::RatesTerms<Dim, Real, true, true>>(st, P, a_tank, rates);
-      else rates_blocks<terms::RatesTerms<Dim, Real, true, false>>(st, P, a_tank, rates);
+      if (k_.shifting) rates_blocks<terms::RatesTerms<Dim, Real, true, true>>(st, P, a_tank, rates, sum);
+      else rates_blocks<terms::RatesTerms<Dim, Real, true, false>>(st, P, a_tank, rates, sum);
     } else {
-      if (k_.shifting) rates_blocks<terms::RatesTerms<Dim, Real, false, true>>(st, P, a_tank, rates);
-      else rates_blocks<terms::RatesTerms<Dim, Real, false, false>>(st, P, a_tank, rates);
+      if (k_.shifting) rates_blocks<terms::RatesTerms<Dim, Real, false, true>>(st, P, a_tank, rates, sum);
+      else rates_blocks<terms::RatesTerms<Dim, Real, false, false>>(st, P, a_tank, rates, sum);
     }
   });
-  StageReport rep;
-  double M = 0, sum_m_dw = 0, f_ghost_z = 0;
-  for (const BlockSums& sum : blocks) {
-    for (std::size_t k = 0; k < n_powers; ++k) rep.powers[k] += sum.powers[k];
-    f_ghost_z += sum.f_ghost_z;
-    M += sum.M;
-    sum_m_dw += sum.m_dw;
-    rep.max_acc = std::max(rep.max_acc, sum.max_acc);
-    rep.max_visc = std::max(rep.max_visc, sum.max_visc);
-    rep.max_stiffness = std::max(rep.max_stiffness, sum.max_stiffness);
-    rep.n_free_surface += sum.n_free_surface;
-    if (const std::size_t i = sum.bad; i < n) {
-      const char* field = !std::isfinite(rates.drho[i]) ? "drho/dt" : (!rates.du[i].allFinite() ? "du/dt" : "dr/dt");
-      throw NonFiniteError(fmt::format("non-finite {} of particle id {} (index {}) at r = ({})", field, P.id[i], i,
-                                       fmt::join(P.r[i].data(), P.r[i].data() + Dim, ", ")),
-                           P.id[i], field);
-    }
+  if (const std::size_t i = sum.bad; i < n) {
+    const char* field = !std::isfinite(rates.drho[i]) ? "drho/dt" : (!rates.du[i].allFinite() ? "du/dt" : "dr/dt");
+    throw NonFiniteError(fmt::format("non-finite {} of particle id {} (index {}) at r = ({})", field, P.id[i], i,
+                                     fmt::join(P.r[i].data(), P.r[i].data() + Dim, ", ")),
+                         P.id[i], field);
   }
+  StageReport rep;
+  for (std::size_t k = 0; k < n_powers; ++k) rep.powers[k] = sum.powers[k].value();
+  rep.max_acc = sum.max_acc;
+  rep.max_visc = sum.max_visc;
+  rep.max_stiffness = sum.max_stiffness;
+  rep.n_free_surface = sum.n_free_surface;
+  const double f_ghost_z = sum.f_ghost_z.value(), M = sum.M.value(), sum_m_dw = sum.m_dw.value();
   // The liquid pushes the tank with minus the force the ghosts exert on it.
   rep.Fz_pairs = -f_ghost_z;
   rep.Fz_momentum = -M * (k_.g + a_tank) - sum_m_dw;
@@ -456,17 +466,18 @@ template <int Dim> void DeltaLesSph<Dim>::reframe(const Particles<Dim>& P, doubl
                                                   Rates<Dim>& rates, StageReport& rep) const {
   constexpr int z = z_axis<Dim>;
   const double da = a_to - a_from;
-  double M = 0, sum_m_w = 0, sum_m_dw = 0, max_acc = 0;
-  for (std::size_t i = 0; i < P.n_owned; ++i) { // serial: sums in index order
-    rates.du[i][z] -= da;                       // g_eff = -(g + a) e_z in (5)
+  ExactSum M, sum_m_w, sum_m_dw; // as in the rates pass: independent of the split
+  double max_acc = 0;
+  for (std::size_t i = 0; i < P.n_owned; ++i) {
+    rates.du[i][z] -= da; // g_eff = -(g + a) e_z in (5)
     const double m = P.m[i];
-    M += m;
-    sum_m_w += m * P.u[i][z];
-    sum_m_dw += m * rates.du[i][z];
+    M.add(m);
+    sum_m_w.add(m * P.u[i][z]);
+    sum_m_dw.add(m * rates.du[i][z]);
     max_acc = std::max(max_acc, rates.du[i].norm());
   }
-  rep.powers[P_non_inertial] = -a_to * sum_m_w;
-  rep.Fz_momentum = -M * (k_.g + a_to) - sum_m_dw;
+  rep.powers[P_non_inertial] = -a_to * sum_m_w.value();
+  rep.Fz_momentum = -M.value() * (k_.g + a_to) - sum_m_dw.value();
   rep.max_acc = max_acc;
 }
 

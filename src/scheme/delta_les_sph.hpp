@@ -13,6 +13,7 @@
 #include "diagnostics/powers.hpp"
 #include "kernel/wendland.hpp"
 #include "neighbours/neighbour_list.hpp"
+#include "parallel/exact_sum.hpp"
 #include "particles/particles.hpp"
 #include "scheme/pair_kernels.hpp"
 #include "tank/motion.hpp"
@@ -167,15 +168,17 @@ template <int Dim> class DeltaLesSph {
   StageTimer timer_;
   double pair_count_ = 0;                             // pairs within l (not the skin's), summed over evaluations
   double builds_ = 0;                                 // neighbour-list builds
-  static constexpr std::size_t reduction_block = 256; // particles per partial sum of the rates pass
-  struct BlockSums {
-    PowerArray powers{};
-    double f_ghost_z = 0, M = 0, m_dw = 0, max_acc = 0, max_visc = 0, max_stiffness = 0;
+  static constexpr std::size_t reduction_block = 256; // particles per call of a pair kernel
+  // The rates pass's global sums, one set per thread: exact sums (parallel/exact_sum.hpp), so
+  // their bits depend neither on the thread count nor on how the particles are split over
+  // processes (issue 53); the extrema and counts are exact anyway.
+  struct StageSums {
+    std::array<ExactSum, n_powers> powers;
+    ExactSum f_ghost_z, M, m_dw;
+    double max_acc = 0, max_visc = 0, max_stiffness = 0;
     std::size_t n_free_surface = 0;
     std::size_t bad = SIZE_MAX; // first particle with a non-finite rate
-  };
-  struct RatesScratch {
-    std::vector<BlockSums> blocks;
+    void merge(const StageSums& o);
   };
   // What the pair kernels of one precision read (scheme/pair_kernels.hpp): the per-stage copies of
   // every particle and the constants rounded to that precision.
@@ -195,13 +198,12 @@ template <int Dim> class DeltaLesSph {
   template <class Real> void init_pairs(PairStore<Real>& st);
   // The rates pass for the terms of Terms (a terms::RatesTerms), with the store of its precision.
   template <class Terms, class Store>
-  void rates_blocks(const Store& st, const Particles<Dim>& P, double a_tank, Rates<Dim>& rates) const;
+  void rates_blocks(const Store& st, const Particles<Dim>& P, double a_tank, Rates<Dim>& rates, StageSums& total) const;
   void fill_state_inputs(const Particles<Dim>& P) const;
   void fill_gradient_inputs(const Particles<Dim>& P) const;
   bool double_pairs_ = false;
   mutable PairStore<float> pairs_single_;
   mutable PairStore<double> pairs_double_;
-  mutable RatesScratch scratch_;
   mutable ParticleDiagnostics diag_;
 };
 

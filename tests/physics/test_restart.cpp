@@ -38,7 +38,8 @@ template <int Dim> void expect_same_state(const Simulation<Dim>& a, const Simula
 // restart builds its neighbour list at the checkpoint's step, the uninterrupted run at the last
 // reordering (every 25 steps) or when a particle moved half the skin, so their ghost ranges (made
 // within l + skin) can differ; the count of the images within l depends on the state alone.
-template <int Dim> void check_restart(const Config& cfg, long at, long end) {
+// without_order: the checkpoint lacks the particles' order keys, as one of an older version does.
+template <int Dim> void check_restart(const Config& cfg, long at, long end, bool without_order = false) {
   std::vector<std::size_t> ghosts_whole, ghosts_second;
   auto record = [](const Simulation<Dim>& sim, long from, std::vector<std::size_t>& n) {
     return [&sim, from, &n](const Observation<Dim>& o) {
@@ -55,6 +56,9 @@ template <int Dim> void check_restart(const Config& cfg, long at, long end) {
       first.save(d);
       return true;
     });
+  }
+  if (without_order) {
+    ASSERT_EQ(d.ints.erase("order"), 1u);
   }
   write_checkpoint((std::filesystem::temp_directory_path() / "sloshsph_restart.h5").string(), d);
   Simulation<Dim> second(cfg);
@@ -84,6 +88,25 @@ TEST(Restart, Bitwise2DSpringMass) {
 
 TEST(Restart, Bitwise3D) {
   check_restart<3>(test_support::test_case("cases/test/hydrostatic_3d.toml", {"motion.law=\"release\""}), 15, 30);
+}
+
+// A checkpoint without the order keys (an older version's): the particles are in the order of
+// their last sort, so the index stands in for the key and the run continues bitwise (steps 310 to
+// 360 of the paper's 2D case cross the sorts at 325 and 350 and the release).
+TEST(Restart, BitwiseFromACheckpointWithoutOrderKeys) {
+  check_restart<2>(test_support::test_case("cases/test/paper_2d_lowres.toml"), 310, 360, true);
+}
+
+// On one process the order keys increase with the index over the whole range (owned particles by
+// (cell, id), then the images by source and image), so rows sorted by key are the rows sorted by
+// index: the keys that make the rows independent of an MPI split change no bit of one process.
+TEST(Restart, OrderKeysIncreaseWithTheIndexOnOneProcess) {
+  Simulation<2> sim(test_support::test_case("cases/test/paper_2d_lowres.toml"));
+  sim.run(nullptr, 30); // past a sort (step 25) and a list build
+  const auto& P = sim.particles();
+  ASSERT_GT(P.n_wall(), 0u);
+  for (std::size_t i = 1; i < P.size(); ++i) ASSERT_LT(P.order[i - 1], P.order[i]) << "index " << i;
+  for (std::size_t g = P.wall_begin(); g < P.size(); ++g) ASSERT_GE(P.order[g], image_order_flag);
 }
 
 // A checkpoint of an older version, without a power integral or the spring keys: the restore

@@ -298,35 +298,91 @@ TYPED_TEST(NeighbourListTest, SkinListsTheWiderShellAndKnowsWhenItIsStale) {
   EXPECT_FALSE(no_skin.valid(pos, 1000)); // without a skin a list serves one evaluation only
 }
 
-// The row's gaps round-trip at every length of their encoding (1 to 5 bytes), and a row of them
-// decodes to the indices it was made of.
-TEST(NeighbourRowCodec, GapsOfEveryLengthRoundTrip) {
-  const std::vector<unsigned> gaps = {0u,       1u,       127u,       128u,       16383u,     16384u,
-                                      2097151u, 2097152u, 268435455u, 268435456u, 4294967295u};
+// Rows follow the points' keys (ties by index), and a relabelling of the points that carries their
+// keys gives the same rows, neighbour for neighbour: what makes the rows of an MPI rank, whose local
+// indices differ from one process's, the same sequences of particles.
+TYPED_TEST(NeighbourListTest, RowsFollowTheKeysWhateverTheIndices) {
+  constexpr int Dim = TestFixture::Dim;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const std::size_t n = 600, n_query = 400;
+  std::vector<Vec<Dim>> pos(n);
+  for (auto& x : pos)
+    for (int a = 0; a < Dim; ++a) x[a] = U(rng);
+  std::vector<std::uint64_t> key(n);
+  for (std::size_t i = 0; i < n; ++i) key[i] = i % 7 == 0 ? 42 : (std::uint64_t{rng()} << 20) | i; // ties at 42
+  const double radius = Dim == 2 ? 0.08 : 0.15;
+  NeighbourList<Dim> nl;
+  nl.build(pos, n_query, radius, 0.0, key.data());
+  const auto bf = brute_force<Dim>(pos, n_query, radius);
+  for (std::size_t i = 0; i < n_query; ++i) {
+    std::vector<unsigned> want = bf[i];
+    std::sort(want.begin(), want.end(),
+              [&](unsigned a, unsigned b) { return key[a] != key[b] ? key[a] < key[b] : a < b; });
+    ASSERT_EQ(row(nl, i), want) << "query " << i;
+  }
+  // The query points relabelled among themselves and the rest among themselves (the query range
+  // stays first), keys carried, ties gone (a tie-break by index would follow the labels).
+  for (std::size_t i = 0; i < n; ++i) key[i] = (key[i] & ~std::uint64_t{0xfffff}) | i;
+  std::vector<std::size_t> perm(n);
+  for (std::size_t i = 0; i < n; ++i) perm[i] = i;
+  std::shuffle(perm.begin(), perm.begin() + n_query, rng);
+  std::shuffle(perm.begin() + n_query, perm.end(), rng);
+  std::vector<Vec<Dim>> pos2(n);
+  std::vector<std::uint64_t> key2(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    pos2[k] = pos[perm[k]];
+    key2[k] = key[perm[k]];
+  }
+  NeighbourList<Dim> a, b;
+  a.build(pos, n_query, radius, 0.0, key.data());
+  b.build(pos2, n_query, radius, 0.0, key2.data());
+  for (std::size_t k = 0; k < n_query; ++k) {
+    std::vector<std::uint64_t> ra, rb;
+    for (unsigned j : row(a, perm[k])) ra.push_back(key[j]);
+    for (unsigned j : row(b, k)) rb.push_back(key2[j]);
+    ASSERT_EQ(ra, rb) << "query " << k;
+  }
+}
+
+// The coded steps round-trip at every length of their encoding (1 to 5 bytes), and a row of indices
+// in any order (steps forward and back, as rows in key order take with a halo) decodes to itself.
+TEST(NeighbourRowCodec, StepsOfEveryLengthRoundTrip) {
+  const std::vector<unsigned> codes = {0u,       1u,       127u,       128u,       16383u,     16384u,
+                                       2097151u, 2097152u, 268435455u, 268435456u, 4294967295u};
   const std::vector<std::size_t> bytes = {1, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5};
-  for (std::size_t k = 0; k < gaps.size(); ++k) EXPECT_EQ(gap_bytes(gaps[k]), bytes[k]) << gaps[k];
-  // A sorted row whose gaps take every length: 0, 127, 128 + 127, ... (unsigned arithmetic wraps
-  // nowhere: the sum of the gaps below stays under 2^32).
-  const std::vector<unsigned> row = {0u, 127u, 255u, 16638u, 33022u, 2130174u, 270565630u, 4000000000u};
-  std::vector<std::uint8_t> buf(64);
+  for (std::size_t k = 0; k < codes.size(); ++k) EXPECT_EQ(gap_bytes(codes[k]), bytes[k]) << codes[k];
+  // Zigzag: 0, -1, 1, -2, 2 -> 0, 1, 2, 3, 4; a step of 63 takes one byte, 64 two.
+  EXPECT_EQ(gap(10u, 10u), 0u);
+  EXPECT_EQ(gap(10u, 9u), 1u);
+  EXPECT_EQ(gap(10u, 11u), 2u);
+  EXPECT_EQ(gap(10u, 8u), 3u);
+  EXPECT_EQ(gap_bytes(gap(0u, 63u)), 1u);
+  EXPECT_EQ(gap_bytes(gap(0u, 64u)), 2u);
+  EXPECT_EQ(gap_bytes(gap(64u, 0u)), 1u); // -64 -> 127
+  // Steps of every length, both ways, up to the largest index (2^31 - 1).
+  const std::vector<unsigned> row = {0u, 127u,       5u,          255u, 16638u, 40u,  33022u,     2130174u,
+                                     3u, 270565630u, 2147483647u, 0u,   1000u,  999u, 2147483647u};
+  std::vector<std::uint8_t> buf(128);
   std::uint8_t* p = buf.data();
   unsigned last = 0;
   for (unsigned j : row) {
-    p = put_gap(p, j - last);
+    p = put_gap(p, gap(last, j));
     last = j;
   }
   NeighbourRow r(buf.data(), p);
   std::vector<unsigned> got;
   for (unsigned j; r.next(j);) got.push_back(j);
   EXPECT_EQ(got, row);
-  for (unsigned g : gaps) { // each alone
+  for (unsigned c : codes) { // each alone: the code c is the step (c >> 1) ^ -(c & 1) from 0
     std::uint8_t one[8];
-    std::uint8_t* e = put_gap(one, g);
-    EXPECT_EQ(static_cast<std::size_t>(e - one), gap_bytes(g));
+    std::uint8_t* e = put_gap(one, c);
+    EXPECT_EQ(static_cast<std::size_t>(e - one), gap_bytes(c));
     NeighbourRow s(one, e);
     unsigned j = 0;
     ASSERT_TRUE(s.next(j));
-    EXPECT_EQ(j, g);
+    EXPECT_EQ(j, (c >> 1) ^ (0u - (c & 1u)));
+    EXPECT_EQ(gap(0u, j), c);
     EXPECT_FALSE(s.next(j));
   }
 }
