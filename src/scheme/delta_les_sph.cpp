@@ -58,6 +58,7 @@ SchemeConstants scheme_constants(const Config& cfg) {
   k.l = cfg.l();
   k.l2 = cfg.l() * cfg.l();
   k.skin = cfg.scheme.neighbour_skin * cfg.l();
+  k.r2_min = 1e-18 * cfg.dr() * cfg.dr();
   k.rho0 = cfg.fluid.rho0;
   k.c0 = cfg.scheme.c0;
   k.p_min = cfg.scheme.min_pressure;
@@ -98,19 +99,17 @@ template <int Dim> DeltaLesSph<Dim>::DeltaLesSph(const Config& cfg) : k_(scheme_
 // The kernels' constants rounded to Real: F(r) = c_F t^3 and W(r) = a_n t^4 (2q + 1),
 // t = 1 - r / (2h), kernel/wendland.hpp's with the constants folded.
 template <int Dim> template <class Real> void DeltaLesSph<Dim>::init_pairs(PairStore<Real>& st) {
-  const double h = kernel_.h(), l2 = k_.l2, r2_min = 1e-18 * k_.dr * k_.dr;
+  const double h = kernel_.h();
   auto real = [](double x) { return static_cast<Real>(x); };
   st.gradient = {.inv_h = real(1.0 / h),
                  .c_F = real(kernel_.F(0.0)),
-                 .W_ratio = real(kernel_.W(0.0) / k_.W_dr),
-                 .R = real(k_.R),
-                 .n_shift = real(k_.n_shift),
-                 .l2_d = l2,
-                 .r2_min_d = r2_min};
+                 .l2_d = k_.l2,
+                 .r2_min_d = k_.r2_min,
+                 .terms = {.W_ratio = real(kernel_.W(0.0) / k_.W_dr), .R = real(k_.R), .n_shift = real(k_.n_shift)}};
   st.rates = {.inv_h = real(1.0 / h),
               .c_F = real(kernel_.F(0.0)),
-              .l2_d = l2,
-              .r2_min_d = r2_min,
+              .l2_d = k_.l2,
+              .r2_min_d = k_.r2_min,
               .terms = {.K = real(k_.K),
                         .mu = real(k_.mu),
                         .rho0 = real(k_.rho0),
@@ -121,16 +120,16 @@ template <int Dim> template <class Real> void DeltaLesSph<Dim>::init_pairs(PairS
 
 template <int Dim> Mat<Dim> DeltaLesSph<Dim>::velocity_gradient(const Particles<Dim>& P, std::size_t i) const {
   // The gradient kernel's own sum for row i (the pass's bits), on the float copies of the last evaluate.
-  GradientSums<Dim> q;
-  with_pairs([&](const auto& st) {
-    using Real = typename std::decay_t<decltype(st)>::Real;
-    gradient_rows_for<Dim, Real>(active_isa())(st.fields(P), st.gradient, false, nl_.offsets(), nl_.rows(), i, i + 1,
-                                               &q);
+  return with_pairs([&](const auto& st) {
+    using Terms = terms::GradientTerms<Dim, typename std::decay_t<decltype(st)>::Real, false>;
+    typename Terms::Sums q;
+    pair_rows_for<Terms>(active_isa())(st.fields(P), st.gradient, nl_.offsets(), nl_.rows(), i, i + 1, &q);
+    const auto& s = terms::get<terms::GradientTermSums<terms::VelocityGradient<Dim, typename Terms::Real>>>(q.terms);
+    Mat<Dim> S;
+    for (int a = 0; a < Dim; ++a)
+      for (int b = 0; b < Dim; ++b) S(a, b) = s.sum[a * Dim + b];
+    return Mat<Dim>(S * unpack(L_inv_[i]));
   });
-  Mat<Dim> S;
-  for (int a = 0; a < Dim; ++a)
-    for (int b = 0; b < Dim; ++b) S(a, b) = q.S[a][b];
-  return S * unpack(L_inv_[i]);
 }
 
 template <int Dim> double DeltaLesSph<Dim>::mu_T(double normD) const {
@@ -186,35 +185,49 @@ template <int Dim> void DeltaLesSph<Dim>::equation_of_state(Particles<Dim>& P) c
 
 // Renormalisation matrix and renormalised gradients (7); ||D|| for (6) and (8); the shifting
 // velocity (9) with its limiter, into du (the surface pass then applies the free-surface treatment).
-// The pair sums come from the gradient kernel (scheme/pair_kernels.hpp); what follows per particle is double.
+// The pair sums of each term (scheme/terms/gradient_terms.hpp) come from the pair kernel; what
+// follows per particle is double.
 template <int Dim> void DeltaLesSph<Dim>::gradient_pass(Particles<Dim>& P) {
-  const std::size_t n = P.n_owned;
-  L_inv_.resize(n);
+  L_inv_.resize(P.n_owned);
   fill_state_inputs(P);
-  const Isa isa = active_isa();
-  const bool shifting_sums = !hold_shifting_ && k_.shifting; // a held du needs none
+  // The terms are chosen once per call: the shifting sum only where du is made (not held), with
+  // n = 4 without pow.
+  with_pairs([&](const auto& st) {
+    using Real = typename std::decay_t<decltype(st)>::Real;
+    if (hold_shifting_ || !k_.shifting) gradient_blocks<false, true>(st, P);
+    else if (st.gradient.terms.n_shift == Real(4)) gradient_blocks<true, true>(st, P);
+    else gradient_blocks<true, false>(st, P);
+  });
+}
+
+// The gradient pass's blocks for one list of terms: each block's rows from the pair kernel, then
+// per particle L_i^-1, lambda_i, <grad rho>^L, ||D|| and, with Shifting, du.
+template <int Dim> template <bool Shifting, bool N4, class Store>
+void DeltaLesSph<Dim>::gradient_blocks(const Store& st, Particles<Dim>& P) {
+  using Real = typename Store::Real;
+  using Terms = terms::GradientTerms<Dim, Real, Shifting, N4>;
+  const std::size_t n = P.n_owned;
+  const PairRowsFn<Terms> kernel = pair_rows_for<Terms>(active_isa());
   const std::size_t n_blocks = (n + reduction_block - 1) / reduction_block;
   std::size_t pairs = 0;
 #pragma omp parallel for schedule(static) reduction(+ : pairs)
   for (std::size_t blk = 0; blk < n_blocks; ++blk) {
     const std::size_t i0 = blk * reduction_block, i1 = std::min(n, (blk + 1) * reduction_block);
-    std::array<GradientSums<Dim>, reduction_block> row;
-    with_pairs([&](const auto& st) {
-      using Real = typename std::decay_t<decltype(st)>::Real;
-      gradient_rows_for<Dim, Real>(isa)(st.fields(P), st.gradient, shifting_sums, nl_.offsets(), nl_.rows(), i0, i1,
-                                        row.data());
-    });
+    std::array<typename Terms::Sums, reduction_block> row;
+    kernel(st.fields(P), st.gradient, nl_.offsets(), nl_.rows(), i0, i1, row.data());
     for (std::size_t i = i0; i < i1; ++i) {
-      const GradientSums<Dim>& q = row[i - i0];
+      const typename Terms::Sums& q = row[i - i0];
+      const auto& sL = terms::get<terms::GradientTermSums<terms::RenormalisationMatrix<Dim, Real>>>(q.terms);
+      const auto& sS = terms::get<terms::GradientTermSums<terms::VelocityGradient<Dim, Real>>>(q.terms);
+      const auto& sr = terms::get<terms::GradientTermSums<terms::DensityGradient<Dim, Real>>>(q.terms);
       pairs += q.count;
       Mat<Dim> L, S;
-      Vec<Dim> s_rho, shift;
+      Vec<Dim> s_rho;
       std::size_t c = 0;
       for (int a = 0; a < Dim; ++a) {
-        for (int b = a; b < Dim; ++b) L(a, b) = L(b, a) = q.L[c++];
-        for (int b = 0; b < Dim; ++b) S(a, b) = q.S[a][b];
-        s_rho[a] = q.s_rho[a];
-        shift[a] = q.shift[a];
+        for (int b = a; b < Dim; ++b) L(a, b) = L(b, a) = sL.sum[c++];
+        for (int b = 0; b < Dim; ++b) S(a, b) = sS.sum[a * Dim + b];
+        s_rho[a] = sr.sum[a];
       }
       const double lam = q.count > static_cast<std::size_t>(Dim) ? smallest_eigenvalue<Dim>(L) : 0.0;
       L_inv_[i] = pack(lam > lambda_renormalise_min ? Mat<Dim>(L.inverse()) : Mat<Dim>::Identity());
@@ -227,84 +240,16 @@ template <int Dim> void DeltaLesSph<Dim>::gradient_pass(Particles<Dim>& P) {
       // (9): du* = -U_max l sum, limited to min(|du*|, max_j |u_ij| / 2, U_max / 2).
       if (hold_shifting_) continue; // du is the one of the step's first stage
       Vec<Dim> du = Vec<Dim>::Zero();
-      if (k_.shifting) {
-        const Vec<Dim> du_star = -k_.U_max * k_.l * shift;
+      if constexpr (Shifting) {
+        const auto& sh = terms::get<terms::GradientTermSums<terms::ShiftingSum<Dim, Real, N4>>>(q.terms);
+        const Vec<Dim> du_star = -k_.U_max * k_.l * Eigen::Map<const Vec<Dim>>(sh.sum.data());
         const double mag = du_star.norm();
-        if (mag > 0) du = std::min({mag, 0.5 * q.max_u, 0.5 * k_.U_max}) / mag * du_star;
+        if (mag > 0) du = std::min({mag, 0.5 * sh.max[0], 0.5 * k_.U_max}) / mag * du_star;
       }
       P.du[i] = du;
     }
   }
   pair_count_ += static_cast<double>(pairs);
-}
-
-// Free-surface detection (docs/scheme.md, section 3.2, after Marrone et al. 2010 and Sun et al. 2019)
-// and the shifting velocity (9) with its free-surface treatment.
-template <int Dim> void DeltaLesSph<Dim>::surface_pass(Particles<Dim>& P, const WallModel<Dim>& walls) {
-  const std::size_t n = P.n_owned;
-  const double h = kernel_.h();
-  // (a) normals n_i = -<grad lambda>^L_i / |.|, dropped where lambda is flat.
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    Vec<Dim> s = Vec<Dim>::Zero();
-    for_each_pair(P, i, [&](const Pair& q) { s += (P.lambda[q.j] - P.lambda[i]) * P.V[q.j] * q.gradW; });
-    const Vec<Dim> grad_lambda = unpack(L_inv_[i]) * s;
-    const double norm = grad_lambda.norm();
-    P.normal[i] = norm * k_.l > 0.05 ? Vec<Dim>(-grad_lambda / norm) : Vec<Dim>::Zero();
-  }
-  // (b) free-surface flag: lambda below the surface threshold, or in the middle band with an
-  // empty scan region (cone of half-angle 45 degrees, then the disc around r_i + h n_i).
-  const double cos45 = std::sqrt(0.5);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double lam = P.lambda[i];
-    bool fs = lam < k_.lam_surface;
-    if (!fs && lam < k_.lam_interior && P.normal[i].squaredNorm() > 0) {
-      fs = true;
-      const Vec<Dim> T = P.r[i] + h * P.normal[i];
-      for_each_pair(P, i, [&](const Pair& q) {
-        if (!fs) return;
-        if (q.r >= std::sqrt(2.0) * h) {
-          if ((P.r[q.j] - T).norm() < h) fs = false;
-        } else if (P.normal[i].dot(q.r_ji) / q.r > cos45) {
-          fs = false;
-        }
-      });
-    }
-    P.free_surface[i] = fs ? 1 : 0;
-  }
-  // The ghosts need the flags and normals before the region test below.
-  walls.update_surface(P);
-  // (c) the shifting velocity of the gradient pass, treated in the free-surface region as the
-  // paper says after (9): its normal component is nullified, whatever its sign (each particle
-  // reads only its own du: updating in place is safe).
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    Vec<Dim> du = P.du[i];
-    if (k_.shifting) {
-      bool region = P.free_surface[i] != 0;
-      bool aligned = true; // kappa = 1: no neighbouring surface normal deviates by > 15 degrees
-      const Vec<Dim>& n_i = P.normal[i];
-      const bool has_normal = n_i.squaredNorm() > 0;
-      NeighbourRow row = nl_.row(i);
-      for (unsigned j; row.next(j);) {
-        if (!P.free_surface[j] || (P.r[j] - P.r[i]).squaredNorm() >= k_.l2) continue;
-        region = true;
-        if (P.normal[j].squaredNorm() > 0 && has_normal && n_i.dot(P.normal[j]) < k_.cos_normal) aligned = false;
-      }
-      const bool fringe = P.lambda[i] < k_.lam_freeze;
-      if (region) {
-        if (fringe || (!has_normal && !k_.keep_inward)) {
-          du.setZero(); // too truncated a kernel, or no surface direction to shift along
-        } else if (!(k_.keep_inward && n_i.dot(du) < 0)) { // the diagnostic old rule keeps an inward du
-          du = aligned ? Vec<Dim>(du - n_i * n_i.dot(du)) : Vec<Dim>::Zero(); // (I - n n) du, kappa
-        }
-      } else if (k_.freeze_outside && fringe) {
-        du.setZero(); // an isolated fringe that the scan test did not flag
-      }
-    }
-    P.du[i] = du;
-  }
 }
 
 // The float copies of what the pair kernels read of every particle (scheme/pair_kernels.hpp): the
@@ -357,7 +302,7 @@ void DeltaLesSph<Dim>::rates_blocks(const Store& st, const Particles<Dim>& P, do
   const std::size_t n = P.n_owned;
   const Vec<Dim> g = g_eff(a_tank);
   constexpr int z = z_axis<Dim>;
-  const RatesRowsFn<Terms> kernel = rates_rows_for<Terms>(active_isa());
+  const PairRowsFn<Terms> kernel = pair_rows_for<Terms>(active_isa());
   std::vector<BlockSums>& blocks = scratch_.blocks;
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < blocks.size(); ++b) {

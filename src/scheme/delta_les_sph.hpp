@@ -64,6 +64,7 @@ struct StageReport {
 // besides the particles, so that a device kernel can take it by value.
 struct SchemeConstants {
   double dr, l, l2, skin;         // m: particle spacing, kernel support, l^2 (m^2), neighbour-list skin
+  double r2_min;                  // m^2: pairs closer than sqrt(r2_min) = 1e-9 dr (coincident) have no direction
   double rho0, c0, p_min;         // eq. (3): reference density, sound speed, pressure floor
   double mu, g, K;                // dynamic viscosity, gravity, the constant 2 (dim + 2) of eq. (8)
   double CS_l2, Cd_l2;            // (C_S l)^2 and (C_delta l)^2 of the LES coefficients (6), (8)
@@ -134,26 +135,9 @@ template <int Dim> class DeltaLesSph {
   // An owned or halo particle, or a purely periodic image (no mirrored axis): a fluid-fluid pair.
   static bool fluid(const Particles<Dim>& P, std::size_t j) { return j < P.wall_begin() || P.kind[j] != WallImage; }
 
-  // The neighbour loop, written once: calls fn(pair) for every neighbour j of i with the pair's
-  // geometry. Pairs closer than ~1e-9 dr (coincident particles, no direction) are skipped.
-  struct Pair {
-    std::size_t j;
-    Vec<Dim> r_ji;  // m
-    double r2, r;   // m^2, m
-    double F;       // -W'(r)/r
-    Vec<Dim> gradW; // grad_i W_ij = F r_ji
-  };
-  template <class Fn> void for_each_pair(const Particles<Dim>& P, std::size_t i, Fn&& fn) const {
-    const double r2_min = 1e-18 * k_.dr * k_.dr;
-    NeighbourRow row = nl_.row(i);
-    for (unsigned j; row.next(j);) {
-      const Vec<Dim> r_ji = P.r[j] - P.r[i];
-      const double r2 = r_ji.squaredNorm();
-      if (r2 < r2_min || r2 >= k_.l2) continue; // coincident, or in the list's skin only
-      const double r = std::sqrt(r2);
-      const double F = kernel_.F(r);
-      fn(Pair{j, r_ji, r2, r, F, F * r_ji});
-    }
+  // Row i's walk over its neighbours within l (neighbours/support_row.hpp), the pair kernels' own.
+  SupportRow<Dim> support_row(const Particles<Dim>& P, std::size_t i, double r2_min) const {
+    return SupportRow<Dim>(nl_.row(i), P.r[0].data(), i, r2_min, k_.l2);
   }
   SchemeConstants k_; // the run's constants (W_dr set once the kernel is known)
   WendlandC2<Dim> kernel_;
@@ -193,6 +177,8 @@ template <int Dim> class DeltaLesSph {
     return double_pairs_ ? fn(pairs_double_) : fn(pairs_single_);
   }
   template <class Real> void init_pairs(PairStore<Real>& st);
+  // The gradient pass for the terms::GradientTerms of Shifting and N4, with the store of its precision.
+  template <bool Shifting, bool N4, class Store> void gradient_blocks(const Store& st, Particles<Dim>& P);
   // The rates pass for the terms of Terms (a terms::RatesTerms), with the store of its precision.
   template <class Terms, class Store>
   void rates_blocks(const Store& st, const Particles<Dim>& P, double a_tank, Rates<Dim>& rates) const;

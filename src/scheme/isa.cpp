@@ -9,14 +9,12 @@
 
 namespace sloshsph {
 
-#define SLOSHSPH_DECLARE_KERNELS(ns)                                                                               \
-  namespace ns {                                                                                                   \
-  template <class Terms> void rates_rows(const PairFields<Terms::dim, typename Terms::Real>&,                      \
-                                         const RatesKernelConstants<typename Terms::Real>&, const std::size_t*,    \
-                                         const std::uint8_t*, std::size_t, std::size_t, typename Terms::Sums*);    \
-  template <int Dim, class Real>                                                                                   \
-  void gradient_rows(const PairFields<Dim, Real>&, const GradientKernelConstants<Real>&, bool, const std::size_t*, \
-                     const std::uint8_t*, std::size_t, std::size_t, GradientSums<Dim>*);                           \
+#define SLOSHSPH_DECLARE_KERNELS(ns)                                                                                 \
+  namespace ns {                                                                                                     \
+  template <class Terms> void pair_rows(const PairFields<Terms::dim, typename Terms::Real>&,                         \
+                                        const KernelConstants<typename Terms::Real, typename Terms::TermConstants>&, \
+                                        const std::size_t*, const std::uint8_t*, std::size_t, std::size_t,           \
+                                        typename Terms::Sums*);                                                      \
   }
 SLOSHSPH_DECLARE_KERNELS(isa_x86_64_v2)
 SLOSHSPH_DECLARE_KERNELS(isa_x86_64_v3)
@@ -104,32 +102,25 @@ template <class Fn> Fn of_build(Isa isa, Fn v2, Fn v3, Fn v4) {
   return v2;
 }
 
-template <class Terms> RatesRowsFn<Terms> rates_rows_for(Isa isa) {
-  return of_build<RatesRowsFn<Terms>>(isa, &isa_x86_64_v2::rates_rows<Terms>, &isa_x86_64_v3::rates_rows<Terms>,
-                                      &isa_x86_64_v4::rates_rows<Terms>);
+template <class Terms> PairRowsFn<Terms> pair_rows_for(Isa isa) {
+  return of_build<PairRowsFn<Terms>>(isa, &isa_x86_64_v2::pair_rows<Terms>, &isa_x86_64_v3::pair_rows<Terms>,
+                                     &isa_x86_64_v4::pair_rows<Terms>);
 }
 
-template <int Dim, class Real> GradientRowsFn<Dim, Real> gradient_rows_for(Isa isa) {
-  return of_build<GradientRowsFn<Dim, Real>>(isa, &isa_x86_64_v2::gradient_rows<Dim, Real>,
-                                             &isa_x86_64_v3::gradient_rows<Dim, Real>,
-                                             &isa_x86_64_v4::gradient_rows<Dim, Real>);
-}
-
-#define SLOSHSPH_INSTANTIATE(...) template RatesRowsFn<__VA_ARGS__> rates_rows_for<__VA_ARGS__>(Isa);
-#define SLOSHSPH_INSTANTIATE_RATES(Dim, Real)                      \
-  SLOSHSPH_INSTANTIATE(terms::RatesTerms<Dim, Real, false, false>) \
-  SLOSHSPH_INSTANTIATE(terms::RatesTerms<Dim, Real, false, true>)  \
-  SLOSHSPH_INSTANTIATE(terms::RatesTerms<Dim, Real, true, false>)  \
+#define SLOSHSPH_INSTANTIATE(...) template PairRowsFn<__VA_ARGS__> pair_rows_for<__VA_ARGS__>(Isa);
+#define SLOSHSPH_INSTANTIATE_LISTS(Dim, Real)                        \
+  SLOSHSPH_INSTANTIATE(terms::GradientTerms<Dim, Real, false>)       \
+  SLOSHSPH_INSTANTIATE(terms::GradientTerms<Dim, Real, true, true>)  \
+  SLOSHSPH_INSTANTIATE(terms::GradientTerms<Dim, Real, true, false>) \
+  SLOSHSPH_INSTANTIATE(terms::RatesTerms<Dim, Real, false, false>)   \
+  SLOSHSPH_INSTANTIATE(terms::RatesTerms<Dim, Real, false, true>)    \
+  SLOSHSPH_INSTANTIATE(terms::RatesTerms<Dim, Real, true, false>)    \
   SLOSHSPH_INSTANTIATE(terms::RatesTerms<Dim, Real, true, true>)
-SLOSHSPH_INSTANTIATE_RATES(2, float)
-SLOSHSPH_INSTANTIATE_RATES(3, float)
-SLOSHSPH_INSTANTIATE_RATES(2, double)
-SLOSHSPH_INSTANTIATE_RATES(3, double)
-#undef SLOSHSPH_INSTANTIATE_RATES
+SLOSHSPH_INSTANTIATE_LISTS(2, float)
+SLOSHSPH_INSTANTIATE_LISTS(3, float)
+SLOSHSPH_INSTANTIATE_LISTS(2, double)
+SLOSHSPH_INSTANTIATE_LISTS(3, double)
+#undef SLOSHSPH_INSTANTIATE_LISTS
 #undef SLOSHSPH_INSTANTIATE
-template GradientRowsFn<2, float> gradient_rows_for<2, float>(Isa);
-template GradientRowsFn<3, float> gradient_rows_for<3, float>(Isa);
-template GradientRowsFn<2, double> gradient_rows_for<2, double>(Isa);
-template GradientRowsFn<3, double> gradient_rows_for<3, double>(Isa);
 
 } // namespace sloshsph

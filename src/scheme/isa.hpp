@@ -21,7 +21,7 @@ Isa active_isa();
 // Chooses another (tests; throws if this CPU cannot run it).
 void select_isa(Isa isa);
 
-template <class Terms> RatesRowsFn<Terms> rates_rows_for(Isa isa); // Terms: a terms::RatesTerms
-template <int Dim, class Real> GradientRowsFn<Dim, Real> gradient_rows_for(Isa isa);
+// The pair kernel of the build for isa; Terms: a terms::GradientTerms or terms::RatesTerms.
+template <class Terms> PairRowsFn<Terms> pair_rows_for(Isa isa);
 
 } // namespace sloshsph

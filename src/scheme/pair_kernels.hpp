@@ -1,16 +1,17 @@
 #pragma once
-// The pair arithmetic of the gradient pass (7), (9) and of the rates pass (5), (6), (8) (its terms:
-// scheme/terms/rates_terms.hpp), in single
-// precision and vectorised across neighbours (docs/performance.md, "The pair kernels"). What they
-// read of every particle (owned and ghosts) is a float copy made once per stage, field by field
-// (PairFields, filled in two steps: the state before the gradient pass, the gradients and du
-// before the rates pass); positions
-// are differenced in double and then rounded. Each row's sums are kept per lane (16 lanes, the
-// row's k-th neighbour in lane k mod 16) and summed over the lanes in double, in lane order, so the
-// result is the same bits whatever instruction set runs it: the kernel is compiled once per
-// instruction set (pair_kernels_<isa>.cpp, no FMA contraction) and chosen at run time (isa.hpp).
+// The pair arithmetic of the gradient pass (7), (9) and of the rates pass (5), (6), (8) (their
+// terms: scheme/terms/gradient_terms.hpp, rates_terms.hpp), in single precision and vectorised
+// across neighbours (docs/performance.md, "The pair kernels"), one row loop for both passes. What
+// they read of every particle (owned and ghosts) is a float copy made once per stage, field by
+// field (PairFields, filled in two steps: the state before the gradient pass, the gradients and du
+// before the rates pass); positions are differenced in double and then rounded. Each row's sums
+// are kept per lane (16 lanes, the row's k-th neighbour within the support in lane k mod 16) and
+// summed over the lanes in double, in lane order, so the result is the same bits whatever
+// instruction set runs it: the kernel is compiled once per instruction set (pair_kernels_<isa>.cpp,
+// no FMA contraction) and chosen at run time (isa.hpp).
 // Plain arrays only: no Eigen, no virtual calls, nothing a device kernel could not take.
-#include "neighbours/row_codec.hpp"
+#include "neighbours/support_row.hpp"
+#include "scheme/terms/gradient_terms.hpp"
 #include "scheme/terms/rates_terms.hpp"
 
 #include <cstddef>
@@ -38,49 +39,28 @@ template <int Dim, class Real> struct PairFields {
   const Real* wall = nullptr;    // 1 for a wall image (mirrored on an axis), 0 for fluid and periodic images
 };
 
-// The gradient kernel's constants, rounded to float once.
-template <class Real> struct GradientKernelConstants {
-  Real inv_h, c_F;       // as below
-  Real W_ratio;          // a_n / W(dr): W(r) / W(dr) = W_ratio t^4 (2 q + 1), q = r / h
-  Real R, n_shift;       // eq. (9)
+// A kernel's constants, rounded to the pair precision once: the kernel's and those its terms read.
+template <class Real, class TermConstants> struct KernelConstants {
+  Real inv_h, c_F;       // 1/h and 5 a_n / h^2: F(r) = c_F (1 - r / (2 h))^3 (kernel/wendland.hpp)
   double l2_d, r2_min_d; // m^2: the support squared; pairs closer than sqrt(r2_min) are skipped
+  TermConstants terms;   // terms::Constants (rates), terms::GradientConstants (gradient)
 };
-
-// One row's sums of the gradient pass (double, summed over lanes), for particle i.
-template <int Dim> struct GradientSums {
-  double L[Dim * (Dim + 1) / 2]; // sum F V_j x_ji (x) x_ji, upper triangle row by row
-  double S[Dim][Dim];            // sum u_ji (x) gradW V_j: S[a][b] = sum u_ji,a gradW_b V_j
-  double s_rho[Dim];             // sum (rho_j - rho_i) gradW V_j
-  double shift[Dim];             // sum [1 + R (W_ij / W(dr))^n] gradW V_j (with the shifting sums)
-  double max_u;                  // max_j |u_ji| (with the shifting sums)
-  std::size_t count;             // pairs within the support
-};
-
-// The rows of particles [i0, i1) into out[0, i1 - i0); shifting = false leaves shift and max_u
-// zero (du is held, or there is no shifting).
-template <int Dim, class Real> using GradientRowsFn = void (*)(const PairFields<Dim, Real>& f,
-                                                               const GradientKernelConstants<Real>& k, bool shifting,
-                                                               const std::size_t* offsets, const std::uint8_t* rows,
-                                                               std::size_t i0, std::size_t i1, GradientSums<Dim>* out);
-
-// The rates kernel's constants, rounded to float once.
-template <class Real> struct RatesKernelConstants {
-  Real inv_h, c_F;              // 1/h and 5 a_n / h^2: F(r) = c_F (1 - r / (2 h))^3 (kernel/wendland.hpp)
-  double l2_d, r2_min_d;        // as above
-  terms::Constants<Real> terms; // what the terms read (scheme/terms/term_list.hpp)
-};
+template <class Real> using RatesKernelConstants = KernelConstants<Real, terms::Constants<Real>>;
+template <class Real> using GradientKernelConstants = KernelConstants<Real, terms::GradientConstants<Real>>;
 static_assert(std::is_trivially_copyable_v<GradientKernelConstants<float>> &&
               std::is_trivially_copyable_v<GradientKernelConstants<double>> &&
               std::is_trivially_copyable_v<RatesKernelConstants<float>> &&
               std::is_trivially_copyable_v<RatesKernelConstants<double>>);
 
-// The rows of particles [i0, i1) of the neighbour list (offsets, rows: NeighbourList) into out[0, i1 - i0):
-// each row's sums of the terms of Terms (a terms::TermList, e.g. terms::RatesTerms), fluid and wall
-// pairs apart where a term says so (scheme/terms/term_list.hpp).
-template <class Terms> using RatesRowsFn = void (*)(const PairFields<Terms::dim, typename Terms::Real>& f,
-                                                    const RatesKernelConstants<typename Terms::Real>& k,
-                                                    const std::size_t* offsets, const std::uint8_t* rows,
-                                                    std::size_t i0, std::size_t i1, typename Terms::Sums* out);
+// The rows of particles [i0, i1) of the neighbour list (offsets, rows: NeighbourList) into
+// out[0, i1 - i0): each row's sums of the terms of Terms, a list of either pass
+// (terms::GradientTerms, terms::RatesTerms), fluid and wall pairs apart where a rates term says so
+// (scheme/terms/term_list.hpp). One row loop serves both.
+template <class Terms>
+using PairRowsFn = void (*)(const PairFields<Terms::dim, typename Terms::Real>& f,
+                            const KernelConstants<typename Terms::Real, typename Terms::TermConstants>& k,
+                            const std::size_t* offsets, const std::uint8_t* rows, std::size_t i0, std::size_t i1,
+                            typename Terms::Sums* out);
 
 // The per-stage copies behind PairFields.
 template <int Dim, class Real> struct PairInputs {

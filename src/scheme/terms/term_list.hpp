@@ -48,8 +48,10 @@ template <int Dim, class Real> struct Row {
 
 // One pair (i, j): its geometry and what the terms read of j.
 template <int Dim, class Real> struct Pair {
+  bool in;            // a neighbour within the support (else a padding lane: F = 0, every term zero)
   Real r[Dim];        // m, x_ji = x_j - x_i
-  Real F;             // -W'(r)/r (kernel/wendland.hpp)
+  Real q, t;          // q = r / h and t = max(1 - q / 2, 0) of kernel/wendland.hpp (t = 0 in padding)
+  Real F;             // -W'(r)/r = c_F t^3
   Real gW[Dim];       // grad_i W_ij = F x_ji
   Real inv_r2;        // 1/|x_ji|^2
   Real V;             // m^3, V_j
@@ -102,8 +104,9 @@ template <class X, class T, class... Rest> SLOSHSPH_TERM_FN const X& get(const E
 // A term that is off: no pair value, no sums, no power (Off<Term> keeps the list's types distinct).
 template <class Term> struct Off {
   static constexpr int dim = Term::dim;
-  static constexpr Sum drho_sum = Sum::none, force_sum = Sum::none;
+  static constexpr Sum drho_sum = Sum::none, force_sum = Sum::none; // as a rates term
   static constexpr std::array<Feed, 0> feeds{};
+  static constexpr int sums = 0, maxima = 0; // as a gradient term (scheme/terms/gradient_terms.hpp)
 };
 
 // A row's sums of one part of a term (double, summed over the lanes in lane order).
@@ -120,6 +123,7 @@ template <class Term> struct TermSums {
 template <int Dim, class R, class... Terms> struct TermList {
   static constexpr int dim = Dim;
   using Real = R;
+  using TermConstants = Constants<Real>; // what its terms read of the run
   // One row's sums over its neighbours j, for particle i; not yet multiplied by anything of i's own
   // beyond what each term contains.
   struct Sums {

@@ -1,0 +1,48 @@
+#pragma once
+// The one walk over a row of the neighbour list that the scheme takes: the row's neighbours in
+// row order, each with x_ji and |x_ji|^2 differenced and summed in double on the particles' own
+// positions, and whether it lies within the support (r2_min <= |x_ji|^2 < l2). The pair kernels
+// fill their blocks from it (every neighbour, branch-free: step) and the surface pass visits the
+// pairs within the support (next). Deciding the pairs by this one test, and in row order, is what
+// keeps the results independent of the list's skin and of when it was built (restarts bitwise).
+// Plain arrays: the kernels, compiled per instruction set, inline it.
+#include "neighbours/row_codec.hpp"
+
+#include <cstddef>
+
+namespace sloshsph {
+
+template <int Dim> class SupportRow {
+ public:
+  // Row i of the list, with positions pos (Dim per particle).
+  [[gnu::always_inline]] SupportRow(NeighbourRow row, const double* pos, std::size_t i, double r2_min, double l2)
+      : row_(row), pos_(pos), r2_min_(r2_min), l2_(l2) {
+    for (int a = 0; a < Dim; ++a) x_i_[a] = pos[i * Dim + a];
+  }
+
+  // The row's next neighbour j, within the support or not (within says), with x_ji and |x_ji|^2.
+  [[gnu::always_inline]] bool step(unsigned& j, double (&r_ji)[Dim], double& r2, bool& within) {
+    if (!row_.next(j)) return false;
+    r2 = 0;
+    for (int a = 0; a < Dim; ++a) {
+      r_ji[a] = pos_[std::size_t{j} * Dim + a] - x_i_[a];
+      r2 += r_ji[a] * r_ji[a];
+    }
+    within = r2 >= r2_min_ && r2 < l2_;
+    return true;
+  }
+  // The row's next neighbour within the support.
+  [[gnu::always_inline]] bool next(unsigned& j, double (&r_ji)[Dim], double& r2) {
+    for (bool within; step(j, r_ji, r2, within);)
+      if (within) return true;
+    return false;
+  }
+
+ private:
+  NeighbourRow row_;
+  const double* pos_;
+  double x_i_[Dim];
+  double r2_min_, l2_;
+};
+
+} // namespace sloshsph
