@@ -1,7 +1,8 @@
 #pragma once
 // The per-particle formulas of the δ-LES-SPH scheme: the state equation (3) and e_C (12), pure
-// functions. The pair terms of (5), (6), (8) are types in scheme/terms/rates_terms.hpp, written
-// once for the kernels (float or double) and for the tests' double reference.
+// functions. The pair terms of (5)-(9) are types in scheme/terms/ (rates_terms.hpp,
+// gradient_terms.hpp), written once for the kernels (float or double) and for the tests' double
+// reference.
 #include <algorithm>
 #include <cmath>
 
