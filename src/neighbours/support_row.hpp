@@ -23,12 +23,7 @@ template <int Dim> class SupportRow {
   // The row's next neighbour j, within the support or not (within says), with x_ji and |x_ji|^2.
   [[gnu::always_inline]] bool step(unsigned& j, double (&r_ji)[Dim], double& r2, bool& within) {
     if (!row_.next(j)) return false;
-    r2 = 0;
-    for (int a = 0; a < Dim; ++a) {
-      r_ji[a] = pos_[std::size_t{j} * Dim + a] - x_i_[a];
-      r2 += r_ji[a] * r_ji[a];
-    }
-    within = r2 >= r2_min_ && r2 < l2_;
+    within = distance(j, r_ji, r2);
     return true;
   }
   // The row's next neighbour within the support.
@@ -37,8 +32,23 @@ template <int Dim> class SupportRow {
       if (within) return true;
     return false;
   }
+  // The same among the neighbours j for which keep(j) holds, tested first (cheaper than a distance).
+  template <class Keep> [[gnu::always_inline]] bool next_if(Keep&& keep, unsigned& j, double (&r_ji)[Dim], double& r2) {
+    while (row_.next(j))
+      if (keep(j) && distance(j, r_ji, r2)) return true;
+    return false;
+  }
 
  private:
+  // x_ji and |x_ji|^2, summed axis by axis from the first (no 0 + first: the same bits, one add
+  // less); whether j lies within the support.
+  [[gnu::always_inline]] bool distance(unsigned j, double (&r_ji)[Dim], double& r2) const {
+    for (int a = 0; a < Dim; ++a) r_ji[a] = pos_[std::size_t{j} * Dim + a] - x_i_[a];
+    r2 = r_ji[0] * r_ji[0];
+    for (int a = 1; a < Dim; ++a) r2 += r_ji[a] * r_ji[a];
+    return r2 >= r2_min_ && r2 < l2_;
+  }
+
   NeighbourRow row_;
   const double* pos_;
   double x_i_[Dim];

@@ -64,11 +64,11 @@ template <int Dim> void DeltaLesSph<Dim>::surface_pass(Particles<Dim>& P, const 
       bool aligned = true; // kappa = 1: no neighbouring surface normal deviates by > 15 degrees
       const Vec<Dim>& n_i = P.normal[i];
       const bool has_normal = n_i.squaredNorm() > 0;
-      // Every neighbour within l, coincident ones too: only the distance matters here.
+      // The flagged neighbours within l, coincident ones too: only the distance matters here.
       SupportRow<Dim> walk = support_row(P, i, 0.0);
+      const auto flagged = [&P](unsigned j) { return P.free_surface[j] != 0; };
       double d[Dim], r2;
-      for (unsigned j; walk.next(j, d, r2);) {
-        if (!P.free_surface[j]) continue;
+      for (unsigned j; walk.next_if(flagged, j, d, r2);) {
         region = true;
         if (P.normal[j].squaredNorm() > 0 && has_normal && n_i.dot(P.normal[j]) < k_.cos_normal) aligned = false;
       }
