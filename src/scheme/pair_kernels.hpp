@@ -21,7 +21,8 @@
 
 namespace sloshsph {
 
-inline constexpr int rates_lanes = 16;
+// Lanes of a row in the pair kernels: the row's k-th pair within the support sums into lane k mod 16.
+inline constexpr int pair_lanes = 16;
 
 // Pointers into the per-stage float copies (PairInputs owns them); index = particle.
 template <int Dim, class Real> struct PairFields {

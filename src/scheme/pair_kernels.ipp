@@ -15,7 +15,7 @@
 namespace sloshsph::SLOSHSPH_ISA_NS {
 namespace {
 
-constexpr int W = rates_lanes;
+constexpr int W = pair_lanes;
 
 // Sums the lanes in double, in lane order (the same on every instruction set).
 template <class Real> inline double lane_sum(const Real (&x)[W]) {
