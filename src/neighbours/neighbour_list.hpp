@@ -29,6 +29,9 @@ template <int Dim> class NeighbourList {
   void build(const std::vector<Vec<Dim>>& pos, std::size_t n_query, double radius, double skin = 0.0,
              const std::uint64_t* order = nullptr) {
     order_ = order;
+    keys_follow_index_ = true;
+    if (order)
+      for (std::size_t i = 1; i < pos.size() && keys_follow_index_; ++i) keys_follow_index_ = order[i - 1] < order[i];
     const std::size_t n = pos.size();
     if (n >= (std::size_t{1} << 31)) throw std::runtime_error("neighbour search: 2^31 points or more on one process");
     radius_ = radius;
@@ -208,6 +211,7 @@ template <int Dim> class NeighbourList {
   double radius_ = 0, skin_ = 0, half_skin_ = 0, cell_ = 0;
   bool built_ = false;
   const std::uint64_t* order_ = nullptr; // the points' keys, during build()
+  bool keys_follow_index_ = false;       // they increase with the index (one process)
   std::size_t n_points_ = 0;
   std::vector<Eigen::Matrix<float, Dim, 1>> ref_; // query positions at the build (skin > 0)
   Vec<Dim> lo_ = Vec<Dim>::Zero();

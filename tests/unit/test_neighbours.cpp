@@ -345,21 +345,19 @@ TYPED_TEST(NeighbourListTest, RowsFollowTheKeysWhateverTheIndices) {
   }
 }
 
-// The coded steps round-trip at every length of their encoding (1 to 5 bytes), and a row of indices
-// in any order (steps forward and back, as rows in key order take with a halo) decodes to itself.
+// The steps round-trip at every length of their encoding (1 to 5 bytes), and a row of indices in
+// any order (steps forward and back, as rows in key order take with a halo) decodes to itself.
 TEST(NeighbourRowCodec, StepsOfEveryLengthRoundTrip) {
   const std::vector<unsigned> codes = {0u,       1u,       127u,       128u,       16383u,     16384u,
                                        2097151u, 2097152u, 268435455u, 268435456u, 4294967295u};
   const std::vector<std::size_t> bytes = {1, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5};
   for (std::size_t k = 0; k < codes.size(); ++k) EXPECT_EQ(gap_bytes(codes[k]), bytes[k]) << codes[k];
-  // Zigzag: 0, -1, 1, -2, 2 -> 0, 1, 2, 3, 4; a step of 63 takes one byte, 64 two.
+  // Forward steps of up to 127 take one byte; a step back is a large step modulo 2^32.
   EXPECT_EQ(gap(10u, 10u), 0u);
-  EXPECT_EQ(gap(10u, 9u), 1u);
-  EXPECT_EQ(gap(10u, 11u), 2u);
-  EXPECT_EQ(gap(10u, 8u), 3u);
-  EXPECT_EQ(gap_bytes(gap(0u, 63u)), 1u);
-  EXPECT_EQ(gap_bytes(gap(0u, 64u)), 2u);
-  EXPECT_EQ(gap_bytes(gap(64u, 0u)), 1u); // -64 -> 127
+  EXPECT_EQ(gap(10u, 137u), 127u);
+  EXPECT_EQ(gap_bytes(gap(0u, 127u)), 1u);
+  EXPECT_EQ(gap_bytes(gap(0u, 128u)), 2u);
+  EXPECT_EQ(gap_bytes(gap(10u, 9u)), 5u);
   // Steps of every length, both ways, up to the largest index (2^31 - 1).
   const std::vector<unsigned> row = {0u, 127u,       5u,          255u, 16638u, 40u,  33022u,     2130174u,
                                      3u, 270565630u, 2147483647u, 0u,   1000u,  999u, 2147483647u};
@@ -374,15 +372,14 @@ TEST(NeighbourRowCodec, StepsOfEveryLengthRoundTrip) {
   std::vector<unsigned> got;
   for (unsigned j; r.next(j);) got.push_back(j);
   EXPECT_EQ(got, row);
-  for (unsigned c : codes) { // each alone: the code c is the step (c >> 1) ^ -(c & 1) from 0
+  for (unsigned c : codes) { // each alone: the step c from 0
     std::uint8_t one[8];
     std::uint8_t* e = put_gap(one, c);
     EXPECT_EQ(static_cast<std::size_t>(e - one), gap_bytes(c));
     NeighbourRow s(one, e);
     unsigned j = 0;
     ASSERT_TRUE(s.next(j));
-    EXPECT_EQ(j, (c >> 1) ^ (0u - (c & 1u)));
-    EXPECT_EQ(gap(0u, j), c);
+    EXPECT_EQ(j, c);
     EXPECT_FALSE(s.next(j));
   }
 }
