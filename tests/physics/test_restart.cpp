@@ -100,13 +100,17 @@ TEST(Restart, BitwiseFromACheckpointWithoutOrderKeys) {
 // On one process the order keys increase with the index over the whole range (owned particles by
 // (cell, id), then the images by source and image), so rows sorted by key are the rows sorted by
 // index: the keys that make the rows independent of an MPI split change no bit of one process.
-TEST(Restart, OrderKeysIncreaseWithTheIndexOnOneProcess) {
-  Simulation<2> sim(test_support::test_case("cases/test/paper_2d_lowres.toml"));
-  sim.run(nullptr, 30); // past a sort (step 25) and a list build
+template <int Dim> void expect_order_follows_index(const Config& cfg, long steps) {
+  Simulation<Dim> sim(cfg);
+  sim.run(nullptr, steps); // past a sort (every 25 steps) and a list build
   const auto& P = sim.particles();
   ASSERT_GT(P.n_wall(), 0u);
   for (std::size_t i = 1; i < P.size(); ++i) ASSERT_LT(P.order[i - 1], P.order[i]) << "index " << i;
   for (std::size_t g = P.wall_begin(); g < P.size(); ++g) ASSERT_GE(P.order[g], image_order_flag);
+}
+TEST(Restart, OrderKeysIncreaseWithTheIndexOnOneProcess) {
+  expect_order_follows_index<2>(test_support::test_case("cases/test/paper_2d_lowres.toml"), 30);
+  expect_order_follows_index<3>(test_support::test_case("cases/paper/oil_3d_N22.toml", {"resolution.N=6"}), 30);
 }
 
 // A checkpoint of an older version, without a power integral or the spring keys: the restore
