@@ -25,14 +25,18 @@ foreach(test_src ${SLOSHSPH_TESTS})
 endforeach()
 
 # src/parallel under mpirun with 1, 2 and 3 ranks: the reductions (the same bits as one process),
-# the decomposition (RCB, migration) and the halo. mpirun refuses
+# the decomposition (RCB, migration), the halo and the scheme across ranks. mpirun refuses
 # root unless told (CI runs as root); --oversubscribe lets 3 ranks share 2 cores.
 foreach(check reductions decomposition halo)
   add_executable(mpi_${check} ${CMAKE_CURRENT_SOURCE_DIR}/parallel/mpi_${check}.cpp)
   target_compile_options(mpi_${check} PRIVATE ${SLOSHSPH_FLAGS})
   target_link_libraries(mpi_${check} PRIVATE sloshsph_parallel)
 endforeach()
-foreach(check reductions decomposition halo)
+# One evaluation of the scheme split over the ranks against one process (MpiHaloSync).
+add_executable(mpi_scheme ${CMAKE_CURRENT_SOURCE_DIR}/parallel/mpi_scheme.cpp)
+target_compile_options(mpi_scheme PRIVATE ${SLOSHSPH_FLAGS})
+target_link_libraries(mpi_scheme PRIVATE sloshsph_core sloshsph_parallel)
+foreach(check reductions decomposition halo scheme)
   foreach(np 1 2 3)
     add_test(NAME parallel.${check}_${np}_ranks
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe $<TARGET_FILE:mpi_${check}>)

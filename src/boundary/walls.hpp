@@ -22,8 +22,8 @@ namespace sloshsph {
 template <int Dim> class WallModel {
  public:
   virtual ~WallModel() = default;
-  // Creates the ghost range from the owned positions (when the neighbour list is rebuilt): the
-  // images of every particle within `reach` of a boundary.
+  // Creates the ghost range from the owned and halo positions (when the neighbour list is
+  // rebuilt): the images of every particle within `reach` of a boundary, in source order.
   virtual void make_ghosts(Particles<Dim>& P, double reach) const = 0;
   // The number of ghosts make_ghosts would create at `reach` from the owned positions now.
   virtual std::size_t count_images(const Particles<Dim>& P, double reach) const = 0;
@@ -71,15 +71,13 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
         periodic_(periodic) {}
 
   std::size_t count_images(const Particles<Dim>& P, double reach) const override {
-    std::size_t n_ghost = 0;
-    for (std::size_t i = 0; i < P.n_owned; ++i) n_ghost += (std::size_t{1} << near_walls(P.r[i], reach).count) - 1;
-    return n_ghost;
+    return count_images(P, reach, P.n_owned);
   }
 
   void make_ghosts(Particles<Dim>& P, double reach) const override {
-    const std::size_t n = P.n_owned;
+    const std::size_t n = P.wall_begin(); // the owned particles and the halo (MPI) are sources
     // Count first so the wall range is allocated once, then fill in source order (deterministic).
-    P.resize(P.wall_begin() + count_images(P, reach));
+    P.resize(n + count_images(P, reach, n));
     std::size_t g = P.wall_begin();
     for (std::size_t i = 0; i < n; ++i) {
       const Near nw = near_walls(P.r[i], reach);
@@ -204,6 +202,13 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
   }
 
  private:
+  // The images of the particles [0, n) within reach of a boundary.
+  std::size_t count_images(const Particles<Dim>& P, double reach, std::size_t n) const {
+    std::size_t n_ghost = 0;
+    for (std::size_t i = 0; i < n; ++i) n_ghost += (std::size_t{1} << near_walls(P.r[i], reach).count) - 1;
+    return n_ghost;
+  }
+
   struct Near {
     int count = 0;
     std::array<int, 3> axis{};

@@ -140,12 +140,15 @@ template <int Dim> void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const Wall
                                                    Rates<Dim>& rates, StageReport& report) {
   const Vec<Dim> g = g_eff(a_tank);
   timer_.mark(S_ghosts);
-  check_state(P);                               // a non-finite input is named before it spreads to neighbours
-  equation_of_state(P);                         // p, V of the owned particles, eq. (3)
-  const bool reuse = nl_.valid(P.r, P.n_owned); // nobody moved more than half the skin
-  if (reuse) walls.move_ghosts(P);              // the same ghosts at their sources' new images
-  else walls.make_ghosts(P, k_.l + k_.skin);    // ghosts of the owned particles within l + skin
-  walls.update_state(P, g);                     // ghost u, p, rho, V, m
+  check_state(P); // a non-finite input is named before it spreads to neighbours
+  // The list serves while nobody, on any rank, moved more than half the skin; else a new halo.
+  const bool reuse = sync_->all(nl_.valid(P.r, P.n_owned));
+  if (!reuse) sync_->plan(P, k_.l + k_.skin);
+  sync_->state(P);
+  equation_of_state(P);                      // p, V of the owned particles and the halo, eq. (3)
+  if (reuse) walls.move_ghosts(P);           // the same ghosts at their sources' new images
+  else walls.make_ghosts(P, k_.l + k_.skin); // ghosts of the owned and halo particles within l + skin
+  walls.update_state(P, g);                  // ghost u, p, rho, V, m
   timer_.mark(S_neighbours);
   if (!reuse) {
     nl_.build(P.r, P.n_owned, k_.l, k_.skin, P.order.data()); // neighbours of the owned among all, by key
@@ -153,10 +156,16 @@ template <int Dim> void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const Wall
   }
   timer_.mark(S_gradient);
   gradient_pass(P); // L, lambda, <grad rho>^L, <grad u>^L, ||D||, shifting sums
+  sync_->gradients(P);
   walls.update_gradients(P, g);
   timer_.mark(S_surface);
-  if (!hold_shifting_) surface_pass(P, walls); // normals, free surface, du (eq. 9, docs/scheme.md section 3)
-  else walls.update_surface(P);                // held: ghosts made since get their sources' flags and normals
+  if (!hold_shifting_) {
+    surface_pass(P, walls); // normals, free surface, du (eq. 9, docs/scheme.md section 3)
+  } else {
+    sync_->surface(P);
+    walls.update_surface(P); // held: ghosts made since get their sources' flags and normals
+  }
+  sync_->shifting(P);
   walls.update_shifting(P);
   timer_.mark(S_rates);
   rates_pass(P, a_tank, rates, report); // eq. (5) with (6) and (8); powers; loads
@@ -177,7 +186,7 @@ template <int Dim> void DeltaLesSph<Dim>::check_state(const Particles<Dim>& P) c
 
 template <int Dim> void DeltaLesSph<Dim>::equation_of_state(Particles<Dim>& P) const {
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < P.n_owned; ++i) {
+  for (std::size_t i = 0; i < P.wall_begin(); ++i) {
     P.p[i] = terms::pressure(P.rho[i], k_.rho0, k_.c0, k_.p_min);
     P.V[i] = P.m[i] / P.rho[i];
   }
@@ -388,6 +397,27 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, do
       else rates_blocks<terms::RatesTerms<Dim, Real, false, false>>(st, P, a_tank, rates, sum);
     }
   });
+  // Across ranks: the same sums and extrema on every one (a rank with a non-finite rate throws
+  // alone, below; the run's fault handling ends the others).
+  {
+    std::array<ExactSum, n_powers + 4> all;
+    for (std::size_t k = 0; k < n_powers; ++k) all[k] = sum.powers[k];
+    all[n_powers] = sum.f_ghost_z;
+    all[n_powers + 1] = sum.M;
+    all[n_powers + 2] = sum.m_dw;
+    all[n_powers + 3].add(double(sum.n_free_surface));
+    sync_->sum(all.data(), all.size());
+    for (std::size_t k = 0; k < n_powers; ++k) sum.powers[k] = all[k];
+    sum.f_ghost_z = all[n_powers];
+    sum.M = all[n_powers + 1];
+    sum.m_dw = all[n_powers + 2];
+    sum.n_free_surface = static_cast<std::size_t>(all[n_powers + 3].value());
+    double x[3] = {sum.max_acc, sum.max_visc, sum.max_stiffness};
+    sync_->max(x, 3);
+    sum.max_acc = x[0];
+    sum.max_visc = x[1];
+    sum.max_stiffness = x[2];
+  }
   if (const std::size_t i = sum.bad; i < n) {
     const char* field = !std::isfinite(rates.drho[i]) ? "drho/dt" : (!rates.du[i].allFinite() ? "du/dt" : "dr/dt");
     throw NonFiniteError(fmt::format("non-finite {} of particle id {} (index {}) at r = ({})", field, P.id[i], i,
@@ -421,8 +451,11 @@ template <int Dim> void DeltaLesSph<Dim>::reframe(const Particles<Dim>& P, doubl
     sum_m_dw.add(m * rates.du[i][z]);
     max_acc = std::max(max_acc, rates.du[i].norm());
   }
-  rep.powers[P_non_inertial] = -a_to * sum_m_w.value();
-  rep.Fz_momentum = -M.value() * (k_.g + a_to) - sum_m_dw.value();
+  std::array<ExactSum, 3> all{M, sum_m_w, sum_m_dw};
+  sync_->sum(all.data(), all.size());
+  sync_->max(&max_acc, 1);
+  rep.powers[P_non_inertial] = -a_to * all[1].value();
+  rep.Fz_momentum = -all[0].value() * (k_.g + a_to) - all[2].value();
   rep.max_acc = max_acc;
 }
 

@@ -15,6 +15,7 @@
 #include "neighbours/neighbour_list.hpp"
 #include "parallel/exact_sum.hpp"
 #include "particles/particles.hpp"
+#include "scheme/halo_sync.hpp"
 #include "scheme/pair_kernels.hpp"
 #include "tank/motion.hpp"
 
@@ -101,6 +102,9 @@ template <int Dim> class DeltaLesSph {
   // treatment are not smooth in the state, and recomputing them within a step costs the energy
   // budget its closure (docs/equations.md, "Shifting once per step").
   void hold_shifting(bool hold) { hold_shifting_ = hold; }
+  // The other ranks of a run split over processes (scheme/halo_sync.hpp); by default one process.
+  // The object must outlive the scheme's use of it.
+  void set_halo_sync(HaloSync<Dim>* sync) { sync_ = sync ? sync : &local_sync_; }
 
   const NeighbourList<Dim>& neighbours() const { return nl_; }
   // The caller reordered or replaced the owned particles: the next evaluate rebuilds.
@@ -149,6 +153,8 @@ template <int Dim> class DeltaLesSph {
   static Mat<Dim> unpack(const SymMat& s);
   std::vector<SymMat> L_inv_;
   bool hold_shifting_ = false;
+  LocalSync<Dim> local_sync_;
+  HaloSync<Dim>* sync_ = &local_sync_;
   StageTimer timer_;
   double pair_count_ = 0;                             // pairs within l (not the skin's), summed over evaluations
   double builds_ = 0;                                 // neighbour-list builds

@@ -51,7 +51,8 @@ template <int Dim> void DeltaLesSph<Dim>::surface_pass(Particles<Dim>& P, const 
     }
     P.free_surface[i] = fs ? 1 : 0;
   }
-  // The ghosts need the flags and normals before the region test below.
+  // The halo and the ghosts need the flags and normals before the region test below.
+  sync_->surface(P);
   walls.update_surface(P);
   // (c) the shifting velocity of the gradient pass, treated in the free-surface region as the
   // paper says after (9): its normal component is nullified, whatever its sign (each particle
