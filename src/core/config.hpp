@@ -8,6 +8,9 @@
 namespace sloshsph {
 
 enum class WallType { FreeSlip, NoSlip };
+// How the walls are represented (walls.model): mirror ghosts of the box (MirrorWalls) or dummy
+// particles with Adami's extrapolated pressure (DummyWalls, issue 55).
+enum class WallModelKind { Mirror, Dummy };
 // The discrete div(rho du) of the ALE continuity (5): the paper's sum or the difference form.
 enum class AleDivergence { Sum, Difference };
 enum class PairPrecision { Single, Double };
@@ -175,6 +178,7 @@ struct Config {
   FillConfig fill;
   MotionConfig motion;
   WallType walls = WallType::NoSlip;
+  WallModelKind wall_model = WallModelKind::Mirror;
   // Bit a set: solver axis a (x, z in 2D; x, y, z in 3D) is periodic instead of walled.
   unsigned periodic = 0;
   InitialConfig initial;

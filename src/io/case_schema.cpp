@@ -40,6 +40,7 @@ constexpr Named<InitialFlow> kFlows[] = {{"rest", InitialFlow::Rest},
                                          {"shear", InitialFlow::Shear},
                                          {"standing_wave", InitialFlow::StandingWave}};
 constexpr Named<WallType> kWalls[] = {{"free_slip", WallType::FreeSlip}, {"no_slip", WallType::NoSlip}};
+constexpr Named<WallModelKind> kWallModels[] = {{"mirror", WallModelKind::Mirror}, {"dummy", WallModelKind::Dummy}};
 constexpr Named<TableEnd> kTableEnds[] = {{"error", TableEnd::Error}, {"hold", TableEnd::Hold}};
 constexpr Named<PairPrecision> kPrecisions[] = {{"single", PairPrecision::Single}, {"double", PairPrecision::Double}};
 constexpr Named<AleDivergence> kAleDivergences[] = {{"sum", AleDivergence::Sum},
@@ -291,6 +292,7 @@ std::vector<CaseKey> make_keys() {
       const FluidPreset* f = find_preset(c.fluid.preset);
       c.walls = f ? f->walls : WallType::NoSlip;
     }}),
+    choice("walls", "model", "\"mirror\" (ghosts) or \"dummy\" (particles, Adami 2012)", AT(wall_model), kWallModels),
     {"walls", "periodic", KeyType::StringArray, "", "axes without walls", read_periodic, write_periodic},
 
     choice("initial", "flow", "\"rest\", \"taylor_green\", \"shear\" or \"standing_wave\"", AT(initial.flow), kFlows),
@@ -437,6 +439,9 @@ std::vector<CaseProblem> validate(const Config& c) {
     if (vertical && c.fill.meniscus && !c.fill.block)
       return {{"walls.periodic", quote(name), "needs fill.meniscus = false"}};
   }
+
+  if (c.wall_model == WallModelKind::Dummy && c.periodic)
+    return {{"walls.model", "\"dummy\"", "dummy walls do not handle walls.periodic yet: use \"mirror\""}};
 
   const MotionConfig& m = c.motion;
   if (m.mass > 0 && m.stiffness > 0)

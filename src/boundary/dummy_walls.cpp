@@ -1,0 +1,223 @@
+#include "boundary/dummy_walls.hpp"
+
+#include "particles/initial_state.hpp"
+#include "physics/terms.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace sloshsph {
+
+template <int Dim> DummyWalls<Dim>::DummyWalls(const Config& cfg, const TankGeometry<Dim>& geometry)
+    : kernel_(cfg.l()), l2_(cfg.l() * cfg.l()), rho0_(cfg.fluid.rho0), c0_(cfg.scheme.c0),
+      p_min_(cfg.scheme.min_pressure), cell_volume_(0), no_slip_(cfg.walls == WallType::NoSlip),
+      suction_(cfg.scheme.wall_suction), no_slip_continuity_(cfg.scheme.no_slip_continuity) {
+  if (geometry.periodic()) throw std::invalid_argument("dummy walls do not handle periodic axes yet");
+  const Lattice<Dim> lat = fill_lattice<Dim>(cfg, geometry);
+  cell_volume_ = lat.cell_volume;
+  const BoundingBox<Dim> box = geometry.bounding_box();
+  const double l = cfg.l();
+  // Per axis: the fluid lattice's coordinates inside the box, and layers at the same spacing
+  // outside it from each face (the horizontal lattice, fitted to L, continues across the walls; the
+  // vertical one leaves a gap of less than dr under the lid, where the lid's layers start).
+  std::array<std::vector<double>, Dim> axis;
+  for (int a = 0; a < Dim; ++a) {
+    const double s = lat.spacing[a];
+    const auto layers = static_cast<std::int64_t>(std::ceil(l / s)) + 1;
+    for (std::int64_t k = layers - 1; k >= 0; --k) axis[a].push_back(box.lo[a] - (k + 0.5) * s);
+    for (std::int64_t k = 0; k < lat.count[a]; ++k) axis[a].push_back(lat.coord(k, a));
+    for (std::int64_t k = 0; k < layers; ++k) axis[a].push_back(box.hi[a] + (k + 0.5) * s);
+  }
+  // Every point outside the walls closer than l to them: any fluid particle inside the tank within
+  // l of a point is closer than l to the walls too, so no deeper point is ever a neighbour.
+  std::array<std::size_t, 3> n{1, 1, 1}, k{0, 0, 0};
+  for (int a = 0; a < Dim; ++a) n[a] = axis[a].size();
+  for (k[0] = 0; k[0] < n[0]; ++k[0])
+    for (k[1] = 0; k[1] < n[1]; ++k[1])
+      for (k[2] = 0; k[2] < n[2]; ++k[2]) {
+        Vec<Dim> x;
+        for (int a = 0; a < Dim; ++a) x[a] = axis[a][k[a]];
+        const double d = geometry.signed_distance(x);
+        if (d > 0 && d < l && !geometry.inside(x)) x_.push_back(x);
+      }
+  if (x_.size() >= std::numeric_limits<std::uint32_t>::max())
+    throw std::invalid_argument("dummy walls: too many wall particles");
+}
+
+template <int Dim>
+std::vector<std::vector<std::uint32_t>> DummyWalls<Dim>::search(const Particles<Dim>& P, double reach) const {
+  const std::size_t nf = P.wall_begin();
+  if (nf >= std::numeric_limits<std::uint32_t>::max()) throw std::runtime_error("dummy walls: too many particles");
+  // A cell grid of side `reach` over the dummy particles' box; a fluid particle outside it (it
+  // has left the tank) goes to the nearest cell, which keeps the search exact (distances decide).
+  Vec<Dim> lo = x_.empty() ? Vec<Dim>::Zero() : x_.front(), hi = lo;
+  for (const Vec<Dim>& x : x_) {
+    lo = lo.cwiseMin(x);
+    hi = hi.cwiseMax(x);
+  }
+  std::array<std::int64_t, 3> nc{1, 1, 1};
+  for (int a = 0; a < Dim; ++a) nc[a] = static_cast<std::int64_t>(std::floor((hi[a] - lo[a]) / reach)) + 1;
+  auto cell_of = [&](const Vec<Dim>& x, int a) {
+    return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((x[a] - lo[a]) / reach)), 0, nc[a] - 1);
+  };
+  auto flat = [&](const std::array<std::int64_t, 3>& c) { return (c[0] * nc[1] + c[1]) * nc[2] + c[2]; };
+  // Counting sort of the fluid by cell, ascending index within a cell.
+  const std::size_t n_cells = static_cast<std::size_t>(nc[0] * nc[1] * nc[2]);
+  std::vector<std::size_t> start(n_cells + 1, 0), cell(nf);
+  for (std::size_t j = 0; j < nf; ++j) {
+    std::array<std::int64_t, 3> c{0, 0, 0};
+    for (int a = 0; a < Dim; ++a) c[a] = cell_of(P.r[j], a);
+    cell[j] = static_cast<std::size_t>(flat(c));
+    ++start[cell[j] + 1];
+  }
+  for (std::size_t c = 0; c < n_cells; ++c) start[c + 1] += start[c];
+  std::vector<std::uint32_t> sorted(nf);
+  {
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t j = 0; j < nf; ++j) sorted[fill[cell[j]]++] = static_cast<std::uint32_t>(j);
+  }
+  const double reach2 = reach * reach;
+  std::vector<std::vector<std::uint32_t>> near(x_.size());
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t w = 0; w < x_.size(); ++w) {
+    std::array<std::int64_t, 3> c0{0, 0, 0}, c1{0, 0, 0}, c{0, 0, 0};
+    for (int a = 0; a < Dim; ++a) {
+      const std::int64_t cw = cell_of(x_[w], a);
+      c0[a] = std::max<std::int64_t>(cw - 1, 0);
+      c1[a] = std::min<std::int64_t>(cw + 1, nc[a] - 1);
+    }
+    std::vector<std::uint32_t>& out = near[w];
+    for (c[0] = c0[0]; c[0] <= c1[0]; ++c[0])
+      for (c[1] = c0[1]; c[1] <= c1[1]; ++c[1])
+        for (c[2] = c0[2]; c[2] <= c1[2]; ++c[2]) {
+          const auto f = static_cast<std::size_t>(flat(c));
+          for (std::size_t s = start[f]; s < start[f + 1]; ++s)
+            if ((P.r[sorted[s]] - x_[w]).squaredNorm() < reach2) out.push_back(sorted[s]);
+        }
+    std::sort(out.begin(), out.end()); // the fixed order of the sums
+  }
+  return near;
+}
+
+template <int Dim> std::size_t DummyWalls<Dim>::count_images(const Particles<Dim>& P, double reach) const {
+  std::size_t n = 0;
+  for (const auto& v : search(P, reach)) n += v.empty() ? 0 : 1;
+  return n;
+}
+
+template <int Dim> void DummyWalls<Dim>::make_ghosts(Particles<Dim>& P, double reach) const {
+  std::vector<std::vector<std::uint32_t>> near = search(P, reach);
+  std::size_t count = 0;
+  for (const auto& v : near) count += v.empty() ? 0 : 1;
+  P.resize(P.wall_begin() + count);
+  near_.resize(count);
+  std::size_t g = P.wall_begin();
+  for (std::size_t w = 0; w < x_.size(); ++w) {
+    if (near[w].empty()) continue;
+    near_[g - P.wall_begin()] = std::move(near[w]);
+    // A dummy particle is no fluid particle's image: its id is negative (-1 - its index), its
+    // key orders the wall range by index after every fluid particle, `source` is its index in
+    // positions() and flip is 0 (nothing is mirrored).
+    P.id[g] = -1 - static_cast<Id>(w);
+    P.order[g] = image_order(w, 0);
+    P.r[g] = x_[w];
+    P.source[g] = w;
+    P.flip[g] = 0;
+    P.kind[g] = WallImage;
+    ++g;
+  }
+}
+
+template <int Dim> void DummyWalls<Dim>::update_state(Particles<Dim>& P, const Vec<Dim>& g_eff) const {
+  const std::size_t w0 = P.wall_begin();
+#pragma omp parallel for schedule(static)
+  for (std::size_t g = w0; g < P.size(); ++g) {
+    const Vec<Dim>& x = P.r[g];
+    double sum_W = 0, sum_pW = 0;
+    Vec<Dim> sum_rho_rW = Vec<Dim>::Zero(), sum_uW = Vec<Dim>::Zero();
+    for (const std::uint32_t f : near_[g - w0]) {
+      const Vec<Dim> r_wf = x - P.r[f];
+      const double r2 = r_wf.squaredNorm();
+      if (r2 >= l2_) continue;
+      const double W = kernel_.W(std::sqrt(r2));
+      sum_W += W;
+      sum_pW += P.p[f] * W;
+      sum_rho_rW += (P.rho[f] * W) * r_wf;
+      sum_uW += W * P.u[f];
+    }
+    double p = 0;
+    Vec<Dim> u_tilde = Vec<Dim>::Zero();
+    if (sum_W > 0) {
+      // Adami eq. (27): p_w = (sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf) / sum_f W_wf,
+      // r_wf = r_w - r_f. The wall is at rest in the tank frame, whose acceleration is in g_eff.
+      p = (sum_pW + g_eff.dot(sum_rho_rW)) / sum_W;
+      // Adami eq. (22): the Shepard-interpolated fluid velocity u~ at the wall particle.
+      u_tilde = sum_uW / sum_W;
+    }                                                   // no fluid neighbour: p = 0, rho = rho0, u = 0
+    if (std::isfinite(p_min_)) p = std::max(p, p_min_); // the same cut state equation (3)
+    if (!suction_) p = std::max(p, 0.0);                // scheme.wall_suction = false: never pull
+    P.p[g] = p;
+    // Adami eq. (28): the wall density from the state equation, here the inverse of the linear (3).
+    P.rho[g] = rho0_ + p / (c0_ * c0_);
+    // The wall lattice is rigid: each dummy particle keeps the fluid lattice's cell volume.
+    P.V[g] = cell_volume_;
+    P.m[g] = rho0_ * cell_volume_;
+    // Adami eq. (23) with the wall at rest: u_w = 2 u_wall - u~ = -u~, so that the viscous term (8)
+    // sees zero velocity at the wall. Free-slip: u~ itself (no velocity jump, no friction to first
+    // order; Adami instead drops the viscous wall interaction).
+    P.u[g] = no_slip_ ? Vec<Dim>(-u_tilde) : u_tilde;
+    // The continuity equation and the inviscid momentum terms see the wall's own velocity, zero
+    // (Adami, section 2.3): impermeable, and a wall at rest does no pressure work
+    // (docs/notes/blowup_investigation.md). scheme.no_slip_continuity: the viscous u (diagnostic).
+    P.u_inviscid[g] = no_slip_continuity_ ? P.u[g] : Vec<Dim>::Zero();
+  }
+}
+
+template <int Dim> void DummyWalls<Dim>::update_gradients(Particles<Dim>& P, const Vec<Dim>& g_eff) const {
+  // The wall density extrapolates the hydrostatic field (eq. 27), so its gradient is that field's,
+  // grad rho_h = rho0 g_eff / c0^2, as the mirror ghosts continue it. ||D|| (for mu_T and the
+  // density diffusion of the wall pairs) is the fluid's, Shepard-interpolated like u~; lambda = 1:
+  // a dummy particle is no free-surface particle.
+  const Vec<Dim> grad_h = rho0_ * g_eff / (c0_ * c0_);
+  const std::size_t w0 = P.wall_begin();
+#pragma omp parallel for schedule(static)
+  for (std::size_t g = w0; g < P.size(); ++g) {
+    double sum_W = 0, sum_DW = 0;
+    for (const std::uint32_t f : near_[g - w0]) {
+      const double r2 = (P.r[g] - P.r[f]).squaredNorm();
+      if (r2 >= l2_) continue;
+      const double W = kernel_.W(std::sqrt(r2));
+      sum_W += W;
+      sum_DW += P.normD[f] * W;
+    }
+    P.grad_rho[g] = grad_h;
+    P.normD[g] = sum_W > 0 ? sum_DW / sum_W : 0.0;
+    P.lambda[g] = 1.0;
+  }
+}
+
+template <int Dim> void DummyWalls<Dim>::update_surface(Particles<Dim>& P) const {
+  for (std::size_t g = P.wall_begin(); g < P.size(); ++g) {
+    P.normal[g].setZero();
+    P.free_surface[g] = 0;
+  }
+}
+
+template <int Dim> void DummyWalls<Dim>::update_shifting(Particles<Dim>& P) const {
+  for (std::size_t g = P.wall_begin(); g < P.size(); ++g) P.du[g].setZero(); // the wall does not shift
+}
+
+template <int Dim>
+std::unique_ptr<WallModel<Dim>> make_dummy_walls(const Config& cfg, const TankGeometry<Dim>& geometry) {
+  return std::make_unique<DummyWalls<Dim>>(cfg, geometry);
+}
+
+template class DummyWalls<2>;
+template class DummyWalls<3>;
+template std::unique_ptr<WallModel<2>> make_dummy_walls<2>(const Config&, const TankGeometry<2>&);
+template std::unique_ptr<WallModel<3>> make_dummy_walls<3>(const Config&, const TankGeometry<3>&);
+
+} // namespace sloshsph

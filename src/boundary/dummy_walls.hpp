@@ -1,0 +1,59 @@
+#pragma once
+// Dummy wall particles (walls.model = "dummy"; issue 55): layers of particles fixed in the tank
+// frame that fill the solid outside the tank to the depth of the kernel support l, with the state
+// of Adami, Hu & Adams, "A generalized wall boundary condition for smoothed particle
+// hydrodynamics", J. Comput. Phys. 231 (2012) 7057-7075 (below: "Adami"). Unlike the mirror ghosts
+// they need no plane walls, only the tank's signed distance (TankGeometry), so the same model
+// serves curved tanks, STL meshes and baffles. The wall range holds the dummy particles within
+// `reach` of an owned fluid particle; each is filled from its fluid neighbours, found by a search
+// of its own (wall -> fluid) at make_ghosts and reused while the scheme reuses its neighbour list.
+//
+// Determinism: each dummy particle writes only itself, and its sums run over its fluid neighbours
+// in ascending index (= Particles::order on one process), whatever the thread count.
+#include "boundary/geometry.hpp"
+#include "boundary/walls.hpp"
+#include "core/config.hpp"
+#include "core/types.hpp"
+#include "kernel/wendland.hpp"
+#include "particles/particles.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace sloshsph {
+
+template <int Dim> class DummyWalls final : public WallModel<Dim> {
+ public:
+  // The dummy particles of `geometry` at the fluid lattice spacing of `cfg` (fill_lattice),
+  // continued outward from the tank's bounding box: every lattice point outside the walls and less
+  // than l from them. Periodic axes are refused.
+  DummyWalls(const Config& cfg, const TankGeometry<Dim>& geometry);
+
+  void make_ghosts(Particles<Dim>& P, double reach) const override;
+  std::size_t count_images(const Particles<Dim>& P, double reach) const override;
+  void move_ghosts(Particles<Dim>&) const override {} // fixed in the tank frame
+  void update_state(Particles<Dim>& P, const Vec<Dim>& g_eff) const override;
+  void update_gradients(Particles<Dim>& P, const Vec<Dim>& g_eff) const override;
+  void update_surface(Particles<Dim>& P) const override;
+  void update_shifting(Particles<Dim>& P) const override;
+  bool no_slip() const override { return no_slip_; }
+
+  // Every dummy particle, in the order of the wall range (its `source` indexes this).
+  const std::vector<Vec<Dim>>& positions() const { return x_; }
+  // The volume of one dummy particle (m^3, m^2 in 2D): the fluid lattice's cell.
+  double cell_volume() const { return cell_volume_; }
+
+ private:
+  // For each dummy particle, the fluid particles [0, wall_begin()) closer than `reach`, ascending.
+  std::vector<std::vector<std::uint32_t>> search(const Particles<Dim>& P, double reach) const;
+
+  std::vector<Vec<Dim>> x_;
+  WendlandC2<Dim> kernel_;
+  double l2_, rho0_, c0_, p_min_, cell_volume_;
+  bool no_slip_, suction_, no_slip_continuity_;
+  // The fluid neighbour candidates of each particle of the wall range at the last make_ghosts
+  // (within l + skin then; the scheme rebuilds before anyone moved half a skin).
+  mutable std::vector<std::vector<std::uint32_t>> near_;
+};
+
+} // namespace sloshsph

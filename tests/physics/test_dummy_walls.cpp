@@ -1,0 +1,163 @@
+// Dummy wall particles (walls.model = "dummy", boundary/dummy_walls.hpp; Adami, Hu & Adams 2012):
+// the wall layer on the box, the hydrostatic tank at rest (the checks of test_hydrostatic.cpp:
+// bottom pressure within 1% of rho0 g H, kinetic energy below 1e-5 rho0 g H^2 L and not growing,
+// volume error below 0.1%), and bitwise independence of the thread count and the skin.
+#include "boundary/dummy_walls.hpp"
+#include "support/run_case.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+using namespace sloshsph;
+
+namespace {
+
+const std::string kDummy = "walls.model=\"dummy\"";
+
+struct Record {
+  double t, E_K, volume_error, p_bottom;
+};
+
+template <int Dim> void check_still_liquid(const Config& cfg) {
+  ASSERT_EQ(cfg.wall_model, WallModelKind::Dummy);
+  Simulation<Dim> sim(cfg);
+  std::vector<Record> rec;
+  const double g = cfg.scheme.gravity;
+  sim.run([&](const Observation<Dim>& o) {
+    rec.push_back({o.t, o.budget.E_K, o.budget.volume_error, test_support::bottom_pressure<Dim>(sim, g)});
+  });
+  ASSERT_GT(rec.size(), 100u);
+  const double rho0 = cfg.fluid.rho0, H = cfg.fill.height;
+  const double width = Dim == 3 ? cfg.tank.width : 1.0;
+  const double E_K_max = 1e-5 * rho0 * g * H * H * cfg.tank.length * width;
+  const double p_expected = rho0 * g * H;
+  const double t_end = rec.back().t;
+  // As in test_hydrostatic.cpp: the static value is the mean over each acoustic period 4 H / c0
+  // of the second half of the run (the acoustic ringing is barely damped).
+  const double period = 4 * H / cfg.scheme.c0;
+  double ek_mid = 0, ek_late = 0, window_sum = 0, window_start = 0.5 * t_end, ring = 0, vol = 0;
+  int window_n = 0, windows = 0;
+  for (const auto& r : rec) {
+    EXPECT_LT(r.E_K, E_K_max) << "t = " << r.t;
+    EXPECT_LT(std::abs(r.volume_error), 1e-3) << "t = " << r.t;
+    vol = std::max(vol, std::abs(r.volume_error));
+    if (r.t > 0.5 * t_end) {
+      window_sum += r.p_bottom;
+      ++window_n;
+      ring = std::max(ring, std::abs(r.p_bottom - p_expected) / p_expected);
+      if (r.t >= window_start + period) {
+        EXPECT_NEAR(window_sum / window_n, p_expected, 0.01 * p_expected) << "period ending at t = " << r.t;
+        window_sum = 0;
+        window_n = 0;
+        window_start = r.t;
+        ++windows;
+      }
+    }
+    if (r.t > 0.25 * t_end && r.t <= 0.5 * t_end) ek_mid = std::max(ek_mid, r.E_K);
+    if (r.t > 0.75 * t_end) ek_late = std::max(ek_late, r.E_K);
+  }
+  EXPECT_GT(windows, 5);
+  std::printf("dummy walls: bottom pressure ringing %.2f%%, E_K late %.3g (limit %.3g), |volume error| %.2g\n",
+              100 * ring, ek_late, E_K_max, vol);
+  EXPECT_LE(ek_late, ek_mid) << "kinetic energy grows";
+}
+
+template <int Dim> Particles<Dim> run_with(const Config& cfg, int threads, long steps) {
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  Simulation<Dim> sim(cfg);
+  sim.run(nullptr, steps);
+  omp_set_num_threads(before);
+  return sim.particles();
+}
+
+template <int Dim> void expect_bitwise_equal(const Particles<Dim>& a, const Particles<Dim>& b) {
+  ASSERT_EQ(a.n_owned, b.n_owned);
+  for (std::size_t i = 0; i < a.n_owned; ++i) {
+    ASSERT_EQ(std::memcmp(a.r[i].data(), b.r[i].data(), sizeof(double) * Dim), 0) << "r of particle " << i;
+    ASSERT_EQ(std::memcmp(a.u[i].data(), b.u[i].data(), sizeof(double) * Dim), 0) << "u of particle " << i;
+    ASSERT_EQ(std::memcmp(&a.rho[i], &b.rho[i], sizeof(double)), 0) << "rho of particle " << i;
+  }
+}
+
+} // namespace
+
+// The 2D box L x D = 0.10 x 0.06 m at dr = 0.0025 m (N = 12), l = 4 dr: 40 x 24 lattice cells;
+// 4 layers (at 0.5, 1.5, 2.5, 3.5 dr) under the bottom, over the lid and beside each side wall,
+// and at each corner the 13 points (i + 1/2, j + 1/2) dr, i, j in 0..3, closer than 4 dr to it.
+TEST(DummyWalls, Layer2D) {
+  const Config cfg = test_support::test_case("cases/test/hydrostatic_2d.toml", {kDummy});
+  const DummyWalls<2> walls(cfg, *make_tank_geometry<2>(cfg));
+  const auto& x = walls.positions();
+  EXPECT_EQ(x.size(), 40u * 4 * 2 + 24u * 4 * 2 + 4 * 13);
+  const double dr = cfg.dr();
+  EXPECT_DOUBLE_EQ(walls.cell_volume(), dr * dr);
+  double z_min = 0, x_min = 0;
+  for (const auto& p : x) {
+    z_min = std::min(z_min, p[1]);
+    x_min = std::min(x_min, p[0]);
+    const bool outside = p[0] < 0 || p[0] > cfg.tank.length || p[1] < 0 || p[1] > cfg.tank.height;
+    EXPECT_TRUE(outside) << p.transpose();
+  }
+  EXPECT_NEAR(z_min, -3.5 * dr, 1e-12);
+  EXPECT_NEAR(x_min, -3.5 * dr, 1e-12);
+}
+
+// The wall range holds only dummy particles within reach of the fluid: at rest, with the liquid
+// in the lower half, the lid's layers are out of reach.
+TEST(DummyWalls, WallRangeWithinReach2D) {
+  const Config cfg = test_support::test_case("cases/test/hydrostatic_2d.toml", {kDummy, "end_time=0.001"});
+  Simulation<2> sim(cfg);
+  sim.run(nullptr, 1);
+  const auto& P = sim.particles();
+  ASSERT_GT(P.n_wall(), 0u);
+  const double reach = cfg.l() * (1 + cfg.scheme.neighbour_skin) + 1e-12;
+  for (std::size_t g = P.wall_begin(); g < P.size(); ++g) {
+    EXPECT_EQ(P.kind[g], WallImage);
+    EXPECT_LT(P.r[g][1], cfg.fill.height + reach);
+    EXPECT_EQ(P.u_inviscid[g], Vec<2>::Zero());
+    EXPECT_EQ(P.V[g], cfg.dr() * cfg.dr());
+  }
+  // Within l (interacting_ghosts) is fewer than within l + skin (the wall range).
+  EXPECT_GT(sim.interacting_ghosts(), 0u);
+  EXPECT_LE(sim.interacting_ghosts(), P.n_wall());
+}
+
+TEST(DummyWalls, Hydrostatic2D) {
+  check_still_liquid<2>(test_support::test_case("cases/test/hydrostatic_2d.toml", {kDummy}));
+}
+
+// l = 3 dr as in Hydrostatic.Tank3D (at 2.7 dr the lattice's L_zz = 0.984 biases p by 1.6%).
+TEST(DummyWalls, Hydrostatic3D) {
+  check_still_liquid<3>(
+      test_support::test_case("cases/test/hydrostatic_3d.toml", {kDummy, "scheme.kernel_radius=3.0"}));
+}
+
+TEST(DummyWalls, ThreadsBitwiseIdentical2D) {
+  const Config cfg = test_support::test_case("cases/test/paper_2d_lowres.toml", {kDummy, "end_time=0.2"});
+  expect_bitwise_equal(run_with<2>(cfg, 1, 300), run_with<2>(cfg, 2, 300));
+}
+
+// The skin decides only which dummy particles are in the wall range and when the searches are
+// redone; the sums run over the neighbours within l in index order either way.
+TEST(DummyWalls, SkinBitwiseIndependent2D) {
+  Config cfg = test_support::test_case("cases/test/paper_2d_lowres.toml", {kDummy, "end_time=0.2"});
+  cfg.scheme.neighbour_skin = 0.0;
+  Simulation<2> fresh(cfg);
+  fresh.run(nullptr, 300);
+  cfg.scheme.neighbour_skin = 0.3;
+  Simulation<2> reused(cfg);
+  reused.run(nullptr, 300);
+  EXPECT_LT(reused.scheme().neighbour_builds(), 0.5 * fresh.scheme().neighbour_builds());
+  expect_bitwise_equal(fresh.particles(), reused.particles());
+}
+
+TEST(DummyWalls, PeriodicRefused) {
+  EXPECT_ANY_THROW(
+      test_support::test_case("cases/test/hydrostatic_2d.toml", {kDummy, "walls.periodic=[\"x\"]", "tank.length=0.1"}));
+}
