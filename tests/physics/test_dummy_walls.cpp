@@ -1,7 +1,8 @@
 // Dummy wall particles (walls.model = "dummy", boundary/dummy_walls.hpp; Adami, Hu & Adams 2012):
 // the wall layer on the box, the hydrostatic tank at rest (the checks of test_hydrostatic.cpp:
 // bottom pressure within 1% of rho0 g H, kinetic energy below 1e-5 rho0 g H^2 L and not growing,
-// volume error below 0.1%), and bitwise independence of the thread count and the skin.
+// volume error below 0.1%), bitwise independence of the thread count and the skin, and the slab
+// on the lid (what the walls hold by suction).
 #include "boundary/dummy_walls.hpp"
 #include "support/run_case.hpp"
 
@@ -160,4 +161,31 @@ TEST(DummyWalls, SkinBitwiseIndependent2D) {
 TEST(DummyWalls, PeriodicRefused) {
   EXPECT_ANY_THROW(
       test_support::test_case("cases/test/hydrostatic_2d.toml", {kDummy, "walls.periodic=[\"x\"]", "tank.length=0.1"}));
+}
+
+// The slab of oil on the lid of a tank at rest (cases/test/lid_slab_2d.toml, test_wall_suction.cpp):
+// how much of it the dummy walls hold against gravity. With wall suction (the default) Adami's
+// extrapolation holds more than the mirror ghosts (24 of 200 particles left above 0.055 m at
+// 0.08 s, mirror ghosts 12: docs/notes/wall_models.md); with scheme.wall_suction = false it lets go.
+TEST(DummyWalls, LidSlab2D) {
+  for (const bool suction : {true, false}) {
+    const std::string set = suction ? "scheme.wall_suction=true" : "scheme.wall_suction=false";
+    const Config cfg = test_support::test_case("cases/test/lid_slab_2d.toml", {kDummy, set});
+    Simulation<2> sim(cfg);
+    double worst = 0;
+    sim.run([&](const Observation<2>& o) { worst = std::max(worst, std::abs(o.budget.closure_rel)); });
+    int on_lid = 0;
+    double z_mean = 0;
+    const auto& P = sim.particles();
+    for (std::size_t i = 0; i < P.n_owned; ++i) {
+      if (P.r[i][z_axis<2>] > 0.055) ++on_lid;
+      z_mean += P.r[i][z_axis<2>] / static_cast<double>(P.n_owned);
+    }
+    std::printf("dummy walls, %s: %d of %zu on the lid, mean height %.4f m, closure %.2e, W_wall_pressure %.2e J/m\n",
+                set.c_str(), on_lid, P.n_owned, z_mean, worst, sim.budget_row().W_wall_pressure);
+    EXPECT_LT(worst, 1e-4);
+    if (!suction) {
+      EXPECT_EQ(on_lid, 0);
+    }
+  }
 }
