@@ -4,7 +4,7 @@
 // volume error below 0.1%), bitwise independence of the thread count and the skin, and the slab
 // on the lid (what the walls hold by suction).
 #include "boundary/dummy_walls.hpp"
-#include "support/run_case.hpp"
+#include "support/checks.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -20,71 +20,13 @@ namespace {
 
 const std::string kDummy = "walls.model=\"dummy\"";
 
-struct Record {
-  double t, E_K, volume_error, p_bottom;
-};
-
 template <int Dim> void check_still_liquid(const Config& cfg) {
   ASSERT_EQ(cfg.wall_model, WallModelKind::Dummy);
-  Simulation<Dim> sim(cfg);
-  std::vector<Record> rec;
-  const double g = cfg.scheme.gravity;
-  sim.run([&](const Observation<Dim>& o) {
-    rec.push_back({o.t, o.budget.E_K, o.budget.volume_error, test_support::bottom_pressure<Dim>(sim, g)});
-  });
-  ASSERT_GT(rec.size(), 100u);
-  const double rho0 = cfg.fluid.rho0, H = cfg.fill.height;
-  const double width = Dim == 3 ? cfg.tank.width : 1.0;
-  const double E_K_max = 1e-5 * rho0 * g * H * H * cfg.tank.length * width;
-  const double p_expected = rho0 * g * H;
-  const double t_end = rec.back().t;
-  // As in test_hydrostatic.cpp: the static value is the mean over each acoustic period 4 H / c0
-  // of the second half of the run (the acoustic ringing is barely damped).
-  const double period = 4 * H / cfg.scheme.c0;
-  double ek_mid = 0, ek_late = 0, window_sum = 0, window_start = 0.5 * t_end, ring = 0, vol = 0;
-  int window_n = 0, windows = 0;
-  for (const auto& r : rec) {
-    EXPECT_LT(r.E_K, E_K_max) << "t = " << r.t;
-    EXPECT_LT(std::abs(r.volume_error), 1e-3) << "t = " << r.t;
-    vol = std::max(vol, std::abs(r.volume_error));
-    if (r.t > 0.5 * t_end) {
-      window_sum += r.p_bottom;
-      ++window_n;
-      ring = std::max(ring, std::abs(r.p_bottom - p_expected) / p_expected);
-      if (r.t >= window_start + period) {
-        EXPECT_NEAR(window_sum / window_n, p_expected, 0.01 * p_expected) << "period ending at t = " << r.t;
-        window_sum = 0;
-        window_n = 0;
-        window_start = r.t;
-        ++windows;
-      }
-    }
-    if (r.t > 0.25 * t_end && r.t <= 0.5 * t_end) ek_mid = std::max(ek_mid, r.E_K);
-    if (r.t > 0.75 * t_end) ek_late = std::max(ek_late, r.E_K);
-  }
-  EXPECT_GT(windows, 5);
-  std::printf("dummy walls: bottom pressure ringing %.2f%%, E_K late %.3g (limit %.3g), |volume error| %.2g\n",
-              100 * ring, ek_late, E_K_max, vol);
-  EXPECT_LE(ek_late, ek_mid) << "kinetic energy grows";
+  test_support::expect_still_liquid<Dim>(cfg, 0.0);
 }
 
-template <int Dim> Particles<Dim> run_with(const Config& cfg, int threads, long steps) {
-  const int before = omp_get_max_threads();
-  omp_set_num_threads(threads);
-  Simulation<Dim> sim(cfg);
-  sim.run(nullptr, steps);
-  omp_set_num_threads(before);
-  return sim.particles();
-}
-
-template <int Dim> void expect_bitwise_equal(const Particles<Dim>& a, const Particles<Dim>& b) {
-  ASSERT_EQ(a.n_owned, b.n_owned);
-  for (std::size_t i = 0; i < a.n_owned; ++i) {
-    ASSERT_EQ(std::memcmp(a.r[i].data(), b.r[i].data(), sizeof(double) * Dim), 0) << "r of particle " << i;
-    ASSERT_EQ(std::memcmp(a.u[i].data(), b.u[i].data(), sizeof(double) * Dim), 0) << "u of particle " << i;
-    ASSERT_EQ(std::memcmp(&a.rho[i], &b.rho[i], sizeof(double)), 0) << "rho of particle " << i;
-  }
-}
+using test_support::expect_bitwise_equal;
+using test_support::run_with;
 
 } // namespace
 

@@ -2,7 +2,7 @@
 // transient the bottom pressure is rho0 (g + a) H within 1%, the kinetic energy stays below
 // 1e-5 rho0 g H^2 L (per unit width in 2D, times W in 3D) and does not grow, and the volume
 // error stays below 0.1%.
-#include "support/run_case.hpp"
+#include "support/checks.hpp"
 
 #include "kernel/wendland.hpp"
 
@@ -14,69 +14,15 @@
 
 using namespace sloshsph;
 
-namespace {
+using test_support::expect_still_liquid;
 
-struct Record {
-  double t, E_K, volume_error, p_bottom;
-};
-
-template <int Dim> std::vector<Record> run(const Config& cfg) {
-  Simulation<Dim> sim(cfg);
-  std::vector<Record> out;
-  const double g_eff = cfg.scheme.gravity + sim.tank().a;
-  sim.run([&](const Observation<Dim>& o) {
-    out.push_back({o.t, o.budget.E_K, o.budget.volume_error, test_support::bottom_pressure<Dim>(sim, g_eff)});
-  });
-  return out;
-}
-
-template <int Dim> void check_still_liquid(const Config& cfg, double a) {
-  const auto rec = run<Dim>(cfg);
-  ASSERT_GT(rec.size(), 100u);
-  const double rho0 = cfg.fluid.rho0, g = cfg.scheme.gravity, H = cfg.fill.height;
-  const double width = Dim == 3 ? cfg.tank.width : 1.0;
-  const double E_K_max = 1e-5 * rho0 * g * H * H * cfg.tank.length * width;
-  const double p_expected = rho0 * (g + a) * H;
-  const double t_end = rec.back().t;
-  // The density diffusion of δ-LES scales with ||D|| and barely damps acoustic waves, so the
-  // bottom pressure keeps ringing at the acoustic period 4 H / c0 around its static value: the
-  // static value is the mean over each acoustic period of the second half of the run.
-  const double period = 4 * H / cfg.scheme.c0;
-  double ek_mid = 0, ek_late = 0, window_sum = 0, window_start = 0.5 * t_end, ring = 0;
-  int window_n = 0, windows = 0;
-  for (const auto& r : rec) {
-    EXPECT_LT(r.E_K, E_K_max) << "t = " << r.t;
-    EXPECT_LT(std::abs(r.volume_error), 1e-3) << "t = " << r.t;
-    if (r.t > 0.5 * t_end) {
-      window_sum += r.p_bottom;
-      ++window_n;
-      ring = std::max(ring, std::abs(r.p_bottom - p_expected) / p_expected);
-      if (r.t >= window_start + period) {
-        EXPECT_NEAR(window_sum / window_n, p_expected, 0.01 * p_expected) << "period ending at t = " << r.t;
-        window_sum = 0;
-        window_n = 0;
-        window_start = r.t;
-        ++windows;
-      }
-    }
-    if (r.t > 0.25 * t_end && r.t <= 0.5 * t_end) ek_mid = std::max(ek_mid, r.E_K);
-    if (r.t > 0.75 * t_end) ek_late = std::max(ek_late, r.E_K);
-  }
-  EXPECT_GT(windows, 5);
-  std::printf("bottom pressure: largest instantaneous deviation in the second half %.2f%%\n", 100 * ring);
-  // Does not grow: the largest E_K of the last quarter is not above that of the second quarter.
-  EXPECT_LE(ek_late, ek_mid) << "kinetic energy grows";
-}
-
-} // namespace
-
-TEST(Hydrostatic, Tank2D) { check_still_liquid<2>(test_support::test_case("cases/test/hydrostatic_2d.toml"), 0.0); }
+TEST(Hydrostatic, Tank2D) { expect_still_liquid<2>(test_support::test_case("cases/test/hydrostatic_2d.toml"), 0.0); }
 
 // In 3D at the paper's l = 2.7 dr the lattice sum L_zz = sum_j z_ji dW/dz V_j is 0.984, not 1, so
 // the plain SPH pressure gradient is 1.6% weak and the static bottom pressure 1.6% high (see the
 // next test). The 1% check is therefore made with l = 3 dr, where L_zz = 1.0006.
 TEST(Hydrostatic, Tank3D) {
-  check_still_liquid<3>(test_support::test_case("cases/test/hydrostatic_3d.toml", {"scheme.kernel_radius=3.0"}), 0.0);
+  expect_still_liquid<3>(test_support::test_case("cases/test/hydrostatic_3d.toml", {"scheme.kernel_radius=3.0"}), 0.0);
 }
 
 // At l = 2.7 dr the bias of the bottom pressure is the one the lattice predicts, 1/L_zz - 1.
@@ -113,11 +59,11 @@ TEST(Hydrostatic, Tank3DPaperKernelBias) {
 // 166.7 at N = 50). The lattice fitted to the box stays at rest; the earlier floor(L / dr)
 // columns left a gap at x = L whose column collapsed within milliseconds (issue 51).
 TEST(Hydrostatic, Tank2DNonWholeLength) {
-  check_still_liquid<2>(test_support::test_case("cases/test/hydrostatic_2d.toml", {"tank.length=0.1012"}), 0.0);
+  expect_still_liquid<2>(test_support::test_case("cases/test/hydrostatic_2d.toml", {"tank.length=0.1012"}), 0.0);
 }
 
 TEST(Hydrostatic, Tank3DNonWholeSection) {
-  check_still_liquid<3>(
+  expect_still_liquid<3>(
       test_support::test_case("cases/test/hydrostatic_3d.toml",
                               {"scheme.kernel_radius=3.0", "tank.length=0.0316", "tank.width=0.0283"}),
       0.0);
@@ -126,7 +72,7 @@ TEST(Hydrostatic, Tank3DNonWholeSection) {
 TEST(Hydrostatic, AcceleratedTank2D) {
   const Config cfg = test_support::test_case("cases/test/accelerated_2d.toml");
   ASSERT_EQ(cfg.motion.law, MotionLawKind::Constant);
-  check_still_liquid<2>(cfg, cfg.motion.acceleration);
+  expect_still_liquid<2>(cfg, cfg.motion.acceleration);
 }
 
 // The pressure profile of the accelerated tank follows rho0 (g + a) (H - z) at every depth more

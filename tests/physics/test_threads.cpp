@@ -1,7 +1,7 @@
 // Results must not depend on the number of OpenMP threads, nor on the neighbour list's skin (when
 // it is rebuilt): bitwise, for the same build.
 #include "scheme/isa.hpp"
-#include "support/run_case.hpp"
+#include "support/checks.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -10,27 +10,8 @@
 
 using namespace sloshsph;
 
-namespace {
-
-template <int Dim> Particles<Dim> run_with(const Config& cfg, int threads, long steps) {
-  const int before = omp_get_max_threads();
-  omp_set_num_threads(threads);
-  Simulation<Dim> sim(cfg);
-  sim.run(nullptr, steps);
-  omp_set_num_threads(before);
-  return sim.particles();
-}
-
-template <int Dim> void expect_bitwise_equal(const Particles<Dim>& a, const Particles<Dim>& b) {
-  ASSERT_EQ(a.n_owned, b.n_owned);
-  for (std::size_t i = 0; i < a.n_owned; ++i) {
-    ASSERT_EQ(std::memcmp(a.r[i].data(), b.r[i].data(), sizeof(double) * Dim), 0) << "r of particle " << i;
-    ASSERT_EQ(std::memcmp(a.u[i].data(), b.u[i].data(), sizeof(double) * Dim), 0) << "u of particle " << i;
-    ASSERT_EQ(std::memcmp(&a.rho[i], &b.rho[i], sizeof(double)), 0) << "rho of particle " << i;
-  }
-}
-
-} // namespace
+using test_support::expect_bitwise_equal;
+using test_support::run_with;
 
 // The paper's 2D case through the release (violent enough to exercise shifting and the surface).
 TEST(Threads, BitwiseIdentical2D) {
