@@ -69,7 +69,7 @@ target_include_directories(sloshsph_parallel SYSTEM PRIVATE ${Zoltan_INCLUDE_DIR
 target_compile_definitions(sloshsph_parallel PUBLIC OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX) # the C API only
 sloshsph_library(sloshsph_core
   DIRS core kernel particles neighbours physics boundary scheme time diagnostics run
-  DEPS sloshsph_io sloshsph_tank Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+  DEPS sloshsph_io sloshsph_tank sloshsph_parallel Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 target_compile_definitions(sloshsph_core PUBLIC EIGEN_DONT_PARALLELIZE)
 # The vectorised kernels, one build per instruction set (scheme/isa.hpp chooses at run time).
 # -fno-trapping-math lets the lanes' selects be computed without masked units (AVX2); it changes

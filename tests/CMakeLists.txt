@@ -45,6 +45,14 @@ foreach(check reductions decomposition halo scheme)
   endforeach()
 endforeach()
 
+# `sloshsph run` itself under mpirun against one process, byte for byte (tests/parallel/test_mpi_run.py).
+foreach(mode 2d 3d restart fault)
+  add_test(NAME parallel.run_${mode}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/parallel/test_mpi_run.py $<TARGET_FILE:sloshsph>
+                   ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR} ${mode})
+  set_tests_properties(parallel.run_${mode} PROPERTIES LABELS parallel)
+endforeach()
+
 # The post-processing (Python with Debian's numpy, matplotlib and h5py).
 add_test(NAME tools.plot COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_plot.py
          $<TARGET_FILE:sloshsph> ${PROJECT_SOURCE_DIR})

@@ -2,6 +2,7 @@
 #include "io/atomic_file.hpp"
 #include "io/case_file.hpp"
 #include "io/run_folder.hpp"
+#include "parallel/communicator.hpp"
 #include "run/estimate.hpp"
 #include "run/output.hpp"
 #include "run/simulation.hpp"
@@ -38,6 +39,8 @@ volatile std::sig_atomic_t g_stop = 0;
 // `--signal-at-step N` (testing): the run behaves as if the first signal came during step N, so
 // that the checkpoint-and-exit path is tested at a known step rather than after a sleep.
 long g_signal_at_step = 0;
+// `--fault-at-step N` (testing): the last rank dies (SIGKILL) in step N, as when its node fails.
+long g_fault_at_step = 0;
 extern "C" void on_signal(int) {
   if (g_stop) std::_Exit(130);
   g_stop = 1;
@@ -55,10 +58,14 @@ void check_no_results(const RunFolder& folder, bool overwrite) {
 
 // `folder` is cfg.output.directory, checked; it is claimed (and with `overwrite` emptied of an
 // earlier run's results) only once every start-up check has passed.
-template <int Dim> int run_case(const Config& cfg, long max_steps, const CheckpointData* restart, RunFolder& folder,
-                                bool overwrite, bool extended) {
+// Under mpirun every rank runs this; `folder` is rank 0's only (null on the others), and rank 0
+// alone writes files. A decision one rank could take alone (a signal, a checkpoint's wall-time
+// interval) is agreed on by all (`agree`), so that they take the same steps.
+template <int Dim> int run_case(const Config& cfg, long max_steps, const CheckpointData* restart, RunFolder* folder,
+                                bool overwrite, bool extended, const Communicator* comm) {
   namespace fs = std::filesystem;
-  Simulation<Dim> sim(cfg);
+  const auto agree = [comm](bool mine) { return comm ? comm->max(mine ? 1.0 : 0.0) > 0 : mine; };
+  Simulation<Dim> sim(cfg, comm);
   if (restart)
     for (const auto& key : sim.restore(*restart))
       fmt::print(stderr,
@@ -66,23 +73,26 @@ template <int Dim> int run_case(const Config& cfg, long max_steps, const Checkpo
                  "the closure residual carries its past value\n",
                  key);
   // The disk must hold the next checkpoint before the run starts (the folder may not exist yet).
-  const double ckpt_bytes = double(sim.particles().n_owned) * (2 * Dim + 4) * 8.0 + 1e6;
-  fs::path disk = fs::absolute(folder.directory());
+  const double ckpt_bytes = double(sim.n_fluid()) * (2 * Dim + 4) * 8.0 + 1e6;
+  fs::path disk = fs::absolute(cfg.output.directory);
   while (!fs::exists(disk) && disk.has_parent_path() && disk != disk.parent_path()) disk = disk.parent_path();
   if (double(fs::space(disk).available) < 2 * ckpt_bytes)
     throw FolderError(
         fmt::format("not enough free disk in {} for the checkpoints ({:.1f} MB each); nothing was written",
                     disk.string(), ckpt_bytes / 1e6));
-  folder.claim();
-  if (!restart) check_no_results(folder, overwrite); // again: a run may have ended in it since
-  if (overwrite) folder.remove(run_results());
-  if (extended) // the folder's case.toml says where the run now ends
-    fileutil::write_file_atomically((fs::path(folder.directory()) / "case.toml").string(), case_file_text(cfg));
+  if (folder) {
+    folder->claim();
+    if (!restart) check_no_results(*folder, overwrite); // again: a run may have ended in it since
+    if (overwrite) folder->remove(run_results());
+    if (extended) // the folder's case.toml says where the run now ends
+      fileutil::write_file_atomically((fs::path(folder->directory()) / "case.toml").string(), case_file_text(cfg));
+  }
   for (int s : {SIGTERM, SIGINT, SIGUSR1}) std::signal(s, on_signal);
   RunOutput<Dim> out(sim, stderr, restart);
-  CheckpointStore store((fs::path(out.directory()) / "checkpoints").string());
-  fmt::print(stderr, "sloshsph: {} ({}D, N = {}, {} fluid particles, {} threads) -> {}{}\n", cfg.name, Dim, cfg.N,
-             sim.particles().n_owned, omp_get_max_threads(), out.directory(),
+  std::optional<CheckpointStore> store;
+  if (sim.rank() == 0) store.emplace((fs::path(out.directory()) / "checkpoints").string());
+  fmt::print(stderr, "sloshsph: {} ({}D, N = {}, {} fluid particles, {} rank(s) x {} thread(s)) -> {}{}\n", cfg.name,
+             Dim, cfg.N, sim.n_fluid(), sim.ranks(), omp_get_max_threads(), out.directory(),
              restart ? fmt::format(" (restarted at t = {:.6g} s, step {})", sim.time(), sim.steps()) : "");
   fmt::print(stderr, "motion: {}\n", sim.describe_motion()); // after the handlers: from here a signal checkpoints
   const OutputConfig& oc = cfg.output;
@@ -96,18 +106,21 @@ template <int Dim> int run_case(const Config& cfg, long max_steps, const Checkpo
   auto checkpoint = [&] {
     CheckpointData d;
     d.text = to_toml(cfg);
-    sim.save(d);
+    sim.save(d); // collective
     out.save(d);
     out.flush();
-    last_ckpt = store.write(d);
+    if (store) last_ckpt = store->write(d);
     last_ckpt_step = sim.steps();
     last_ckpt_wall = std::chrono::steady_clock::now();
   };
   auto after_step = [&] {
     if (g_signal_at_step > 0 && sim.steps() >= g_signal_at_step) g_stop = 1;
+    if (g_fault_at_step > 0 && sim.steps() >= g_fault_at_step && sim.rank() == sim.ranks() - 1) std::raise(SIGKILL);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_ckpt_wall).count();
-    if (sim.time() >= next_ckpt - 1e-12 || (oc.checkpoint_wall_interval > 0 && wall >= oc.checkpoint_wall_interval) ||
-        g_stop) {
+    // A signal may reach one rank only, or the ranks in different steps: all stop where any saw it.
+    if (agree(g_stop != 0)) g_stop = 1;
+    if (sim.time() >= next_ckpt - 1e-12 ||
+        agree(oc.checkpoint_wall_interval > 0 && wall >= oc.checkpoint_wall_interval) || g_stop) {
       checkpoint();
       next_ckpt = next_multiple(sim.time(), oc.checkpoint_interval);
     }
@@ -202,8 +215,8 @@ Config restart_case(const std::string& dir, const std::vector<std::string>& exte
 }
 
 // Benchmark: `steps` full RK4 steps after `warmup` steps, no output files; one JSON line on stdout.
-template <int Dim> int bench_case(const Config& cfg, long warmup, long steps) {
-  Simulation<Dim> sim(cfg);
+template <int Dim> int bench_case(const Config& cfg, long warmup, long steps, const Communicator* comm) {
+  Simulation<Dim> sim(cfg, comm);
   for (long s = 0; s < warmup; ++s) sim.advance();
   const auto before = sim.stage_seconds();
   const double pairs_before = sim.pair_count();
@@ -220,17 +233,21 @@ template <int Dim> int bench_case(const Config& cfg, long warmup, long steps) {
   sim.evaluate_first_stage(); // untimed: so that the ghost count below is that of a stage
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
-  const double n = double(sim.particles().n_owned);
-  const int threads = omp_get_max_threads();
+  // Several ranks: the slowest rank's wall time; memory, pairs and stage shares are rank 0's.
+  const double wall_all = comm ? comm->max(wall) : wall;
+  if (sim.rank() != 0) return 0;
+  const double n = double(sim.n_fluid());
+  const int threads = omp_get_max_threads(), cores = threads * sim.ranks();
+  const double rss_per_particle = double(ru.ru_maxrss) * 1024.0 / double(sim.particles().n_owned);
   fmt::print(
-      "{{\"case\": \"{}\", \"dim\": {}, \"N\": {}, \"particles\": {}, \"ghosts\": {}, \"threads\": {}, "
-      "\"steps\": {}, \"wall_s\": {:.4f}, \"particle_steps_per_s\": {:.1f}, "
+      "{{\"case\": \"{}\", \"dim\": {}, \"N\": {}, \"particles\": {}, \"ghosts\": {}, \"ranks\": {}, "
+      "\"threads\": {}, \"steps\": {}, \"wall_s\": {:.4f}, \"particle_steps_per_s\": {:.1f}, "
       "\"particle_steps_per_core_s\": {:.1f}, \"pair_interactions_per_s\": {:.4g}, "
       "\"neighbour_builds_per_step\": {:.3f}, \"peak_rss_bytes_per_particle\": {:.0f}, \"instruction_set\": \"{}\", "
       "\"stage_share\": {{",
-      cfg.name, Dim, cfg.N, sim.particles().n_owned, sim.particles().n_ghost(), threads, steps, wall, n * steps / wall,
-      n * steps / wall / threads, (sim.pair_count() - pairs_before) / wall, builds / double(steps),
-      double(ru.ru_maxrss) * 1024.0 / n, isa_name(active_isa()));
+      cfg.name, Dim, cfg.N, sim.n_fluid(), sim.n_images(), sim.ranks(), threads, steps, wall_all, n * steps / wall_all,
+      n * steps / wall_all / cores, (sim.pair_count() - pairs_before) / wall, builds / double(steps), rss_per_particle,
+      isa_name(active_isa()));
   double total = 0;
   for (std::size_t k = 0; k < n_stages; ++k) total += after[k] - before[k];
   for (std::size_t k = 0; k < n_stages; ++k)
@@ -274,6 +291,8 @@ int main(int argc, char** argv) {
   run->add_option("--signal-at-step", g_signal_at_step,
                   "act as if SIGTERM came during this step: checkpoint, exit 75 (testing)")
       ->check(non_negative);
+  run->add_option("--fault-at-step", g_fault_at_step, "the last rank dies (SIGKILL) in this step (testing)")
+      ->check(non_negative);
   run->add_option("--output,-o", output, "output folder (default: output.directory of the case)");
   bool overwrite = false;
   run->add_flag("--overwrite", overwrite, "replace the results of an earlier run in the output folder");
@@ -307,6 +326,16 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
+  // Under mpirun: MPI, and rank 0 alone speaks (every rank reads the same input and fails the same
+  // way); the others keep their own stderr for a fault of theirs (`rank_err`).
+  std::optional<Communicator> comm;
+  if (Communicator::launched()) comm.emplace(&argc, &argv);
+  const int rank = comm ? comm->rank() : 0;
+  std::FILE* rank_err = stderr;
+  if (rank != 0) {
+    rank_err = ::fdopen(::dup(STDERR_FILENO), "w");
+    if (!rank_err || !std::freopen("/dev/null", "w", stderr)) rank_err = stderr;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -329,7 +358,7 @@ int main(int argc, char** argv) {
   std::optional<RunFolder> folder;
   try {
     if (restart->parsed()) {
-      folder.emplace(restart_dir); // refused while another process runs in it
+      if (rank == 0) folder.emplace(restart_dir); // refused while another process runs in it
       cfg = restart_case(restart_dir, extend, checkpoint, extended);
     } else {
       if (!output.empty()) overrides.push_back("output.directory=" + toml_string(output));
@@ -341,6 +370,7 @@ int main(int argc, char** argv) {
     active_isa(); // an unknown or unsupported SLOSHSPH_ISA is refused here, like a bad key
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
+    if (comm && comm->size() > 1) comm->abort(1); // rank 0 alone may fail here (the folder's lock)
     return 1;
   }
   if (threads > 0) cfg.threads = threads;
@@ -369,30 +399,49 @@ int main(int argc, char** argv) {
         return 1;
       }
     }
-    if (bench->parsed())
-      return cfg.dim == 3 ? bench_case<3>(cfg, warmup, bench_steps) : bench_case<2>(cfg, warmup, bench_steps);
+    if (bench->parsed()) {
+      const Communicator* c = comm ? &*comm : nullptr;
+      return cfg.dim == 3 ? bench_case<3>(cfg, warmup, bench_steps, c) : bench_case<2>(cfg, warmup, bench_steps, c);
+    }
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
+    if (comm && comm->size() > 1) {
+      fmt::print(rank_err, "error on rank {} of {}: {}; ending all ranks\n", rank, comm->size(), e.what());
+      comm->abort(2);
+    }
     return 2;
   }
   // The output folder: refused while another run holds it, and, for a new run, when it holds an
   // earlier run's results that --overwrite does not replace. Nothing is written before.
+  // Rank 0 alone holds the folder (its lock would refuse the other ranks).
   try {
-    if (!folder) folder.emplace(cfg.output.directory);
-    if (run->parsed()) check_no_results(*folder, overwrite);
+    if (!folder && rank == 0) folder.emplace(cfg.output.directory);
+    if (run->parsed() && folder) check_no_results(*folder, overwrite);
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}; nothing was written\n", e.what());
+    if (comm && comm->size() > 1) comm->abort(1); // the other ranks wait for rank 0 in the run
     return 1;
   }
+  // A fault on one rank of several ends them all (they would wait for it in the next exchange),
+  // with its message; the last checkpoint stays intact (written by rename, parallel/communicator.hpp).
+  const auto fault = [&](const std::exception& e, int code) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    if (comm && comm->size() > 1) {
+      fmt::print(rank_err, "error on rank {} of {}: {}; ending all ranks\n", rank, comm->size(), e.what());
+      std::fflush(nullptr);
+      comm->abort(code);
+    }
+    return code;
+  };
   try {
     const CheckpointData* from = restart->parsed() ? &checkpoint : nullptr;
-    return cfg.dim == 3 ? run_case<3>(cfg, max_steps, from, *folder, overwrite, extended)
-                        : run_case<2>(cfg, max_steps, from, *folder, overwrite, extended);
+    RunFolder* f = folder ? &*folder : nullptr;
+    const Communicator* c = comm ? &*comm : nullptr;
+    return cfg.dim == 3 ? run_case<3>(cfg, max_steps, from, f, overwrite, extended, c)
+                        : run_case<2>(cfg, max_steps, from, f, overwrite, extended, c);
   } catch (const FolderError& e) { // another run took the folder since the checks above
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 1;
+    return fault(e, 1);
   } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 2;
+    return fault(e, 2);
   }
 }

@@ -8,9 +8,11 @@
 #include "particles/particles.hpp"
 #include "physics/terms.hpp"
 #include "scheme/delta_les_sph.hpp"
+#include "scheme/halo_sync.hpp"
 #include "tank/motion.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace sloshsph {
@@ -53,6 +55,9 @@ template <int Dim> class EnergyBudget {
     dE_ = geometry.volume_below(cfg.fill.height, rho0_ * g_) * (stroke > 0 ? stroke : cfg.fill.height);
   }
 
+  // The sums over the particles of other ranks (a run split over MPI ranks); none by default.
+  void set_halo_sync(const HaloSync<Dim>* sync) { sync_ = sync; }
+
   // Call once with the state at t = 0 (the tank at rest), and the tank's energies when it is on springs.
   void start(const Particles<Dim>& P, const TankEnergy* tank = nullptr) {
     integrals_.fill(0.0);
@@ -61,6 +66,7 @@ template <int Dim> class EnergyBudget {
     V0_ = r.volume;
     ExactSum M;
     for (std::size_t i = 0; i < P.n_owned; ++i) M.add(P.m[i]);
+    sync().sum(&M, 1);
     M_ = M.value();
     E_tank0_ = tank ? tank->E_K_tank + tank->E_spring : 0.0;
   }
@@ -115,6 +121,7 @@ template <int Dim> class EnergyBudget {
       constexpr int z = z_axis<Dim>;
       ExactSum m_w;
       for (std::size_t i = 0; i < P.n_owned; ++i) m_w.add(P.m[i] * P.u[i][z]);
+      sync().sum(&m_w, 1);
       const double sum_m_w = m_w.value();
       r.E_K_tank = structure->E_K_tank;
       r.E_spring = structure->E_spring;
@@ -152,10 +159,17 @@ template <int Dim> class EnergyBudget {
       r.max_p = std::max(r.max_p, p);
       r.min_p = std::min(r.min_p, p);
     }
-    r.E_K = E_K.value();
-    r.E_P = E_P.value();
-    r.E_C = E_C.value();
-    r.volume = volume.value();
+    std::array<ExactSum, 4> sums{E_K, E_P, E_C, volume};
+    sync().sum(sums.data(), sums.size());
+    double extrema[3] = {r.max_speed, r.max_p, -r.min_p};
+    sync().max(extrema, 3);
+    r.max_speed = extrema[0];
+    r.max_p = extrema[1];
+    r.min_p = -extrema[2];
+    r.E_K = sums[0].value();
+    r.E_P = sums[1].value();
+    r.E_C = sums[2].value();
+    r.volume = sums[3].value();
     r.E_total = r.E_K + r.E_P + r.E_C;
     return r;
   }
@@ -164,6 +178,9 @@ template <int Dim> class EnergyBudget {
   double E0_ = 0, V0_ = 0, M_ = 0;
   double E_tank0_ = 0; // J, E_K_tank + E_spring at t = 0 (the frame term is 0: the tank starts at rest)
   PowerArray integrals_{};
+  LocalSync<Dim> local_sync_;
+  const HaloSync<Dim>* sync_ = nullptr; // null: one process
+  const HaloSync<Dim>& sync() const { return sync_ ? *sync_ : local_sync_; }
 };
 
 } // namespace sloshsph

@@ -114,7 +114,7 @@ void write_checkpoint(const std::string& path, const CheckpointData& d) {
   fileutil::replace_atomically(path, [&](const std::string& tmp) {
     H5Quiet quiet;
     const H5Check c{tmp};
-    H5Id file(c.id(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "creating", ""), H5Fclose);
+    H5Id file = create_file(c, tmp, "creating");
     write_bytes(c, file.get(), "names_real", names_of(d.reals));
     write_bytes(c, file.get(), "names_int", names_of(d.ints));
     write_bytes(c, file.get(), "names_scalar", names_of(d.scalars));

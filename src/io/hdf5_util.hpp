@@ -129,6 +129,13 @@ inline bool deflate_encoder_available() {
   return available;
 }
 
+// A new file (truncated) whose root group records no times, like the datasets (write_dataset).
+inline H5Id create_file(const H5Check& c, const std::string& path, const char* what) {
+  H5Id fcpl(c.id(H5Pcreate(H5P_FILE_CREATE), "creating the file creation property list", ""), H5Pclose);
+  c.ok(H5Pset_obj_track_times(fcpl.get(), false), "disabling the object times", "");
+  return H5Id(c.id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), what, ""), H5Fclose);
+}
+
 inline void write_dataset(const H5Check& c, hid_t file, const std::string& name, hid_t file_type, hid_t mem_type,
                           const void* data, std::size_t n, int components, int gzip_level) {
   const std::string path = "/" + name;
@@ -137,6 +144,9 @@ inline void write_dataset(const H5Check& c, hid_t file, const std::string& name,
   const hsize_t dims[2] = {static_cast<hsize_t>(n), static_cast<hsize_t>(components)};
   H5Id space(c.id(H5Screate_simple(rank, dims, nullptr), "creating the dataspace", object), H5Sclose);
   H5Id dcpl(c.id(H5Pcreate(H5P_DATASET_CREATE), "creating the creation property list", object), H5Pclose);
+  // No modification times in the file: the same data give the same bytes (runs on any number of
+  // ranks and threads are compared byte for byte).
+  c.ok(H5Pset_obj_track_times(dcpl.get(), false), "disabling the object times", object);
   if (n > 0) { // a chunked layout needs a non-empty extent; an empty dataset stays contiguous
     const hsize_t rows =
         std::clamp<hsize_t>(kChunkBytes / (8u * static_cast<hsize_t>(components)), 1, static_cast<hsize_t>(n));

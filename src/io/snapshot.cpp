@@ -248,7 +248,7 @@ void SnapshotWriter::write(int index, double time, long step, std::size_t n, con
   fileutil::replace_atomically(path, [&](const std::string& tmp) {
     H5Quiet quiet;
     const H5Check c{tmp};
-    H5Id file(c.id(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "creating the file", ""), H5Fclose);
+    H5Id file = create_file(c, tmp, "creating the file");
     write_dataset(c, file.get(), "position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, position3, n, 3, gzip_level_);
     {
       std::vector<std::int64_t> vertices(n);

@@ -2,9 +2,11 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace sloshsph {
@@ -35,19 +37,44 @@ Communicator::~Communicator() {
 }
 
 double Communicator::sum(const ExactSum& partial) const {
-  ExactSum s = partial;
-  s.normalise(); // limbs below 2^32 each: the sum over 2^31 ranks cannot overflow
-  std::array<std::int64_t, ExactSum::n_limbs> total{};
-  check(MPI_Allreduce(s.limbs().data(), total.data(), ExactSum::n_limbs, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD),
+  double r = 0;
+  sum(&partial, &r, 1);
+  return r;
+}
+
+void Communicator::sum(const ExactSum* partial, double* out, std::size_t n) const {
+  // Per sum: its limbs (below 2^32 each once normalised: the sum over 2^31 ranks cannot overflow),
+  // then how many ranks hold a nan, a +inf, a -inf in it, so that the result is what a plain sum
+  // of everything would give.
+  constexpr std::size_t L = ExactSum::n_limbs, stride = L + 3;
+  std::vector<std::int64_t> buf(n * stride, 0), total(n * stride, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    ExactSum s = partial[k];
+    s.normalise();
+    std::copy(s.limbs().begin(), s.limbs().end(), buf.begin() + std::ptrdiff_t(k * stride));
+    const double special = s.non_finite();
+    buf[k * stride + L] = std::isnan(special) ? 1 : 0;
+    buf[k * stride + L + 1] = special == INFINITY ? 1 : 0;
+    buf[k * stride + L + 2] = special == -INFINITY ? 1 : 0;
+  }
+  check(MPI_Allreduce(buf.data(), total.data(), static_cast<int>(buf.size()), MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD),
         "MPI_Allreduce (sum)");
-  // The non-finite part: a nan or inf on any rank is the result, as in a plain sum.
-  const double special = s.non_finite();
-  double any = 0;
-  check(MPI_Allreduce(&special, &any, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD), "MPI_Allreduce (non-finite)");
-  if (any != 0 || std::isnan(any)) return any;
-  ExactSum r;
-  r.limbs() = total;
-  return r.value();
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::int64_t* t = &total[k * stride];
+    if (t[L] > 0 || (t[L + 1] > 0 && t[L + 2] > 0)) out[k] = NAN;
+    else if (t[L + 1] > 0) out[k] = INFINITY;
+    else if (t[L + 2] > 0) out[k] = -INFINITY;
+    else {
+      ExactSum r;
+      std::copy(t, t + L, r.limbs().begin());
+      out[k] = r.value();
+    }
+  }
+}
+
+void Communicator::max(double* x, std::size_t n) const {
+  check(MPI_Allreduce(MPI_IN_PLACE, x, static_cast<int>(n), MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD),
+        "MPI_Allreduce (max)");
 }
 
 double Communicator::max(double x) const {
@@ -89,6 +116,33 @@ std::vector<std::uint8_t> Communicator::alltoall_records(const std::vector<std::
                       MPI_COMM_WORLD),
         "MPI_Alltoallv");
   return in;
+}
+
+std::vector<std::uint8_t> Communicator::gather(const std::vector<std::uint8_t>& mine) const {
+  const int n = static_cast<int>(mine.size());
+  std::vector<int> counts(rank_ == 0 ? static_cast<std::size_t>(size_) : 0), at;
+  check(MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Gather");
+  std::size_t total = 0;
+  for (const int c : counts) {
+    at.push_back(static_cast<int>(total));
+    total += static_cast<std::size_t>(c);
+  }
+  if (total > std::size_t{INT32_MAX}) throw std::runtime_error("gather: more than 2^31 bytes on rank 0");
+  std::vector<std::uint8_t> all(total);
+  check(MPI_Gatherv(mine.data(), n, MPI_BYTE, all.data(), counts.data(), at.data(), MPI_BYTE, 0, MPI_COMM_WORLD),
+        "MPI_Gatherv");
+  return all;
+}
+
+void Communicator::abort(int code) const {
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::_Exit(code); // not reached
+}
+
+bool Communicator::launched() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE", "PMI_RANK"})
+    if (std::getenv(v)) return true;
+  return false;
 }
 
 std::string Communicator::library() {

@@ -26,7 +26,11 @@ class Communicator {
   // The sum over all ranks of their partial sums, rounded once: the same bits on every rank and for
   // any number of ranks.
   double sum(const ExactSum& partial) const;
+  // The same for n sums at once, in one MPI_Allreduce (a stage has some twenty): out[k] is the
+  // global sum of partial[k].
+  void sum(const ExactSum* partial, double* out, std::size_t n) const;
   double max(double x) const;
+  void max(double* x, std::size_t n) const; // in place, one MPI_Allreduce
   double min(double x) const;
   // Sends `out` (fixed-size records grouped by destination: send_count[r] of them for rank r) and
   // returns what arrives (recv_count[r] records from rank r, in rank order). Collective.
@@ -35,8 +39,16 @@ class Communicator {
                                              const std::vector<int>& recv_count) const;
   // The counts each rank will receive from each (MPI_Alltoall of send_count). Collective.
   std::vector<int> counts_to_receive(const std::vector<int>& send_count) const;
+  // Rank 0: the bytes of every rank, concatenated in rank order; other ranks: empty. Collective.
+  std::vector<std::uint8_t> gather(const std::vector<std::uint8_t>& mine) const;
+  // Ends every process of the run at once with `code` (a fault on one rank: the others would wait
+  // forever in the next collective). Checkpoints are written by rename, so the last one is intact.
+  [[noreturn]] void abort(int code) const;
   // "MPI: <library version>", for the summary and --version.
   static std::string library();
+  // True when this process was started by mpirun (or srun): only then is MPI initialised, so one
+  // process without mpirun behaves as before, with no MPI at all.
+  static bool launched();
 
  private:
   int rank_ = 0, size_ = 1;

@@ -30,13 +30,27 @@ std::size_t HaloPlan::received() const {
   return static_cast<std::size_t>(std::accumulate(recv_count.begin(), recv_count.end(), 0L));
 }
 
-HaloPlan plan_halo(const Communicator& comm, const Decomposition& dec, const std::vector<double>& xyz, int dim,
-                   double width) {
+void bounding_box(const std::vector<double>& xyz, int dim, double lo[3], double hi[3]) {
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = a < dim ? INFINITY : -HUGE_VAL;
+    hi[a] = a < dim ? -INFINITY : HUGE_VAL;
+  }
+  const std::size_t n = xyz.size() / static_cast<std::size_t>(dim);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int a = 0; a < dim; ++a) {
+      lo[a] = std::min(lo[a], xyz[i * static_cast<std::size_t>(dim) + static_cast<std::size_t>(a)]);
+      hi[a] = std::max(hi[a], xyz[i * static_cast<std::size_t>(dim) + static_cast<std::size_t>(a)]);
+    }
+}
+
+HaloPlan plan_halo(const Communicator& comm, const double lo_mine[3], const double hi_mine[3],
+                   const std::vector<double>& xyz, int dim, double width) {
   const int P = comm.size();
   const std::size_t n = xyz.size() / static_cast<std::size_t>(dim);
   // Every rank's box.
   std::array<double, 6> mine{};
-  dec.box(mine.data(), mine.data() + 3);
+  std::copy_n(lo_mine, 3, mine.data());
+  std::copy_n(hi_mine, 3, mine.data() + 3);
   std::vector<double> boxes(static_cast<std::size_t>(P) * 6);
   check_mpi(MPI_Allgather(mine.data(), 6, MPI_DOUBLE, boxes.data(), 6, MPI_DOUBLE, MPI_COMM_WORLD), "Allgather");
   HaloPlan plan;

@@ -5,7 +5,6 @@
 // records, as often as a stage needs (docs/notes/mpi_design.md, "The exchanges of a stage").
 // Received records come ordered by source rank, then by index at the source: deterministic.
 #include "parallel/communicator.hpp"
-#include "parallel/decomposition.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -21,9 +20,14 @@ struct HaloPlan {
 };
 
 // The plan for the n = xyz.size() / dim local points: each goes to every other rank whose box is
-// closer than width. Collective.
-HaloPlan plan_halo(const Communicator& comm, const Decomposition& dec, const std::vector<double>& xyz, int dim,
-                   double width);
+// closer than width. `lo`, `hi`: this rank's box, which must hold its points; a Decomposition's cut
+// box holds them only right after the migration, so a run gives the box of its owned particles as
+// they are (bounding_box), which holds them at any time. Collective.
+HaloPlan plan_halo(const Communicator& comm, const double lo[3], const double hi[3], const std::vector<double>& xyz,
+                   int dim, double width);
+// The smallest box [lo, hi] that holds the n = xyz.size() / dim points (empty, lo > hi, for none);
+// the axes from dim to 3 unbounded.
+void bounding_box(const std::vector<double>& xyz, int dim, double lo[3], double hi[3]);
 
 // Sends record i (bytes [i size, (i + 1) size) of records, one per local particle) as the plan
 // says; returns the halo's records. Collective.

@@ -184,11 +184,14 @@ std::string prepare_series(const std::string& dir, const CheckpointData* restart
 
 template <int Dim>
 RunOutput<Dim>::RunOutput(const Simulation<Dim>& sim, std::FILE* progress, const CheckpointData* restart)
-    : sim_(sim), dir_(sim.config().output.directory),
-      series_(prepare_series(dir_, restart), timeseries_columns(), restart != nullptr),
-      snapshots_((fs::path(dir_) / "snapshots").string(), Dim), progress_(progress),
-      terminal_(progress != nullptr && ::isatty(::fileno(progress))), start_(std::chrono::steady_clock::now()),
+    : sim_(sim), dir_(sim.config().output.directory), writer_(sim.rank() == 0), progress_(writer_ ? progress : nullptr),
+      terminal_(progress_ != nullptr && ::isatty(::fileno(progress_))), start_(std::chrono::steady_clock::now()),
       last_progress_(start_) {
+  const StepSize st = sim_.step_size(); // collective
+  if (writer_) {
+    series_.emplace(prepare_series(dir_, restart), timeseries_columns(), restart != nullptr);
+    snapshots_.emplace((fs::path(dir_) / "snapshots").string(), Dim);
+  }
   if (restart) {
     const CheckpointData& d = *restart;
     next_series_ = d.scalar("out_next_series");
@@ -208,23 +211,21 @@ RunOutput<Dim>::RunOutput(const Simulation<Dim>& sim, std::FILE* progress, const
   // is the checkpoint's own copy of it, and the derived values describe t = 0 (a restart's state
   // would give no ghosts yet and the current dt bounds).
   const bool keep = restart && fs::exists(fs::path(dir_) / "case.toml") && fs::exists(fs::path(dir_) / "derived.toml");
-  if (!keep) write_parameters();
+  if (writer_ && !keep) write_parameters(st);
 }
 
-template <int Dim> void RunOutput<Dim>::write_parameters() const {
+template <int Dim> void RunOutput<Dim>::write_parameters(const StepSize& st) const {
   const Config& cfg = sim_.config();
   {
     std::ofstream f(fs::path(dir_) / "case.toml");
     f << case_file_text(cfg);
     if (!f) throw std::runtime_error("cannot write " + (fs::path(dir_) / "case.toml").string());
   }
-  const StepSize st = sim_.step_size();
   std::ofstream d(fs::path(dir_) / "derived.toml");
   d << "# Quantities derived from the case at t = 0 (SI units).\n"
     << fmt::format("dim = {}\nN = {}\ndr = {:.17g}  # m\nl = {:.17g}  # m, kernel support radius\n", Dim, cfg.N,
                    cfg.dr(), cfg.l())
-    << fmt::format("h = {:.17g}  # m, l/2\nn_fluid = {}\nn_ghost = {}\n", cfg.l() / 2, sim_.particles().n_owned,
-                   sim_.particles().n_ghost())
+    << fmt::format("h = {:.17g}  # m, l/2\nn_fluid = {}\nn_ghost = {}\n", cfg.l() / 2, sim_.n_fluid(), sim_.n_images())
     << fmt::format("liquid_mass = {:.17g}  # kg (kg/m in 2D)\ndE = {:.17g}  # J, rho0 g L W H 2A\n",
                    sim_.budget().mass(), sim_.budget().dE())
     << fmt::format("dt_c = {:.17g}  # s\ndt_v = {:.17g}  # s\ndt_a = {:.17g}  # s\n", st.dt_c, st.dt_v, st.dt_a)
@@ -253,6 +254,7 @@ template <int Dim> void RunOutput<Dim>::save(CheckpointData& d) const {
       wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
+// Collective: each rank computes the fields of its own particles, rank 0 gathers and writes them.
 template <int Dim> void RunOutput<Dim>::snapshot(const Observation<Dim>& obs) {
   if (obs.step == last_snapshot_step_) return;
   last_snapshot_step_ = obs.step;
@@ -288,24 +290,36 @@ template <int Dim> void RunOutput<Dim>::snapshot(const Observation<Dim>& obs) {
     ids[i] = P.id[i];
     fsf[i] = P.free_surface[i];
   }
-  std::vector<SnapshotField> fields = {{"pressure", 1, P.p.data()},
-                                       {"density", 1, P.rho.data()},
-                                       {"velocity", 3, vel.data()},
-                                       {"shifting_velocity", 3, shift.data()},
-                                       {"lambda", 1, P.lambda.data()},
-                                       {"normal", 3, normal.data()},
-                                       {"strain_rate_norm", 1, P.normD.data()},
-                                       {"muT_over_mu", 1, muT.data()},
-                                       {"vorticity", 3, vort.data()},
-                                       {"Q", 1, Q.data()},
-                                       {"mass", 1, P.m.data()}};
-  if (const auto& diag = sim_.scheme().particle_diagnostics(); diag.wall_power.size() == n) // output.particle_powers
-    fields.insert(fields.end(), {{"wall_pressure_power", 1, diag.wall_power.data()},
-                                 {"shift_power", 1, diag.shift_power.data()},
-                                 {"diffusion_rate", 1, diag.stiffness.data()},
-                                 {"acceleration", 1, diag.acceleration.data()}});
-  snapshots_.write(snapshot_index_++, obs.t, obs.step, n, pos.data(), fields,
-                   {{"id", ids.data()}, {"free_surface", fsf.data()}});
+  // Every rank's particles on rank 0, in the order one process holds them.
+  std::vector<std::vector<double>> gathered;
+  std::vector<SnapshotField> fields;
+  auto add = [&](const char* name, int components, const double* local) {
+    gathered.push_back(sim_.gather(local, std::size_t(components)));
+    fields.push_back({name, components, gathered.back().data()});
+  };
+  gathered.reserve(16);
+  add("pressure", 1, P.p.data());
+  add("density", 1, P.rho.data());
+  add("velocity", 3, vel.data());
+  add("shifting_velocity", 3, shift.data());
+  add("lambda", 1, P.lambda.data());
+  add("normal", 3, normal.data());
+  add("strain_rate_norm", 1, P.normD.data());
+  add("muT_over_mu", 1, muT.data());
+  add("vorticity", 3, vort.data());
+  add("Q", 1, Q.data());
+  add("mass", 1, P.m.data());
+  if (const auto& diag = sim_.scheme().particle_diagnostics(); diag.wall_power.size() == n) { // output.particle_powers
+    add("wall_pressure_power", 1, diag.wall_power.data());
+    add("shift_power", 1, diag.shift_power.data());
+    add("diffusion_rate", 1, diag.stiffness.data());
+    add("acceleration", 1, diag.acceleration.data());
+  }
+  const std::vector<double> all_pos = sim_.gather(pos.data(), 3);
+  const std::vector<std::int64_t> all_ids = sim_.gather(ids.data()), all_fsf = sim_.gather(fsf.data());
+  if (!writer_) return;
+  snapshots_->write(snapshot_index_++, obs.t, obs.step, sim_.n_fluid(), all_pos.data(), fields,
+                    {{"id", all_ids.data()}, {"free_surface", all_fsf.data()}});
 }
 
 template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
@@ -339,7 +353,7 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
     std::vector<double> values;
     values.reserve(series_table().size());
     for (const SeriesColumn& c : series_table()) values.push_back(c.value(row));
-    series_.write_row(values);
+    if (writer_) series_->write_row(values);
     if (cfg.output.timeseries_interval > 0)
       while (next_series_ <= obs.t) next_series_ += cfg.output.timeseries_interval;
   }
@@ -348,12 +362,12 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
     while (next_snapshot_ <= obs.t) next_snapshot_ += cfg.output.snapshot_interval;
   }
   const auto now = std::chrono::steady_clock::now();
-  now_ = {obs.t, obs.step_size.dt, obs.step, obs.step_size.bound, obs.particles.n_owned, obs.particles.n_ghost()};
+  now_ = {obs.t, obs.step_size.dt, obs.step, obs.step_size.bound, sim_.n_fluid(), sim_.n_images()};
   rate_.add(std::chrono::duration<double>(now - start_).count(), obs.t);
   const double every =
       terminal_ ? cfg.output.progress_interval : std::max(cfg.output.progress_interval, log_progress_interval);
   if (std::chrono::duration<double>(now - last_progress_).count() >= every || last) {
-    series_.flush();
+    flush();
     progress_line(last);
     last_progress_ = now;
   }
@@ -416,12 +430,14 @@ nlohmann::ordered_json json(const std::vector<SummaryRow>& rows) {
 
 template <int Dim> void RunOutput<Dim>::finish(const Observation<Dim>& last, const std::string& status) {
   end_progress();
-  series_.flush();
+  if (!writer_) return;
+  flush();
   const Config& cfg = sim_.config();
   const BudgetRow& b = last.budget;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double dE = sim_.budget().dE();
-  const double rate = wall > 0 ? double(last.particles.n_owned) * double(last.step - step_start_) / wall : 0.0;
+  const double rate = wall > 0 ? double(sim_.n_fluid()) * double(last.step - step_start_) / wall : 0.0;
+  const int threads = omp_get_max_threads();
   auto g6 = [](double v) { return fmt::format("{:.6g}", v); };
   auto e3 = [](double v) { return fmt::format("{:.3e}", v); };
   auto of_dE = [dE](double v) { return fmt::format(" ({:.4f} dE)", v / dE); };
@@ -429,13 +445,16 @@ template <int Dim> void RunOutput<Dim>::finish(const Observation<Dim>& last, con
   const std::vector<SummaryRow> rows = {
       {"simulated_time", "simulated time", last.t, g6(last.t), "s", ""},
       {"steps", "steps", double(last.step), fmt::format("{}", last.step), "", ""},
-      {"fluid_particles", "fluid particles", double(last.particles.n_owned), fmt::format("{}", last.particles.n_owned),
-       "", ""},
+      {"fluid_particles", "fluid particles", double(sim_.n_fluid()), fmt::format("{}", sim_.n_fluid()), "", ""},
+      {"ranks", "MPI ranks (processes)", double(sim_.ranks()), fmt::format("{}", sim_.ranks()), "",
+       fmt::format("(x {} OpenMP thread(s) each)", threads)},
+      {"threads", "OpenMP threads per rank", double(threads), fmt::format("{}", threads), "", ""},
       {"wall_time", "wall time", wall_before_ + wall, fmt::format("{:.1f}", wall_before_ + wall), "s",
        step_start_ > 0 ? fmt::format(", all processes of the run; this one: {:.1f} s from step {}", wall, step_start_)
                        : ""},
       {"particle_steps_per_second", "particle-steps per second", rate, fmt::format("{:.4g}", rate), "1/s",
-       fmt::format(", this process, {} thread(s), pair kernels for {}", omp_get_max_threads(), isa_name(active_isa()))},
+       fmt::format(", all ranks, {} rank(s) x {} thread(s) = {} cores, pair kernels for {}", sim_.ranks(), threads,
+                   sim_.ranks() * threads, isa_name(active_isa()))},
       {"dE", "dE = rho0 g L W H 2A", dE, g6(dE), "J", ""},
       {"E_D_V", "E_D resolved viscous", b.E_D_viscous, g6(b.E_D_viscous), "J", of_dE(b.E_D_viscous)},
       {"E_D_turb", "E_D sub-grid", b.E_D_turbulent, g6(b.E_D_turbulent), "J", of_dE(b.E_D_turbulent)},

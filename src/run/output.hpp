@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,9 +58,13 @@ template <int Dim> class RunOutput {
   // The output counters, for a checkpoint.
   void save(CheckpointData& data) const;
   // Makes every row written so far durable (before a checkpoint).
-  void flush() { series_.flush(); }
+  void flush() {
+    if (series_) series_->flush();
+  }
+  // Several ranks: every rank observes every step (the snapshots gather the particles of all, a
+  // collective), rank 0 alone writes the files and the progress.
   void observe(const Observation<Dim>& obs);
-  // Writes a snapshot of the current state now (used for the final state and on failure).
+  // Writes a snapshot of the current state now (used for the final state and on failure). Collective.
   void snapshot(const Observation<Dim>& obs);
   // summary.md at the end of the run (its last progress line first).
   void finish(const Observation<Dim>& last, const std::string& status);
@@ -70,13 +75,14 @@ template <int Dim> class RunOutput {
 
  private:
   // case.toml (the effective case) and derived.toml (the quantities derived at t = 0).
-  void write_parameters() const;
+  void write_parameters(const StepSize& st) const;
   void progress_line(bool final);
 
   const Simulation<Dim>& sim_;
   std::string dir_;
-  TimeSeriesWriter series_;
-  SnapshotWriter snapshots_;
+  bool writer_;                            // rank 0: the one that writes files
+  std::optional<TimeSeriesWriter> series_; // rank 0 only
+  std::optional<SnapshotWriter> snapshots_;
   std::FILE* progress_;
   bool terminal_ = false;  // progress_ is a terminal: '\r' lines
   bool line_open_ = false; // a '\r' line without its '\n' is on the terminal

@@ -1,6 +1,7 @@
 #include "run/simulation.hpp"
 
 #include "particles/initial_state.hpp"
+#include "parallel/records.hpp"
 
 #include <algorithm>
 #include <array>
@@ -55,16 +56,50 @@ double initial_acceleration(const MotionLaw* law, const Config& cfg) {
 }
 } // namespace
 
-template <int Dim> Simulation<Dim>::Simulation(const Config& cfg)
-    : cfg_(cfg), motion_(coupled(cfg) ? nullptr : make_motion_law(cfg)), geometry_(make_tank_geometry<Dim>(cfg)),
-      walls_(make_wall_model<Dim>(cfg, *geometry_)), scheme_(cfg),
+namespace {
+// Rank r of P keeps [share(n, r, P), share(n, r + 1, P)) of n particles that every rank holds.
+std::size_t share(std::size_t n, int r, int P) {
+  return n * static_cast<std::size_t>(r) / static_cast<std::size_t>(P); // n r < 2^64 for any real run
+}
+} // namespace
+
+template <int Dim> Simulation<Dim>::Simulation(const Config& cfg, const Communicator* comm)
+    : cfg_(cfg), comm_(comm), motion_(coupled(cfg) ? nullptr : make_motion_law(cfg)),
+      geometry_(make_tank_geometry<Dim>(cfg)), walls_(make_wall_model<Dim>(cfg, *geometry_)), scheme_(cfg),
       P_(initial_state<Dim>(cfg, *geometry_, initial_acceleration(motion_.get(), cfg))),
       budget_(cfg, *geometry_, stroke(motion_.get(), cfg)) {
+  n_fluid_ = P_.n_owned;
+  if (comm_ && comm_->size() > 1) {
+    // The halo carries the fluid within l (1 + skin) of a rank's particles, and the mirror images
+    // are made from it; dummy wall particles read fluid up to 2 l away, periodic images the other
+    // side of the box: neither has its halo yet.
+    if (cfg.wall_model != WallModelKind::Mirror)
+      throw std::runtime_error("walls.model = \"dummy\" runs on one process only (not under mpirun -np > 1)");
+    if (cfg.periodic != 0) throw std::runtime_error("periodic axes run on one process only (not under mpirun -np > 1)");
+    dec_ = std::make_unique<Decomposition>(*comm_, Dim);
+    halo_ = std::make_unique<MpiHaloSync<Dim>>(*comm_);
+    scheme_.set_halo_sync(halo_.get());
+    budget_.set_halo_sync(halo_.get());
+    // Every rank made the same lattice: each keeps a share, which sort_by_cell's rebalance then
+    // sends where the split puts it.
+    const std::size_t lo = share(n_fluid_, comm_->rank(), comm_->size()),
+                      hi = share(n_fluid_, comm_->rank() + 1, comm_->size());
+    auto keep = [&](auto& v) { std::copy(v.begin() + std::ptrdiff_t(lo), v.begin() + std::ptrdiff_t(hi), v.begin()); };
+    keep(P_.id);
+    keep(P_.order);
+    keep(P_.r);
+    keep(P_.u);
+    keep(P_.rho);
+    keep(P_.m);
+    keep(P_.free_surface);
+    P_.n_owned = hi - lo;
+    P_.resize(P_.n_owned);
+  }
   sort_by_cell();
   if (coupled(cfg)) {
-    double M_l = 0;
-    for (std::size_t i = 0; i < P_.n_owned; ++i) M_l += P_.m[i];
-    spring_ = std::make_unique<SpringMass>(spring_mass_params(cfg.motion, M_l, cfg.scheme.gravity));
+    ExactSum M_l;
+    for (std::size_t i = 0; i < P_.n_owned; ++i) M_l.add(P_.m[i]);
+    spring_ = std::make_unique<SpringMass>(spring_mass_params(cfg.motion, sum_all(M_l), cfg.scheme.gravity));
     a_walls_ = initial_acceleration(nullptr, cfg);
   }
   const TankEnergy e0 = tank_energy();
@@ -77,6 +112,7 @@ template <int Dim> Simulation<Dim>::Simulation(const Config& cfg)
 // deterministic. Only the state and the free-surface flags carry over between steps; everything
 // else is recomputed.
 template <int Dim> void Simulation<Dim>::sort_by_cell() {
+  if (split()) rebalance();
   const std::size_t n = P_.n_owned;
   const double cell = cfg_.l();
   const BoundingBox<Dim> box = geometry_->bounding_box();
@@ -86,32 +122,84 @@ template <int Dim> void Simulation<Dim>::sort_by_cell() {
   // (Particles::image_order needs the top five bits).
   Id max_id = 0;
   for (std::size_t i = 0; i < n; ++i) max_id = std::max(max_id, P_.id[i]);
+  max_id = static_cast<Id>(max_all(double(max_id))); // the same key on every rank (ids below 2^53)
   const int id_bits = std::bit_width(static_cast<std::uint64_t>(max_id));
   if (double(dims[0]) * double(dims[1]) * double(dims[2]) >= std::ldexp(1.0, 59 - id_bits))
     throw std::runtime_error("sort_by_cell: too many cells and particles for a 59-bit key");
-  std::vector<std::pair<std::uint64_t, std::size_t>> key(n);
+  // (cell, id): a total order that depends on the particles only, not on their current indices, so
+  // any split of them over processes sorts to the same order (docs/notes/mpi_design.md). The key
+  // stays the particle's order (Particles::order, which the neighbour rows follow) until the next sort.
   for (std::size_t i = 0; i < n; ++i) {
     long k = 0;
     for (int a = 0; a < Dim; ++a)
       k = k * dims[a] + std::clamp(long(std::floor((P_.r[i][a] - box.lo[a]) / cell)) + 1, 0L, dims[a] - 1);
-    key[i] = {(static_cast<std::uint64_t>(k) << id_bits) | static_cast<std::uint64_t>(P_.id[i]), i};
+    P_.order[i] = (static_cast<std::uint64_t>(k) << id_bits) | static_cast<std::uint64_t>(P_.id[i]);
   }
-  // (cell, id): a total order that depends on the particles only, not on their current indices, so
-  // any split of them over processes sorts to the same order (docs/notes/mpi_design.md). The key
-  // stays the particle's order (Particles::order, which the neighbour rows follow) until the next sort.
+  sort_by_order();
+}
+
+template <int Dim> void Simulation<Dim>::sort_by_order() {
+  const std::size_t n = P_.n_owned;
+  std::vector<std::pair<std::uint64_t, std::size_t>> key(n);
+  for (std::size_t i = 0; i < n; ++i) key[i] = {P_.order[i], i};
   std::sort(key.begin(), key.end());
   auto permute = [&](auto& v) {
     auto old = v;
     for (std::size_t i = 0; i < n; ++i) v[i] = old[key[i].second];
   };
   permute(P_.id);
+  permute(P_.order);
   permute(P_.r);
   permute(P_.u);
   permute(P_.rho);
   permute(P_.m);
   permute(P_.free_surface);
-  for (std::size_t i = 0; i < n; ++i) P_.order[i] = key[i].first;
   scheme_.invalidate_neighbours(); // indices now mean other particles
+}
+
+// The split only balances the work: the results do not depend on it (the rows follow the keys, the
+// sums are exact), so RCB may cut anywhere. It runs where the particles are sorted anyway, between
+// steps, when only the state and the free-surface flags carry over. Between two rebalances the
+// particles leave their cut boxes; the halo is planned from the boxes they are in (MpiHaloSync).
+template <int Dim> void Simulation<Dim>::rebalance() {
+  const std::size_t n = P_.n_owned;
+  const NeighbourList<Dim>& nl = scheme_.neighbours();
+  const bool rows = nl.n_query() == n; // the rows of the last stage still index these particles
+  std::vector<double> xyz(n * Dim), weight(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int a = 0; a < Dim; ++a) xyz[i * Dim + a] = P_.r[i][a];
+    weight[i] = 1.0 + (rows ? double(nl.count(i)) : 0.0); // the pair loops' work, and the particle's own
+  }
+  const std::vector<int> dest = dec_->partition(xyz, weight);
+  std::vector<std::size_t> all(n);
+  for (std::size_t i = 0; i < n; ++i) all[i] = i;
+  const auto fields =
+      std::make_tuple(&Particles<Dim>::id, &Particles<Dim>::order, &Particles<Dim>::r, &Particles<Dim>::u,
+                      &Particles<Dim>::rho, &Particles<Dim>::m, &Particles<Dim>::free_surface);
+  const std::size_t size = std::apply([](auto... f) { return record_size(f...); }, fields);
+  const std::vector<std::uint8_t> in =
+      migrate(*comm_, std::apply([&](auto... f) { return pack_records(P_, all, f...); }, fields), size, dest);
+  P_.n_owned = in.size() / size;
+  P_.n_halo = 0;
+  P_.resize(P_.n_owned);
+  std::apply([&](auto... f) { unpack_records(P_, 0, in, f...); }, fields);
+  scheme_.invalidate_neighbours();
+}
+
+template <int Dim> double Simulation<Dim>::sum_all(ExactSum s) const {
+  if (split()) halo_->sum(&s, 1);
+  return s.value();
+}
+
+template <int Dim> double Simulation<Dim>::max_all(double x) const {
+  if (split()) halo_->max(&x, 1);
+  return x;
+}
+
+template <int Dim> std::size_t Simulation<Dim>::interacting_ghosts() const {
+  ExactSum n;
+  n.add(double(walls_->count_images(P_, cfg_.l())));
+  return static_cast<std::size_t>(sum_all(n));
 }
 
 template <int Dim> void Simulation<Dim>::set_initial_velocity(const std::function<Vec<Dim>(const Vec<Dim>&)>& u_of_r) {
@@ -154,6 +242,12 @@ template <int Dim> void Simulation<Dim>::evaluate_first_stage() {
   evaluate(t_, &tank_, k1_, rep1_);
   scheme_.hold_shifting(cfg_.scheme.shifting_per_step); // ... and its other stages keep them
   k1_valid_ = true;
+  // The images of this rank's own particles (those of its halo belong to their owners' count).
+  std::size_t mine = 0;
+  for (std::size_t j = P_.wall_begin(); j < P_.size(); ++j) mine += P_.source[j] < P_.n_owned ? 1 : 0;
+  ExactSum images;
+  images.add(double(mine));
+  n_images_ = static_cast<std::size_t>(sum_all(images));
   advance_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
@@ -164,6 +258,7 @@ template <int Dim> StepSize Simulation<Dim>::step_size() const {
   StepSize st;
   double rho_min = INFINITY;
   for (std::size_t i = 0; i < P_.n_owned; ++i) rho_min = std::min(rho_min, P_.rho[i]);
+  rho_min = -max_all(-rho_min);
   st.dt_v = s.cfl_viscous * l * l * rho_min / rep1_.max_visc;
   st.dt_a = rep1_.max_acc > 0 ? s.cfl_acceleration * std::sqrt(cfg_.dr() / rep1_.max_acc) : INFINITY;
   st.dt_c = s.cfl_sound * l / s.c0;
@@ -219,12 +314,16 @@ template <int Dim> StepSize Simulation<Dim>::advance() {
   stick();
   if (step_ % reorder_every == 0) sort_by_cell();
   advance_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  for (std::size_t i = 0; i < P_.n_owned; ++i) {
+  // The lowest id with a non-finite state, on any rank: every rank throws the same error.
+  double bad_id = -INFINITY;
+  for (std::size_t i = 0; i < P_.n_owned; ++i)
     if (!std::isfinite(P_.rho[i]) || !P_.r[i].allFinite() || !P_.u[i].allFinite())
-      throw NonFiniteError(
-          "non-finite state after step " + std::to_string(step_) + " for particle id " + std::to_string(P_.id[i]),
-          P_.id[i], "state");
-  }
+      bad_id = std::max(bad_id, -double(P_.id[i]));
+  bad_id = -max_all(bad_id);
+  if (bad_id < INFINITY)
+    throw NonFiniteError(
+        "non-finite state after step " + std::to_string(step_) + " for particle id " + std::to_string(Id(bad_id)),
+        Id(bad_id), "state");
   return st;
 }
 
@@ -238,19 +337,21 @@ template <int Dim> StepSize Simulation<Dim>::advance() {
 template <int Dim> void Simulation<Dim>::keep_inside() {
   constexpr int z = z_axis<Dim>;
   const double margin = 0.05 * cfg_.dr(), depth = 0.5 * cfg_.dr();
-  double dE = 0, dmw = 0;
+  std::array<ExactSum, 3> sums; // dE, dmw and the count: exact, so the same on any split
   for (std::size_t i = 0; i < P_.n_owned; ++i) {
     const double before = 0.5 * P_.m[i] * P_.u[i].squaredNorm() + P_.m[i] * cfg_.scheme.gravity * P_.r[i][z];
     const double w_before = P_.u[i][z];
     if (geometry_->put_back(P_.r[i], P_.u[i], margin, depth)) {
-      ++clipped_;
-      dE += 0.5 * P_.m[i] * P_.u[i].squaredNorm() + P_.m[i] * cfg_.scheme.gravity * P_.r[i][z] - before;
-      dmw += P_.m[i] * (P_.u[i][z] - w_before);
+      sums[0].add(0.5 * P_.m[i] * P_.u[i].squaredNorm() + P_.m[i] * cfg_.scheme.gravity * P_.r[i][z] - before);
+      sums[1].add(P_.m[i] * (P_.u[i][z] - w_before));
+      sums[2].add(1.0);
     }
   }
-  budget_.integrals()[P_wall_clip] += dE;
+  if (split()) halo_->sum(sums.data(), sums.size());
+  clipped_ += long(sums[2].value());
+  budget_.integrals()[P_wall_clip] += sums[0].value();
   // A spring-mounted tank: the liquid's frame kinetic energy w_tank sum m w changes too (eq. S2).
-  if (spring_) budget_.integrals()[P_clip_frame] += tank_.w * dmw;
+  if (spring_) budget_.integrals()[P_clip_frame] += tank_.w * sums[1].value();
 }
 
 // Coulomb friction: the tank stops where its velocity reverses and static friction can hold it
@@ -261,28 +362,25 @@ template <int Dim> void Simulation<Dim>::stick() {
   const double w = tank_.w;
   if (!spring_->stick(tank_, w_step_start_, last_Fz_)) return;
   constexpr int z = z_axis<Dim>;
-  double sum_m_w = 0;
-  for (std::size_t i = 0; i < P_.n_owned; ++i) sum_m_w += P_.m[i] * P_.u[i][z];
+  ExactSum m_w;
+  for (std::size_t i = 0; i < P_.n_owned; ++i) m_w.add(P_.m[i] * P_.u[i][z]);
+  const double sum_m_w = sum_all(m_w);
   const double before = 0.5 * spring_->params().mass_tank * w * w + w * sum_m_w + 0.5 * budget_.mass() * w * w;
   budget_.integrals()[P_struct_coulomb] -= before;
 }
 
 template <int Dim> void Simulation<Dim>::save(CheckpointData& d) const {
   const std::size_t n = P_.n_owned;
-  std::vector<double> r(n * Dim), u(n * Dim);
-  for (std::size_t i = 0; i < n; ++i)
-    for (int a = 0; a < Dim; ++a) {
-      r[i * Dim + a] = P_.r[i][a];
-      u[i * Dim + a] = P_.u[i][a];
-    }
-  d.reals["r"] = std::move(r);
-  d.reals["u"] = std::move(u);
-  d.reals["rho"].assign(P_.rho.begin(), P_.rho.begin() + n);
-  d.reals["m"].assign(P_.m.begin(), P_.m.begin() + n);
-  d.ints["id"].assign(P_.id.begin(), P_.id.begin() + n);
-  d.ints["order"].assign(P_.order.begin(), P_.order.begin() + n); // the bits, as int64
+  std::vector<std::int64_t> fs(P_.free_surface.begin(), P_.free_surface.begin() + std::ptrdiff_t(n));
+  // Vec<Dim> is Dim plain doubles: the k = Dim values of a particle.
+  d.reals["r"] = gather(P_.r[0].data(), Dim);
+  d.reals["u"] = gather(P_.u[0].data(), Dim);
+  d.reals["rho"] = gather(P_.rho.data());
+  d.reals["m"] = gather(P_.m.data());
+  d.ints["id"] = gather(P_.id.data());
+  d.ints["order"] = gather(reinterpret_cast<const std::int64_t*>(P_.order.data())); // the bits, as int64
   // The ghosts of the next evaluation read the free-surface flags of the last surface pass.
-  d.ints["free_surface"].assign(P_.free_surface.begin(), P_.free_surface.begin() + n);
+  d.ints["free_surface"] = gather(fs.data());
   d.scalars["dim"] = Dim;
   d.scalars["t"] = t_;
   d.scalars["step"] = double(step_);
@@ -303,24 +401,31 @@ template <int Dim> std::vector<std::string> Simulation<Dim>::restore(const Check
   const auto& u = d.real("u");
   const std::size_t n = d.real("rho").size();
   if (r.size() != n * Dim || u.size() != n * Dim) throw std::runtime_error("checkpoint arrays are inconsistent");
-  P_.n_owned = n;
-  P_.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    for (int a = 0; a < Dim; ++a) {
-      P_.r[i][a] = r[i * Dim + a];
-      P_.u[i][a] = u[i * Dim + a];
-    }
-  std::copy(d.real("rho").begin(), d.real("rho").end(), P_.rho.begin());
-  std::copy(d.real("m").begin(), d.real("m").end(), P_.m.begin());
-  std::copy(d.integer("id").begin(), d.integer("id").end(), P_.id.begin());
-  // The rows' order. A checkpoint of an older version lacks it: its particles are in the order of
-  // their last sort, which the index then gives (the same rows).
-  if (const auto o = d.ints.find("order"); o != d.ints.end() && o->second.size() == n)
-    std::copy(o->second.begin(), o->second.end(), P_.order.begin());
-  else
-    for (std::size_t i = 0; i < n; ++i) P_.order[i] = i;
+  // This rank's share, [lo, hi) of the checkpoint's particles (all of them on one process).
+  const std::size_t lo = share(n, rank(), ranks()), hi = share(n, rank() + 1, ranks());
+  n_fluid_ = n;
+  P_.n_owned = hi - lo;
+  P_.n_halo = 0;
+  P_.resize(P_.n_owned);
+  const auto& o = d.ints.find("order");
+  const bool keyed = o != d.ints.end() && o->second.size() == n;
   const auto& fs = d.integer("free_surface");
-  for (std::size_t i = 0; i < n; ++i) P_.free_surface[i] = static_cast<char>(fs[i]);
+  for (std::size_t k = lo; k < hi; ++k) {
+    const std::size_t i = k - lo;
+    for (int a = 0; a < Dim; ++a) {
+      P_.r[i][a] = r[k * Dim + a];
+      P_.u[i][a] = u[k * Dim + a];
+    }
+    P_.rho[i] = d.real("rho")[k];
+    P_.m[i] = d.real("m")[k];
+    P_.id[i] = static_cast<Id>(d.integer("id")[k]);
+    // The rows' order. A checkpoint of an older version lacks it: its particles are in the order of
+    // their last sort, which the index then gives (the same rows).
+    P_.order[i] = keyed ? static_cast<std::uint64_t>(o->second[k]) : k;
+    P_.free_surface[i] = static_cast<char>(fs[k]);
+  }
+  if (split()) rebalance();
+  sort_by_order(); // the keys kept: the rows of the run that wrote the checkpoint
   t_ = d.scalar("t");
   step_ = long(d.scalar("step"));
   clipped_ = long(d.scalar("clipped"));

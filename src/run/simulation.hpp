@@ -6,13 +6,18 @@
 #include "core/config.hpp"
 #include "diagnostics/budget.hpp"
 #include "io/checkpoint.hpp"
+#include "parallel/communicator.hpp"
+#include "parallel/decomposition.hpp"
+#include "parallel/mpi_halo_sync.hpp"
 #include "particles/particles.hpp"
 #include "scheme/delta_les_sph.hpp"
 #include "tank/motion.hpp"
 #include "tank/spring_mass.hpp"
 #include "time/rk4.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -41,7 +46,11 @@ template <int Dim> struct Observation {
 
 template <int Dim> class Simulation {
  public:
-  explicit Simulation(const Config& cfg);
+  // `comm`: the processes of a run under mpirun, null for one process. With more than one rank the
+  // particles are split among them (docs/notes/mpi_design.md): each integrates its own, the halo
+  // exchanges and the exact global sums give every rank the same bits as one process. Every member
+  // that says "collective" must then be called by all ranks at the same point of the run.
+  explicit Simulation(const Config& cfg, const Communicator* comm = nullptr);
 
   // Advances to cfg.end_time (or until `max_steps` steps, when > 0). Calls `observer` at every
   // step, after the first-stage evaluation, and once at the end; `after_step` after every step
@@ -50,10 +59,25 @@ template <int Dim> class Simulation {
            const std::function<bool()>& after_step = nullptr);
 
   // Everything the run needs to continue bitwise identically (after a step, before the next
-  // first-stage evaluation), and its inverse.
+  // first-stage evaluation), and its inverse. save: collective; the particles of every rank, in
+  // the order one process holds them, go to rank 0's `data` (other ranks' get the scalars only).
+  // restore: every rank reads the whole checkpoint and keeps its share, whatever the rank count of
+  // the run that wrote it. Returns the scalars the checkpoint lacked (an older version's), restored
+  // as zero.
   void save(CheckpointData& data) const;
-  // Returns the scalars the checkpoint lacked (an older version's), restored as zero.
   std::vector<std::string> restore(const CheckpointData& data);
+
+  // This process among the run's (0 of 1 without mpirun).
+  int rank() const { return comm_ ? comm_->rank() : 0; }
+  int ranks() const { return comm_ ? comm_->size() : 1; }
+  // Fluid particles of all ranks.
+  std::size_t n_fluid() const { return n_fluid_; }
+  // Wall images of all ranks at the last first-stage evaluation.
+  std::size_t n_images() const { return n_images_; }
+  // Rank 0: the k values per owned particle (local: k n_owned of them) of every rank, in the order
+  // of their keys, which is the order one process holds them in (so outputs are the same bytes for
+  // any rank count); other ranks: empty. One process: local itself. Collective.
+  template <class T> std::vector<T> gather(const T* local, std::size_t k = 1) const;
 
   // One full step: evaluates the first stage if not done yet, then RK4. Returns the step taken.
   StepSize advance();
@@ -65,7 +89,8 @@ template <int Dim> class Simulation {
   // The wall images that can interact now: those of the owned particles within l of a wall. The
   // ghost range holds more (within l + skin at the last list build), a number that depends on when
   // the list was built, so a restarted run would report another; this one depends on the state alone.
-  std::size_t interacting_ghosts() const { return walls_->count_images(P_, cfg_.l()); }
+  // Collective.
+  std::size_t interacting_ghosts() const;
   const Config& config() const { return cfg_; }
   // The tank's shape (make_tank_geometry): the fill, keep_inside, sort_by_cell and dE use it.
   const TankGeometry<Dim>& geometry() const { return *geometry_; }
@@ -105,16 +130,28 @@ template <int Dim> class Simulation {
   // Kinetic and spring energy of a spring-mounted tank (zero for an imposed motion).
   TankEnergy tank_energy() const;
   void sort_by_cell();
-  static constexpr long reorder_every = 25; // steps between memory reorderings
+  // The owned particles in the order of their keys (Particles::order), the keys kept.
+  void sort_by_order();
+  // Several ranks: the owned particles move to the ranks of a new RCB split, weighted by their row
+  // lengths (migrate_particles). Collective.
+  void rebalance();
+  static constexpr long reorder_every = 25; // steps between memory reorderings (and rebalances)
+  // The global sum or maximum over the ranks. Collective.
+  double sum_all(ExactSum s) const;
+  double max_all(double x) const;
+  bool split() const { return halo_ != nullptr; }
 
   Config cfg_;
-  std::unique_ptr<MotionLaw> motion_;  // a prescribed law, or null when
-  std::unique_ptr<SpringMass> spring_; // the tank is on springs: its state tank_ is integrated
-  TankDof tank_;                       // (z, w) at t_, spring_mass only
-  double a_walls_ = 0;                 // m/s^2, the tank acceleration of the last stage evaluated:
-                                       // the ghosts' hydrostatic correction of a coupled stage
-  double last_Fz_ = 0;                 // N, F_z of the last stage evaluated (stick rule)
-  double w_step_start_ = 0;            // m/s, tank_.w at the start of the step (stick rule)
+  const Communicator* comm_;               // null: one process
+  std::unique_ptr<Decomposition> dec_;     // more than one rank: the split
+  std::unique_ptr<MpiHaloSync<Dim>> halo_; // and the exchanges (else the scheme's LocalSync)
+  std::unique_ptr<MotionLaw> motion_;      // a prescribed law, or null when
+  std::unique_ptr<SpringMass> spring_;     // the tank is on springs: its state tank_ is integrated
+  TankDof tank_;                           // (z, w) at t_, spring_mass only
+  double a_walls_ = 0;                     // m/s^2, the tank acceleration of the last stage evaluated:
+                                           // the ghosts' hydrostatic correction of a coupled stage
+  double last_Fz_ = 0;                     // N, F_z of the last stage evaluated (stick rule)
+  double w_step_start_ = 0;                // m/s, tank_.w at the start of the step (stick rule)
   // The tank's shape: declared before walls_, P_ and budget_, which are made from it.
   std::unique_ptr<const TankGeometry<Dim>> geometry_;
   std::unique_ptr<WallModel<Dim>> walls_;
@@ -127,9 +164,34 @@ template <int Dim> class Simulation {
   bool k1_valid_ = false;
   double t_ = 0;
   long step_ = 0;
-  long clipped_ = 0;
+  long clipped_ = 0; // all ranks'
   double advance_seconds_ = 0;
+  std::size_t n_fluid_ = 0, n_images_ = 0;
 };
+
+template <int Dim> template <class T> std::vector<T> Simulation<Dim>::gather(const T* local, std::size_t k) const {
+  const std::size_t n = P_.n_owned;
+  if (!split()) return std::vector<T>(local, local + n * k);
+  // Each record: the particle's key, then its k values; rank 0 sorts them by the key.
+  const std::size_t size = sizeof(std::uint64_t) + k * sizeof(T);
+  std::vector<std::uint8_t> mine(n * size);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::memcpy(&mine[i * size], &P_.order[i], sizeof(std::uint64_t));
+    std::memcpy(&mine[i * size + sizeof(std::uint64_t)], static_cast<const void*>(local + i * k), k * sizeof(T));
+  }
+  const std::vector<std::uint8_t> all = comm_->gather(mine);
+  const std::size_t m = all.size() / size;
+  std::vector<std::pair<std::uint64_t, std::size_t>> key(m);
+  for (std::size_t j = 0; j < m; ++j) {
+    std::memcpy(&key[j].first, &all[j * size], sizeof(std::uint64_t));
+    key[j].second = j;
+  }
+  std::sort(key.begin(), key.end());
+  std::vector<T> out(m * k);
+  for (std::size_t j = 0; j < m; ++j)
+    std::memcpy(static_cast<void*>(&out[j * k]), &all[key[j].second * size + sizeof(std::uint64_t)], k * sizeof(T));
+  return out;
+}
 
 extern template class Simulation<2>;
 extern template class Simulation<3>;

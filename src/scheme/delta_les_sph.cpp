@@ -173,15 +173,22 @@ template <int Dim> void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const Wall
 }
 
 template <int Dim> void DeltaLesSph<Dim>::check_state(const Particles<Dim>& P) const {
-  for (std::size_t i = 0; i < P.n_owned; ++i) {
-    const char* field = !P.r[i].allFinite()                          ? "position"
-                        : !P.u[i].allFinite()                        ? "velocity"
-                        : !(std::isfinite(P.rho[i]) && P.rho[i] > 0) ? "density"
-                                                                     : nullptr;
-    if (field)
-      throw NonFiniteError(fmt::format("non-finite or non-positive {} of particle id {} (index {})", field, P.id[i], i),
-                           P.id[i], field);
+  std::size_t bad = P.n_owned;
+  const char* field = nullptr;
+  for (std::size_t i = 0; i < P.n_owned && !field; ++i) {
+    field = !P.r[i].allFinite()                          ? "position"
+            : !P.u[i].allFinite()                        ? "velocity"
+            : !(std::isfinite(P.rho[i]) && P.rho[i] > 0) ? "density"
+                                                         : nullptr;
+    bad = i;
   }
+  // Every rank throws, so that the run ends on all of them the same way.
+  if (sync_->all(field == nullptr)) return;
+  if (field)
+    throw NonFiniteError(
+        fmt::format("non-finite or non-positive {} of particle id {} (index {})", field, P.id[bad], bad), P.id[bad],
+        field);
+  throw NonFiniteError("non-finite or non-positive state on another rank", -1, "state");
 }
 
 template <int Dim> void DeltaLesSph<Dim>::equation_of_state(Particles<Dim>& P) const {
@@ -397,8 +404,8 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, do
       else rates_blocks<terms::RatesTerms<Dim, Real, false, false>>(st, P, a_tank, rates, sum);
     }
   });
-  // Across ranks: the same sums and extrema on every one (a rank with a non-finite rate throws
-  // alone, below; the run's fault handling ends the others).
+  // Across ranks: the same sums and extrema on every one; a non-finite rate on any rank ends the
+  // stage on all (NonFiniteError), so that they fail together.
   {
     std::array<ExactSum, n_powers + 4> all;
     for (std::size_t k = 0; k < n_powers; ++k) all[k] = sum.powers[k];
@@ -412,11 +419,12 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, do
     sum.M = all[n_powers + 1];
     sum.m_dw = all[n_powers + 2];
     sum.n_free_surface = static_cast<std::size_t>(all[n_powers + 3].value());
-    double x[3] = {sum.max_acc, sum.max_visc, sum.max_stiffness};
-    sync_->max(x, 3);
+    double x[4] = {sum.max_acc, sum.max_visc, sum.max_stiffness, sum.bad < n ? 1.0 : 0.0};
+    sync_->max(x, 4);
     sum.max_acc = x[0];
     sum.max_visc = x[1];
     sum.max_stiffness = x[2];
+    if (x[3] > 0 && sum.bad >= n) throw NonFiniteError("non-finite rate on another rank", -1, "rates");
   }
   if (const std::size_t i = sum.bad; i < n) {
     const char* field = !std::isfinite(rates.drho[i]) ? "drho/dt" : (!rates.du[i].allFinite() ? "du/dt" : "dr/dt");

@@ -75,11 +75,11 @@ int main(int argc, char** argv) {
     for (int k = 0; k < counts[static_cast<std::size_t>(r)]; ++k)
       all[all_ids[static_cast<std::size_t>(displ[static_cast<std::size_t>(r)] + k)]].rank = r;
 
-  const HaloPlan plan = plan_halo(comm, dec, xyz, 3, width);
+  double lo[3], hi[3];
+  dec.box(lo, hi); // right after the migration the cut box holds the owned points
+  const HaloPlan plan = plan_halo(comm, lo, hi, xyz, 3, width);
   const std::vector<Point> halo = decode<Point>(exchange(comm, plan, encode(owned), sizeof(Point)));
 
-  double lo[3], hi[3];
-  dec.box(lo, hi);
   std::vector<std::uint64_t> expected, got;
   for (const Point& p : all) {
     if (p.rank == comm.rank()) continue;

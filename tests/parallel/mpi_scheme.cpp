@@ -101,7 +101,7 @@ template <int Dim> int check(const Communicator& comm, PairPrecision precision) 
   std::memcpy(mine.data(), got.data(), got.size());
   Particles<Dim> P = to_particles(mine);
   DeltaLesSph<Dim> split(cfg);
-  MpiHaloSync<Dim> sync(comm, dec);
+  MpiHaloSync<Dim> sync(comm);
   split.set_halo_sync(&sync);
   Rates<Dim> rp;
   StageReport ep;
