@@ -102,7 +102,9 @@ def main(argv=None):
             ok = runner.complete(name, r)
             f = runner.folder(name, r)
             if not ok and SUITE[name].get("partial") and run_archive.has_series(f):
-                f = "partial:" + f  # an interrupted run: reported as such, up to where it got
+                # Not complete under this key: interrupted (reported up to where it got), or
+                # finished under another key, which paper.finished() tells apart.
+                f = "partial:" + f
             elif not ok:
                 f = None
             folders.append((r["id"], f))

@@ -2,7 +2,8 @@
 """Tests of the post-processing of tools/validate.py on synthetic inputs with known answers:
 the #validation metadata lines, the dam-break front (spray excluded), the standing-wave decay
 rate from E_K peaks, the Taylor-Green slot, the mu^T/mu statistics, the convergence table, the cost over sittings,
-the sittings of --status, the live progress, the closure origin and the sections a report keeps. Usage: test_validate.py REPO"""
+the sittings of --status, the live progress, the closure origin, the report from digests of another run key
+(finished or stopped) and the sections a report keeps. Usage: test_validate.py REPO"""
 import math
 import os
 import sys
@@ -212,6 +213,62 @@ with tempfile.TemporaryDirectory() as tmp:
                                                           "1.00", "1.00", "-1.00", "—", "0 of 90"]
           and 10 < float(rows[0][8].rstrip("%")) <= 18.2, f"closure origin: {rows}")
     check(paper.closure_origin([("short", rd, 1.3)]) is None, "closure origin: under 10 blocks after 1.2 T, no row")
+
+    # The report from digests alone (validate.py --report-only, no solver): runs of the paper's case
+    # made under another run key (an earlier build), which the suite would run again. One that got
+    # to end_time with a completed summary is complete, not "stopped"; one without a summary, or
+    # whose series ends before end_time, is. A run's steps are its series' last step, its
+    # put-backs the summary's count (the N = 33 steps were once quoted as its put-backs, 734 948).
+    import json
+    import run_archive
+    import validate
+
+    def digest(case, rid, N, t_last, end_time, status, steps, putbacks=0, preset="oil"):
+        made = os.path.join(tmp, "made", case, rid)
+        os.makedirs(made)
+        with open(os.path.join(made, "case.toml"), "w") as f:
+            f.write(f'name = "{rid}"\ndim = 2\nend_time = {end_time}\n[tank]\nlength = 0.1\nheight = 0.06\n'
+                    f'[fluid]\npreset = "{preset}"\n[resolution]\nN = {N}\n[motion]\nfrequency = 1.0\n')
+        with open(os.path.join(made, "derived.toml"), "w") as f:
+            f.write("dr = 0.001\nn_fluid = 100\ndE = 2.0\n")
+        with open(os.path.join(made, "validate.key"), "w") as f:
+            json.dump(dict(case=case, effective="the sha256 of an earlier build's info --effective"), f)
+        with open(os.path.join(made, "run.log"), "w") as f:
+            f.write(f"$ sloshsph run x.toml --threads 1 --output x\nt = {t_last} / {end_time} s  step {steps}  "
+                    "dt = 1e-3 s  wall 10.0 s  ETA 0 s\n")
+        if status:
+            with open(os.path.join(made, "summary.md"), "w") as f:
+                f.write(f"status: {status}\n\n| quantity | value | unit |\n|---|---|---|\n| steps | {steps} | |\n"
+                        f"| particles put back inside the tank | {putbacks} | (energy -1e-3 J) |\n")
+        t = np.linspace(0.0, t_last, 300)
+        cols = dict(time=t, step=np.round(np.linspace(0, steps, t.size)), dt=1e-3 + 0 * t, E_D=0.6 * t, E_D_V=0.1 * t,
+                    E_D_turb=0.15 * t, E_D_delta=0.1 * t, E_D_shift=-0.05 * t, W_ext_dyn=0.62 * t, W_wall_pressure=0 * t,
+                    closure_rel=1e-5 * t, E_D_norm=0.3 * t, F_z_dyn=np.sin(t))
+        with open(os.path.join(made, "timeseries.csv"), "w") as f:
+            f.write(",".join(cols) + "\n")
+            np.savetxt(f, np.column_stack(list(cols.values())), delimiter=",", fmt="%.12g")
+        run_archive.archive(made, os.path.join(tmp, "results", case, rid), 1.0, status == "completed")
+
+    digest("paper_2d_short", "oil_N33", 33, 26.25, 26.25, "completed", 264388, putbacks=734948)
+    digest("paper_2d_short", "water_N33", 33, 20.0, 26.25, "completed", 200000, preset="water")  # cut short
+    digest("paper_2d_short", "oil_N22_cfl075", 22, 8.5, 26.25, None, 37835)  # interrupted
+    digest("paper_2d_mu", "oil_N15", 15, 5.25, 5.25, "completed", 20737)
+    validate.main(["--report-only", "--build", os.path.join(tmp, "no-build"), "--runs", os.path.join(tmp, "restored"),
+                   "--results", os.path.join(tmp, "results"), "--docs", os.path.join(tmp, "docs")])
+    with open(os.path.join(tmp, "docs", "validation.md")) as f:
+        cells = [[c.strip() for c in line.split("|")[1:-1]] for line in f if line.startswith("| ")]
+    row = lambda *head: [r for r in cells if r[:len(head)] == list(head)]
+    paper_rows = row("oil_N33", "33 (100)")
+    check(len(paper_rows) == 1 and paper_rows[0][2] == "26.25" and paper_rows[0][9] == "734948",
+          f"a finished run of another key is complete, its put-backs the summary's: {paper_rows}")
+    check(row("water_N33", "33 (100)")[0][2] == "20.00 (**incomplete**: stopped, of 26.25)"
+          and row("oil_N22_cfl075", "22 (100)")[0][2] == "8.50 (**incomplete**: stopped, of 26.25)",
+          f"short of end_time or without a summary: stopped: {row('water_N33')}, {row('oil_N22_cfl075')}")
+    check(row("oil", "33")[0][2:4] == ["26.25", "7.875"] and row("water", "33")[0][2] == "20.00 (stopped)",
+          f"convergence at t_f from the finished run: {row('oil', '33')}, {row('water', '33')}")
+    check(row("oil_N15", "15 (100)")[0][2:4] == ["5.25", "20737"]
+          and row("oil_N33 (paper_2d_short)")[0][2:4] == ["26.25", "264388"],
+          f"mu^T/mu runs: complete, steps from the series: {row('oil_N15')}, {row('oil_N33 (paper_2d_short)')}")
 
     # A report made where a case has no run folder keeps that case's section and its Tolerances
     # rows from the previous report, marked once, in the order of the cases.

@@ -29,6 +29,14 @@ PAPER_HEADER = ["run", "N (particles)", "t_end / T", "E_D / dE", "viscous / sub-
                 COST_HEADER]
 
 
+def finished(rd):
+    """The run got to its end_time and its summary says completed. validate.py marks "partial:" every
+    run that is not complete under the current run key, so also one that finished with an earlier
+    build (the suite would run it again): that says whether to run it, not whether it stopped."""
+    return (rd.summary.get("status", "").startswith("completed")
+            and rd.ts["time"][-1] >= rd.case.get("end_time", np.inf) * (1 - 1e-9))  # a digest keeps 10 digits of t
+
+
 def paper_runs(folders):
     """The table rows of the paper's case (2D or 3D) and, per run id, (RunData, final values / dE,
     partial); plus (id, t/T, time series, dE) for the plots."""
@@ -37,8 +45,8 @@ def paper_runs(folders):
         if folder is None:
             rows.append([rid, "not run yet"] + [""] * (len(PAPER_HEADER) - 2))
             continue
-        partial = folder.startswith("partial:")
         rd = RunData(folder.removeprefix("partial:"))
+        partial = folder.startswith("partial:") and not finished(rd)
         ts = rd.ts
         dE = float(rd.derived["dE"])
         T = 1.0 / rd.case["motion"]["frequency"]
@@ -358,8 +366,8 @@ def post_paper_2d_mu(folders, figdir, quick=False):
         if folder is None:
             runs.append([rid, "not run yet"] + [""] * 6)
             continue
-        partial = folder.startswith("partial:")
         rd = RunData(folder.removeprefix("partial:"))
+        partial = folder.startswith("partial:") and not finished(rd)
         T = 1.0 / rd.case["motion"]["frequency"]
         ts = rd.ts
         if rid not in own and ts["time"][-1] < (MU_TIMES[0] - 0.05) * T:
