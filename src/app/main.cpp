@@ -221,6 +221,8 @@ template <int Dim> int bench_case(const Config& cfg, long warmup, long steps, co
   const auto before = sim.stage_seconds();
   const double pairs_before = sim.pair_count();
   const double builds_before = sim.scheme().neighbour_builds();
+  const double exchange_before = sim.halo() ? sim.halo()->seconds() : 0.0;
+  const double sent_before = sim.halo() ? sim.halo()->bytes_sent() : 0.0;
   const auto start = std::chrono::steady_clock::now();
   for (long s = 0; s < steps; ++s) {
     sim.evaluate_first_stage();
@@ -233,8 +235,18 @@ template <int Dim> int bench_case(const Config& cfg, long warmup, long steps, co
   sim.evaluate_first_stage(); // untimed: so that the ghost count below is that of a stage
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
-  // Several ranks: the slowest rank's wall time; memory, pairs and stage shares are rank 0's.
+  // Several ranks: the slowest rank's wall time; memory, pairs and stage shares are rank 0's; the
+  // halo and its bytes summed over the ranks, the share of the time in exchanges the largest.
   const double wall_all = comm ? comm->max(wall) : wall;
+  double halo = 0, sent = 0, exchange = 0;
+  if (const MpiHaloSync<Dim>* h = sim.halo()) {
+    ExactSum hs, bs;
+    hs.add(double(sim.particles().n_halo));
+    bs.add(h->bytes_sent() - sent_before);
+    halo = comm->sum(hs);
+    sent = comm->sum(bs);
+    exchange = comm->max(h->seconds() - exchange_before);
+  }
   if (sim.rank() != 0) return 0;
   const double n = double(sim.n_fluid());
   const int threads = omp_get_max_threads(), cores = threads * sim.ranks();
@@ -244,10 +256,10 @@ template <int Dim> int bench_case(const Config& cfg, long warmup, long steps, co
       "\"threads\": {}, \"steps\": {}, \"wall_s\": {:.4f}, \"particle_steps_per_s\": {:.1f}, "
       "\"particle_steps_per_core_s\": {:.1f}, \"pair_interactions_per_s\": {:.4g}, "
       "\"neighbour_builds_per_step\": {:.3f}, \"peak_rss_bytes_per_particle\": {:.0f}, \"instruction_set\": \"{}\", "
-      "\"stage_share\": {{",
+      "\"halo_particles\": {:.0f}, \"halo_bytes_per_step\": {:.4g}, \"exchange_share\": {:.4f}, \"stage_share\": {{",
       cfg.name, Dim, cfg.N, sim.n_fluid(), sim.n_images(), sim.ranks(), threads, steps, wall_all, n * steps / wall_all,
       n * steps / wall_all / cores, (sim.pair_count() - pairs_before) / wall, builds / double(steps), rss_per_particle,
-      isa_name(active_isa()));
+      isa_name(active_isa()), halo, sent / double(steps), exchange / wall_all);
   double total = 0;
   for (std::size_t k = 0; k < n_stages; ++k) total += after[k] - before[k];
   for (std::size_t k = 0; k < n_stages; ++k)

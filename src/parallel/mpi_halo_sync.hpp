@@ -12,6 +12,7 @@
 #include "parallel/records.hpp"
 #include "scheme/halo_sync.hpp"
 
+#include <chrono>
 #include <vector>
 
 namespace sloshsph {
@@ -20,9 +21,13 @@ template <int Dim> class MpiHaloSync final : public HaloSync<Dim> {
  public:
   explicit MpiHaloSync(const Communicator& comm) : comm_(comm) {}
 
-  bool all(bool local) const override { return comm_.min(local ? 1.0 : 0.0) > 0.5; }
+  bool all(bool local) const override {
+    const Timed t(*this);
+    return comm_.min(local ? 1.0 : 0.0) > 0.5;
+  }
 
   void plan(Particles<Dim>& P, double width) override {
+    const Timed t(*this);
     P.n_halo = 0;
     P.resize(P.n_owned);
     std::vector<double> xyz(P.n_owned * Dim);
@@ -45,6 +50,7 @@ template <int Dim> class MpiHaloSync final : public HaloSync<Dim> {
   void shifting(Particles<Dim>& P) const override { send(P, &Particles<Dim>::du); }
 
   void sum(ExactSum* sums, std::size_t n) const override {
+    const Timed t(*this);
     std::vector<double> s(n);
     comm_.sum(sums, s.data(), n); // the global sums, each rounded once
     for (std::size_t k = 0; k < n; ++k) {
@@ -52,18 +58,38 @@ template <int Dim> class MpiHaloSync final : public HaloSync<Dim> {
       sums[k].add(s[k]);
     }
   }
-  void max(double* x, std::size_t n) const override { comm_.max(x, n); }
+  void max(double* x, std::size_t n) const override {
+    const Timed t(*this);
+    comm_.max(x, n);
+  }
+
+  // Wall seconds spent in the calls above (the exchanges and reductions, with the waiting for the
+  // slowest rank), and the bytes of halo records this rank sent: the benchmark's communication.
+  double seconds() const { return seconds_; }
+  double bytes_sent() const { return bytes_; }
 
  private:
   // The fields f... of the plan's particles into the halo range, as one record per particle.
   template <class... T> void send(Particles<Dim>& P, std::vector<T> Particles<Dim>::*... f) const {
+    const Timed t(*this);
+    bytes_ += double(plan_.send_index.size() * record_size(f...));
     const std::vector<std::uint8_t> in = comm_.alltoall_records(pack_records(P, plan_.send_index, f...),
                                                                 record_size(f...), plan_.send_count, plan_.recv_count);
     unpack_records(P, P.n_owned, in, f...);
   }
 
+  struct Timed { // adds the wall time of its scope to seconds_
+    const MpiHaloSync& s;
+    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+    explicit Timed(const MpiHaloSync& sync) : s(sync) {}
+    ~Timed() { s.seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); }
+    Timed(const Timed&) = delete;
+    Timed& operator=(const Timed&) = delete;
+  };
+
   const Communicator& comm_;
   HaloPlan plan_;
+  mutable double seconds_ = 0, bytes_ = 0;
 };
 
 } // namespace sloshsph

@@ -70,6 +70,8 @@ template <int Dim> class Simulation {
   // This process among the run's (0 of 1 without mpirun).
   int rank() const { return comm_ ? comm_->rank() : 0; }
   int ranks() const { return comm_ ? comm_->size() : 1; }
+  // Several ranks: the exchanges (their time and volume, for the benchmark); else null.
+  const MpiHaloSync<Dim>* halo() const { return halo_.get(); }
   // Fluid particles of all ranks.
   std::size_t n_fluid() const { return n_fluid_; }
   // Wall images of all ranks at the last first-stage evaluation.
