@@ -321,6 +321,9 @@ int main(int argc, char** argv) {
                 "cost is absurd (sloshsph info says why)");
   auto* info = case_command("info", "describe what a case will cost, without running it");
   bool effective = false;
+  std::string wall;
+  info->add_option("--wall", wall,
+                   "say how many MPI ranks the case needs to finish within this wall time (36h, 2d, 90min, 600s)");
   info->add_flag("--effective", effective,
                  "print the case as the solver reads it, every default filled in (TOML), and exit");
   long warmup = 3, bench_steps = 20;
@@ -355,6 +358,13 @@ int main(int argc, char** argv) {
   }
   if (threads < 0) {
     fmt::print(stderr, "error: --threads {}: must be >= 0 (0 = the case file's threads, else all cores)\n", threads);
+    return 1;
+  }
+  double wall_s = 0; // info --wall
+  try {
+    if (!wall.empty()) wall_s = parse_wall(wall);
+  } catch (const std::invalid_argument& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
     return 1;
   }
   if (run->count("--output") > 0 && output.empty()) {
@@ -396,7 +406,7 @@ int main(int argc, char** argv) {
       const int t = cfg.threads > 0 ? cfg.threads : omp_get_max_threads();
       const RunEstimate e = cfg.dim == 3 ? estimate_run<3>(cfg, t) : estimate_run<2>(cfg, t);
       if (info->parsed()) {
-        fmt::print("{}", describe(e, cfg));
+        fmt::print("{}", describe(e, cfg, wall_s));
         return 0;
       }
       if (e.machine_memory > 0 && e.memory_bytes > e.machine_memory && !force) {

@@ -120,7 +120,55 @@ template <int Dim> RunEstimate estimate_run(const Config& cfg, int threads) {
   return e;
 }
 
-std::string describe(const RunEstimate& e, const Config& cfg) {
+double step_seconds_on_ranks(double n, double ranks, int dim, double throughput) {
+  const double per_rank = n / ranks;
+  // A rank in the middle of the split: a cube (square) of per_rank particles with a halo of k
+  // layers on each face; the bytes a halo particle costs a step (docs/performance.md, measured in 3D).
+  const double k = dim == 3 ? 2.5 : 4.0, bytes = dim == 3 ? 686.0 : 469.0;
+  const double side = std::pow(per_rank, 1.0 / dim), halo = std::pow(side + 2 * k, dim) - per_rank;
+  const double compute = per_rank / throughput;
+  if (ranks <= 1) return compute;
+  const double exchanges = 16 * 0.5e-6 * ranks, volume = bytes * halo / 5e9, reductions = 22 * 2e-6 * std::log2(ranks);
+  return compute + exchanges + volume + reductions;
+}
+
+double ranks_for_wall(double n, double steps, double wall_s, int dim, double throughput, double* best, double* at) {
+  double shortest = INFINITY, where = 1;
+  for (double P = 1; P <= std::max(1.0, n); P = std::ceil(P * 1.05)) {
+    const double wall = steps * step_seconds_on_ranks(n, P, dim, throughput);
+    if (wall <= wall_s) return P;
+    if (wall < shortest) {
+      shortest = wall;
+      where = P;
+    }
+    if (P > 4 * where && P > 64) break; // past the model's best: only the exchanges grow
+  }
+  if (best) *best = shortest;
+  if (at) *at = where;
+  return 0;
+}
+
+double parse_wall(const std::string& text) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  const std::string unit = used ? text.substr(used) : "";
+  const double scale = unit.empty() || unit == "h" ? 3600.0
+                       : unit == "d"               ? 86400.0
+                       : unit == "min"             ? 60.0
+                       : unit == "s"               ? 1.0
+                                                   : 0.0;
+  if (!used || scale == 0 || !(v > 0) || !std::isfinite(v))
+    throw std::invalid_argument("--wall '" + text +
+                                "': a positive wall time such as 36h, 2d, 90min or 600s (a bare number is hours)");
+  return v * scale;
+}
+
+std::string describe(const RunEstimate& e, const Config& cfg, double wall_s) {
   auto gib = [](double b) { return b / (1024.0 * 1024.0 * 1024.0); };
   std::string s;
   s += fmt::format("case {}: {}D, N = {}, dr = {:.4g} m, l = {:.4g} m\n", cfg.name, cfg.dim, cfg.N, cfg.dr(), cfg.l());
@@ -146,6 +194,20 @@ std::string describe(const RunEstimate& e, const Config& cfg) {
       ", on {} thread(s) at {:.0f} particle-steps per core-second with the pair kernels for {} "
       "(docs/performance.md)\n",
       e.threads, e.throughput, isa_name(active_isa()));
+  if (wall_s > 0) {
+    auto need = [&](double steps, const char* bound) {
+      double best = 0, at = 0;
+      const double P = ranks_for_wall(e.n_fluid, steps, wall_s, cfg.dim, e.throughput, &best, &at);
+      return P > 0 ? fmt::format("{:.0f} rank{} x 1 thread at the {}", P, P > 1 ? "s" : "", bound)
+                   : fmt::format(
+                         "no rank count at the {} (the shortest, {:.3g} h, on {:.0f} ranks: beyond them "
+                         "the exchanges cost more than they save)",
+                         bound, best / 3600, at);
+    };
+    s += fmt::format("for a wall time of {:.4g} h under mpirun: {}", wall_s / 3600, need(e.steps_min, "sound bound"));
+    if (capped) s += "; " + need(e.steps_max, "capped diffusion bound");
+    s += " (the communication model of docs/performance.md: an assumed 5 GB/s network, not measured)\n";
+  }
   s += fmt::format("output: {} snapshots, {:.2f} GiB; time series {:.3f} GiB\n", e.snapshots, gib(e.snapshot_bytes),
                    gib(e.timeseries_bytes));
   const std::string absurd = absurd_cost(e, cfg);

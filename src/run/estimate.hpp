@@ -35,6 +35,19 @@ struct RunEstimate {
   double compression = 0;
 };
 
+// The communication model of docs/performance.md ("A model of the communication"): the wall
+// seconds of one step of n particles split over `ranks` ranks of one thread, computation at
+// `throughput` plus the halo exchanges (today an all-ranks MPI_Alltoallv each) and the global
+// reductions, on an assumed network (5 GB/s per rank, 2 log2(P) us a reduction).
+double step_seconds_on_ranks(double n, double ranks, int dim, double throughput);
+// The fewest ranks (one thread each) that do `particle_steps / n` steps of n particles within
+// `wall_s`; 0 when no rank count does (then `best` gets the shortest wall time the model gives,
+// and `at` its rank count).
+double ranks_for_wall(double n, double steps, double wall_s, int dim, double throughput, double* best = nullptr,
+                      double* at = nullptr);
+// "36h", "2d", "90min", "600s" or a bare number of hours, in seconds; throws std::invalid_argument.
+double parse_wall(const std::string& text);
+
 // What makes a run absurd (issue 56, item 10): refused by `run` unless --force, said by `info`.
 inline constexpr double absurd_steps = 1e9;            // steps at the t = 0 bound (the paper's runs: < 2e6)
 inline constexpr double absurd_wall_s = 365 * 86400.0; // a year at the sound bound on the run's threads
@@ -46,7 +59,7 @@ std::string absurd_cost(const RunEstimate& e, const Config& cfg);
 
 template <int Dim> RunEstimate estimate_run(const Config& cfg, int threads);
 
-// A few lines for the terminal.
-std::string describe(const RunEstimate& e, const Config& cfg);
+// A few lines for the terminal; with wall_s > 0 (info --wall) also the ranks it takes.
+std::string describe(const RunEstimate& e, const Config& cfg, double wall_s = 0);
 
 } // namespace sloshsph

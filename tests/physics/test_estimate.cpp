@@ -110,3 +110,33 @@ TEST(Estimate, AHugeResolutionIsEstimatedNotBuilt) {
     }
   }
 }
+
+// info --wall (issue 53): the model of docs/performance.md gives the table's efficiencies, and the
+// fewest ranks for a wall time are the first rank count whose modelled wall time fits it.
+TEST(Estimate, CommunicationModelOfThePerformanceTable) {
+  const double R = 160000, n75 = 2.8e6;
+  auto efficiency = [&](double n, double P) { return n / P / R / step_seconds_on_ranks(n, P, 3, R); };
+  EXPECT_NEAR(efficiency(n75, 240), 0.95, 0.005);
+  EXPECT_NEAR(efficiency(n75, 1024), 0.65, 0.005);
+  EXPECT_NEAR(efficiency(430e6, 16000), 0.56, 0.005);
+  EXPECT_EQ(step_seconds_on_ranks(n75, 1, 3, R), n75 / R); // one process: no communication
+  const double steps = 350000, wall = 12 * 3600.0;
+  const double P = ranks_for_wall(n75, steps, wall, 3, R);
+  ASSERT_GT(P, 1);
+  EXPECT_LE(steps * step_seconds_on_ranks(n75, P, 3, R), wall);
+  EXPECT_GT(steps * step_seconds_on_ranks(n75, std::floor(P / 1.05), 3, R), wall);
+  double best = 0, at = 0;
+  EXPECT_EQ(ranks_for_wall(n75, steps, 600.0, 3, R, &best, &at), 0); // ten minutes: out of reach
+  EXPECT_GT(best, 600.0);
+  EXPECT_GT(at, 100);
+}
+
+TEST(Estimate, WallTimesOfTheCommandLine) {
+  EXPECT_EQ(parse_wall("36h"), 36 * 3600.0);
+  EXPECT_EQ(parse_wall("2d"), 2 * 86400.0);
+  EXPECT_EQ(parse_wall("90min"), 5400.0);
+  EXPECT_EQ(parse_wall("600s"), 600.0);
+  EXPECT_EQ(parse_wall("1.5"), 5400.0);
+  for (const char* bad : {"", "h", "-2h", "3x", "0", "inf"})
+    EXPECT_THROW(parse_wall(bad), std::invalid_argument) << bad;
+}
