@@ -223,6 +223,7 @@ template <int Dim> int bench_case(const Config& cfg, long warmup, long steps, co
   const double builds_before = sim.scheme().neighbour_builds();
   const double exchange_before = sim.halo() ? sim.halo()->seconds() : 0.0;
   const double sent_before = sim.halo() ? sim.halo()->bytes_sent() : 0.0;
+  const double rebalance_before = sim.rebalance_seconds();
   const auto start = std::chrono::steady_clock::now();
   for (long s = 0; s < steps; ++s) {
     sim.evaluate_first_stage();
@@ -247,6 +248,7 @@ template <int Dim> int bench_case(const Config& cfg, long warmup, long steps, co
     sent = comm->sum(bs);
     exchange = comm->max(h->seconds() - exchange_before);
   }
+  const double rebalance = comm ? comm->max(sim.rebalance_seconds() - rebalance_before) : 0.0;
   if (sim.rank() != 0) return 0;
   const double n = double(sim.n_fluid());
   const int threads = omp_get_max_threads(), cores = threads * sim.ranks();
@@ -256,10 +258,11 @@ template <int Dim> int bench_case(const Config& cfg, long warmup, long steps, co
       "\"threads\": {}, \"steps\": {}, \"wall_s\": {:.4f}, \"particle_steps_per_s\": {:.1f}, "
       "\"particle_steps_per_core_s\": {:.1f}, \"pair_interactions_per_s\": {:.4g}, "
       "\"neighbour_builds_per_step\": {:.3f}, \"peak_rss_bytes_per_particle\": {:.0f}, \"instruction_set\": \"{}\", "
-      "\"halo_particles\": {:.0f}, \"halo_bytes_per_step\": {:.4g}, \"exchange_share\": {:.4f}, \"stage_share\": {{",
+      "\"halo_particles\": {:.0f}, \"halo_bytes_per_step\": {:.4g}, \"exchange_share\": {:.4f}, \"rebalance_share\": {:.4f}, "
+      "\"stage_share\": {{",
       cfg.name, Dim, cfg.N, sim.n_fluid(), sim.n_images(), sim.ranks(), threads, steps, wall_all, n * steps / wall_all,
       n * steps / wall_all / cores, (sim.pair_count() - pairs_before) / wall, builds / double(steps), rss_per_particle,
-      isa_name(active_isa()), halo, sent / double(steps), exchange / wall_all);
+      isa_name(active_isa()), halo, sent / double(steps), exchange / wall_all, rebalance / wall_all);
   double total = 0;
   for (std::size_t k = 0; k < n_stages; ++k) total += after[k] - before[k];
   for (std::size_t k = 0; k < n_stages; ++k)

@@ -141,9 +141,20 @@ std::vector<Column> timeseries_columns() {
 
 const std::vector<std::string>& run_results() {
   static const std::vector<std::string> names = {
-      "timeseries.csv", "timeseries.columns.md", "summary.md", "summary.json",
-      "case.toml",      "derived.toml",          "snapshots",  "checkpoints"};
+      "timeseries.csv", "timeseries.columns.md", "summary.md",   "summary.json",       "case.toml", "derived.toml",
+      "snapshots",      "checkpoints",           "parallel.csv", "parallel.columns.md"};
   return names;
+}
+
+std::vector<Column> parallel_columns() {
+  return {{"time", "s", "simulated time t (the rows of timeseries.csv)"},
+          {"step", "", "completed time steps"},
+          {"ranks", "", "MPI ranks of the run"},
+          {"imbalance", "",
+           "load imbalance found at the last rebalance, before it: the largest rank's work (1 + row length per "
+           "particle) over the mean"},
+          {"halo_particles", "", "fluid particles copied from other ranks, all ranks, at this step's first stage"},
+          {"rebalance_seconds", "s", "wall time of all rebalances so far on rank 0 (RCB and migration)"}};
 }
 
 std::string case_file_text(const Config& cfg) {
@@ -153,12 +164,12 @@ std::string case_file_text(const Config& cfg) {
 namespace {
 // Creates the folder (checking it is writable) and, for a restart, cuts the rows of the
 // interrupted run from the checkpoint's step on. Returns the series path.
-std::string prepare_series(const std::string& dir, const CheckpointData* restart) {
+std::string prepare_series(const std::string& dir, const CheckpointData* restart, const char* name = "timeseries.csv") {
   fs::create_directories(dir);
   const fs::path probe = fs::path(dir) / ".write_test";
   if (!std::ofstream(probe)) throw std::runtime_error("output folder '" + dir + "' is not writable");
   fs::remove(probe);
-  const std::string path = (fs::path(dir) / "timeseries.csv").string();
+  const std::string path = (fs::path(dir) / name).string();
   if (restart && fs::exists(path)) {
     const double step = restart->scalar("step");
     std::ifstream in(path);
@@ -190,6 +201,8 @@ RunOutput<Dim>::RunOutput(const Simulation<Dim>& sim, std::FILE* progress, const
   const StepSize st = sim_.step_size(); // collective
   if (writer_) {
     series_.emplace(prepare_series(dir_, restart), timeseries_columns(), restart != nullptr);
+    if (sim.ranks() > 1) // the split's own series: timeseries.csv stays the same bytes for any rank count
+      split_.emplace(prepare_series(dir_, restart, "parallel.csv"), parallel_columns(), restart != nullptr);
     snapshots_.emplace((fs::path(dir_) / "snapshots").string(), Dim);
   }
   if (restart) {
@@ -354,6 +367,10 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
     values.reserve(series_table().size());
     for (const SeriesColumn& c : series_table()) values.push_back(c.value(row));
     if (writer_) series_->write_row(values);
+    worst_imbalance_ = std::max(worst_imbalance_, sim_.imbalance());
+    if (split_)
+      split_->write_row({obs.t, double(obs.step), double(sim_.ranks()), sim_.imbalance(), double(sim_.n_halo()),
+                         sim_.rebalance_seconds()});
     if (cfg.output.timeseries_interval > 0)
       while (next_series_ <= obs.t) next_series_ += cfg.output.timeseries_interval;
   }
@@ -449,6 +466,8 @@ template <int Dim> void RunOutput<Dim>::finish(const Observation<Dim>& last, con
       {"ranks", "MPI ranks (processes)", double(sim_.ranks()), fmt::format("{}", sim_.ranks()), "",
        fmt::format("(x {} OpenMP thread(s) each)", threads)},
       {"threads", "OpenMP threads per rank", double(threads), fmt::format("{}", threads), "", ""},
+      {"imbalance_max", "largest load imbalance at a rebalance (this process)", worst_imbalance_,
+       fmt::format("{:.3f}", worst_imbalance_), "", "(largest rank's work / mean; 1 on one rank; parallel.csv)"},
       {"wall_time", "wall time", wall_before_ + wall, fmt::format("{:.1f}", wall_before_ + wall), "s",
        step_start_ > 0 ? fmt::format(", all processes of the run; this one: {:.1f} s from step {}", wall, step_start_)
                        : ""},

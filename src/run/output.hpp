@@ -40,6 +40,8 @@ std::vector<Column> timeseries_columns();
 // Every entry a run writes in its output folder: what makes a folder another run's, and what
 // `run --overwrite` removes (a driver's files, such as run.log or validate.key, stay).
 const std::vector<std::string>& run_results();
+// The columns of parallel.csv, the split of a run on several ranks (docs/outputs.md).
+std::vector<Column> parallel_columns();
 // The text of a run's case.toml: the effective case, which `sloshsph run` reads as is.
 std::string case_file_text(const Config& cfg);
 
@@ -60,6 +62,7 @@ template <int Dim> class RunOutput {
   // Makes every row written so far durable (before a checkpoint).
   void flush() {
     if (series_) series_->flush();
+    if (split_) split_->flush();
   }
   // Several ranks: every rank observes every step (the snapshots gather the particles of all, a
   // collective), rank 0 alone writes the files and the progress.
@@ -83,6 +86,8 @@ template <int Dim> class RunOutput {
   bool writer_;                            // rank 0: the one that writes files
   std::optional<TimeSeriesWriter> series_; // rank 0 only
   std::optional<SnapshotWriter> snapshots_;
+  std::optional<TimeSeriesWriter> split_; // parallel.csv, several ranks only
+  double worst_imbalance_ = 1;
   std::FILE* progress_;
   bool terminal_ = false;  // progress_ is a terminal: '\r' lines
   bool line_open_ = false; // a '\r' line without its '\n' is on the terminal

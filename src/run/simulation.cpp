@@ -162,6 +162,7 @@ template <int Dim> void Simulation<Dim>::sort_by_order() {
 // steps, when only the state and the free-surface flags carry over. Between two rebalances the
 // particles leave their cut boxes; the halo is planned from the boxes they are in (MpiHaloSync).
 template <int Dim> void Simulation<Dim>::rebalance() {
+  const auto start = std::chrono::steady_clock::now();
   const std::size_t n = P_.n_owned;
   const NeighbourList<Dim>& nl = scheme_.neighbours();
   const bool rows = nl.n_query() == n; // the rows of the last stage still index these particles
@@ -170,6 +171,7 @@ template <int Dim> void Simulation<Dim>::rebalance() {
     for (int a = 0; a < Dim; ++a) xyz[i * Dim + a] = P_.r[i][a];
     weight[i] = 1.0 + (rows ? double(nl.count(i)) : 0.0); // the pair loops' work, and the particle's own
   }
+  imbalance_ = dec_->imbalance(weight);
   const std::vector<int> dest = dec_->partition(xyz, weight);
   std::vector<std::size_t> all(n);
   for (std::size_t i = 0; i < n; ++i) all[i] = i;
@@ -184,6 +186,8 @@ template <int Dim> void Simulation<Dim>::rebalance() {
   P_.resize(P_.n_owned);
   std::apply([&](auto... f) { unpack_records(P_, 0, in, f...); }, fields);
   scheme_.invalidate_neighbours();
+  ++rebalances_;
+  rebalance_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 template <int Dim> double Simulation<Dim>::sum_all(ExactSum s) const {
@@ -245,9 +249,12 @@ template <int Dim> void Simulation<Dim>::evaluate_first_stage() {
   // The images of this rank's own particles (those of its halo belong to their owners' count).
   std::size_t mine = 0;
   for (std::size_t j = P_.wall_begin(); j < P_.size(); ++j) mine += P_.source[j] < P_.n_owned ? 1 : 0;
-  ExactSum images;
-  images.add(double(mine));
-  n_images_ = static_cast<std::size_t>(sum_all(images));
+  std::array<ExactSum, 2> counts;
+  counts[0].add(double(mine));
+  counts[1].add(double(P_.n_halo));
+  if (split()) halo_->sum(counts.data(), counts.size());
+  n_images_ = static_cast<std::size_t>(counts[0].value());
+  n_halo_ = static_cast<std::size_t>(counts[1].value());
   advance_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 

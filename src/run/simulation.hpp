@@ -76,6 +76,13 @@ template <int Dim> class Simulation {
   std::size_t n_fluid() const { return n_fluid_; }
   // Wall images of all ranks at the last first-stage evaluation.
   std::size_t n_images() const { return n_images_; }
+  // Several ranks: the halo of all ranks (fluid copies) at the last first-stage evaluation; the
+  // load imbalance (the largest rank's work, 1 + its row lengths, over the mean) found at the last
+  // rebalance, before it; the rebalances so far and their wall seconds on this rank.
+  std::size_t n_halo() const { return n_halo_; }
+  double imbalance() const { return imbalance_; }
+  long rebalances() const { return rebalances_; }
+  double rebalance_seconds() const { return rebalance_seconds_; }
   // Rank 0: the k values per owned particle (local: k n_owned of them) of every rank, in the order
   // of their keys, which is the order one process holds them in (so outputs are the same bytes for
   // any rank count); other ranks: empty. One process: local itself. Collective.
@@ -168,7 +175,9 @@ template <int Dim> class Simulation {
   long step_ = 0;
   long clipped_ = 0; // all ranks'
   double advance_seconds_ = 0;
-  std::size_t n_fluid_ = 0, n_images_ = 0;
+  std::size_t n_fluid_ = 0, n_images_ = 0, n_halo_ = 0;
+  double imbalance_ = 1, rebalance_seconds_ = 0;
+  long rebalances_ = 0;
 };
 
 template <int Dim> template <class T> std::vector<T> Simulation<Dim>::gather(const T* local, std::size_t k) const {
