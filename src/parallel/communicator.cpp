@@ -98,23 +98,45 @@ std::vector<int> Communicator::counts_to_receive(const std::vector<int>& send_co
 std::vector<std::uint8_t> Communicator::alltoall_records(const std::vector<std::uint8_t>& out, std::size_t record_size,
                                                          const std::vector<int>& send_count,
                                                          const std::vector<int>& recv_count) const {
-  // Counts and displacements in bytes (a derived type would lift the int limit: 2^31 bytes a rank).
+  // Point to point with the ranks that send or receive anything (a halo has a few neighbour ranks
+  // among thousands): an MPI_Alltoallv would cost every rank a latency of the order of the rank
+  // count at every exchange (docs/performance.md, the model). Arrivals are placed by source rank,
+  // so the result is ordered as before, whatever the order in which messages arrive.
   const std::size_t P = static_cast<std::size_t>(size_);
-  std::vector<int> sc(P), sd(P), rc(P), rd(P);
-  std::size_t s_at = 0, r_at = 0;
+  std::vector<std::size_t> sd(P + 1, 0), rd(P + 1, 0);
   for (std::size_t r = 0; r < P; ++r) {
-    sc[r] = static_cast<int>(static_cast<std::size_t>(send_count[r]) * record_size);
-    sd[r] = static_cast<int>(s_at);
-    s_at += static_cast<std::size_t>(sc[r]);
-    rc[r] = static_cast<int>(static_cast<std::size_t>(recv_count[r]) * record_size);
-    rd[r] = static_cast<int>(r_at);
-    r_at += static_cast<std::size_t>(rc[r]);
+    sd[r + 1] = sd[r] + static_cast<std::size_t>(send_count[r]) * record_size;
+    rd[r + 1] = rd[r] + static_cast<std::size_t>(recv_count[r]) * record_size;
   }
-  if (s_at != out.size()) throw std::invalid_argument("alltoall_records: the counts do not match the records");
-  std::vector<std::uint8_t> in(r_at);
-  check(MPI_Alltoallv(out.data(), sc.data(), sd.data(), MPI_BYTE, in.data(), rc.data(), rd.data(), MPI_BYTE,
-                      MPI_COMM_WORLD),
-        "MPI_Alltoallv");
+  if (sd[P] != out.size()) throw std::invalid_argument("alltoall_records: the counts do not match the records");
+  std::vector<std::uint8_t> in(rd[P]);
+  std::vector<MPI_Request> requests;
+  constexpr int tag = 53;
+  const auto me = static_cast<std::size_t>(rank_);
+  for (std::size_t r = 0; r < P; ++r) {
+    const std::size_t bytes = rd[r + 1] - rd[r];
+    if (bytes == 0 || r == me) continue;
+    if (bytes > std::size_t{INT32_MAX}) throw std::runtime_error("alltoall_records: more than 2^31 bytes from a rank");
+    requests.emplace_back();
+    check(MPI_Irecv(in.data() + rd[r], static_cast<int>(bytes), MPI_BYTE, static_cast<int>(r), tag, MPI_COMM_WORLD,
+                    &requests.back()),
+          "MPI_Irecv");
+  }
+  for (std::size_t r = 0; r < P; ++r) {
+    const std::size_t bytes = sd[r + 1] - sd[r];
+    if (bytes == 0 || r == me) continue;
+    if (bytes > std::size_t{INT32_MAX}) throw std::runtime_error("alltoall_records: more than 2^31 bytes to a rank");
+    requests.emplace_back();
+    check(MPI_Isend(out.data() + sd[r], static_cast<int>(bytes), MPI_BYTE, static_cast<int>(r), tag, MPI_COMM_WORLD,
+                    &requests.back()),
+          "MPI_Isend");
+  }
+  if (sd[me + 1] != sd[me] || rd[me + 1] != rd[me]) { // to itself (a migration keeps most records)
+    if (sd[me + 1] - sd[me] != rd[me + 1] - rd[me]) throw std::invalid_argument("alltoall_records: own counts differ");
+    std::copy(out.begin() + std::ptrdiff_t(sd[me]), out.begin() + std::ptrdiff_t(sd[me + 1]),
+              in.begin() + std::ptrdiff_t(rd[me]));
+  }
+  check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE), "MPI_Waitall");
   return in;
 }
 

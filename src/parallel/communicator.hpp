@@ -33,7 +33,8 @@ class Communicator {
   void max(double* x, std::size_t n) const; // in place, one MPI_Allreduce
   double min(double x) const;
   // Sends `out` (fixed-size records grouped by destination: send_count[r] of them for rank r) and
-  // returns what arrives (recv_count[r] records from rank r, in rank order). Collective.
+  // returns what arrives (recv_count[r] records from rank r, in rank order). Collective, but only
+  // ranks with something to send or receive exchange messages (point to point).
   std::vector<std::uint8_t> alltoall_records(const std::vector<std::uint8_t>& out, std::size_t record_size,
                                              const std::vector<int>& send_count,
                                              const std::vector<int>& recv_count) const;
