@@ -1,12 +1,13 @@
 #pragma once
 // The tank's shape behind one interface (issue 54, "the boundary as a seam"): what the run, the
-// initial fill, the cost estimate and the energy budget ask of the walls' shape. The one shape
-// today is the rectangular box [0, L] x [0, W] x [0, D] (BoxTank), with its periodic axes; the
-// tanks of issue 55 (cylinders, baffles, STL surfaces) are other implementations of the same
-// calls. make_tank_geometry (below) is the one place that builds a case's geometry.
+// initial fill, the cost estimate and the energy budget ask of the walls' shape. The shapes of
+// the case file are the rectangular box [0, L] x [0, W] x [0, D] (BoxTank), with its periodic
+// axes, the horizontal cylinder inscribed in it (CylinderTank) and the box with baffles
+// (BaffledTank); MeshTank (STL surfaces) is another implementation of the same calls.
+// make_tank_geometry (below) is the one place that builds a case's geometry.
 //
 // Who asks what: Simulation::keep_inside (put_back), Simulation::sort_by_cell (bounding_box),
-// initial_state and fill_lattice (inside, bounding_box, periodic), count_fill and estimate_run
+// initial_state and fill_lattice (inside, signed_distance, bounding_box, periodic), count_fill and estimate_run
 // (bounding_box, is_box), EnergyBudget's dE (volume_below), make_wall_model (is_box,
 // bounding_box, periodic: mirror ghosts need a box).
 #include "core/config.hpp"
@@ -63,6 +64,21 @@ template <int Dim> class TankGeometry {
   // (the energy that changes is then booked; a periodic wrap books nothing).
   virtual bool put_back(Vec<Dim>& x, Vec<Dim>& u, double margin, double depth) const = 0;
 };
+
+// put_back for a tank without periodic axes, from its signed distance and normal: a particle
+// closer than margin to the nearest wall (or beyond it) is moved along that wall's normal to
+// min(2 margin - inward, depth) inside, inward = -signed_distance, and loses its velocity into
+// the wall. What MeshTank does; BoxTank does it axis by axis.
+template <int Dim>
+bool reflect_inside(const TankGeometry<Dim>& tank, Vec<Dim>& x, Vec<Dim>& u, double margin, double depth) {
+  const double inward = -tank.signed_distance(x); // negative outside
+  if (inward >= margin) return false;
+  const Vec<Dim> n = tank.normal(x); // outward
+  const double target = std::min(2 * margin - inward, depth);
+  x -= (target - inward) * n;
+  u -= std::max(u.dot(n), 0.0) * n;
+  return true;
+}
 
 // The rectangular tank [0, size] with the periodic axes in `periodic` (no walls across them).
 template <int Dim> class BoxTank final : public TankGeometry<Dim> {
@@ -154,9 +170,10 @@ template <int Dim> class BoxTank final : public TankGeometry<Dim> {
   unsigned periodic_;
 };
 
-// The tank of a case: the box of [tank], periodic along walls.periodic.
-template <int Dim> std::unique_ptr<TankGeometry<Dim>> make_tank_geometry(const Config& cfg) {
-  return std::make_unique<BoxTank<Dim>>(tank_box<Dim>(cfg), cfg.periodic);
-}
+// The tank of a case (tank_shapes.cpp): the box of [tank], periodic along walls.periodic
+// (tank.shape = "box" without baffles: BoxTank, what every run had before issue 55), the cylinder
+// inscribed in it (CylinderTank, cylinder_tank.hpp) or the box with its baffles (BaffledTank,
+// baffled_tank.hpp).
+template <int Dim> std::unique_ptr<TankGeometry<Dim>> make_tank_geometry(const Config& cfg);
 
 } // namespace sloshsph

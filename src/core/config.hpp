@@ -28,10 +28,26 @@ struct FluidConfig {
   double surface_tension = 0.03; // N/m, only shapes the initial meniscus
 };
 
+// The tank's outer shape (tank.shape): the box [0, L] x [0, W] x [0, D], or the horizontal circular
+// cylinder inscribed in it (axis along y, diameter L = D; a disc in the x-z plane in 2D).
+enum class TankShape { Box, Cylinder };
+
+// A baffle (one [[tank.baffles]] table): a vertical plate across the whole tank, normal to x, with
+// an optional rectangular opening.
+struct BaffleConfig {
+  double x = 0;               // m, the plate's mid-plane
+  double thickness = 0;       // m
+  std::vector<double> hole_z; // m, [z_lo, z_hi] of the opening; empty: no opening
+  std::vector<double> hole_y; // m, [y_lo, y_hi] of the opening (3D); empty: the whole width
+  bool operator==(const BaffleConfig&) const = default;
+};
+
 struct TankConfig {
-  double length = 0.10; // m, x extent L
-  double width = 0.06;  // m, y extent W (3D only)
-  double height = 0.06; // m, z extent D
+  TankShape shape = TankShape::Box;
+  double length = 0.10;              // m, x extent L
+  double width = 0.06;               // m, y extent W (3D only)
+  double height = 0.06;              // m, z extent D
+  std::vector<BaffleConfig> baffles; // in increasing x
 };
 
 // The liquid at t = 0: a layer of depth `height`, or a block [block_min, block_max] (dam break).

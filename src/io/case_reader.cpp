@@ -378,10 +378,11 @@ void CaseReader::report(const std::vector<CaseProblem>& problems) const {
   for (std::size_t i = 0; i < problems.size(); ++i) {
     const CaseProblem& p = problems[i];
     // "section.key[k]" or "key": the item, and the element it names.
-    std::string dotted = p.key;
+    std::string dotted = p.key, member; // member: ".k" after the element of an array of tables
     std::size_t index = std::string::npos;
     if (const auto b = dotted.find('['); b != std::string::npos) {
       index = std::stoul(dotted.substr(b + 1));
+      if (const auto e = dotted.find("].", b); e != std::string::npos) member = dotted.substr(e + 2);
       dotted.resize(b);
     }
     const auto dot = dotted.find('.');
@@ -392,6 +393,12 @@ void CaseReader::report(const std::vector<CaseProblem>& problems) const {
         for (std::size_t k = 0; k < a->size() && index == std::string::npos; ++k)
           if (const auto* e = a->get(k)->as_string(); e && quote(e->get()) == p.value) index = k;
       if (index < a->size()) it = element(it, index);
+      if (const toml::table* t = it.node->as_table(); t && !member.empty()) // tank.baffles[k].thickness
+        if (auto f = t->find(member); f != t->end()) {
+          it.key += "." + member;
+          it.node = &f->second;
+          if (f->first.source().begin.line > 0) it.pos = f->first.source().begin;
+        }
     }
     if (p.value.empty()) fail(it, p.rule);
     fail_value(it, p.value, p.rule);

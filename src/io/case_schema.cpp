@@ -41,6 +41,7 @@ constexpr Named<InitialFlow> kFlows[] = {{"rest", InitialFlow::Rest},
                                          {"standing_wave", InitialFlow::StandingWave}};
 constexpr Named<WallType> kWalls[] = {{"free_slip", WallType::FreeSlip}, {"no_slip", WallType::NoSlip}};
 constexpr Named<WallModelKind> kWallModels[] = {{"mirror", WallModelKind::Mirror}, {"dummy", WallModelKind::Dummy}};
+constexpr Named<TankShape> kShapes[] = {{"box", TankShape::Box}, {"cylinder", TankShape::Cylinder}};
 constexpr Named<TableEnd> kTableEnds[] = {{"error", TableEnd::Error}, {"hold", TableEnd::Hold}};
 constexpr Named<PairPrecision> kPrecisions[] = {{"single", PairPrecision::Single}, {"double", PairPrecision::Double}};
 constexpr Named<AleDivergence> kAleDivergences[] = {{"sum", AleDivergence::Sum},
@@ -101,8 +102,8 @@ CaseKey integer(sv section, sv name, sv comment, Member<int> m, Range range, Nee
   return plain<int>(section, name, KeyType::Integer, "", comment, m, range, need,
                     [](const int& v) { return std::to_string(v); });
 }
-CaseKey flag(sv section, sv name, sv comment, Member<bool> m) {
-  return plain<bool>(section, name, KeyType::Boolean, "", comment, m, {}, {},
+CaseKey flag(sv section, sv name, sv comment, Member<bool> m, Need need = {}) {
+  return plain<bool>(section, name, KeyType::Boolean, "", comment, m, {}, need,
                      [](const bool& v) { return std::string(v ? "true" : "false"); });
 }
 CaseKey reals(sv section, sv name, sv unit, sv comment, Member<std::vector<double>> m, Need need) {
@@ -218,6 +219,78 @@ std::optional<std::string> write_periodic(const Config& c) {
   return list + "]";
 }
 
+// [[tank.baffles]]: an array of tables, each a plate with its sub-keys, checked here against the
+// tank read before it (the rules that need the resolution are validate's).
+constexpr sv kBaffleKeys[] = {"x", "thickness", "hole_z", "hole_y"};
+
+void read_baffles(const CaseReader& r, const CaseItem& it, Config& c) {
+  c.tank.baffles.clear();
+  if (!it) return;
+  const toml::array* a = it.node->as_array();
+  if (!a || (!a->empty() && !a->is_array_of_tables()))
+    r.fail(it, "expected an array of tables ([[tank.baffles]] headers)");
+  const double L = c.tank.length, W = c.tank.width, D = c.tank.height;
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const CaseItem e = r.element(it, i);
+    const toml::table& t = *e.node->as_table();
+    auto sub = [&](sv name) {
+      CaseItem s{e.key + "." + std::string(name), nullptr, e.pos};
+      if (auto f = t.find(name); f != t.end()) {
+        s.node = &f->second;
+        if (f->first.source().begin.line > 0) s.pos = f->first.source().begin;
+      }
+      return s;
+    };
+    for (auto&& [k, v] : t)
+      if (std::find(std::begin(kBaffleKeys), std::end(kBaffleKeys), k.str()) == std::end(kBaffleKeys))
+        r.fail(sub(k.str()), "unknown key (known keys of a baffle: x, thickness, hole_z, hole_y)");
+    BaffleConfig b;
+    const CaseItem x = sub("x"), thick = sub("thickness"), hz = sub("hole_z"), hy = sub("hole_y");
+    if (!r.get(x, b.x)) r.fail(e, "missing required key 'x' (the plate's mid-plane, m)");
+    if (!r.get(thick, b.thickness)) r.fail(e, "missing required key 'thickness' (m)");
+    r.positive(thick, b.thickness);
+    r.check(x, b.x, b.x - 0.5 * b.thickness > 0 && b.x + 0.5 * b.thickness < L,
+            "must leave the plate inside the tank, thickness / 2 < x < tank.length - thickness / 2 = " +
+                num(L - 0.5 * b.thickness));
+    if (!c.tank.baffles.empty()) {
+      const BaffleConfig& before = c.tank.baffles.back();
+      r.check(x, b.x, b.x - 0.5 * b.thickness > before.x + 0.5 * before.thickness,
+              "must put the plate after the one before it, apart from it (its face at x = " +
+                  num(before.x + 0.5 * before.thickness) + ")");
+    }
+    // An opening [lo, hi] along an axis of extent `extent`.
+    auto opening = [&](const CaseItem& h, std::vector<double>& out, sv axis, sv extent_key, double extent) {
+      if (!r.get(h, out)) return;
+      if (out.size() != 2) r.fail(h, "expected 2 numbers [" + std::string(axis) + "_lo, " + std::string(axis) + "_hi]");
+      const std::string inside = " (0 <= " + std::string(axis) + "_lo < " + std::string(axis) +
+                                 "_hi <= " + std::string(extent_key) + " = " + num(extent) + ")";
+      r.check(r.element(h, 0), out[0], out[0] >= 0 && out[0] < extent, "must be >= 0 and < " + num(extent) + inside);
+      r.check(r.element(h, 1), out[1], out[1] > out[0] && out[1] <= extent,
+              "must be > " + num(out[0]) + " and <= " + num(extent) + inside);
+    };
+    opening(hz, b.hole_z, "z", "tank.height", D);
+    if (hy && c.dim != 3) r.fail(hy, "is for dim = 3 (in 2D the opening is hole_z alone)");
+    if (hy && !hz) r.fail(hy, "needs hole_z (the opening's extent in z)");
+    opening(hy, b.hole_y, "y", "tank.width", W);
+    c.tank.baffles.push_back(b);
+  }
+}
+
+std::optional<std::string> write_baffles(const Config& c) {
+  auto pair = [](const std::vector<double>& v) { return "[" + toml_float(v[0]) + ", " + toml_float(v[1]) + "]"; };
+  std::string s = "[";
+  for (const BaffleConfig& b : c.tank.baffles) {
+    s += (s.size() > 1 ? ", " : "") + std::string("{x = ") + toml_float(b.x) +
+         ", thickness = " + toml_float(b.thickness);
+    if (b.hole_z.size() == 2) s += ", hole_z = " + pair(b.hole_z);
+    if (b.hole_y.size() == 2) s += ", hole_y = " + pair(b.hole_y);
+    s += "}";
+  }
+  return s + "]";
+}
+
+bool plain_box(const Config& c) { return c.tank.shape == TankShape::Box && c.tank.baffles.empty(); }
+
 // The Config member a key sets (a member of a nested struct has no pointer-to-member of Config).
 #define AT(member) \
   [](Config & c) -> auto& { return c.member; }
@@ -251,13 +324,16 @@ std::vector<CaseKey> make_keys() {
     {"", "end_periods", KeyType::Float, "periods", "", read_end_periods, [](const Config&) -> std::optional<std::string> { return {}; }},
     integer("", "threads", "OpenMP threads, 0 = runtime default", AT(threads), {[](double v) { return v >= 0; }, ">= 0 (0 = OpenMP default)"}),
 
+    choice("tank", "shape", "\"box\" or \"cylinder\" (inscribed in the box: L = D)", AT(tank.shape), kShapes),
     real("tank", "length", "m", "m, x extent L", AT(tank.length), kPositive),
     real("tank", "width", "m", "m, y extent W (3D only)", AT(tank.width), kPositive, {[](const Config& c) { return c.dim == 3; }, " (required when dim = 3)"}),
     real("tank", "height", "m", "m, z extent D", AT(tank.height), kPositive),
+    {"tank", "baffles", KeyType::TableArray, "", "plates across the tank: x, thickness, hole_z, hole_y (m)", read_baffles, write_baffles},
 
     real("fill", "height", "m", "m, liquid depth H", AT(fill.height), kPositive, {always, ""}),
     real("fill", "contact_angle", "deg", "deg", AT(fill.contact_angle), {[](double v) { return v > 0 && v <= 90; }, "in (0, 90] degrees"}),
-    flag("fill", "meniscus", "", AT(fill.meniscus)),
+    // The static meniscus is drawn at the box's faces: another tank's walls have none yet.
+    flag("fill", "meniscus", "", AT(fill.meniscus), {nullptr, "", [](Config& c) { c.fill.meniscus = plain_box(c); }}),
     flag("fill", "block", "true: fill the box [block_min, block_max]", AT(fill.block)),
     reals("fill", "block_min", "m", "m", AT(fill.block_min), {[](const Config& c) { return c.fill.block; }, kBlockNote}),
     reals("fill", "block_max", "m", "m", AT(fill.block_max), {[](const Config& c) { return c.fill.block; }, kBlockNote}),
@@ -356,7 +432,8 @@ bool always(const Config&) { return true; }
 
 std::string_view key_type_name(KeyType t) {
   // In the order of KeyType.
-  constexpr std::string_view names[] = {"float", "integer", "boolean", "string", "array of float", "array of strings"};
+  constexpr std::string_view names[] = {"float",          "integer",          "boolean",        "string",
+                                        "array of float", "array of strings", "array of tables"};
   return names[static_cast<int>(t)];
 }
 
@@ -438,6 +515,44 @@ std::vector<CaseProblem> validate(const Config& c) {
                "the liquid must fill the whole period along " + name + " (fill from 0 to " + num(extent[a]) + " m)"}};
     if (vertical && c.fill.meniscus && !c.fill.block)
       return {{"walls.periodic", quote(name), "needs fill.meniscus = false"}};
+  }
+
+  // Shapes other than the plain box (tank.shape, tank.baffles).
+  const TankConfig& tank = c.tank;
+  if (tank.shape == TankShape::Cylinder) {
+    if (std::abs(tank.length - tank.height) > 1e-12 * tank.length)
+      return {{"tank.height", num(tank.height),
+               "must equal tank.length = " + num(tank.length) +
+                   " for tank.shape = \"cylinder\" (both are the cylinder's diameter)"},
+              {"tank.shape", "\"cylinder\"", "needs tank.height = tank.length (the diameter)"}};
+    if (!tank.baffles.empty())
+      return {{"tank.baffles", "", "baffles need tank.shape = \"box\" (not yet in a cylinder)"}};
+  }
+  if (!plain_box(c)) {
+    const CaseProblem shape = tank.shape == TankShape::Cylinder ? CaseProblem{"tank.shape", "\"cylinder\"", ""}
+                                                                : CaseProblem{"tank.baffles", "", ""};
+    const std::string what = tank.shape == TankShape::Cylinder ? "tank.shape = \"cylinder\"" : "tank.baffles";
+    auto both = [&](CaseProblem first, const std::string& rule) {
+      first.rule = rule;
+      CaseProblem second = shape;
+      second.rule = rule;
+      return std::vector<CaseProblem>{first, second};
+    };
+    if (c.wall_model == WallModelKind::Mirror)
+      return both({"walls.model", "\"mirror\"", ""},
+                  "mirror ghosts need the plane walls of a box: " + what + " needs walls.model = \"dummy\"");
+    if (c.fill.meniscus && !c.fill.block)
+      return both({"fill.meniscus", "true", ""},
+                  "the static meniscus is drawn at the box's faces only: " + what + " needs fill.meniscus = false");
+    if (c.periodic) return both({"walls.periodic", "", ""}, what + " has no periodic axes");
+    // A plate thinner than the lattice spacing along x may hold no wall particle (DummyWalls puts
+    // them on the fill lattice), and the liquid would go through it.
+    const double s = tank.length / std::max(1.0, std::round(tank.length / c.dr()));
+    for (std::size_t k = 0; k < tank.baffles.size(); ++k)
+      if (!(tank.baffles[k].thickness > s))
+        return {{"tank.baffles[" + std::to_string(k) + "].thickness", num(tank.baffles[k].thickness),
+                 "must be > the lattice spacing along x, " + num(s) + " m at resolution.N = " + std::to_string(c.N) +
+                     " (a thinner plate may hold no wall particle): raise the thickness or resolution.N"}};
   }
 
   if (c.wall_model == WallModelKind::Dummy && c.periodic)

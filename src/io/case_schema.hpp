@@ -19,7 +19,7 @@ class CaseReader; // io/case_reader.hpp
 struct CaseItem;
 
 // The type column of docs/case_file.md.
-enum class KeyType { Float, Integer, Boolean, String, FloatArray, StringArray };
+enum class KeyType { Float, Integer, Boolean, String, FloatArray, StringArray, TableArray };
 std::string_view key_type_name(KeyType t);
 
 // The values a number may take: refused unless ok(v), with "must be <rule>"; ok = nullptr: any.

@@ -82,6 +82,12 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, const TankGeo
   const Lattice<Dim> lat = fill_lattice<Dim>(cfg, geometry);
   const double g = cfg.scheme.gravity + a_tank0; // |g_eff| at t = 0
   const double rho0 = cfg.fluid.rho0, c0 = cfg.scheme.c0;
+  // In a box every lattice point is at least half a spacing from the walls by construction; in
+  // another shape (a curved wall, a baffle) the lattice is cut by the walls anywhere, and a point
+  // closer than half the smallest spacing would sit on the wall's own particles (DummyWalls: the
+  // same lattice continued outside the walls): it is left out.
+  const bool clip = !geometry.is_box();
+  const double clearance = 0.5 * lat.spacing.minCoeff() * (1 - 1e-9);
   Particles<Dim> P;
   Vec<Dim> x;
   std::int64_t k[3] = {0, 0, 0};
@@ -89,7 +95,7 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, const TankGeo
     for (k[1] = 0; k[1] < lat.count[1]; ++k[1])
       for (k[2] = 0; k[2] < lat.count[2]; ++k[2]) {
         for (int a = 0; a < Dim; ++a) x[a] = lat.coord(k[a], a);
-        bool inside = geometry.inside(x);
+        bool inside = geometry.inside(x) && (!clip || geometry.signed_distance(x) <= -clearance);
         if (cfg.fill.block)
           for (int a = 0; a < Dim; ++a) inside = inside && x[a] > cfg.fill.block_min[a] && x[a] < cfg.fill.block_max[a];
         const double surface = initial_surface<Dim>(cfg, geometry, x);

@@ -1,6 +1,7 @@
 #pragma once
 // The liquid at t = 0 (docs/scheme.md, section 7.3): particles on a Cartesian lattice fitted to the
-// tank's bounding box (TankGeometry, boundary/geometry.hpp), kept where the tank is (inside)
+// tank's bounding box (TankGeometry, boundary/geometry.hpp), kept where the tank is (inside; in
+// a tank that is not a box, only the points at least half a spacing from every wall)
 // (fill_lattice: spacing dr vertically, L / round(L / dr) along the other axes, so that every
 // wall is half a spacing from the first layer and no gap is left where L / dr is not whole),
 // filling the layer below the free surface (flat at H, with the static meniscus at every lateral

@@ -78,7 +78,19 @@ template <int Dim>
 FillCount count_fill(const Config& cfg, const TankGeometry<Dim>& geometry, double reach, long max_explicit) {
   constexpr int z = Dim - 1;
   const BoundingBox<Dim> bounds = geometry.bounding_box();
-  if (!geometry.is_box() || bounds.lo != Vec<Dim>::Zero())
+  if (!geometry.is_box()) {
+    // Another shape (a cylinder, baffles): the count of its bounding box, the liquid scaled by the
+    // ratio of the volumes below the fill height; approximate (the wall particles of DummyWalls
+    // are not counted either: the ghosts are the box's mirror ghosts).
+    const BoxTank<Dim> box(bounds.hi - bounds.lo);
+    FillCount c = count_fill<Dim>(cfg, box, reach, max_explicit);
+    const double top = cfg.fill.block ? cfg.fill.block_max[z] : cfg.fill.height;
+    const double in_box = box.volume_below(top, 1.0);
+    if (in_box > 0) c.fluid *= geometry.volume_below(bounds.lo[z] + top, 1.0) / in_box;
+    c.exact = false;
+    return c;
+  }
+  if (bounds.lo != Vec<Dim>::Zero())
     throw std::invalid_argument("count_fill: the fill is counted in a box tank [0, L] x [0, W] x [0, D] only");
   const Lattice<Dim> lat = fill_lattice<Dim>(cfg, geometry);
   const Vec<Dim> box = bounds.hi;

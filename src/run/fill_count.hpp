@@ -7,7 +7,8 @@
 // axis by bisection, so the cost grows with the width of the wall bands only. Where a band holds
 // more than `max_explicit` columns (a huge N with a meniscus) every few columns stand for their
 // neighbours and the count is approximate. The count is that of a box tank (TankGeometry::is_box,
-// boundary/geometry.hpp): another shape is refused (std::invalid_argument).
+// boundary/geometry.hpp); another shape gets its bounding box's count, the liquid scaled by the
+// ratio of the volumes below the fill (approximate: `exact` false).
 #include "boundary/geometry.hpp"
 #include "core/config.hpp"
 

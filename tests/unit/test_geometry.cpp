@@ -219,8 +219,9 @@ TYPED_TEST(GeometryTest, TheFillIsInsideTheTank) {
   }
 }
 
-// A shape that is not a box (a stand-in for issue 55's tanks): the mirror walls and the counted
-// fill, which need a box, refuse it.
+// A shape that is not a box (a stand-in for issue 55's tanks): the mirror walls, which need a box,
+// refuse it; the counted fill is its bounding box's, scaled by the volumes below the fill height
+// (approximate).
 template <int Dim> class Ball final : public TankGeometry<Dim> {
  public:
   bool inside(const Vec<Dim>& x) const override { return signed_distance(x) < 0; }
@@ -237,12 +238,14 @@ template <int Dim> class Ball final : public TankGeometry<Dim> {
   static Vec<Dim> centre() { return Vec<Dim>::Constant(0.05); }
 };
 
-TYPED_TEST(GeometryTest, MirrorWallsAndTheCountedFillNeedABox) {
+TYPED_TEST(GeometryTest, MirrorWallsNeedABoxAndTheCountedFillIsApproximate) {
   constexpr int Dim = TestFixture::Dim;
   const Config cfg = test::make_config<Dim>();
   const Ball<Dim> ball;
   EXPECT_THROW(make_wall_model<Dim>(cfg, ball), std::invalid_argument);
-  EXPECT_THROW(count_fill<Dim>(cfg, ball, cfg.l()), std::invalid_argument);
+  const FillCount c = count_fill<Dim>(cfg, ball, cfg.l());
+  EXPECT_FALSE(c.exact);
+  EXPECT_EQ(c.fluid, 0.0); // the stand-in's volume_below is 0
 }
 
 } // namespace

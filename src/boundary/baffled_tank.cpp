@@ -1,0 +1,160 @@
+#include "boundary/baffled_tank.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace sloshsph {
+
+namespace {
+
+// The point of the box [lo, hi] nearest to x.
+template <int Dim> Vec<Dim> clamp_to(const BoundingBox<Dim>& b, const Vec<Dim>& x) {
+  return x.cwiseMax(b.lo).cwiseMin(b.hi);
+}
+
+// x's lateral coordinates lie strictly inside plate p's opening.
+template <int Dim> bool in_opening(const Plate<Dim>& p, const Vec<Dim>& x) {
+  if (!p.open) return false;
+  for (int a = 1; a < Dim; ++a)
+    if (!(x[a] > p.lo[a] && x[a] < p.hi[a])) return false;
+  return true;
+}
+
+} // namespace
+
+template <int Dim> BaffledTank<Dim>::BaffledTank(const Vec<Dim>& size, std::vector<Plate<Dim>> plates)
+    : box_(size), size_(size), plates_(std::move(plates)) {
+  double face = 0; // the last face to the left
+  for (Plate<Dim>& p : plates_) {
+    if (!(p.x0 > face && p.x1 > p.x0 && p.x1 < size_[0]))
+      throw std::invalid_argument("baffled tank: the plates must lie inside the box, apart, in increasing x");
+    if (p.open) { // clipped to the box; an opening outside it is none
+      for (int a = 1; a < Dim; ++a) {
+        p.lo[a] = std::max(p.lo[a], 0.0);
+        p.hi[a] = std::min(p.hi[a], size_[a]);
+        p.open = p.open && p.lo[a] < p.hi[a];
+      }
+    }
+    BoundingBox<Dim> compartment{Vec<Dim>::Zero(), size_};
+    compartment.lo[0] = face;
+    compartment.hi[0] = p.x0;
+    pieces_.push_back(compartment);
+    if (p.open) {
+      BoundingBox<Dim> opening{p.lo, p.hi};
+      opening.lo[0] = p.x0;
+      opening.hi[0] = p.x1;
+      pieces_.push_back(opening);
+    }
+    face = p.x1;
+  }
+  BoundingBox<Dim> last{Vec<Dim>::Zero(), size_};
+  last.lo[0] = face;
+  pieces_.push_back(last);
+}
+
+template <int Dim> bool BaffledTank<Dim>::inside(const Vec<Dim>& x) const {
+  if (!box_.inside(x)) return false;
+  for (const Plate<Dim>& p : plates_)
+    if (x[0] >= p.x0 && x[0] <= p.x1 && !in_opening(p, x)) return false;
+  return true;
+}
+
+// A plate is the product of [x0, x1] and the lateral plane less the open opening: the nearest
+// point clamps x to [x0, x1] and, inside the opening, moves it to the opening's nearest edge.
+template <int Dim> Vec<Dim> BaffledTank<Dim>::nearest_on_plate(const Plate<Dim>& p, const Vec<Dim>& x) const {
+  Vec<Dim> q = x;
+  q[0] = std::clamp(x[0], p.x0, p.x1);
+  if (in_opening(p, x)) {
+    int axis = 1;
+    double best = std::numeric_limits<double>::infinity();
+    for (int a = 1; a < Dim; ++a) {
+      const double d = std::min(x[a] - p.lo[a], p.hi[a] - x[a]);
+      if (d < best) best = d, axis = a;
+    }
+    q[axis] = x[axis] - p.lo[axis] <= p.hi[axis] - x[axis] ? p.lo[axis] : p.hi[axis];
+  }
+  return q;
+}
+
+template <int Dim> Vec<Dim> BaffledTank<Dim>::nearest_in_liquid(const Vec<Dim>& x) const {
+  Vec<Dim> best = x;
+  double d2 = std::numeric_limits<double>::infinity();
+  for (const BoundingBox<Dim>& b : pieces_) {
+    const Vec<Dim> q = clamp_to(b, x);
+    const double e = (q - x).squaredNorm();
+    if (e < d2) d2 = e, best = q;
+    if (e == 0) break;
+  }
+  return best;
+}
+
+// In the liquid's closure the nearest point outside it is outside the box or in a plate, so the
+// distance is the smaller of the box's and the plates' (ties: the box's wall).
+template <int Dim> double BaffledTank<Dim>::inner_distance(const Vec<Dim>& x, Vec<Dim>* n) const {
+  double sd = box_.signed_distance(x);
+  const Plate<Dim>* nearest = nullptr;
+  Vec<Dim> q_nearest = x;
+  for (const Plate<Dim>& p : plates_) {
+    const Vec<Dim> q = nearest_on_plate(p, x);
+    const double d = (q - x).norm();
+    if (-d > sd) sd = -d, nearest = &p, q_nearest = q;
+  }
+  if (!n) return sd;
+  if (!nearest) {
+    *n = box_.normal(x);
+  } else if (sd < 0) {
+    *n = (q_nearest - x) / (-sd); // towards the plate: out of the liquid
+  } else {                        // on the plate's surface: its face, or the opening's edge
+    const Plate<Dim>& p = *nearest;
+    *n = Vec<Dim>::Zero();
+    if (x[0] <= p.x0) (*n)[0] = 1;
+    else if (x[0] >= p.x1) (*n)[0] = -1;
+    else
+      for (int a = 1; a < Dim && (*n).isZero(); ++a) {
+        if (x[a] <= p.lo[a]) (*n)[a] = -1;
+        else if (x[a] >= p.hi[a]) (*n)[a] = 1;
+      }
+  }
+  return sd;
+}
+
+template <int Dim> double BaffledTank<Dim>::signed_distance(const Vec<Dim>& x) const {
+  const double d = (nearest_in_liquid(x) - x).norm();
+  return d > 0 ? d : inner_distance(x, nullptr);
+}
+
+template <int Dim> Vec<Dim> BaffledTank<Dim>::normal(const Vec<Dim>& x) const {
+  const Vec<Dim> away = x - nearest_in_liquid(x);
+  const double d = away.norm();
+  if (d > 0) return away / d;
+  Vec<Dim> n;
+  inner_distance(x, &n);
+  return n;
+}
+
+template <int Dim> double BaffledTank<Dim>::volume_below(double z, double factor) const {
+  constexpr int Z = z_axis<Dim>;
+  const double zc = std::clamp(z, 0.0, size_[Z]);
+  double width = 1; // the lateral extent other than z (3D: W)
+  if constexpr (Dim == 3) width = size_[1];
+  double v = size_[0] * width * zc;
+  for (const Plate<Dim>& p : plates_) {
+    double solid = width * zc; // the plate's cross-section below z
+    if (p.open) {
+      double across = 1; // the opening's lateral extent other than z
+      if constexpr (Dim == 3) across = p.hi[1] - p.lo[1];
+      solid -= across * std::max(0.0, std::min(p.hi[Z], zc) - p.lo[Z]);
+    }
+    v -= (p.x1 - p.x0) * solid;
+  }
+  return factor * v;
+}
+
+template struct Plate<2>;
+template struct Plate<3>;
+template class BaffledTank<2>;
+template class BaffledTank<3>;
+
+} // namespace sloshsph

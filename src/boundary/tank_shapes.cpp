@@ -1,0 +1,35 @@
+// make_tank_geometry: the tank of a case, from [tank] (tank.shape, [[tank.baffles]]).
+#include "boundary/baffled_tank.hpp"
+#include "boundary/cylinder_tank.hpp"
+#include "boundary/geometry.hpp"
+
+namespace sloshsph {
+
+template <int Dim> std::unique_ptr<TankGeometry<Dim>> make_tank_geometry(const Config& cfg) {
+  const Vec<Dim> box = tank_box<Dim>(cfg);
+  if (cfg.tank.shape == TankShape::Cylinder) // the case's rules: L = D, no baffles (io/case_schema.cpp)
+    return std::make_unique<CylinderTank<Dim>>(0.5 * cfg.tank.length, cfg.tank.width);
+  if (cfg.tank.baffles.empty()) return std::make_unique<BoxTank<Dim>>(box, cfg.periodic);
+  std::vector<Plate<Dim>> plates;
+  for (const BaffleConfig& b : cfg.tank.baffles) {
+    Plate<Dim> p;
+    p.x0 = b.x - 0.5 * b.thickness;
+    p.x1 = b.x + 0.5 * b.thickness;
+    p.open = b.hole_z.size() == 2;
+    if (p.open) {
+      p.lo[z_axis<Dim>] = b.hole_z[0];
+      p.hi[z_axis<Dim>] = b.hole_z[1];
+      if constexpr (Dim == 3) { // without hole_y: the whole width
+        p.lo[1] = b.hole_y.size() == 2 ? b.hole_y[0] : 0.0;
+        p.hi[1] = b.hole_y.size() == 2 ? b.hole_y[1] : box[1];
+      }
+    }
+    plates.push_back(p);
+  }
+  return std::make_unique<BaffledTank<Dim>>(box, std::move(plates));
+}
+
+template std::unique_ptr<TankGeometry<2>> make_tank_geometry<2>(const Config&);
+template std::unique_ptr<TankGeometry<3>> make_tank_geometry<3>(const Config&);
+
+} // namespace sloshsph
