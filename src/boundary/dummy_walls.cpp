@@ -32,7 +32,13 @@ template <int Dim> DummyWalls<Dim>::DummyWalls(const Config& cfg, const TankGeom
     for (std::int64_t k = 0; k < layers; ++k) axis[a].push_back(box.hi[a] + (k + 0.5) * s);
   }
   // Every point outside the walls closer than l to them: any fluid particle inside the tank within
-  // l of a point is closer than l to the walls too, so no deeper point is ever a neighbour.
+  // l of a point is closer than l to the walls too, so no deeper point is ever a neighbour. In a
+  // tank that is not a box, also the points inside closer than fill_clearance to the walls, which
+  // the fill leaves out: without them a curved wall or a baffle off the lattice leaves holes of up
+  // to half a spacing between the liquid and the wall, which the liquid flows into (the wall is
+  // then up to half a spacing inside the tank's surface, where the box's is on it).
+  const bool band = !geometry.is_box();
+  const double clearance = fill_clearance(lat);
   std::array<std::size_t, 3> n{1, 1, 1}, k{0, 0, 0};
   for (int a = 0; a < Dim; ++a) n[a] = axis[a].size();
   for (k[0] = 0; k[0] < n[0]; ++k[0])
@@ -41,7 +47,8 @@ template <int Dim> DummyWalls<Dim>::DummyWalls(const Config& cfg, const TankGeom
         Vec<Dim> x;
         for (int a = 0; a < Dim; ++a) x[a] = axis[a][k[a]];
         const double d = geometry.signed_distance(x);
-        if (d > 0 && d < l && !geometry.inside(x)) x_.push_back(x);
+        const bool in = geometry.inside(x);
+        if ((d > 0 && d < l && !in) || (band && in && d > -clearance)) x_.push_back(x);
       }
   if (x_.size() >= std::numeric_limits<std::uint32_t>::max())
     throw std::invalid_argument("dummy walls: too many wall particles");

@@ -84,10 +84,9 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, const TankGeo
   const double rho0 = cfg.fluid.rho0, c0 = cfg.scheme.c0;
   // In a box every lattice point is at least half a spacing from the walls by construction; in
   // another shape (a curved wall, a baffle) the lattice is cut by the walls anywhere, and a point
-  // closer than half the smallest spacing would sit on the wall's own particles (DummyWalls: the
-  // same lattice continued outside the walls): it is left out.
+  // closer than half a spacing would sit on the wall's own particles: it is left out (fill_clearance).
   const bool clip = !geometry.is_box();
-  const double clearance = 0.5 * lat.spacing.minCoeff() * (1 - 1e-9);
+  const double clearance = fill_clearance(lat);
   Particles<Dim> P;
   Vec<Dim> x;
   std::int64_t k[3] = {0, 0, 0};

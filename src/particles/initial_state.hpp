@@ -47,6 +47,11 @@ template <int Dim> struct Lattice {
   double coord(std::int64_t k, int a) const { return origin[a] + (k + 0.5) * spacing[a]; }
 };
 template <int Dim> Lattice<Dim> fill_lattice(const Config& cfg, const TankGeometry<Dim>& geometry);
+// In a tank that is not a box the walls cut the lattice anywhere: the fill keeps only the points
+// at least this far from every wall (half the smallest spacing, less a rounding margin), and the
+// dummy walls (DummyWalls) take the points of the band it leaves, so that the liquid and the
+// walls together hold the whole lattice, as in the box (m).
+template <int Dim> double fill_clearance(const Lattice<Dim>& lat) { return 0.5 * lat.spacing.minCoeff() * (1 - 1e-9); }
 // The same in the case's own tank (make_tank_geometry).
 template <int Dim> Lattice<Dim> fill_lattice(const Config& cfg);
 

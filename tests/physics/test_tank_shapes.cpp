@@ -1,0 +1,84 @@
+// Tanks that are not a box (issue 55), at rest under gravity with dummy walls: the horizontal
+// cylinder (tank.shape = "cylinder") and the box with a baffle ([[tank.baffles]]) pierced below
+// the fill line. The checks of test_hydrostatic.cpp (support/checks.hpp): the bottom pressure
+// within 1% of rho0 g H, H the depth at the lowest point, the kinetic energy below
+// 1e-5 rho0 g H^2 L and not growing, the volume error below 0.1%. docs/notes/tank_shapes.md
+// has the numbers they print.
+#include "boundary/baffled_tank.hpp"
+#include "support/checks.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace sloshsph;
+
+namespace {
+
+// A cylinder's bottom is its lowest line, z = 0 at x = R: the mean of p + rho0 |g_eff| z over
+// the particles below z = 3 dr (its two lowest rows of liquid, over the middle third of the
+// chord; in hydrostatics p + rho0 g z = rho0 g H everywhere).
+template <int Dim> double cylinder_bottom_pressure(const Simulation<Dim>& sim, double g_eff) {
+  const Config& cfg = sim.config();
+  const auto& P = sim.particles();
+  double sum = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < P.n_owned; ++i) {
+    const double z = P.r[i][z_axis<Dim>];
+    if (z >= 3 * cfg.dr()) continue;
+    if constexpr (Dim == 3) { // away from the end walls, as bottom_pressure is from the box's
+      if (P.r[i][1] < cfg.l() || P.r[i][1] > cfg.tank.width - cfg.l()) continue;
+    }
+    sum += P.p[i] + cfg.fluid.rho0 * g_eff * z;
+    ++n;
+  }
+  return n > 0 ? sum / n : NAN;
+}
+
+// Every particle is still in the liquid's domain (none in the plate, none through it).
+template <int Dim> void expect_all_inside(const Config& cfg) {
+  Simulation<Dim> sim(cfg);
+  const auto geometry = make_tank_geometry<Dim>(cfg);
+  std::size_t left0 = 0;
+  for (std::size_t i = 0; i < sim.particles().n_owned; ++i) left0 += sim.particles().r[i][0] < 0.05;
+  sim.run(nullptr);
+  const auto& P = sim.particles();
+  std::size_t left = 0;
+  for (std::size_t i = 0; i < P.n_owned; ++i) {
+    EXPECT_TRUE(geometry->inside(P.r[i])) << P.r[i].transpose();
+    left += P.r[i][0] < 0.05;
+  }
+  std::printf("left of the baffle: %zu particles at t = 0, %zu at the end\n", left0, left);
+}
+
+} // namespace
+
+// The disc of diameter 0.06 m, half full, N = 12 (204 particles).
+TEST(TankShapes, HydrostaticCylinder2D) {
+  const Config cfg = test_support::test_case("cases/test/cylinder_2d.toml");
+  ASSERT_EQ(cfg.tank.shape, TankShape::Cylinder);
+  test_support::expect_still_liquid<2>(cfg, 0.0, cylinder_bottom_pressure<2>);
+}
+
+// The box of hydrostatic_2d.toml with a plate 2 dr thick across its middle, open below 1 cm.
+TEST(TankShapes, HydrostaticBaffle2D) {
+  const Config cfg = test_support::test_case("cases/test/baffle_2d.toml");
+  ASSERT_EQ(cfg.tank.baffles.size(), 1u);
+  test_support::expect_still_liquid<2>(cfg, 0.0);
+  expect_all_inside<2>(test_support::test_case("cases/test/baffle_2d.toml", {"end_time=0.1"}));
+}
+
+// The same with a plate whose faces are off the lattice (thickness 1.72 dr, 0.7 mm off centre):
+// the fill leaves a band of less than half a spacing on each side, which DummyWalls fills.
+TEST(TankShapes, HydrostaticBaffleOffLattice2D) {
+  const Config cfg = test_support::test_case("cases/test/baffle_2d.toml",
+                                             {"tank.baffles=[{x = 0.0507, thickness = 0.0043, hole_z = [0.0, 0.01]}]"});
+  test_support::expect_still_liquid<2>(cfg, 0.0);
+}
+
+// The cylinder 0.03 m long (flat end walls), N = 10 (1380 particles), l = 3 dr as in
+// Hydrostatic.Tank3D (at 2.7 dr the lattice biases the pressure by 1.6%).
+TEST(TankShapes, HydrostaticCylinder3D) {
+  const Config cfg = test_support::test_case("cases/test/cylinder_3d.toml", {"scheme.kernel_radius=3.0"});
+  test_support::expect_still_liquid<3>(cfg, 0.0, cylinder_bottom_pressure<3>);
+}
