@@ -26,7 +26,8 @@ template <int Dim> class DummyWalls final : public WallModel<Dim> {
  public:
   // The dummy particles of `geometry` at the fluid lattice spacing of `cfg` (fill_lattice),
   // continued outward from the tank's bounding box: every lattice point outside the walls and less
-  // than l from them. Periodic axes are refused.
+  // than l from them, and in a tank that is not a box the points inside that the fill leaves out
+  // (closer than fill_clearance to a wall). Periodic axes are refused.
   DummyWalls(const Config& cfg, const TankGeometry<Dim>& geometry);
 
   void make_ghosts(Particles<Dim>& P, double reach) const override;

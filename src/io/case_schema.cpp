@@ -255,8 +255,8 @@ void read_baffles(const CaseReader& r, const CaseItem& it, Config& c) {
     if (!c.tank.baffles.empty()) {
       const BaffleConfig& before = c.tank.baffles.back();
       r.check(x, b.x, b.x - 0.5 * b.thickness > before.x + 0.5 * before.thickness,
-              "must put the plate after the one before it, apart from it (its face at x = " +
-                  num(before.x + 0.5 * before.thickness) + ")");
+              "must put the plate after the one before it (x = " + num(before.x) +
+                  ", thickness = " + num(before.thickness) + "), apart from it");
     }
     // An opening [lo, hi] along an axis of extent `extent`.
     auto opening = [&](const CaseItem& h, std::vector<double>& out, sv axis, sv extent_key, double extent) {

@@ -159,6 +159,8 @@ void expect_same(const Config& a, const Config& b) {
   EXPECT_EQ(a.tank.length, b.tank.length);
   EXPECT_EQ(a.tank.width, b.tank.width);
   EXPECT_EQ(a.tank.height, b.tank.height);
+  EXPECT_EQ(a.tank.shape, b.tank.shape);
+  EXPECT_EQ(a.tank.baffles, b.tank.baffles);
   EXPECT_EQ(a.fill.height, b.fill.height);
   EXPECT_EQ(a.fill.contact_angle, b.fill.contact_angle);
   EXPECT_EQ(a.fill.meniscus, b.fill.meniscus);
@@ -699,6 +701,86 @@ TEST(CaseFileErrors, OutOfRange) {
              "key 'scheme.min_pressure' = 10: must be <= 0 Pa");
   EXPECT_HAS(error_of(minimal_plus("[scheme]\nwall_suction = false\nmin_pressure = 0.0\n")),
              "scheme.wall_suction = false are two different cuts");
+}
+
+// tank.shape and [[tank.baffles]] (issue 55): read, defaults that follow (no meniscus), written
+// back as an inline array of tables that reads back equal.
+TEST(CaseFile, TankShapesAndBaffles) {
+  const std::string dummy = "[walls]\nmodel = \"dummy\"\n";
+  const Config cyl =
+      parse_case(minimal_plus(dummy + "[tank]\nshape = \"cylinder\"\nlength = 0.06\nheight = 0.06\n"), "c.toml");
+  EXPECT_EQ(cyl.tank.shape, TankShape::Cylinder);
+  EXPECT_FALSE(cyl.fill.meniscus); // drawn at a box's faces only
+  EXPECT_TRUE(cyl.tank.baffles.empty());
+  expect_same(parse_case(to_toml(cyl), "c2.toml"), cyl);
+
+  const std::string baffles =
+      "dim = 3\nend_time = 0.5\n[resolution]\nN = 12\n[fill]\nheight = 0.03\n" + dummy +
+      "[tank]\nlength = 0.2\nwidth = 0.05\n"
+      "[[tank.baffles]]\nx = 0.05\nthickness = 0.004\nhole_z = [0.0, 0.01]\n"
+      "[[tank.baffles]]\nx = 0.12\nthickness = 0.005\nhole_z = [0.02, 0.06]\nhole_y = [0.01, 0.02]\n"
+      "[[tank.baffles]]\nx = 0.15\nthickness = 0.003\n";
+  const Config b = parse_case(baffles, "b.toml");
+  ASSERT_EQ(b.tank.baffles.size(), 3u);
+  EXPECT_EQ(b.tank.shape, TankShape::Box);
+  EXPECT_EQ(b.tank.baffles[0], (BaffleConfig{0.05, 0.004, {0.0, 0.01}, {}}));
+  EXPECT_EQ(b.tank.baffles[1], (BaffleConfig{0.12, 0.005, {0.02, 0.06}, {0.01, 0.02}}));
+  EXPECT_EQ(b.tank.baffles[2], (BaffleConfig{0.15, 0.003, {}, {}}));
+  EXPECT_FALSE(b.fill.meniscus);
+  const std::string text = to_toml(b);
+  EXPECT_HAS(text, "baffles = [{x = 0.05, thickness = 0.004, hole_z = [0.0, 0.01]}, {x = 0.12");
+  expect_same(parse_case(text, "b2.toml"), b);
+  // An override gives the whole array, as TOML.
+  const Config o = parse_case(baffles, "b.toml", {"tank.baffles=[{x = 0.1, thickness = 0.004}]"});
+  ASSERT_EQ(o.tank.baffles.size(), 1u);
+  EXPECT_EQ(o.tank.baffles[0].x, 0.1);
+  // The plain box is today's: no baffles, the meniscus on.
+  const Config box = parse_case(kMinimal, "m.toml");
+  EXPECT_EQ(box.tank.shape, TankShape::Box);
+  EXPECT_TRUE(box.tank.baffles.empty());
+  EXPECT_TRUE(box.fill.meniscus);
+}
+
+TEST(CaseFileErrors, TankShapesAndBaffles) {
+  const std::string dummy = "[walls]\nmodel = \"dummy\"\n";
+  const std::string cyl = "[tank]\nshape = \"cylinder\"\nlength = 0.06\nheight = 0.06\n";
+  EXPECT_HAS(error_of(minimal_plus("[tank]\nshape = \"sphere\"\n")),
+             "cases/bad.toml:10:1: key 'tank.shape' = \"sphere\": must be one of \"box\", \"cylinder\"");
+  EXPECT_HAS(
+      error_of(minimal_plus(dummy + "[tank]\nshape = \"cylinder\"\nlength = 0.06\nheight = 0.05\n")),
+      "cases/bad.toml:14:1: key 'tank.height' = 0.05: must equal tank.length = 0.06 for tank.shape = \"cylinder\"");
+  // Mirror ghosts need a box: at walls.model when given, else at the shape.
+  EXPECT_HAS(error_of(minimal_plus(cyl)),
+             "cases/bad.toml:10:1: key 'tank.shape' = \"cylinder\": mirror ghosts need "
+             "the plane walls of a box: tank.shape = \"cylinder\" needs walls.model = \"dummy\"");
+  EXPECT_HAS(error_of(minimal_plus("[walls]\nmodel = \"mirror\"\n" + cyl)), "cases/bad.toml:10:1: key 'walls.model'");
+  EXPECT_HAS(error_of(minimal_plus("meniscus = true\n" + dummy + cyl)),
+             "cases/bad.toml:9:1: key 'fill.meniscus' = true: the static meniscus is drawn at the box's faces only");
+  EXPECT_HAS(error_of(minimal_plus(dummy + cyl + "[[tank.baffles]]\nx = 0.03\nthickness = 0.004\n")),
+             "key 'tank.baffles': baffles need tank.shape = \"box\"");
+  // A baffle's keys, each at its line.
+  const std::string plate = dummy + "[tank]\nlength = 0.1\n[[tank.baffles]]\n";
+  EXPECT_HAS(error_of(minimal_plus(plate + "x = 0.05\nthickness = 0.004\nhole = [0.0, 0.01]\n")),
+             "cases/bad.toml:16:1: key 'tank.baffles[0].hole': unknown key (known keys of a baffle: x, thickness");
+  EXPECT_HAS(error_of(minimal_plus(plate + "thickness = 0.004\n")),
+             "cases/bad.toml:13:1: key 'tank.baffles[0]': missing required key 'x'");
+  EXPECT_HAS(error_of(minimal_plus(plate + "x = 0.099\nthickness = 0.004\n")),
+             "cases/bad.toml:14:1: key 'tank.baffles[0].x' = 0.099: must leave the plate inside the tank");
+  EXPECT_HAS(error_of(minimal_plus(plate + "x = 0.05\nthickness = -0.004\n")),
+             "cases/bad.toml:15:1: key 'tank.baffles[0].thickness' = -0.004: must be > 0");
+  EXPECT_HAS(error_of(minimal_plus(plate + "x = 0.05\nthickness = 0.004\nhole_z = [0.02, 0.01]\n")),
+             "key 'tank.baffles[0].hole_z[1]' = 0.01: must be > 0.02 and <= 0.06");
+  EXPECT_HAS(
+      error_of(minimal_plus(plate + "x = 0.05\nthickness = 0.004\nhole_z = [0.0, 0.01]\nhole_y = [0.0, 0.01]\n")),
+      "key 'tank.baffles[0].hole_y': is for dim = 3");
+  EXPECT_HAS(
+      error_of(minimal_plus(plate + "x = 0.05\nthickness = 0.004\n[[tank.baffles]]\nx = 0.052\nthickness = 0.004\n")),
+      "cases/bad.toml:17:1: key 'tank.baffles[1].x' = 0.052: must put the plate after the one before it (x = "
+      "0.05, thickness = 0.004)");
+  // Thinner than the lattice spacing (N = 22, dr = 1.36 mm): found in validate, named at its line.
+  EXPECT_HAS(error_of(minimal_plus(plate + "x = 0.05\nthickness = 0.001\n")),
+             "cases/bad.toml:15:1: key 'tank.baffles[0].thickness' = 0.001: must be > the lattice spacing along x");
+  EXPECT_HAS(error_of(minimal_plus("[tank]\nbaffles = 3\n")), "key 'tank.baffles': expected an array of tables");
 }
 
 TEST(CaseFileErrors, SyntaxError) {
