@@ -1,6 +1,7 @@
 #pragma once
 // The liquid at t = 0 (docs/scheme.md, section 7.3): particles on a Cartesian lattice fitted to the
-// tank's bounding box (TankGeometry, boundary/geometry.hpp), kept where the tank is (inside)
+// tank's bounding box (TankGeometry, boundary/geometry.hpp), kept where the tank is (inside; in
+// a tank that is not a box, only the points at least half a spacing from every wall)
 // (fill_lattice: spacing dr vertically, L / round(L / dr) along the other axes, so that every
 // wall is half a spacing from the first layer and no gap is left where L / dr is not whole),
 // filling the layer below the free surface (flat at H, with the static meniscus at every lateral
@@ -46,6 +47,11 @@ template <int Dim> struct Lattice {
   double coord(std::int64_t k, int a) const { return origin[a] + (k + 0.5) * spacing[a]; }
 };
 template <int Dim> Lattice<Dim> fill_lattice(const Config& cfg, const TankGeometry<Dim>& geometry);
+// In a tank that is not a box the walls cut the lattice anywhere: the fill keeps only the points
+// at least this far from every wall (half the smallest spacing, less a rounding margin), and the
+// dummy walls (DummyWalls) take the points of the band it leaves, so that the liquid and the
+// walls together hold the whole lattice, as in the box (m).
+template <int Dim> double fill_clearance(const Lattice<Dim>& lat) { return 0.5 * lat.spacing.minCoeff() * (1 - 1e-9); }
 // The same in the case's own tank (make_tank_geometry).
 template <int Dim> Lattice<Dim> fill_lattice(const Config& cfg);
 
