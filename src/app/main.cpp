@@ -240,7 +240,7 @@ template <int Dim> int bench_case(const Config& cfg, long warmup, long steps, co
   // halo and its bytes summed over the ranks, the share of the time in exchanges the largest.
   const double wall_all = comm ? comm->max(wall) : wall;
   double halo = 0, sent = 0, exchange = 0;
-  if (const MpiHaloSync<Dim>* h = sim.halo()) {
+  if (const MpiHaloSync<Dim>* h = sim.halo(); h && comm) {
     ExactSum hs, bs;
     hs.add(double(sim.particles().n_halo));
     bs.add(h->bytes_sent() - sent_before);

@@ -78,7 +78,8 @@ template <int Dim> Lattice<Dim> fill_lattice(const Config& cfg) {
   return fill_lattice<Dim>(cfg, *make_tank_geometry<Dim>(cfg));
 }
 
-template <int Dim> Particles<Dim> initial_state(const Config& cfg, const TankGeometry<Dim>& geometry, double a_tank0) {
+template <int Dim> Particles<Dim> initial_state(const Config& cfg, const TankGeometry<Dim>& geometry, double a_tank0,
+                                                int rank, int ranks) {
   const Lattice<Dim> lat = fill_lattice<Dim>(cfg, geometry);
   const double g = cfg.scheme.gravity + a_tank0; // |g_eff| at t = 0
   const double rho0 = cfg.fluid.rho0, c0 = cfg.scheme.c0;
@@ -88,6 +89,7 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, const TankGeo
   const bool clip = !geometry.is_box();
   const double clearance = fill_clearance(lat);
   Particles<Dim> P;
+  Id next = 0; // the id of the next particle of the whole lattice
   Vec<Dim> x;
   std::int64_t k[3] = {0, 0, 0};
   for (k[0] = 0; k[0] < lat.count[0]; ++k[0])
@@ -99,16 +101,18 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, const TankGeo
           for (int a = 0; a < Dim; ++a) inside = inside && x[a] > cfg.fill.block_min[a] && x[a] < cfg.fill.block_max[a];
         const double surface = initial_surface<Dim>(cfg, geometry, x);
         if (!inside || x[z_axis<Dim>] >= surface) continue;
+        const Id id = next++;
+        if (id % ranks != rank) continue;
         const InitialFlowValue<Dim> flow = initial_flow<Dim>(cfg, x);
         const double p = rho0 * g * (surface - x[z_axis<Dim>]) + flow.p;
         const double rho = rho0 + p / (c0 * c0); // inverse of (3)
-        P.id.push_back(static_cast<Id>(P.id.size()));
+        P.id.push_back(id);
         P.r.push_back(x);
         P.u.push_back(flow.u);
         P.rho.push_back(rho);
         P.m.push_back(rho * lat.cell_volume);
       }
-  if (P.id.empty()) throw std::runtime_error("initial state: the fill holds no particle at this resolution");
+  if (next == 0) throw std::runtime_error("initial state: the fill holds no particle at this resolution");
   P.n_owned = P.id.size();
   P.resize(P.n_owned);
   P.shrink_to_fit();
@@ -132,8 +136,8 @@ template Lattice<2> fill_lattice<2>(const Config&, const TankGeometry<2>&);
 template Lattice<3> fill_lattice<3>(const Config&, const TankGeometry<3>&);
 template Lattice<2> fill_lattice<2>(const Config&);
 template Lattice<3> fill_lattice<3>(const Config&);
-template Particles<2> initial_state<2>(const Config&, const TankGeometry<2>&, double);
-template Particles<3> initial_state<3>(const Config&, const TankGeometry<3>&, double);
+template Particles<2> initial_state<2>(const Config&, const TankGeometry<2>&, double, int, int);
+template Particles<3> initial_state<3>(const Config&, const TankGeometry<3>&, double, int, int);
 template Particles<2> initial_state<2>(const Config&, double);
 template Particles<3> initial_state<3>(const Config&, double);
 

@@ -57,7 +57,12 @@ template <int Dim> Lattice<Dim> fill_lattice(const Config& cfg);
 
 // Fills P with the owned fluid particles inside the tank (ids 0..n-1 in lattice order); a_tank0
 // is the tank acceleration at t = 0 (m/s^2).
-template <int Dim> Particles<Dim> initial_state(const Config& cfg, const TankGeometry<Dim>& geometry, double a_tank0);
+// With `ranks` > 1 (a run split over MPI ranks), only every ranks-th particle of the lattice,
+// from `rank` on, is kept (the ids stay those of the whole lattice): each rank holds its share,
+// which the run's first rebalance sends where the split puts it. Throws when the whole lattice
+// holds no particle.
+template <int Dim> Particles<Dim> initial_state(const Config& cfg, const TankGeometry<Dim>& geometry, double a_tank0,
+                                                int rank = 0, int ranks = 1);
 // The same in the case's own tank (make_tank_geometry).
 template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank0);
 

@@ -66,7 +66,8 @@ std::size_t share(std::size_t n, int r, int P) {
 template <int Dim> Simulation<Dim>::Simulation(const Config& cfg, const Communicator* comm)
     : cfg_(cfg), comm_(comm), motion_(coupled(cfg) ? nullptr : make_motion_law(cfg)),
       geometry_(make_tank_geometry<Dim>(cfg)), walls_(make_wall_model<Dim>(cfg, *geometry_)), scheme_(cfg),
-      P_(initial_state<Dim>(cfg, *geometry_, initial_acceleration(motion_.get(), cfg))),
+      P_(initial_state<Dim>(cfg, *geometry_, initial_acceleration(motion_.get(), cfg), comm ? comm->rank() : 0,
+                            comm ? comm->size() : 1)),
       budget_(cfg, *geometry_, stroke(motion_.get(), cfg)) {
   n_fluid_ = P_.n_owned;
   if (comm_ && comm_->size() > 1) {
@@ -80,20 +81,9 @@ template <int Dim> Simulation<Dim>::Simulation(const Config& cfg, const Communic
     halo_ = std::make_unique<MpiHaloSync<Dim>>(*comm_);
     scheme_.set_halo_sync(halo_.get());
     budget_.set_halo_sync(halo_.get());
-    // Every rank made the same lattice: each keeps a share, which sort_by_cell's rebalance then
-    // sends where the split puts it.
-    const std::size_t lo = share(n_fluid_, comm_->rank(), comm_->size()),
-                      hi = share(n_fluid_, comm_->rank() + 1, comm_->size());
-    auto keep = [&](auto& v) { std::copy(v.begin() + std::ptrdiff_t(lo), v.begin() + std::ptrdiff_t(hi), v.begin()); };
-    keep(P_.id);
-    keep(P_.order);
-    keep(P_.r);
-    keep(P_.u);
-    keep(P_.rho);
-    keep(P_.m);
-    keep(P_.free_surface);
-    P_.n_owned = hi - lo;
-    P_.resize(P_.n_owned);
+    ExactSum n;                // each rank made its share of the lattice, which sort_by_cell's rebalance sends
+    n.add(double(P_.n_owned)); // where the split puts it
+    n_fluid_ = static_cast<std::size_t>(sum_all(n));
   }
   sort_by_cell();
   if (coupled(cfg)) {
