@@ -407,12 +407,15 @@ template <int Dim> void RunOutput<Dim>::progress_line(bool final) {
   const std::string eta = now_.t >= cfg.end_time * (1 - 1e-12) ? "0"
                           : rate > 0                           ? fmt::format("{:.0f}", (cfg.end_time - now_.t) / rate)
                                                                : "?";
+  // Several ranks: how many, and their threads (one process: the line as it always was).
+  const std::string ranks =
+      sim_.ranks() > 1 ? fmt::format("on {} ranks x {} threads  ", sim_.ranks(), omp_get_max_threads()) : "";
   // On a terminal the line is rewritten in place; trailing blanks clear a longer previous one.
   fmt::print(progress_,
              "{}t = {:.5f} / {:.5f} s ({:5.1f}%)  step {}  dt = {:.3e} s ({})  particles {} + {} ghosts  "
-             "wall {:.1f} s  ETA {} s{}",
+             "{}wall {:.1f} s  ETA {} s{}",
              terminal_ ? "\r" : "", now_.t, cfg.end_time, 100 * frac, now_.step, now_.dt, dt_bound_name(now_.bound),
-             now_.n_owned, now_.n_ghost, wall, eta, terminal_ ? (final ? "   \n" : "   ") : "\n");
+             now_.n_owned, now_.n_ghost, ranks, wall, eta, terminal_ ? (final ? "   \n" : "   ") : "\n");
   line_open_ = terminal_ && !final;
   printed_step_ = now_.step;
   std::fflush(progress_);

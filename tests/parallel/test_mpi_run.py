@@ -77,6 +77,8 @@ with tempfile.TemporaryDirectory() as tmp:
             out = f"{tmp}/p{ranks}"
             p = run(ranks, "run", case, *sets, "-o", out)
             check(f"{ranks} rank(s) x 1 thread(s)" in p.stderr, f"{ranks} ranks: the start line names ranks and threads")
+            check(ranks == 1 or f"on {ranks} ranks x 1 threads  wall" in p.stderr,
+                  f"{ranks} ranks: so does the progress line")
             same_outputs(f"{tmp}/one", out, f"{mode}, {ranks} ranks")
             ckpt = sorted(os.listdir(f"{out}/checkpoints"))[-1]
             same_checkpoint_state(f"{tmp}/one/checkpoints/{ckpt}", f"{out}/checkpoints/{ckpt}", f"{ranks} ranks")
