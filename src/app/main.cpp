@@ -143,6 +143,7 @@ template <int Dim> int run_case(const Config& cfg, long max_steps, const Checkpo
     const StepSize st;
     const BudgetRow row = last_row.value_or(BudgetRow{});
     const Observation<Dim> obs{sim.time(), sim.steps(), sim.particles(), rep, tank, st, row};
+    sim.refresh_halo();
     out.snapshot(obs);
     out.finish(obs, fmt::format("failed at step {}: {}", sim.steps(), e.what()));
     fmt::print(stderr, "the state at failure is the last snapshot in {}/snapshots\n", out.directory());

@@ -70,6 +70,11 @@ template <int Dim> class Simulation {
   // This process among the run's (0 of 1 without mpirun).
   int rank() const { return comm_ ? comm_->rank() : 0; }
   int ranks() const { return comm_ ? comm_->size() : 1; }
+  // After a NonFiniteError inside a stage the halo may hold the previous stage's state; the failure
+  // snapshot's recomputed velocity gradients need the current one, as one process has it. Collective.
+  void refresh_halo() {
+    if (split()) halo_->state(P_);
+  }
   // Several ranks: the exchanges (their time and volume, for the benchmark); else null.
   const MpiHaloSync<Dim>* halo() const { return halo_.get(); }
   // Fluid particles of all ranks.

@@ -110,6 +110,13 @@ with tempfile.TemporaryDirectory() as tmp:
         # The last one is intact: the run continues from it, on 2 ranks, to the same bytes.
         run(2, "restart", f"{tmp}/dead")
         same_outputs(f"{tmp}/one", f"{tmp}/dead", "continued after a rank died")
+        # A blow-up (the sound step 4 times too long, no diffusion bound): every rank fails at the
+        # same step with exit 3, and the series and the snapshot of the failed state are one
+        # process's, byte for byte.
+        blow = ["--set", "scheme.cfl_sound=4", "--set", "scheme.cfl_diffusion=0", "--set", "end_time=0.3", "--force"]
+        run(0, "run", case2d, *blow, "-o", f"{tmp}/blow1", expect=3)
+        p = run(3, "run", case2d, *blow, "-o", f"{tmp}/blow3", expect=3)
+        same_outputs(f"{tmp}/blow1", f"{tmp}/blow3", "a blow-up on 3 ranks")
     else:
         sys.exit(f"unknown mode {mode}")
 
