@@ -113,24 +113,20 @@ std::vector<std::uint8_t> Communicator::alltoall_records(const std::vector<std::
   std::vector<MPI_Request> requests;
   constexpr int tag = 53;
   const auto me = static_cast<std::size_t>(rank_);
-  for (std::size_t r = 0; r < P; ++r) {
-    const std::size_t bytes = rd[r + 1] - rd[r];
-    if (bytes == 0 || r == me) continue;
-    if (bytes > std::size_t{INT32_MAX}) throw std::runtime_error("alltoall_records: more than 2^31 bytes from a rank");
+  // Posts a receive (send) of rank r's slice [at[r], at[r + 1]) of buf, if any.
+  const auto post = [&](bool send, std::uint8_t* buf, const std::vector<std::size_t>& at, std::size_t r) {
+    const std::size_t bytes = at[r + 1] - at[r];
+    if (bytes == 0 || r == me) return;
+    if (bytes > std::size_t{INT32_MAX}) throw std::runtime_error("alltoall_records: more than 2^31 bytes with a rank");
     requests.emplace_back();
-    check(MPI_Irecv(in.data() + rd[r], static_cast<int>(bytes), MPI_BYTE, static_cast<int>(r), tag, MPI_COMM_WORLD,
-                    &requests.back()),
-          "MPI_Irecv");
-  }
-  for (std::size_t r = 0; r < P; ++r) {
-    const std::size_t bytes = sd[r + 1] - sd[r];
-    if (bytes == 0 || r == me) continue;
-    if (bytes > std::size_t{INT32_MAX}) throw std::runtime_error("alltoall_records: more than 2^31 bytes to a rank");
-    requests.emplace_back();
-    check(MPI_Isend(out.data() + sd[r], static_cast<int>(bytes), MPI_BYTE, static_cast<int>(r), tag, MPI_COMM_WORLD,
-                    &requests.back()),
-          "MPI_Isend");
-  }
+    const int peer = static_cast<int>(r), n = static_cast<int>(bytes);
+    check(send ? MPI_Isend(buf + at[r], n, MPI_BYTE, peer, tag, MPI_COMM_WORLD, &requests.back())
+               : MPI_Irecv(buf + at[r], n, MPI_BYTE, peer, tag, MPI_COMM_WORLD, &requests.back()),
+          send ? "MPI_Isend" : "MPI_Irecv");
+  };
+  for (std::size_t r = 0; r < P; ++r) post(false, in.data(), rd, r);
+  // MPI_Isend only reads it (its buffer is const void*); one lambda serves both directions.
+  for (std::size_t r = 0; r < P; ++r) post(true, const_cast<std::uint8_t*>(out.data()), sd, r);
   if (sd[me + 1] != sd[me] || rd[me + 1] != rd[me]) { // to itself (a migration keeps most records)
     if (sd[me + 1] - sd[me] != rd[me + 1] - rd[me]) throw std::invalid_argument("alltoall_records: own counts differ");
     std::copy(out.begin() + std::ptrdiff_t(sd[me]), out.begin() + std::ptrdiff_t(sd[me + 1]),

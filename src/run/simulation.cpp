@@ -236,15 +236,17 @@ template <int Dim> void Simulation<Dim>::evaluate_first_stage() {
   evaluate(t_, &tank_, k1_, rep1_);
   scheme_.hold_shifting(cfg_.scheme.shifting_per_step); // ... and its other stages keep them
   k1_valid_ = true;
-  // The images of this rank's own particles (those of its halo belong to their owners' count).
-  std::size_t mine = 0;
-  for (std::size_t j = P_.wall_begin(); j < P_.size(); ++j) mine += P_.source[j] < P_.n_owned ? 1 : 0;
-  std::array<ExactSum, 2> counts;
-  counts[0].add(double(mine));
-  counts[1].add(double(P_.n_halo));
-  if (split()) halo_->sum(counts.data(), counts.size());
-  n_images_ = static_cast<std::size_t>(counts[0].value());
-  n_halo_ = static_cast<std::size_t>(counts[1].value());
+  n_images_ = P_.n_wall();
+  if (split()) { // the images of this rank's own particles (its halo's belong to their owners' count)
+    std::size_t mine = 0;
+    for (std::size_t j = P_.wall_begin(); j < P_.size(); ++j) mine += P_.source[j] < P_.n_owned ? 1 : 0;
+    std::array<ExactSum, 2> counts;
+    counts[0].add(double(mine));
+    counts[1].add(double(P_.n_halo));
+    halo_->sum(counts.data(), counts.size());
+    n_images_ = static_cast<std::size_t>(counts[0].value());
+    n_halo_ = static_cast<std::size_t>(counts[1].value());
+  }
   advance_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
