@@ -16,7 +16,13 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
+# Parallel HDF5 (Debian's libhdf5-openmpi-dev): the ranks of a run write one snapshot or
+# checkpoint together with MPI-IO (io/file_group.hpp). One process uses it as the serial library.
+set(HDF5_PREFER_PARALLEL TRUE)
 find_package(HDF5 REQUIRED COMPONENTS C)
+if(NOT HDF5_IS_PARALLEL)
+  message(FATAL_ERROR "sloshsph needs the parallel (MPI) HDF5 library: apt install libhdf5-openmpi-dev")
+endif()
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(pugixml 1.11 REQUIRED)
 
@@ -57,12 +63,13 @@ function(sloshsph_library name)
   target_link_libraries(${name} PUBLIC ${ARG_DEPS})
 endfunction()
 
-sloshsph_library(sloshsph_io DIRS io DEPS fmt::fmt tomlplusplus::tomlplusplus pugixml::pugixml ${HDF5_C_LIBRARIES})
-target_include_directories(sloshsph_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-sloshsph_library(sloshsph_tank DIRS tank DEPS fmt::fmt)
 # Open MPI (Debian's libopenmpi-dev): the processes of a run and their reductions (issue 53);
 # Zoltan (libtrilinos-zoltan-dev): the recursive coordinate bisection of the particles.
 find_package(MPI REQUIRED COMPONENTS C)
+sloshsph_library(sloshsph_io DIRS io DEPS fmt::fmt tomlplusplus::tomlplusplus pugixml::pugixml ${HDF5_C_LIBRARIES} MPI::MPI_C)
+target_include_directories(sloshsph_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(sloshsph_io PUBLIC OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX) # the C API only
+sloshsph_library(sloshsph_tank DIRS tank DEPS fmt::fmt)
 find_package(Zoltan CONFIG REQUIRED)
 sloshsph_library(sloshsph_parallel DIRS parallel DEPS MPI::MPI_C ${Zoltan_LIBRARIES})
 target_include_directories(sloshsph_parallel SYSTEM PRIVATE ${Zoltan_INCLUDE_DIRS})

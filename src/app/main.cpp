@@ -89,8 +89,7 @@ template <int Dim> int run_case(const Config& cfg, long max_steps, const Checkpo
   }
   for (int s : {SIGTERM, SIGINT, SIGUSR1}) std::signal(s, on_signal);
   RunOutput<Dim> out(sim, stderr, restart);
-  std::optional<CheckpointStore> store;
-  if (sim.rank() == 0) store.emplace((fs::path(out.directory()) / "checkpoints").string());
+  CheckpointStore store((fs::path(out.directory()) / "checkpoints").string(), sim.file_group()); // written by all ranks
   fmt::print(stderr, "sloshsph: {} ({}D, N = {}, {} fluid particles, {} rank(s) x {} thread(s)) -> {}{}\n", cfg.name,
              Dim, cfg.N, sim.n_fluid(), sim.ranks(), omp_get_max_threads(), out.directory(),
              restart ? fmt::format(" (restarted at t = {:.6g} s, step {})", sim.time(), sim.steps()) : "");
@@ -109,7 +108,7 @@ template <int Dim> int run_case(const Config& cfg, long max_steps, const Checkpo
     sim.save(d); // collective
     out.save(d);
     out.flush();
-    if (store) last_ckpt = store->write(d);
+    last_ckpt = store.write(d);
     last_ckpt_step = sim.steps();
     last_ckpt_wall = std::chrono::steady_clock::now();
   };
@@ -174,11 +173,11 @@ template <int Dim> int run_case(const Config& cfg, long max_steps, const Checkpo
 // The case of `restart DIR` from its newest valid checkpoint (filled in), with `extend` (end_time=
 // or end_periods= only) applied; `extended` says whether the end moved.
 Config restart_case(const std::string& dir, const std::vector<std::string>& extend, CheckpointData& checkpoint,
-                    bool& extended) {
+                    bool& extended, const FileGroup& group) {
   namespace fs = std::filesystem;
   std::vector<std::string> warnings;
   const std::string ckpts = (fs::path(dir) / "checkpoints").string();
-  const std::string file = CheckpointStore(ckpts).latest_valid(checkpoint, warnings);
+  const std::string file = CheckpointStore(ckpts, group).latest_valid(checkpoint, warnings); // collective
   for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
   if (file.empty()) throw std::runtime_error("no usable checkpoint in " + ckpts);
   fmt::print(stderr, "restarting from {}\n", file);
@@ -334,6 +333,12 @@ int main(int argc, char** argv) {
   auto* bench = case_command("bench", "time full RK4 steps of a case (no output files); prints one JSON line");
   bench->add_option("--warmup", warmup, "steps before timing (default 3)");
   bench->add_option("--steps", bench_steps, "timed steps (default 20)");
+  double rebalance_above = 1.05;
+  for (auto* sub : {run, restart, bench})
+    sub->add_option("--rebalance-above", rebalance_above,
+                    "MPI ranks: rebalance where the load imbalance (largest rank's work / mean) measured every 25 "
+                    "steps exceeds this; the results do not depend on it (default 1.05)")
+        ->check(CLI::Range(1.0, 1e9));
   app.set_version_flag("--version", fmt::format("sloshsph {} (commit {})", SLOSHSPH_VERSION, SLOSHSPH_COMMIT));
   // CLI11 says "A subcommand is required" for a misspelt one: name it, and the ones there are.
   if (argc > 1 && argv[1][0] != '-') {
@@ -360,6 +365,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 1; // --help and --version are 0; any bad command line is bad input
   }
+  if (comm) comm->set_rebalance_above(rebalance_above);
   if (threads < 0) {
     fmt::print(stderr, "error: --threads {}: must be >= 0 (0 = the case file's threads, else all cores)\n", threads);
     return 1;
@@ -385,7 +391,7 @@ int main(int argc, char** argv) {
   try {
     if (restart->parsed()) {
       if (rank == 0) folder.emplace(restart_dir); // refused while another process runs in it
-      cfg = restart_case(restart_dir, extend, checkpoint, extended);
+      cfg = restart_case(restart_dir, extend, checkpoint, extended, comm ? comm->file_group() : FileGroup{});
     } else {
       if (!output.empty()) overrides.push_back("output.directory=" + toml_string(output));
       cfg = load_case(case_path, overrides);

@@ -1,6 +1,7 @@
 #pragma once
 // HDF5 and file helpers shared by the snapshot and checkpoint writers: RAII identifiers, checked
-// calls that name the file and object, quiet error stacks, datasets, attributes, atomic files.
+// calls that name the file and object, quiet error stacks, datasets written and read by rows
+// (one process, or a group of them with MPI-IO: file_group.hpp), attributes, atomic files.
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
@@ -9,12 +10,14 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 #include <system_error>
 
 #include <fmt/format.h>
 #include <hdf5.h>
 
 #include "io/atomic_file.hpp"
+#include "io/file_group.hpp"
 #include <unistd.h>
 
 namespace sloshsph::h5util {
@@ -34,6 +37,16 @@ class H5Id {
   H5Id(hid_t id, Closer closer) : id_(id), closer_(closer) {}
   H5Id(const H5Id&) = delete;
   H5Id& operator=(const H5Id&) = delete;
+  H5Id(H5Id&& o) noexcept : id_(o.id_), closer_(o.closer_) { o.id_ = -1; }
+  H5Id& operator=(H5Id&& o) noexcept {
+    if (this != &o) {
+      (void)close();
+      id_ = o.id_;
+      closer_ = o.closer_;
+      o.id_ = -1;
+    }
+    return *this;
+  }
   ~H5Id() { (void)close(); }
   hid_t get() const { return id_; }
   // Closes now; the return value of the H5?close call (0 when already closed).
@@ -129,28 +142,71 @@ inline bool deflate_encoder_available() {
   return available;
 }
 
-// A new file (truncated) whose root group records no times, like the datasets (write_dataset).
-inline H5Id create_file(const H5Check& c, const std::string& path, const char* what) {
-  H5Id fcpl(c.id(H5Pcreate(H5P_FILE_CREATE), "creating the file creation property list", ""), H5Pclose);
-  c.ok(H5Pset_obj_track_times(fcpl.get(), false), "disabling the object times", "");
-  return H5Id(c.id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT), what, ""), H5Fclose);
+// The file access list of a group: MPI-IO for several processes (every HDF5 call that changes
+// the file's structure is then collective), the default driver for one.
+inline H5Id file_access(const H5Check& c, const FileGroup& g) {
+  H5Id fapl(c.id(H5Pcreate(H5P_FILE_ACCESS), "creating the file access property list", ""), H5Pclose);
+  if (g.parallel()) c.ok(H5Pset_fapl_mpio(fapl.get(), MPI_Comm_f2c(g.comm), MPI_INFO_NULL), "selecting MPI-IO", "");
+  return fapl;
 }
 
+// A new file (truncated) whose root group records no times, like the datasets (write_dataset).
+inline H5Id create_file(const H5Check& c, const std::string& path, const char* what, const FileGroup& g = {}) {
+  H5Id fcpl(c.id(H5Pcreate(H5P_FILE_CREATE), "creating the file creation property list", ""), H5Pclose);
+  c.ok(H5Pset_obj_track_times(fcpl.get(), false), "disabling the object times", "");
+  const H5Id fapl = file_access(c, g);
+  return H5Id(c.id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), what, ""), H5Fclose);
+}
+
+inline H5Id open_file(const H5Check& c, const std::string& path, const FileGroup& g = {}) {
+  const H5Id fapl = file_access(c, g);
+  return H5Id(c.id(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get()), "opening", ""), H5Fclose);
+}
+
+// The transfer list of a group's reads and writes: collective (the filters need it).
+inline H5Id transfer(const H5Check& c, const FileGroup& g, const std::string& object) {
+  H5Id dxpl(c.id(H5Pcreate(H5P_DATASET_XFER), "creating the transfer property list", object), H5Pclose);
+  if (g.parallel()) c.ok(H5Pset_dxpl_mpio(dxpl.get(), H5FD_MPIO_COLLECTIVE), "selecting collective I/O", object);
+  return dxpl;
+}
+
+// The file and memory selections of `rows` (of `components` values each) of a dataset's space.
+inline void select_rows(const H5Check& c, hid_t file_space, H5Id& mem_space, Rows rows, int components,
+                        const std::string& object) {
+  const int rank = components == 1 ? 1 : 2;
+  const hsize_t start[2] = {static_cast<hsize_t>(rows.offset), 0};
+  const hsize_t count[2] = {static_cast<hsize_t>(rows.count), static_cast<hsize_t>(components)};
+  if (rows.count == 0) {
+    c.ok(H5Sselect_none(file_space), "selecting no rows", object);
+    mem_space = H5Id(c.id(H5Screate(H5S_NULL), "creating the memory space", object), H5Sclose);
+    return;
+  }
+  c.ok(H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, count, nullptr), "selecting the rows", object);
+  mem_space = H5Id(c.id(H5Screate_simple(rank, count, nullptr), "creating the memory space", object), H5Sclose);
+}
+
+// Dataset `name` of rows.total rows of `components` values; `data` holds this process's rows.
+// Every process of the group calls it (collective), with the same name, types and total.
 inline void write_dataset(const H5Check& c, hid_t file, const std::string& name, hid_t file_type, hid_t mem_type,
-                          const void* data, std::size_t n, int components, int gzip_level) {
+                          const void* data, Rows rows, int components, int gzip_level, const FileGroup& g = {}) {
   const std::string path = "/" + name;
   const std::string object = fmt::format("dataset '{}'", path);
   const int rank = components == 1 ? 1 : 2;
+  const std::size_t n = rows.total;
   const hsize_t dims[2] = {static_cast<hsize_t>(n), static_cast<hsize_t>(components)};
   H5Id space(c.id(H5Screate_simple(rank, dims, nullptr), "creating the dataspace", object), H5Sclose);
   H5Id dcpl(c.id(H5Pcreate(H5P_DATASET_CREATE), "creating the creation property list", object), H5Pclose);
   // No modification times in the file: the same data give the same bytes (runs on any number of
   // ranks and threads are compared byte for byte).
   c.ok(H5Pset_obj_track_times(dcpl.get(), false), "disabling the object times", object);
+  // Parallel HDF5 allocates a dataset's space when it is created; one process does the same, with
+  // no fill values, so that the file is the same bytes whoever writes it.
+  c.ok(H5Pset_alloc_time(dcpl.get(), H5D_ALLOC_TIME_EARLY), "setting the allocation time", object);
+  c.ok(H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_NEVER), "disabling fill values", object);
   if (n > 0) { // a chunked layout needs a non-empty extent; an empty dataset stays contiguous
-    const hsize_t rows =
+    const hsize_t rows_per_chunk =
         std::clamp<hsize_t>(kChunkBytes / (8u * static_cast<hsize_t>(components)), 1, static_cast<hsize_t>(n));
-    const hsize_t chunk[2] = {rows, static_cast<hsize_t>(components)};
+    const hsize_t chunk[2] = {rows_per_chunk, static_cast<hsize_t>(components)};
     c.ok(H5Pset_chunk(dcpl.get(), rank, chunk), "setting the chunk size", object);
     if (gzip_level > 0 && deflate_encoder_available()) {
       c.ok(H5Pset_shuffle(dcpl.get()), "setting the shuffle filter", object);
@@ -160,8 +216,61 @@ inline void write_dataset(const H5Check& c, hid_t file, const std::string& name,
   H5Id dset(c.id(H5Dcreate2(file, path.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
                  "creating", object),
             H5Dclose);
-  if (n > 0) c.ok(H5Dwrite(dset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "writing", object);
+  if (n > 0) {
+    H5Id mem(-1, H5Sclose);
+    select_rows(c, space.get(), mem, rows, components, object);
+    const H5Id dxpl = transfer(c, g, object);
+    static const char none = 0; // HDF5 wants a buffer even where nothing is selected
+    c.ok(H5Dwrite(dset.get(), mem_type, mem.get(), space.get(), dxpl.get(), rows.count > 0 ? data : &none), "writing",
+         object);
+  }
   c.ok(dset.close(), "closing", object);
+}
+
+// The same for one process's data: all rows its own.
+inline void write_dataset(const H5Check& c, hid_t file, const std::string& name, hid_t file_type, hid_t mem_type,
+                          const void* data, std::size_t n, int components, int gzip_level) {
+  write_dataset(c, file, name, file_type, mem_type, data, Rows::all(n), components, gzip_level);
+}
+
+// The number of rows of a dataset.
+inline std::size_t extent(const H5Check& c, hid_t dset, const std::string& object) {
+  H5Id space(c.id(H5Dget_space(dset), "reading the dataspace", object), H5Sclose);
+  hsize_t dims[2] = {0, 0};
+  c.id(H5Sget_simple_extent_dims(space.get(), dims, nullptr), "reading the extent", object);
+  return static_cast<std::size_t>(dims[0]);
+}
+
+// Rows [first, first + count) of a one-component dataset of `n` rows or more (all when count is
+// the extent); every process of the group calls it.
+template <class T> std::vector<T> read_rows(const H5Check& c, hid_t file, const std::string& name, hid_t mem_type,
+                                            std::size_t first, std::size_t count, const FileGroup& g = {}) {
+  const std::string path = "/" + name, object = "dataset '" + path + "'";
+  H5Id dset(c.id(H5Dopen2(file, path.c_str(), H5P_DEFAULT), "opening", object), H5Dclose);
+  if (first + count > extent(c, dset.get(), object))
+    throw std::runtime_error(fmt::format("'{}': {} holds fewer than {} values", c.file, object, first + count));
+  std::vector<T> v(count);
+  H5Id space(c.id(H5Dget_space(dset.get()), "reading the dataspace", object), H5Sclose);
+  H5Id mem(-1, H5Sclose);
+  select_rows(c, space.get(), mem, Rows{first, count, 0}, 1, object);
+  const H5Id dxpl = transfer(c, g, object);
+  static char none = 0;
+  c.ok(H5Dread(dset.get(), mem_type, mem.get(), space.get(), dxpl.get(),
+               count > 0 ? static_cast<void*>(v.data()) : &none),
+       "reading", object);
+  return v;
+}
+
+// A whole one-component dataset.
+template <class T> std::vector<T> read_all(const H5Check& c, hid_t file, const std::string& name, hid_t mem_type,
+                                           const FileGroup& g = {}) {
+  const std::string path = "/" + name, object = "dataset '" + path + "'";
+  std::size_t n = 0;
+  {
+    H5Id dset(c.id(H5Dopen2(file, path.c_str(), H5P_DEFAULT), "opening", object), H5Dclose);
+    n = extent(c, dset.get(), object);
+  }
+  return read_rows<T>(c, file, name, mem_type, 0, n, g);
 }
 
 inline void write_scalar_attribute(const H5Check& c, hid_t loc, const char* name, hid_t file_type, hid_t mem_type,

@@ -186,7 +186,8 @@ std::string SnapshotWriter::file_name(int index) { return fmt::format("snap_{:06
 
 std::string SnapshotWriter::xdmf_path() const { return (fs::path(directory_) / kXdmfName).string(); }
 
-SnapshotWriter::SnapshotWriter(const std::string& directory, int dim) : directory_(directory), dim_(dim) {
+SnapshotWriter::SnapshotWriter(const std::string& directory, int dim, FileGroup group)
+    : directory_(directory), dim_(dim), group_(group) {
   if (dim != 2 && dim != 3)
     throw std::invalid_argument(fmt::format("snapshot writer '{}': dim must be 2 or 3, not {}", directory, dim));
   std::error_code ec;
@@ -211,15 +212,16 @@ void SnapshotWriter::set_compression(int gzip_level) {
   gzip_level_ = gzip_level;
 }
 
-void SnapshotWriter::write(int index, double time, long step, std::size_t n, const double* position3,
+void SnapshotWriter::write(int index, double time, long step, Rows rows, const double* position3,
                            const std::vector<SnapshotField>& fields, const std::vector<SnapshotIntField>& int_fields) {
+  const std::size_t n = rows.total, mine = rows.count;
   const std::string name = file_name(index);
   const std::string path = (fs::path(directory_) / name).string();
   const auto invalid = [&](const std::string& why) {
     return std::invalid_argument(fmt::format("snapshot '{}': {}", path, why));
   };
   if (index < 0) throw invalid(fmt::format("index {} is negative", index));
-  if (n > 0 && position3 == nullptr) throw invalid("no position data");
+  if (mine > 0 && position3 == nullptr) throw invalid("no position data");
 
   std::set<std::string> names{"position", "connectivity"};
   const auto check_name = [&](const std::string& field) {
@@ -236,29 +238,32 @@ void SnapshotWriter::write(int index, double time, long step, std::size_t n, con
       throw invalid(fmt::format("field '{}' has 2 components: pad 2D vectors to 3 (y = 0)", f.name));
     if (f.components != 1 && f.components != 3 && f.components != 9)
       throw invalid(fmt::format("field '{}' has {} components; 1, 3 or 9 are accepted", f.name, f.components));
-    if (n > 0 && f.data == nullptr) throw invalid(fmt::format("field '{}' has no data", f.name));
+    if (mine > 0 && f.data == nullptr) throw invalid(fmt::format("field '{}' has no data", f.name));
   }
   for (const SnapshotIntField& f : int_fields) {
     check_name(f.name);
-    if (n > 0 && f.data == nullptr) throw invalid(fmt::format("field '{}' has no data", f.name));
+    if (mine > 0 && f.data == nullptr) throw invalid(fmt::format("field '{}' has no data", f.name));
   }
 
   // The file is written under a temporary name and renamed when complete: a crash never leaves a partial
-  // snap_*.h5 behind under its real name.
-  fileutil::replace_atomically(path, [&](const std::string& tmp) {
+  // snap_*.h5 behind under its real name. In a group rank 0 renames it once all have closed it.
+  const FileGroup& g = group_;
+  const auto write_file = [&](const std::string& tmp) {
     H5Quiet quiet;
     const H5Check c{tmp};
-    H5Id file = create_file(c, tmp, "creating the file");
-    write_dataset(c, file.get(), "position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, position3, n, 3, gzip_level_);
+    H5Id file = create_file(c, tmp, "creating the file", g);
+    write_dataset(c, file.get(), "position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, position3, rows, 3, gzip_level_, g);
     {
-      std::vector<std::int64_t> vertices(n);
-      for (std::size_t i = 0; i < n; ++i) vertices[i] = static_cast<std::int64_t>(i);
-      write_dataset(c, file.get(), "connectivity", H5T_STD_I64LE, H5T_NATIVE_INT64, vertices.data(), n, 1, gzip_level_);
+      std::vector<std::int64_t> vertices(mine);
+      for (std::size_t i = 0; i < mine; ++i) vertices[i] = static_cast<std::int64_t>(rows.offset + i);
+      write_dataset(c, file.get(), "connectivity", H5T_STD_I64LE, H5T_NATIVE_INT64, vertices.data(), rows, 1,
+                    gzip_level_, g);
     }
     for (const SnapshotField& f : fields)
-      write_dataset(c, file.get(), f.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, f.data, n, f.components, gzip_level_);
+      write_dataset(c, file.get(), f.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, f.data, rows, f.components, gzip_level_,
+                    g);
     for (const SnapshotIntField& f : int_fields)
-      write_dataset(c, file.get(), f.name, H5T_STD_I64LE, H5T_NATIVE_INT64, f.data, n, 1, gzip_level_);
+      write_dataset(c, file.get(), f.name, H5T_STD_I64LE, H5T_NATIVE_INT64, f.data, rows, 1, gzip_level_, g);
     {
       H5Id root(c.id(H5Gopen2(file.get(), "/", H5P_DEFAULT), "opening", "group '/'"), H5Gclose);
       const std::int64_t step64 = step;
@@ -272,7 +277,9 @@ void SnapshotWriter::write(int index, double time, long step, std::size_t n, con
     }
     c.ok(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flushing the file", "");
     c.ok(file.close(), "closing the file", "");
-  });
+  };
+  if (g.rank == 0) fileutil::replace_atomically(path, write_file);
+  else write_file(path + ".tmp");
 
   SnapshotRecord record;
   record.index = index;
@@ -285,7 +292,7 @@ void SnapshotWriter::write(int index, double time, long step, std::size_t n, con
   // Records at or after this index belong to a run that is being redone from an earlier checkpoint.
   std::erase_if(records_, [&](const SnapshotRecord& r) { return r.index >= index; });
   records_.push_back(std::move(record));
-  write_xdmf();
+  if (g.rank == 0) write_xdmf();
 }
 
 void SnapshotWriter::write_xdmf() const { write_file_atomically(xdmf_path(), xdmf_text(dim_, records_)); }

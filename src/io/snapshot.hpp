@@ -5,6 +5,8 @@
 //                                     root attributes time (s), step, index, dim
 //   <directory>/snapshots.xdmf        XDMF 3 Temporal Collection of all snapshots written so far
 // Layout and how to read it from Python: docs/output_formats.md.
+#include "io/file_group.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -50,13 +52,14 @@ struct SnapshotIndex {
   std::vector<SnapshotRecord> records; // in index order
 };
 
-// Not thread-safe, like the serial HDF5 library under it: call write() from one thread, outside OpenMP regions.
+// Not thread-safe, like the HDF5 library under it: call write() from one thread, outside OpenMP regions.
 class SnapshotWriter {
  public:
   // `directory` is created if missing. When it already holds a snapshots.xdmf (a restarted run), its records
   // are kept and later writes extend that series; its dim must equal `dim` (else std::runtime_error).
   // dim: 2 or 3 (std::invalid_argument otherwise).
-  SnapshotWriter(const std::string& directory, int dim);
+  // A group of processes (file_group.hpp) writes each file together; rank 0 keeps the index.
+  SnapshotWriter(const std::string& directory, int dim, FileGroup group = {});
 
   // Writes <directory>/snap_<index:06d>.h5 (through a temporary file, renamed when complete), then rewrites
   // snapshots.xdmf atomically. Records with an index >= `index` are superseded and dropped from the series
@@ -64,6 +67,12 @@ class SnapshotWriter {
   // std::invalid_argument for bad arguments (index < 0, null data with n > 0, components not 1/3/9, bad or
   // duplicate names); std::runtime_error naming the file and dataset when an HDF5 call or a write fails.
   void write(int index, double time, long step, std::size_t n, const double* position3,
+             const std::vector<SnapshotField>& fields, const std::vector<SnapshotIntField>& int_fields) {
+    write(index, time, step, Rows::all(n), position3, fields, int_fields);
+  }
+  // The same written by a group (collective): each process gives its `rows` of the rows.total
+  // particles (the data point to rows.count of them).
+  void write(int index, double time, long step, Rows rows, const double* position3,
              const std::vector<SnapshotField>& fields, const std::vector<SnapshotIntField>& int_fields);
 
   // gzip level of the datasets: 0 = none, 1..9; default 1. Ignored (no compression) when the HDF5 library
@@ -86,6 +95,7 @@ class SnapshotWriter {
 
   std::string directory_;
   int dim_;
+  FileGroup group_;
   int gzip_level_ = 1;
   std::vector<SnapshotRecord> records_;
 };

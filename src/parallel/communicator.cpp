@@ -136,21 +136,7 @@ std::vector<std::uint8_t> Communicator::alltoall_records(const std::vector<std::
   return in;
 }
 
-std::vector<std::uint8_t> Communicator::gather(const std::vector<std::uint8_t>& mine) const {
-  const int n = static_cast<int>(mine.size());
-  std::vector<int> counts(rank_ == 0 ? static_cast<std::size_t>(size_) : 0), at;
-  check(MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Gather");
-  std::size_t total = 0;
-  for (const int c : counts) {
-    at.push_back(static_cast<int>(total));
-    total += static_cast<std::size_t>(c);
-  }
-  if (total > std::size_t{INT32_MAX}) throw std::runtime_error("gather: more than 2^31 bytes on rank 0");
-  std::vector<std::uint8_t> all(total);
-  check(MPI_Gatherv(mine.data(), n, MPI_BYTE, all.data(), counts.data(), at.data(), MPI_BYTE, 0, MPI_COMM_WORLD),
-        "MPI_Gatherv");
-  return all;
-}
+FileGroup Communicator::file_group() const { return {static_cast<int>(MPI_Comm_c2f(MPI_COMM_WORLD)), rank_, size_}; }
 
 void Communicator::abort(int code) const {
   MPI_Abort(MPI_COMM_WORLD, code);

@@ -2,7 +2,8 @@
 // The processes of a run (MPI_COMM_WORLD) and the reductions that keep a run bitwise independent
 // of how many there are: sums are exact (ExactSum: the limbs are added as integers across ranks,
 // which is associative), extrema are exact anyway. One process without mpirun is rank 0 of 1.
-// Only this file and communicator.cpp see MPI.
+// Only this file and communicator.cpp see MPI, and the parallel HDF5 calls of io/.
+#include "io/file_group.hpp"
 #include "parallel/exact_sum.hpp"
 
 #include <cstddef>
@@ -40,8 +41,12 @@ class Communicator {
                                              const std::vector<int>& recv_count) const;
   // The counts each rank will receive from each (MPI_Alltoall of send_count). Collective.
   std::vector<int> counts_to_receive(const std::vector<int>& send_count) const;
-  // Rank 0: the bytes of every rank, concatenated in rank order; other ranks: empty. Collective.
-  std::vector<std::uint8_t> gather(const std::vector<std::uint8_t>& mine) const;
+  // All ranks, as the group that writes a snapshot or checkpoint together with MPI-IO.
+  FileGroup file_group() const;
+  // The load imbalance (the largest rank's work over the mean) above which a run rebalances when
+  // it sorts its particles (every 25 steps; `run --rebalance-above`). The results do not depend on it.
+  double rebalance_above() const { return rebalance_above_; }
+  void set_rebalance_above(double x) { rebalance_above_ = x; }
   // Ends every process of the run at once with `code` (a fault on one rank: the others would wait
   // forever in the next collective). Checkpoints are written by rename, so the last one is intact.
   [[noreturn]] void abort(int code) const;
@@ -53,6 +58,7 @@ class Communicator {
 
  private:
   int rank_ = 0, size_ = 1;
+  double rebalance_above_ = 1.05;
 };
 
 } // namespace sloshsph

@@ -151,10 +151,11 @@ std::vector<Column> parallel_columns() {
           {"step", "", "completed time steps"},
           {"ranks", "", "MPI ranks of the run"},
           {"imbalance", "",
-           "load imbalance found at the last rebalance, before it: the largest rank's work (1 + row length per "
-           "particle) over the mean"},
+           "load imbalance measured at the last sort (every 25 steps), before any rebalance: the largest rank's "
+           "work (1 + row length per particle) over the mean; above --rebalance-above the sort rebalanced"},
           {"halo_particles", "", "fluid particles copied from other ranks, all ranks, at this step's first stage"},
-          {"rebalance_seconds", "s", "wall time of all rebalances so far on rank 0 (RCB and migration)"}};
+          {"rebalance_seconds", "s", "wall time of all rebalances so far on rank 0 (RCB and migration)"},
+          {"rebalances", "", "rebalances so far (in this process's part of the run)"}};
 }
 
 std::string case_file_text(const Config& cfg) {
@@ -203,8 +204,8 @@ RunOutput<Dim>::RunOutput(const Simulation<Dim>& sim, std::FILE* progress, const
     series_.emplace(prepare_series(dir_, restart), timeseries_columns(), restart != nullptr);
     if (sim.ranks() > 1) // the split's own series: timeseries.csv stays the same bytes for any rank count
       split_.emplace(prepare_series(dir_, restart, "parallel.csv"), parallel_columns(), restart != nullptr);
-    snapshots_.emplace((fs::path(dir_) / "snapshots").string(), Dim);
   }
+  snapshots_.emplace((fs::path(dir_) / "snapshots").string(), Dim, sim.file_group()); // written by all ranks
   if (restart) {
     const CheckpointData& d = *restart;
     next_series_ = d.scalar("out_next_series");
@@ -267,7 +268,8 @@ template <int Dim> void RunOutput<Dim>::save(CheckpointData& d) const {
       wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
-// Collective: each rank computes the fields of its own particles, rank 0 gathers and writes them.
+// Collective: each rank computes the fields of its own particles; they go to the ranks whose rows
+// hold them (Simulation::to_rows), and all write the file together.
 template <int Dim> void RunOutput<Dim>::snapshot(const Observation<Dim>& obs) {
   if (obs.step == last_snapshot_step_) return;
   last_snapshot_step_ = obs.step;
@@ -303,14 +305,14 @@ template <int Dim> void RunOutput<Dim>::snapshot(const Observation<Dim>& obs) {
     ids[i] = P.id[i];
     fsf[i] = P.free_surface[i];
   }
-  // Every rank's particles on rank 0, in the order one process holds them.
-  std::vector<std::vector<double>> gathered;
+  // Row i of the file is particle i, wherever it is owned.
+  std::vector<std::vector<double>> in_rows;
   std::vector<SnapshotField> fields;
   auto add = [&](const char* name, int components, const double* local) {
-    gathered.push_back(sim_.gather(local, std::size_t(components)));
-    fields.push_back({name, components, gathered.back().data()});
+    in_rows.push_back(sim_.to_rows(local, std::size_t(components)));
+    fields.push_back({name, components, in_rows.back().data()});
   };
-  gathered.reserve(16);
+  in_rows.reserve(16);
   add("pressure", 1, P.p.data());
   add("density", 1, P.rho.data());
   add("velocity", 3, vel.data());
@@ -328,11 +330,10 @@ template <int Dim> void RunOutput<Dim>::snapshot(const Observation<Dim>& obs) {
     add("diffusion_rate", 1, diag.stiffness.data());
     add("acceleration", 1, diag.acceleration.data());
   }
-  const std::vector<double> all_pos = sim_.gather(pos.data(), 3);
-  const std::vector<std::int64_t> all_ids = sim_.gather(ids.data()), all_fsf = sim_.gather(fsf.data());
-  if (!writer_) return;
-  snapshots_->write(snapshot_index_++, obs.t, obs.step, sim_.n_fluid(), all_pos.data(), fields,
-                    {{"id", all_ids.data()}, {"free_surface", all_fsf.data()}});
+  const std::vector<double> pos_rows = sim_.to_rows(pos.data(), 3);
+  const std::vector<std::int64_t> id_rows = sim_.to_rows(ids.data()), fsf_rows = sim_.to_rows(fsf.data());
+  snapshots_->write(snapshot_index_++, obs.t, obs.step, sim_.rows(), pos_rows.data(), fields,
+                    {{"id", id_rows.data()}, {"free_surface", fsf_rows.data()}});
 }
 
 template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
@@ -370,7 +371,7 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
     worst_imbalance_ = std::max(worst_imbalance_, sim_.imbalance());
     if (split_)
       split_->write_row({obs.t, double(obs.step), double(sim_.ranks()), sim_.imbalance(), double(sim_.n_halo()),
-                         sim_.rebalance_seconds()});
+                         sim_.rebalance_seconds(), double(sim_.rebalances())});
     if (cfg.output.timeseries_interval > 0)
       while (next_series_ <= obs.t) next_series_ += cfg.output.timeseries_interval;
   }
@@ -469,7 +470,7 @@ template <int Dim> void RunOutput<Dim>::finish(const Observation<Dim>& last, con
       {"ranks", "MPI ranks (processes)", double(sim_.ranks()), fmt::format("{}", sim_.ranks()), "",
        fmt::format("(x {} OpenMP thread(s) each)", threads)},
       {"threads", "OpenMP threads per rank", double(threads), fmt::format("{}", threads), "", ""},
-      {"imbalance_max", "largest load imbalance at a rebalance (this process)", worst_imbalance_,
+      {"imbalance_max", "largest load imbalance measured at a sort (this process)", worst_imbalance_,
        fmt::format("{:.3f}", worst_imbalance_), "", "(largest rank's work / mean; 1 on one rank; parallel.csv)"},
       {"wall_time", "wall time", wall_before_ + wall, fmt::format("{:.1f}", wall_before_ + wall), "s",
        step_start_ > 0 ? fmt::format(", all processes of the run; this one: {:.1f} s from step {}", wall, step_start_)

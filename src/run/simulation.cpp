@@ -56,13 +56,6 @@ double initial_acceleration(const MotionLaw* law, const Config& cfg) {
 }
 } // namespace
 
-namespace {
-// Rank r of P keeps [share(n, r, P), share(n, r + 1, P)) of n particles that every rank holds.
-std::size_t share(std::size_t n, int r, int P) {
-  return n * static_cast<std::size_t>(r) / static_cast<std::size_t>(P); // n r < 2^64 for any real run
-}
-} // namespace
-
 template <int Dim> Simulation<Dim>::Simulation(const Config& cfg, const Communicator* comm)
     : cfg_(cfg), comm_(comm), motion_(coupled(cfg) ? nullptr : make_motion_law(cfg)),
       geometry_(make_tank_geometry<Dim>(cfg)), walls_(make_wall_model<Dim>(cfg, *geometry_)), scheme_(cfg),
@@ -85,7 +78,7 @@ template <int Dim> Simulation<Dim>::Simulation(const Config& cfg, const Communic
     n.add(double(P_.n_owned)); // where the split puts it
     n_fluid_ = static_cast<std::size_t>(sum_all(n));
   }
-  sort_by_cell();
+  sort_by_cell(true); // each rank holds every P-th particle of the lattice: the first split
   if (coupled(cfg)) {
     ExactSum M_l;
     for (std::size_t i = 0; i < P_.n_owned; ++i) M_l.add(P_.m[i]);
@@ -101,8 +94,8 @@ template <int Dim> Simulation<Dim>::Simulation(const Config& cfg, const Communic
 // by the cell (of size l) of the tank's bounding box they lie in, then by id, so the order is
 // deterministic. Only the state and the free-surface flags carry over between steps; everything
 // else is recomputed.
-template <int Dim> void Simulation<Dim>::sort_by_cell() {
-  if (split()) rebalance();
+template <int Dim> void Simulation<Dim>::sort_by_cell(bool rebalance_always) {
+  if (split()) rebalance(rebalance_always);
   const std::size_t n = P_.n_owned;
   const double cell = cfg_.l();
   const BoundingBox<Dim> box = geometry_->bounding_box();
@@ -149,9 +142,11 @@ template <int Dim> void Simulation<Dim>::sort_by_order() {
 
 // The split only balances the work: the results do not depend on it (the rows follow the keys, the
 // sums are exact), so RCB may cut anywhere. It runs where the particles are sorted anyway, between
-// steps, when only the state and the free-surface flags carry over. Between two rebalances the
-// particles leave their cut boxes; the halo is planned from the boxes they are in (MpiHaloSync).
-template <int Dim> void Simulation<Dim>::rebalance() {
+// steps, when only the state and the free-surface flags carry over, and only where the imbalance
+// measured then exceeds Communicator::rebalance_above (or `always`: the first split, a restart).
+// Between two rebalances the particles leave their cut boxes; the halo is planned from the boxes
+// they are in (MpiHaloSync).
+template <int Dim> void Simulation<Dim>::rebalance(bool always) {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t n = P_.n_owned;
   const NeighbourList<Dim>& nl = scheme_.neighbours();
@@ -161,7 +156,8 @@ template <int Dim> void Simulation<Dim>::rebalance() {
     for (int a = 0; a < Dim; ++a) xyz[i * Dim + a] = P_.r[i][a];
     weight[i] = 1.0 + (rows ? double(nl.count(i)) : 0.0); // the pair loops' work, and the particle's own
   }
-  imbalance_ = dec_->imbalance(weight);
+  imbalance_ = dec_->imbalance(weight); // the same on every rank
+  if (!always && imbalance_ <= comm_->rebalance_above()) return;
   const std::vector<int> dest = dec_->partition(xyz, weight);
   std::vector<std::size_t> all(n);
   for (std::size_t i = 0; i < n; ++i) all[i] = i;
@@ -372,14 +368,16 @@ template <int Dim> void Simulation<Dim>::save(CheckpointData& d) const {
   const std::size_t n = P_.n_owned;
   std::vector<std::int64_t> fs(P_.free_surface.begin(), P_.free_surface.begin() + std::ptrdiff_t(n));
   // Vec<Dim> is Dim plain doubles: the k = Dim values of a particle.
-  d.reals["r"] = gather(P_.r[0].data(), Dim);
-  d.reals["u"] = gather(P_.u[0].data(), Dim);
-  d.reals["rho"] = gather(P_.rho.data());
-  d.reals["m"] = gather(P_.m.data());
-  d.ints["id"] = gather(P_.id.data());
-  d.ints["order"] = gather(reinterpret_cast<const std::int64_t*>(P_.order.data())); // the bits, as int64
+  d.rows = rows();
+  d.reals["r"] = to_rows(P_.r[0].data(), Dim);
+  d.reals["u"] = to_rows(P_.u[0].data(), Dim);
+  d.scalars["width_r"] = d.scalars["width_u"] = Dim;
+  d.reals["rho"] = to_rows(P_.rho.data());
+  d.reals["m"] = to_rows(P_.m.data());
+  d.ints["id"] = to_rows(P_.id.data());
+  d.ints["order"] = to_rows(reinterpret_cast<const std::int64_t*>(P_.order.data())); // the bits, as int64
   // The ghosts of the next evaluation read the free-surface flags of the last surface pass.
-  d.ints["free_surface"] = gather(fs.data());
+  d.ints["free_surface"] = to_rows(fs.data());
   d.scalars["dim"] = Dim;
   d.scalars["t"] = t_;
   d.scalars["step"] = double(step_);
@@ -398,19 +396,23 @@ template <int Dim> std::vector<std::string> Simulation<Dim>::restore(const Check
   if (int(d.scalar("dim")) != Dim) throw std::runtime_error("checkpoint of a different dimension");
   const auto& r = d.real("r");
   const auto& u = d.real("u");
-  const std::size_t n = d.real("rho").size();
-  if (r.size() != n * Dim || u.size() != n * Dim) throw std::runtime_error("checkpoint arrays are inconsistent");
-  // This rank's share, [lo, hi) of the checkpoint's particles (all of them on one process).
-  const std::size_t lo = share(n, rank(), ranks()), hi = share(n, rank() + 1, ranks());
+  // The data hold rows [first, first + held) of the checkpoint's n particles: this rank's share,
+  // or all of them (an older checkpoint, written whole); this rank keeps its share, [lo, hi).
+  const std::size_t held = d.real("rho").size();
+  const std::size_t n = d.rows.total > 0 ? d.rows.total : held, first = d.rows.total > 0 ? d.rows.offset : 0;
+  if (r.size() != held * Dim || u.size() != held * Dim) throw std::runtime_error("checkpoint arrays are inconsistent");
+  const Rows own = Rows::share(n, rank(), ranks());
+  const std::size_t lo = own.offset, hi = own.offset + own.count;
+  if (lo < first || hi > first + held) throw std::runtime_error("checkpoint: this rank's particles were not read");
   n_fluid_ = n;
   P_.n_owned = hi - lo;
   P_.n_halo = 0;
   P_.resize(P_.n_owned);
   const auto& o = d.ints.find("order");
-  const bool keyed = o != d.ints.end() && o->second.size() == n;
+  const bool keyed = o != d.ints.end() && o->second.size() == held;
   const auto& fs = d.integer("free_surface");
-  for (std::size_t k = lo; k < hi; ++k) {
-    const std::size_t i = k - lo;
+  for (std::size_t row = lo; row < hi; ++row) {
+    const std::size_t i = row - lo, k = row - first;
     for (int a = 0; a < Dim; ++a) {
       P_.r[i][a] = r[k * Dim + a];
       P_.u[i][a] = u[k * Dim + a];
@@ -420,11 +422,11 @@ template <int Dim> std::vector<std::string> Simulation<Dim>::restore(const Check
     P_.id[i] = static_cast<Id>(d.integer("id")[k]);
     // The rows' order. A checkpoint of an older version lacks it: its particles are in the order of
     // their last sort, which the index then gives (the same rows).
-    P_.order[i] = keyed ? static_cast<std::uint64_t>(o->second[k]) : k;
+    P_.order[i] = keyed ? static_cast<std::uint64_t>(o->second[k]) : row;
     P_.free_surface[i] = static_cast<char>(fs[k]);
   }
-  if (split()) rebalance();
-  sort_by_order(); // the keys kept: the rows of the run that wrote the checkpoint
+  if (split()) rebalance(true); // this rank holds a share of the checkpoint's rows
+  sort_by_order();              // the keys kept: the rows of the run that wrote the checkpoint
   t_ = d.scalar("t");
   step_ = long(d.scalar("step"));
   clipped_ = long(d.scalar("clipped"));

@@ -16,11 +16,14 @@
 #include "time/rk4.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 #include <chrono>
 #include <cstring>
 #include <functional>
 #include <memory>
 #include <optional>
+
+#include <fmt/format.h>
 
 namespace sloshsph {
 
@@ -59,10 +62,10 @@ template <int Dim> class Simulation {
            const std::function<bool()>& after_step = nullptr);
 
   // Everything the run needs to continue bitwise identically (after a step, before the next
-  // first-stage evaluation), and its inverse. save: collective; the particles of every rank, in
-  // the order one process holds them, go to rank 0's `data` (other ranks' get the scalars only).
-  // restore: every rank reads the whole checkpoint and keeps its share, whatever the rank count of
-  // the run that wrote it. Returns the scalars the checkpoint lacked (an older version's), restored
+  // first-stage evaluation), and its inverse. save: collective; each rank's `data` holds its rows()
+  // of the particles, in id order, and the scalars. restore: each rank keeps its share of the
+  // checkpoint's particles (it holds those rows, or all of them), whatever the rank count of the
+  // run that wrote it. Returns the scalars the checkpoint lacked (an older version's), restored
   // as zero.
   void save(CheckpointData& data) const;
   std::vector<std::string> restore(const CheckpointData& data);
@@ -88,10 +91,14 @@ template <int Dim> class Simulation {
   double imbalance() const { return imbalance_; }
   long rebalances() const { return rebalances_; }
   double rebalance_seconds() const { return rebalance_seconds_; }
-  // Rank 0: the k values per owned particle (local: k n_owned of them) of every rank, in the order
-  // of their keys, which is the order one process holds them in (so outputs are the same bytes for
-  // any rank count); other ranks: empty. One process: local itself. Collective.
-  template <class T> std::vector<T> gather(const T* local, std::size_t k = 1) const;
+  // The output's rows: particle id i is row i of every snapshot and checkpoint, so that a file is
+  // the same bytes for any rank count; this rank writes rows() of them (Rows::share of n_fluid()).
+  Rows rows() const { return Rows::share(n_fluid_, rank(), ranks()); }
+  // The k values per owned particle (local: k n_owned of them) of the particles of rows(), in id
+  // order, wherever they are owned. Collective.
+  template <class T> std::vector<T> to_rows(const T* local, std::size_t k = 1) const;
+  // The processes that write the run's files together (one process: none).
+  FileGroup file_group() const { return comm_ ? comm_->file_group() : FileGroup{}; }
 
   // One full step: evaluates the first stage if not done yet, then RK4. Returns the step taken.
   StepSize advance();
@@ -143,12 +150,12 @@ template <int Dim> class Simulation {
   void stick();
   // Kinetic and spring energy of a spring-mounted tank (zero for an imposed motion).
   TankEnergy tank_energy() const;
-  void sort_by_cell();
+  void sort_by_cell(bool rebalance_always = false);
   // The owned particles in the order of their keys (Particles::order), the keys kept.
   void sort_by_order();
   // Several ranks: the owned particles move to the ranks of a new RCB split, weighted by their row
   // lengths (migrate_particles). Collective.
-  void rebalance();
+  void rebalance(bool always);
   static constexpr long reorder_every = 25; // steps between memory reorderings (and rebalances)
   // The global sum or maximum over the ranks. Collective.
   double sum_all(ExactSum s) const;
@@ -185,27 +192,50 @@ template <int Dim> class Simulation {
   long rebalances_ = 0;
 };
 
-template <int Dim> template <class T> std::vector<T> Simulation<Dim>::gather(const T* local, std::size_t k) const {
+template <int Dim> template <class T> std::vector<T> Simulation<Dim>::to_rows(const T* local, std::size_t k) const {
   const std::size_t n = P_.n_owned;
-  if (!split()) return std::vector<T>(local, local + n * k);
-  // Each record: the particle's key, then its k values; rank 0 sorts them by the key.
+  const Rows mine = rows();
+  const auto bad_id = [&](Id id) {
+    return std::runtime_error(fmt::format("output: particle id {} is not below the particle count {}", id, n_fluid_));
+  };
+  std::vector<T> out(mine.count * k);
+  if (!split()) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (std::size_t(P_.id[i]) >= n_fluid_) throw bad_id(P_.id[i]);
+      std::memcpy(static_cast<void*>(&out[std::size_t(P_.id[i]) * k]), static_cast<const void*>(local + i * k),
+                  k * sizeof(T));
+    }
+    return out;
+  }
+  // Each record: the particle's id, then its k values, sent to the rank whose rows hold the id.
+  const int P = ranks();
+  std::vector<std::size_t> first(std::size_t(P) + 1);
+  for (int r = 0; r < P; ++r) first[std::size_t(r)] = Rows::share(n_fluid_, r, P).offset;
+  first[std::size_t(P)] = n_fluid_;
+  const auto owner = [&](Id id) {
+    if (std::size_t(id) >= n_fluid_) throw bad_id(id);
+    return int(std::upper_bound(first.begin(), first.end(), std::size_t(id)) - first.begin()) - 1;
+  };
+  std::vector<int> send_count(std::size_t(P), 0);
+  for (std::size_t i = 0; i < n; ++i) ++send_count[std::size_t(owner(P_.id[i]))];
+  std::vector<std::size_t> at(std::size_t(P) + 1, 0);
+  for (int r = 0; r < P; ++r) at[std::size_t(r) + 1] = at[std::size_t(r)] + std::size_t(send_count[std::size_t(r)]);
   const std::size_t size = sizeof(std::uint64_t) + k * sizeof(T);
-  std::vector<std::uint8_t> mine(n * size);
+  std::vector<std::uint8_t> send(n * size);
   for (std::size_t i = 0; i < n; ++i) {
-    std::memcpy(&mine[i * size], &P_.order[i], sizeof(std::uint64_t));
-    std::memcpy(&mine[i * size + sizeof(std::uint64_t)], static_cast<const void*>(local + i * k), k * sizeof(T));
+    const std::uint64_t id = std::uint64_t(P_.id[i]);
+    std::uint8_t* rec = &send[at[std::size_t(owner(P_.id[i]))]++ * size];
+    std::memcpy(rec, &id, sizeof id);
+    std::memcpy(rec + sizeof id, static_cast<const void*>(local + i * k), k * sizeof(T));
   }
-  const std::vector<std::uint8_t> all = comm_->gather(mine);
-  const std::size_t m = all.size() / size;
-  std::vector<std::pair<std::uint64_t, std::size_t>> key(m);
-  for (std::size_t j = 0; j < m; ++j) {
-    std::memcpy(&key[j].first, &all[j * size], sizeof(std::uint64_t));
-    key[j].second = j;
+  const std::vector<std::uint8_t> in =
+      comm_->alltoall_records(send, size, send_count, comm_->counts_to_receive(send_count));
+  if (in.size() != mine.count * size) throw std::runtime_error("output: the rows received do not match the share");
+  for (std::size_t j = 0; j < mine.count; ++j) {
+    std::uint64_t id = 0;
+    std::memcpy(&id, &in[j * size], sizeof id);
+    std::memcpy(static_cast<void*>(&out[(id - mine.offset) * k]), &in[j * size + sizeof id], k * sizeof(T));
   }
-  std::sort(key.begin(), key.end());
-  std::vector<T> out(m * k);
-  for (std::size_t j = 0; j < m; ++j)
-    std::memcpy(static_cast<void*>(&out[j * k]), &all[key[j].second * size + sizeof(std::uint64_t)], k * sizeof(T));
   return out;
 }
 

@@ -75,7 +75,10 @@ with tempfile.TemporaryDirectory() as tmp:
         run(0, "run", case, *sets, "-o", f"{tmp}/one")
         for ranks in (1, 2, 3, 4):
             out = f"{tmp}/p{ranks}"
-            p = run(ranks, "run", case, *sets, "-o", out)
+            # 3 ranks rebalance at every sort (every 25 steps), the others only above the default
+            # imbalance of 1.05: the results are the same either way.
+            always = ["--rebalance-above", "1"] if ranks == 3 else []
+            p = run(ranks, "run", case, *sets, "-o", out, *always)
             check(f"{ranks} rank(s) x 1 thread(s)" in p.stderr, f"{ranks} ranks: the start line names ranks and threads")
             check(ranks == 1 or f"on {ranks} ranks x 1 threads  wall" in p.stderr,
                   f"{ranks} ranks: so does the progress line")
@@ -84,6 +87,19 @@ with tempfile.TemporaryDirectory() as tmp:
             same_checkpoint_state(f"{tmp}/one/checkpoints/{ckpt}", f"{out}/checkpoints/{ckpt}", f"{ranks} ranks")
             with open(f"{out}/summary.md") as f:
                 check(f"| MPI ranks (processes) | {ranks} |" in f.read(), f"{ranks} ranks: summary.md says so")
+            if ranks > 1:
+                split = np.genfromtxt(f"{out}/parallel.csv", delimiter=",", names=True)
+                sorts = int(split["step"][-1]) // 25  # besides the first split
+                rebalances = int(split["rebalances"][-1])
+                check(rebalances >= sorts if always else 1 <= rebalances < sorts,
+                      f"{ranks} ranks: {rebalances} rebalances in {sorts} sorts")
+            # The ranks wrote each file together (parallel HDF5): row i is particle i.
+            last = sorted(f for f in os.listdir(f"{out}/snapshots") if f.endswith(".h5"))[-1]
+            with h5py.File(f"{out}/snapshots/{last}") as f:
+                check(np.array_equal(f["id"][()], np.arange(f["id"].shape[0])), f"{ranks} ranks: snapshot rows in id order")
+            with h5py.File(f"{out}/checkpoints/{ckpt}") as f:
+                check(np.array_equal(f["i_id"][()], np.arange(f["i_id"].shape[0])),
+                      f"{ranks} ranks: checkpoint rows in id order")
     elif mode == "restart":
         run(0, "run", case2d, *set2d, "-o", f"{tmp}/one")
         # Stopped as by a signal at step 900 (of about 2 600) on 2 ranks, continued on 3 and on 1.

@@ -272,6 +272,9 @@ TEST(Cli, CommandLineMistakesAreNamed) {
   EXPECT_EQ(run("run " + cs + " --max-steps -5 -o " + (dir / "out").string(), dir / "steps.log"), 1);
   EXPECT_NE(read_text(dir / "steps.log").find("--max-steps: must be >= 0"), std::string::npos)
       << read_text(dir / "steps.log");
+  EXPECT_EQ(run("run " + cs + " --rebalance-above 0.5 -o " + (dir / "out").string(), dir / "rebalance.log"), 1);
+  EXPECT_NE(read_text(dir / "rebalance.log").find("--rebalance-above"), std::string::npos)
+      << read_text(dir / "rebalance.log");
   EXPECT_EQ(run("run " + cs + " --bogus", dir / "option.log"), 1);
   EXPECT_NE(read_text(dir / "option.log").find("--bogus"), std::string::npos) << read_text(dir / "option.log");
   EXPECT_FALSE(fs::exists(dir / "out"));

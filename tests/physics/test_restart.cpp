@@ -57,8 +57,22 @@ template <int Dim> void check_restart(const Config& cfg, long at, long end, bool
       return true;
     });
   }
-  if (without_order) {
+  if (without_order) { // whole arrays in the order of the last sort, and no keys
+    const std::vector<std::int64_t> order = d.ints.at("order");
+    std::vector<std::size_t> by_key(order.size());
+    for (std::size_t k = 0; k < by_key.size(); ++k) by_key[k] = k;
+    std::sort(by_key.begin(), by_key.end(),
+              [&](std::size_t a, std::size_t b) { return std::uint64_t(order[a]) < std::uint64_t(order[b]); });
+    const auto sorted = [&](auto& v, std::size_t w) {
+      auto out = v;
+      for (std::size_t k = 0; k < by_key.size(); ++k)
+        std::copy_n(v.begin() + std::ptrdiff_t(by_key[k] * w), w, out.begin() + std::ptrdiff_t(k * w));
+      v = out;
+    };
+    for (auto& [name, v] : d.reals) sorted(v, name == "r" || name == "u" ? std::size_t(Dim) : 1);
+    for (auto& [name, v] : d.ints) sorted(v, 1);
     ASSERT_EQ(d.ints.erase("order"), 1u);
+    d.rows = Rows{};
   }
   write_checkpoint((std::filesystem::temp_directory_path() / "sloshsph_restart.h5").string(), d);
   Simulation<Dim> second(cfg);
@@ -90,8 +104,8 @@ TEST(Restart, Bitwise3D) {
   check_restart<3>(test_support::test_case("cases/test/hydrostatic_3d.toml", {"motion.law=\"release\""}), 15, 30);
 }
 
-// A checkpoint without the order keys (an older version's): the particles are in the order of
-// their last sort, so the index stands in for the key and the run continues bitwise (steps 310 to
+// A checkpoint without the order keys (an older version's, written whole): the particles are in
+// the order of their last sort, so the index stands in for the key and the run continues bitwise (steps 310 to
 // 360 of the paper's 2D case cross the sorts at 325 and 350 and the release).
 TEST(Restart, BitwiseFromACheckpointWithoutOrderKeys) {
   check_restart<2>(test_support::test_case("cases/test/paper_2d_lowres.toml"), 310, 360, true);
