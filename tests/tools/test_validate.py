@@ -100,9 +100,13 @@ with tempfile.TemporaryDirectory() as tmp:
             f.write(",".join(repr(float(c[i])) for c in cols.values()) + "\n")
     res = standing_wave.post_standing_wave([("N20", run)], os.path.join(tmp, "figs"))
     row = res["tables"][0]["rows"][0]
-    check(abs(float(row[2]) / r - 1) < 2e-3, f"standing-wave rate {row[2]} vs {r:.4g}")
-    check(abs(float(row[4].rstrip("%")) + 5.0) < 0.3, f"standing-wave error {row[4]} (-5%)")
-    check(res["checks"][0]["passed"] is True, "standing-wave check at -5% (tolerance 10%) passes")
+    check(abs(float(row[6]) / r - 1) < 2e-3, f"standing-wave rate {row[6]} vs {r:.4g}")
+    check(abs(float(row[8].rstrip("%")) + 5.0) < 0.3, f"standing-wave error {row[8]} (-5%)")
+    # E_K peaks at m T / 2: the period from their times.
+    check(abs(float(row[3]) / (2 * math.pi / omega) - 1) < 1e-3, f"standing-wave period {row[3]}")
+    checks = {c["name"].split(",")[0].split(" at ")[0]: c for c in res["checks"]}
+    check(checks["decay rate"]["passed"] is True, "standing-wave check at -5% (tolerance 10%) passes")
+    check(checks["period of the first mode"]["passed"] is True, "standing-wave period check passes")
     check(row[-1] == "12 s / 1.5e+04", f"wall time and rate from summary.md: {row[-1]}")
     check(os.path.getsize(res["figures"][0]) > 5000, "standing-wave figure written")
 

@@ -1,4 +1,5 @@
-"""The viscous standing wave: its case file, its analysis against the linear theory, and its check."""
+"""The viscous standing wave: its case file, its analysis against the linear theory (decay rate and
+period of the first sloshing mode, in 2D and in 3D), and its checks."""
 import math
 import os
 
@@ -12,6 +13,10 @@ from validation.common import REPO, read_meta, RunData, COST_HEADER, cost, fmt, 
 SW = "cases/validation/standing_wave.toml"
 
 
+def meta_amplitude(rd):
+    return float(rd.case["initial"]["amplitude"])
+
+
 def post_standing_wave(folders, figdir, quick=False):
     meta = read_meta(os.path.join(REPO, SW))
     res = dict(tables=[], checks=[], figures=[], text=[])
@@ -19,7 +24,7 @@ def post_standing_wave(folders, figdir, quick=False):
     fits = []
     for rid, folder in folders:
         if folder is None:
-            rows.append([rid] + ["not run yet"] + [""] * 12)
+            rows.append([rid] + ["not run yet"] + [""] * 15)
             continue
         rd = RunData(folder)
         ts = rd.ts
@@ -29,7 +34,20 @@ def post_standing_wave(folders, figdir, quick=False):
         nu = rd.case["fluid"]["nu"]
         k = meta.get("mode", 1) * math.pi / L
         omega = math.sqrt(g * k * math.tanh(k * H))
-        theory = 4 * nu * k * k
+        no_slip = rd.case.get("walls", {}).get("type", "free_slip") == "no_slip"
+        # Free-slip walls: the potential flow's own dissipation, 4 nu k^2. No-slip walls add their
+        # laminar Stokes layers (thickness sqrt(2 nu / omega)): a tangential slip velocity of
+        # amplitude U dissipates rho U^2 sqrt(nu omega / 2) / 2 per unit area on average; the
+        # mode's slip is A k sin(kx) on the bottom and A k sinh(kz) on each end wall,
+        # A k = a omega / sinh(kH), against its energy rho g a^2 L / 4 (2D, per unit width).
+        theory_walls = 0.0
+        if no_slip:
+            Ak2 = (meta_amplitude(rd) * omega / math.sinh(k * H)) ** 2
+            s = math.sqrt(nu * omega / 2)
+            bottom = 0.5 * s * Ak2 * L / 2
+            ends = 2 * 0.5 * s * Ak2 * (math.sinh(2 * k * H) / (4 * k) - H / 2)
+            theory_walls = (bottom + ends) / (g * meta_amplitude(rd) ** 2 * L / 4)
+        theory = 4 * nu * k * k + theory_walls
         t = ts["time"]
         # Mechanical energy: E_total - (E_total(0) - E_K(0)): the initial state is the flat rest
         # state plus the kinetic energy of the wave.
@@ -40,7 +58,7 @@ def post_standing_wave(folders, figdir, quick=False):
         # The measure: E_K at its peaks, t = m T / 2, where the elevation is zero and all the wave's
         # energy is kinetic (the peak of a parabola through the three samples around the largest).
         Tp = 2 * math.pi / omega
-        peaks_t, peaks_e = [], []
+        peaks_t, peaks_e, peaks_m = [], [], []
         for m in range(0, int(t[-1] / (Tp / 2)) + 1):
             sel = np.nonzero(np.abs(t - m * Tp / 2) < Tp / 8)[0]
             if len(sel) < 5 or sel[-1] == len(t) - 1:
@@ -54,7 +72,21 @@ def post_standing_wave(folders, figdir, quick=False):
             else:
                 peaks_t.append(t[i])
                 peaks_e.append(ts["E_K"][i])
+            peaks_m.append(m)
         rate = -np.polyfit(peaks_t, np.log(np.array(peaks_e) / peaks_e[0]), 1)[0] if len(peaks_t) > 1 else float("nan")
+        # The period: E_K peaks twice a period, so the least-squares slope of the peak times
+        # against their number is T / 2. The decay moves every peak after t = 0 earlier by the
+        # same r / (2 omega^2), the one at t = 0 (the start) not: it is left out. Linear theory:
+        # omega^2 = g k tanh(k H); the viscous shift (1 - (2 nu k^2 / omega)^2)^(1/2) is below 0.1%.
+        later = [(m, tp) for m, tp in zip(peaks_m, peaks_t) if m >= 1]
+        if len(later) > 2:
+            half = np.polyfit([m for m, _ in later], [tp for _, tp in later], 1)[0]
+            period = 2 * half
+        else:
+            period = float("nan")
+        period_err = period / Tp - 1
+        dim = int(rd.case.get("dim", 2))
+        walls = "no-slip" if no_slip else "free-slip"
         # The rest state's E_P + E_C drifts (the lattice settles): the budget's E mixes it in.
         drift = (ts["E_P"] + ts["E_C"] - ts["E_P"][0] - ts["E_C"][0])[np.searchsorted(t, peaks_t[-1])] / E0
         # The resolved viscous dissipation against the physical one of the measured wave, up to the
@@ -68,26 +100,46 @@ def post_standing_wave(folders, figdir, quick=False):
         lost = E0 - E[-1]
         c = cost(rd)
         err = rate / theory - 1
-        fits.append(dict(N=rd.N, rate=rate, err=err, numerical=numerical, parts=parts, theory=theory, visc=visc_ratio))
-        rows.append([rid, f"{rd.N} ({rd.n})", fmt(rate), fmt(theory), f"{100 * err:+.1f}%", f"{visc_ratio:.3f}",
+        fits.append(dict(N=rd.N, dim=dim, no_slip=no_slip, rate=rate, err=err, numerical=numerical, parts=parts, theory=theory,
+                         visc=visc_ratio, period=period, period_err=period_err, Tp=Tp))
+        rows.append([rid, f"{dim}D, {walls}", f"{rd.N} ({rd.n})", f"{period:.4f}", f"{Tp:.4f}", f"{100 * period_err:+.2f}%",
+                     fmt(rate), fmt(theory), f"{100 * err:+.1f}%", f"{visc_ratio:.3f}",
                      fmt(rate_budget), f"{100 * drift:+.1f}%",
                      f"{100 * parts['E_D_V']:.1f}%", f"{100 * parts['E_D_turb']:.1f}%", f"{100 * parts['E_D_delta']:.1f}%",
                      f"{100 * parts['E_D_shift']:.1f}%", f"{100 * ts['closure'][-1] / E0:.2g}%",
                      f"{fmt(c['wall'], '.0f')} s / {fmt(c['rate'], '.3g')}"])
-        curves.append((rd.N, t / Tp, ts["E_K"] / E0, theory * Tp, np.array(peaks_t) / Tp, np.array(peaks_e) / E0))
+        if dim == 2 and not no_slip:
+            curves.append((rd.N, t / Tp, ts["E_K"] / E0, theory * Tp, np.array(peaks_t) / Tp, np.array(peaks_e) / E0))
         res.setdefault("energy", []).append((rid, lost, ED, E0))
     res["tables"].append(dict(
-        header=["run", "N (particles)", "decay rate [1/s] (E_K peaks)", "theory 4 nu k^2", "error",
+        header=["run", "walls", "N (particles)", "period [s] (E_K peaks)", "theory 2 pi / omega", "error",
+                "decay rate [1/s] (E_K peaks)", "theory: 4 nu k^2 (+ Stokes layers if no-slip)", "error",
                 "SPH viscous dissipation / physical", "rate from E_total - E_rest(0)",
                 "drift of E_P + E_C at the last peak / E0", "E_D: viscous", "sub-grid", "density diffusion", "shifting", "closure / E0",
                 COST_HEADER],
         rows=rows))
     tol = meta.get("tolerance", 0.10)
-    if folders and folders[-1][1] is None:
-        res["checks"].append(dict(name=f"decay rate at the finest resolution ({folders[-1][0]})", measured="not run yet",
+    # The checks are on the free-slip runs: the finest 2D one (N...) and the 3D one (3D_...).
+    finest_2d = [f for f in folders if f[0].startswith(("N", "quick"))][-1:]
+    finest_3d = [f for f in folders if f[0].startswith("3D")][-1:]
+    not_run_2d = bool(finest_2d) and finest_2d[0][1] is None
+    if not_run_2d:
+        res["checks"].append(dict(name=f"decay rate at the finest resolution ({finest_2d[0][0]})", measured="not run yet",
                                   reference="4 nu k^2", error="—", tolerance=f"{100 * tol:.0f}%", passed=False))
-    elif fits:
-        finest = max(fits, key=lambda f: f["N"])
+    fits2 = [f for f in fits if f["dim"] == 2 and not f["no_slip"]]
+    for dim, last in ((2, finest_2d), (3, finest_3d)):
+        of_dim = [f for f in fits if f["dim"] == dim and not f["no_slip"]]
+        if last and last[0][1] is None:
+            res["checks"].append(dict(name=f"period of the first mode, {dim}D ({last[0][0]})", measured="not run yet",
+                                      reference="2 pi / omega", error="—", tolerance="1%", passed=False))
+        elif of_dim and not quick:  # the short (ctest) run at N = 20 reports it only
+            fin = max(of_dim, key=lambda f: f["N"])
+            res["checks"].append(dict(name=f"period of the first mode, {dim}D, finest resolution (N = {fin['N']})",
+                                      measured=f"{fin['period']:.4f} s", reference=f"{fin['Tp']:.4f} s",
+                                      error=f"{100 * fin['period_err']:+.2f}%", tolerance="1%",
+                                      passed=bool(abs(fin["period_err"]) <= 0.01)))
+    if fits2 and not not_run_2d:
+        finest = max(fits2, key=lambda f: f["N"])
         res["checks"].append(dict(name=f"decay rate at the finest resolution (N = {finest['N']})",
                                   measured=fmt(finest["rate"]) + " 1/s", reference=fmt(finest["theory"]) + " 1/s",
                                   error=f"{100 * finest['err']:+.1f}%", tolerance=f"{100 * tol:.0f}%",
@@ -103,12 +155,12 @@ def post_standing_wave(folders, figdir, quick=False):
         a1.set_ylim(1e-2, 1.5)
         a1.set_ylabel("E_K / E_K(0) (peaks: wave energy)")
         a1.legend(fontsize=8)
-        Ns = [f["N"] for f in fits]
+        Ns = [f["N"] for f in fits2]
         for key, name in (("E_D_V", "resolved viscous"), ("E_D_turb", "sub-grid"), ("E_D_delta", "density diffusion"),
                           ("E_D_shift", "shifting")):
-            a2.plot(Ns, [100 * f["parts"][key] for f in fits], "o-", label=name)
-        a2.plot(Ns, [100 * abs(f["err"]) for f in fits], "ks--", label="|decay rate error| (%)")
-        a2.plot(Ns, [100 * f["visc"] for f in fits], "k^:", label="SPH viscous dissipation / physical (%)")
+            a2.plot(Ns, [100 * f["parts"][key] for f in fits2], "o-", label=name)
+        a2.plot(Ns, [100 * abs(f["err"]) for f in fits2], "ks--", label="|decay rate error| (%)")
+        a2.plot(Ns, [100 * f["visc"] for f in fits2], "k^:", label="SPH viscous dissipation / physical (%)")
         a2.set_xscale("log")
         a2.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         a2.set_xticks(Ns)
@@ -121,9 +173,12 @@ def post_standing_wave(folders, figdir, quick=False):
     return res
 
 
-# The suite's entry: the case at three resolutions; the ctest version at the coarsest.
+# The suite's entry: the case at three resolutions, and in 3D (a slab 0.3 m wide, the mode along x,
+# free-slip side walls) at the coarsest; the ctest version at the coarsest.
 SUITE = {"standing_wave": dict(
-    title="Viscous standing wave (2D, free-slip, linear amplitude)",
-    runs=[R(f"N{n}", SW, [f"resolution.N={n}"]) for n in (20, 32, 50)],
+    title="Viscous standing wave (2D and 3D, free-slip, linear amplitude)",
+    runs=[R(f"N{n}", SW, [f"resolution.N={n}"]) for n in (20, 32, 50)]
+    + [R("3D_N20", SW, ["dim=3", "tank.width=0.3", "resolution.N=20"])]
+    + [R(f"noslip_N{n}", SW, ['walls.type="no_slip"', f"resolution.N={n}"]) for n in (20, 32, 50)],
     quick=[R("quick_N20", SW, ["resolution.N=20"])],
     post=post_standing_wave)}
