@@ -87,6 +87,8 @@ def post_standing_wave(folders, figdir, quick=False):
         period_err = period / Tp - 1
         dim = int(rd.case.get("dim", 2))
         walls = "no-slip" if no_slip else "free-slip"
+        kr = float(rd.case.get("scheme", {}).get("kernel_radius", 0))
+        l_dr = kr if kr > 0 else (2.7 if dim == 3 else 4.0)  # the solver's defaults
         # The rest state's E_P + E_C drifts (the lattice settles): the budget's E mixes it in.
         drift = (ts["E_P"] + ts["E_C"] - ts["E_P"][0] - ts["E_C"][0])[np.searchsorted(t, peaks_t[-1])] / E0
         # The resolved viscous dissipation against the physical one of the measured wave, up to the
@@ -100,9 +102,9 @@ def post_standing_wave(folders, figdir, quick=False):
         lost = E0 - E[-1]
         c = cost(rd)
         err = rate / theory - 1
-        fits.append(dict(N=rd.N, dim=dim, no_slip=no_slip, rate=rate, err=err, numerical=numerical, parts=parts, theory=theory,
+        fits.append(dict(N=rd.N, dim=dim, l_dr=l_dr, no_slip=no_slip, rate=rate, err=err, numerical=numerical, parts=parts, theory=theory,
                          visc=visc_ratio, period=period, period_err=period_err, Tp=Tp))
-        rows.append([rid, f"{dim}D, {walls}", f"{rd.N} ({rd.n})", f"{period:.4f}", f"{Tp:.4f}", f"{100 * period_err:+.2f}%",
+        rows.append([rid, f"{dim}D, {walls}, l = {l_dr:g} dr", f"{rd.N} ({rd.n})", f"{period:.4f}", f"{Tp:.4f}", f"{100 * period_err:+.2f}%",
                      fmt(rate), fmt(theory), f"{100 * err:+.1f}%", f"{visc_ratio:.3f}",
                      fmt(rate_budget), f"{100 * drift:+.1f}%",
                      f"{100 * parts['E_D_V']:.1f}%", f"{100 * parts['E_D_turb']:.1f}%", f"{100 * parts['E_D_delta']:.1f}%",
@@ -112,29 +114,32 @@ def post_standing_wave(folders, figdir, quick=False):
             curves.append((rd.N, t / Tp, ts["E_K"] / E0, theory * Tp, np.array(peaks_t) / Tp, np.array(peaks_e) / E0))
         res.setdefault("energy", []).append((rid, lost, ED, E0))
     res["tables"].append(dict(
-        header=["run", "walls", "N (particles)", "period [s] (E_K peaks)", "theory 2 pi / omega", "error",
+        header=["run", "walls, kernel", "N (particles)", "period [s] (E_K peaks)", "theory 2 pi / omega", "error",
                 "decay rate [1/s] (E_K peaks)", "theory: 4 nu k^2 (+ Stokes layers if no-slip)", "error",
                 "SPH viscous dissipation / physical", "rate from E_total - E_rest(0)",
                 "drift of E_P + E_C at the last peak / E0", "E_D: viscous", "sub-grid", "density diffusion", "shifting", "closure / E0",
                 COST_HEADER],
         rows=rows))
     tol = meta.get("tolerance", 0.10)
-    # The checks are on the free-slip runs: the finest 2D one (N...) and the 3D one (3D_...).
+    # The checks are on the free-slip runs: the finest 2D one (N...), and in 3D the finest with the
+    # default kernel (l = 2.7 dr) and the one with l = 4 dr, as in 2D (3D_..._l4).
     finest_2d = [f for f in folders if f[0].startswith(("N", "quick"))][-1:]
-    finest_3d = [f for f in folders if f[0].startswith("3D")][-1:]
+    finest_3d = [f for f in folders if f[0].startswith("3D") and not f[0].endswith("_l4")][-1:]
+    finest_3d_l4 = [f for f in folders if f[0].startswith("3D") and f[0].endswith("_l4")][-1:]
     not_run_2d = bool(finest_2d) and finest_2d[0][1] is None
     if not_run_2d:
         res["checks"].append(dict(name=f"decay rate at the finest resolution ({finest_2d[0][0]})", measured="not run yet",
                                   reference="4 nu k^2", error="—", tolerance=f"{100 * tol:.0f}%", passed=False))
     fits2 = [f for f in fits if f["dim"] == 2 and not f["no_slip"]]
-    for dim, last in ((2, finest_2d), (3, finest_3d)):
-        of_dim = [f for f in fits if f["dim"] == dim and not f["no_slip"]]
+    for dim, l_dr, last in ((2, 4.0, finest_2d), (3, 2.7, finest_3d), (3, 4.0, finest_3d_l4)):
+        of_dim = [f for f in fits if f["dim"] == dim and f["l_dr"] == l_dr and not f["no_slip"]]
         if last and last[0][1] is None:
             res["checks"].append(dict(name=f"period of the first mode, {dim}D ({last[0][0]})", measured="not run yet",
                                       reference="2 pi / omega", error="—", tolerance="1%", passed=False))
         elif of_dim and not quick:  # the short (ctest) run at N = 20 reports it only
             fin = max(of_dim, key=lambda f: f["N"])
-            res["checks"].append(dict(name=f"period of the first mode, {dim}D, finest resolution (N = {fin['N']})",
+            res["checks"].append(dict(name=f"period of the first mode, {dim}D, l = {l_dr:g} dr, finest resolution "
+                                           f"(N = {fin['N']})",
                                       measured=f"{fin['period']:.4f} s", reference=f"{fin['Tp']:.4f} s",
                                       error=f"{100 * fin['period_err']:+.2f}%", tolerance="1%",
                                       passed=bool(abs(fin["period_err"]) <= 0.01)))
@@ -173,12 +178,13 @@ def post_standing_wave(folders, figdir, quick=False):
     return res
 
 
-# The suite's entry: the case at three resolutions, and in 3D (a slab 0.3 m wide, the mode along x,
-# free-slip side walls) at the coarsest; the ctest version at the coarsest.
+# The suite's entry: the case at three resolutions, in 3D (a slab 0.3 m wide, the mode along x,
+# free-slip side walls) at two, and with no-slip walls at three; the ctest version at the coarsest.
 SUITE = {"standing_wave": dict(
     title="Viscous standing wave (2D and 3D, free-slip, linear amplitude)",
     runs=[R(f"N{n}", SW, [f"resolution.N={n}"]) for n in (20, 32, 50)]
-    + [R("3D_N20", SW, ["dim=3", "tank.width=0.3", "resolution.N=20"])]
+    + [R(f"3D_N{n}", SW, ["dim=3", "tank.width=0.3", f"resolution.N={n}"]) for n in (20, 32)]
+    + [R("3D_N32_l4", SW, ["dim=3", "tank.width=0.3", "resolution.N=32", "scheme.kernel_radius=4"])]
     + [R(f"noslip_N{n}", SW, ['walls.type="no_slip"', f"resolution.N={n}"]) for n in (20, 32, 50)],
     quick=[R("quick_N20", SW, ["resolution.N=20"])],
     post=post_standing_wave)}
