@@ -28,9 +28,10 @@ struct FluidConfig {
   double surface_tension = 0.03; // N/m, only shapes the initial meniscus
 };
 
-// The tank's outer shape (tank.shape): the box [0, L] x [0, W] x [0, D], or the horizontal circular
-// cylinder inscribed in it (axis along y, diameter L = D; a disc in the x-z plane in 2D).
-enum class TankShape { Box, Cylinder };
+// The tank's outer shape (tank.shape): the box [0, L] x [0, W] x [0, D], the horizontal circular
+// cylinder inscribed in it (axis along y, diameter L = D; a disc in the x-z plane in 2D), or a
+// closed triangle mesh read from an STL file (tank.mesh, 3D) that lies within the box.
+enum class TankShape { Box, Cylinder, Mesh };
 
 // A baffle (one [[tank.baffles]] table): a vertical plate across the whole tank, normal to x, with
 // an optional rectangular opening.
@@ -48,6 +49,7 @@ struct TankConfig {
   double width = 0.06;               // m, y extent W (3D only)
   double height = 0.06;              // m, z extent D
   std::vector<BaffleConfig> baffles; // in increasing x
+  std::string mesh_file;             // tank.mesh (shape = Mesh): the STL file, resolved against the case's folder
 };
 
 // The liquid at t = 0: a layer of depth `height`, or a block [block_min, block_max] (dam break).

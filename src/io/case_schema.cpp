@@ -41,7 +41,8 @@ constexpr Named<InitialFlow> kFlows[] = {{"rest", InitialFlow::Rest},
                                          {"standing_wave", InitialFlow::StandingWave}};
 constexpr Named<WallType> kWalls[] = {{"free_slip", WallType::FreeSlip}, {"no_slip", WallType::NoSlip}};
 constexpr Named<WallModelKind> kWallModels[] = {{"mirror", WallModelKind::Mirror}, {"dummy", WallModelKind::Dummy}};
-constexpr Named<TankShape> kShapes[] = {{"box", TankShape::Box}, {"cylinder", TankShape::Cylinder}};
+constexpr Named<TankShape> kShapes[] = {
+    {"box", TankShape::Box}, {"cylinder", TankShape::Cylinder}, {"mesh", TankShape::Mesh}};
 constexpr Named<TableEnd> kTableEnds[] = {{"error", TableEnd::Error}, {"hold", TableEnd::Hold}};
 constexpr Named<PairPrecision> kPrecisions[] = {{"single", PairPrecision::Single}, {"double", PairPrecision::Double}};
 constexpr Named<AleDivergence> kAleDivergences[] = {{"sum", AleDivergence::Sum},
@@ -197,6 +198,35 @@ void read_motion_file(const CaseReader& r, const CaseItem& file, Config& c) {
     r.fail_value(file, quote(file_text), "the path '" + printable(m.table_file) + "' is not valid UTF-8");
 }
 
+// tank.mesh, the STL file of tank.shape = "mesh": resolved against the case file's folder, a
+// regular file there. Its contents are read and checked when the tank is built (read_stl).
+void read_tank_mesh(const CaseReader& r, const CaseItem& file, Config& c) {
+  std::string file_text;
+  c.tank.mesh_file.clear();
+  if (r.get(file, file_text) && !file_text.empty()) {
+    fs::path f(file_text);
+    if (f.is_relative()) f = fs::path(r.source()).parent_path() / f;
+    std::error_code ec;
+    fs::path abs = fs::absolute(f, ec);
+    c.tank.mesh_file = (ec ? f : abs).lexically_normal().string();
+  }
+  if (c.tank.shape != TankShape::Mesh) {
+    if (!c.tank.mesh_file.empty()) r.fail(file, "is for tank.shape = \"mesh\"");
+    return;
+  }
+  if (c.tank.mesh_file.empty()) r.fail_missing("tank", "mesh", " (required when tank.shape = \"mesh\")");
+  std::error_code ec;
+  const fs::file_type type = fs::status(c.tank.mesh_file, ec).type();
+  if (type != fs::file_type::regular)
+    r.fail_value(
+        file, quote(file_text),
+        (type == fs::file_type::not_found || ec ? "no such file '" + printable(c.tank.mesh_file) +
+                                                      "' (relative paths are read from the case file's folder)"
+                                                : "'" + printable(c.tank.mesh_file) + "' is not a regular file"));
+  if (!is_utf8(c.tank.mesh_file))
+    r.fail_value(file, quote(file_text), "the path '" + printable(c.tank.mesh_file) + "' is not valid UTF-8");
+}
+
 void read_periodic(const CaseReader& r, const CaseItem& it, Config& c) {
   std::vector<std::string> axes;
   if (!r.get(it, axes)) return;
@@ -324,11 +354,18 @@ std::vector<CaseKey> make_keys() {
     {"", "end_periods", KeyType::Float, "periods", "", read_end_periods, [](const Config&) -> std::optional<std::string> { return {}; }},
     integer("", "threads", "OpenMP threads, 0 = runtime default", AT(threads), {[](double v) { return v >= 0; }, ">= 0 (0 = OpenMP default)"}),
 
+    // (The comment stays the one of the first two shapes: it is part of every run's effective case,
+    // which tools/validate.py keys its runs by.)
     choice("tank", "shape", "\"box\" or \"cylinder\" (inscribed in the box: L = D)", AT(tank.shape), kShapes),
     real("tank", "length", "m", "m, x extent L", AT(tank.length), kPositive),
     real("tank", "width", "m", "m, y extent W (3D only)", AT(tank.width), kPositive, {[](const Config& c) { return c.dim == 3; }, " (required when dim = 3)"}),
     real("tank", "height", "m", "m, z extent D", AT(tank.height), kPositive),
     {"tank", "baffles", KeyType::TableArray, "", "plates across the tank: x, thickness, hole_z, hole_y (m)", read_baffles, write_baffles},
+    // Written only for a mesh tank: the effective case of every other tank stays as it was.
+    {"tank", "mesh", KeyType::String, "", "STL file of tank.shape = \"mesh\"", read_tank_mesh, [](const Config& c) -> std::optional<std::string> {
+       if (c.tank.shape != TankShape::Mesh) return std::nullopt;
+       return quote(c.tank.mesh_file);
+     }},
 
     real("fill", "height", "m", "m, liquid depth H", AT(fill.height), kPositive, {always, ""}),
     real("fill", "contact_angle", "deg", "deg", AT(fill.contact_angle), {[](double v) { return v > 0 && v <= 90; }, "in (0, 90] degrees"}),
@@ -528,10 +565,16 @@ std::vector<CaseProblem> validate(const Config& c) {
     if (!tank.baffles.empty())
       return {{"tank.baffles", "", "baffles need tank.shape = \"box\" (not yet in a cylinder)"}};
   }
+  if (tank.shape == TankShape::Mesh) {
+    if (c.dim != 3) return {{"tank.shape", "\"mesh\"", "a mesh tank is 3D: needs dim = 3"}};
+    if (!tank.baffles.empty())
+      return {{"tank.baffles", "", "baffles need tank.shape = \"box\" (a mesh tank has its own walls)"}};
+  }
   if (!plain_box(c)) {
-    const CaseProblem shape = tank.shape == TankShape::Cylinder ? CaseProblem{"tank.shape", "\"cylinder\"", ""}
-                                                                : CaseProblem{"tank.baffles", "", ""};
-    const std::string what = tank.shape == TankShape::Cylinder ? "tank.shape = \"cylinder\"" : "tank.baffles";
+    const char* shape_name = tank.shape == TankShape::Cylinder ? "\"cylinder\"" : "\"mesh\"";
+    const CaseProblem shape =
+        tank.shape != TankShape::Box ? CaseProblem{"tank.shape", shape_name, ""} : CaseProblem{"tank.baffles", "", ""};
+    const std::string what = tank.shape != TankShape::Box ? "tank.shape = " + std::string(shape_name) : "tank.baffles";
     auto both = [&](CaseProblem first, const std::string& rule) {
       first.rule = rule;
       CaseProblem second = shape;

@@ -781,6 +781,15 @@ TEST(CaseFileErrors, TankShapesAndBaffles) {
   EXPECT_HAS(error_of(minimal_plus(plate + "x = 0.05\nthickness = 0.001\n")),
              "cases/bad.toml:15:1: key 'tank.baffles[0].thickness' = 0.001: must be > the lattice spacing along x");
   EXPECT_HAS(error_of(minimal_plus("[tank]\nbaffles = 3\n")), "key 'tank.baffles': expected an array of tables");
+  // A mesh tank: its file, relative to the case's folder, and 3D only.
+  EXPECT_HAS(error_of(minimal_plus(dummy + "[tank]\nshape = \"mesh\"\n")),
+             "missing required key 'tank.mesh' (required when tank.shape = \"mesh\")");
+  EXPECT_HAS(error_of(minimal_plus(dummy + "[tank]\nmesh = \"t.stl\"\n")),
+             "key 'tank.mesh': is for tank.shape = \"mesh\"");
+  EXPECT_HAS(error_of(minimal_plus(dummy + "[tank]\nshape = \"mesh\"\nmesh = \"no_such.stl\"\n")), "no such file");
+  const std::string stl = (fs::path(SLOSHSPH_SOURCE_DIR) / "cases/test/chamfered_tank.stl").string();
+  EXPECT_HAS(error_of(minimal_plus(dummy + "[tank]\nshape = \"mesh\"\nmesh = \"" + stl + "\"\n")),
+             "key 'tank.shape' = \"mesh\": a mesh tank is 3D: needs dim = 3");
 }
 
 TEST(CaseFileErrors, SyntaxError) {

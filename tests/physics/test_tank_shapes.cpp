@@ -1,10 +1,11 @@
 // Tanks that are not a box (issue 55), at rest under gravity with dummy walls: the horizontal
-// cylinder (tank.shape = "cylinder") and the box with a baffle ([[tank.baffles]]) pierced below
-// the fill line. The checks of test_hydrostatic.cpp (support/checks.hpp): the bottom pressure
+// cylinder (tank.shape = "cylinder"), the box with a baffle ([[tank.baffles]]) pierced below
+// the fill line, and a tank read from an STL mesh (tank.shape = "mesh"). The checks of test_hydrostatic.cpp (support/checks.hpp): the bottom pressure
 // within 1% of rho0 g H, H the depth at the lowest point, the kinetic energy below
 // 1e-5 rho0 g H^2 L and not growing, the volume error below 0.1%. docs/notes/tank_shapes.md
 // has the numbers they print.
 #include "boundary/baffled_tank.hpp"
+#include "boundary/stl_mesh.hpp"
 #include "support/checks.hpp"
 
 #include <gtest/gtest.h>
@@ -17,7 +18,8 @@ namespace {
 
 // A cylinder's bottom is its lowest line, z = 0 at x = R: the mean of p + rho0 |g_eff| z over
 // the particles below z = 3 dr (its two lowest rows of liquid, over the middle third of the
-// chord; in hydrostatics p + rho0 g z = rho0 g H everywhere).
+// chord; in hydrostatics p + rho0 g z = rho0 g H everywhere). The same for any tank whose lowest
+// points are at z = 0 (the mesh tank's flat bottom between its chamfers).
 template <int Dim> double cylinder_bottom_pressure(const Simulation<Dim>& sim, double g_eff) {
   const Config& cfg = sim.config();
   const auto& P = sim.particles();
@@ -81,4 +83,28 @@ TEST(TankShapes, HydrostaticBaffleOffLattice2D) {
 TEST(TankShapes, HydrostaticCylinder3D) {
   const Config cfg = test_support::test_case("cases/test/cylinder_3d.toml", {"scheme.kernel_radius=3.0"});
   test_support::expect_still_liquid<3>(cfg, 0.0, cylinder_bottom_pressure<3>);
+}
+
+// The prism of chamfered_tank.stl (its lower edges cut at 45 degrees), N = 10, l = 3 dr as the
+// cylinder's; every particle stays inside the mesh.
+TEST(TankShapes, HydrostaticMeshTank3D) {
+  const Config cfg = test_support::test_case("cases/test/mesh_tank_3d.toml", {"scheme.kernel_radius=3.0"});
+  ASSERT_EQ(cfg.tank.shape, TankShape::Mesh);
+  test_support::expect_still_liquid<3>(cfg, 0.0, cylinder_bottom_pressure<3>);
+  Simulation<3> sim(cfg);
+  const auto geometry = make_tank_geometry<3>(cfg);
+  for (std::size_t i = 0; i < sim.particles().n_owned; ++i) EXPECT_TRUE(geometry->inside(sim.particles().r[i]));
+}
+
+// A mesh that does not lie within the box of [tank] is refused, naming the file and the axis.
+TEST(TankShapes, AMeshOutsideItsBoxIsRefused) {
+  const Config cfg = test_support::test_case("cases/test/mesh_tank_3d.toml", {"tank.length=0.05"});
+  try {
+    make_tank_geometry<3>(cfg);
+    FAIL() << "a mesh outside its box was accepted";
+  } catch (const MeshError& e) {
+    EXPECT_NE(std::string(e.what()).find("chamfered_tank.stl': the mesh spans [0, 0.06] m along x, outside [0, 0.05]"),
+              std::string::npos)
+        << e.what();
+  }
 }
