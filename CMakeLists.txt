@@ -21,7 +21,9 @@ find_package(CLI11 REQUIRED)
 set(HDF5_PREFER_PARALLEL TRUE)
 find_package(HDF5 REQUIRED COMPONENTS C)
 if(NOT HDF5_IS_PARALLEL)
-  message(FATAL_ERROR "sloshsph needs the parallel (MPI) HDF5 library: apt install libhdf5-openmpi-dev")
+  message(FATAL_ERROR "sloshsph needs the parallel (MPI) HDF5 library: apt install libhdf5-openmpi-dev "
+                      "(bash tools/bootstrap.sh does). A build folder configured before it found the serial "
+                      "one: delete its CMakeCache.txt, or configure a new folder.")
 endif()
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(pugixml 1.11 REQUIRED)
