@@ -171,60 +171,50 @@ void read_end_periods(const CaseReader& r, const CaseItem& p, Config& c) {
   c.end_time = periods / c.motion.frequency;
 }
 
-// Resolved against the case file's folder; a table law needs a regular file there.
-void read_motion_file(const CaseReader& r, const CaseItem& file, Config& c) {
-  MotionConfig& m = c.motion;
-  std::string file_text;
-  if (r.get(file, file_text) && !file_text.empty()) {
-    fs::path f(file_text);
-    if (f.is_relative()) f = fs::path(r.source()).parent_path() / f;
-    std::error_code ec;
-    fs::path abs = fs::absolute(f, ec);
-    m.table_file = (ec ? f : abs).lexically_normal().string();
-  } else {
-    m.table_file.clear();
-  }
-  if (m.law != MotionLawKind::Table) return;
-  if (m.table_file.empty()) r.fail_missing("motion", "file", " (required when motion.law = \"table\")");
+// A file key (motion.file, tank.mesh): its path resolved against the case file's folder, empty
+// when the key is absent or empty; `file_text` is the value as given.
+std::string case_file_path(const CaseReader& r, const CaseItem& file, std::string& file_text) {
+  if (!r.get(file, file_text) || file_text.empty()) return {};
+  fs::path f(file_text);
+  if (f.is_relative()) f = fs::path(r.source()).parent_path() / f;
   std::error_code ec;
-  const fs::file_type type = fs::status(m.table_file, ec).type();
-  if (type != fs::file_type::regular)
-    r.fail_value(
-        file, quote(file_text),
-        (type == fs::file_type::not_found || ec
-             ? "no such file '" + printable(m.table_file) + "' (relative paths are read from the case file's folder)"
-             : "'" + printable(m.table_file) + "' is not a regular file (a device, a FIFO, a socket or a folder)"));
-  if (!is_utf8(m.table_file)) // the case file's folder may not be UTF-8
-    r.fail_value(file, quote(file_text), "the path '" + printable(m.table_file) + "' is not valid UTF-8");
+  const fs::path abs = fs::absolute(f, ec);
+  return (ec ? f : abs).lexically_normal().string();
 }
 
-// tank.mesh, the STL file of tank.shape = "mesh": resolved against the case file's folder, a
-// regular file there. Its contents are read and checked when the tank is built (read_stl).
+// The file of such a key must be a regular file with a UTF-8 path (the case's folder may not be).
+void require_regular_file(const CaseReader& r, const CaseItem& file, const std::string& file_text,
+                          const std::string& path) {
+  std::error_code ec;
+  const fs::file_type type = fs::status(path, ec).type();
+  if (type != fs::file_type::regular)
+    r.fail_value(file, quote(file_text),
+                 (type == fs::file_type::not_found || ec
+                      ? "no such file '" + printable(path) + "' (relative paths are read from the case file's folder)"
+                      : "'" + printable(path) + "' is not a regular file (a device, a FIFO, a socket or a folder)"));
+  if (!is_utf8(path)) r.fail_value(file, quote(file_text), "the path '" + printable(path) + "' is not valid UTF-8");
+}
+
+// A table law needs its file.
+void read_motion_file(const CaseReader& r, const CaseItem& file, Config& c) {
+  std::string file_text;
+  c.motion.table_file = case_file_path(r, file, file_text);
+  if (c.motion.law != MotionLawKind::Table) return;
+  if (c.motion.table_file.empty()) r.fail_missing("motion", "file", " (required when motion.law = \"table\")");
+  require_regular_file(r, file, file_text, c.motion.table_file);
+}
+
+// tank.mesh, the STL file of tank.shape = "mesh" (and only of it). Its contents are read and
+// checked when the tank is built (read_stl).
 void read_tank_mesh(const CaseReader& r, const CaseItem& file, Config& c) {
   std::string file_text;
-  c.tank.mesh_file.clear();
-  if (r.get(file, file_text) && !file_text.empty()) {
-    fs::path f(file_text);
-    if (f.is_relative()) f = fs::path(r.source()).parent_path() / f;
-    std::error_code ec;
-    fs::path abs = fs::absolute(f, ec);
-    c.tank.mesh_file = (ec ? f : abs).lexically_normal().string();
-  }
+  c.tank.mesh_file = case_file_path(r, file, file_text);
   if (c.tank.shape != TankShape::Mesh) {
     if (!c.tank.mesh_file.empty()) r.fail(file, "is for tank.shape = \"mesh\"");
     return;
   }
   if (c.tank.mesh_file.empty()) r.fail_missing("tank", "mesh", " (required when tank.shape = \"mesh\")");
-  std::error_code ec;
-  const fs::file_type type = fs::status(c.tank.mesh_file, ec).type();
-  if (type != fs::file_type::regular)
-    r.fail_value(
-        file, quote(file_text),
-        (type == fs::file_type::not_found || ec ? "no such file '" + printable(c.tank.mesh_file) +
-                                                      "' (relative paths are read from the case file's folder)"
-                                                : "'" + printable(c.tank.mesh_file) + "' is not a regular file"));
-  if (!is_utf8(c.tank.mesh_file))
-    r.fail_value(file, quote(file_text), "the path '" + printable(c.tank.mesh_file) + "' is not valid UTF-8");
+  require_regular_file(r, file, file_text, c.tank.mesh_file);
 }
 
 void read_periodic(const CaseReader& r, const CaseItem& it, Config& c) {

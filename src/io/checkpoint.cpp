@@ -76,9 +76,8 @@ std::uint64_t name_hash(const std::string& name) {
   return f.h;
 }
 
-template <class T> std::uint64_t sum_values(const std::string& name, const T* v, std::size_t n, std::size_t first) {
+template <class T> std::uint64_t sum_values(std::uint64_t h, const T* v, std::size_t n, std::size_t first) {
   static_assert(sizeof(T) == 8);
-  const std::uint64_t h = name_hash(name);
   std::uint64_t sum = 0;
   for (std::size_t i = 0; i < n; ++i) {
     std::uint64_t bits = 0;
@@ -99,14 +98,13 @@ std::size_t width(const std::map<std::string, double>& scalars, const std::strin
 std::uint64_t checksum(const CheckpointData& d, const std::map<std::string, double>& scalars, const FileGroup& g) {
   std::uint64_t sum = 0;
   const auto first = [&](const std::string& name) { return d.rows.offset * width(scalars, name); };
-  for (const auto& [k, v] : d.reals) sum += sum_values("r_" + k, v.data(), v.size(), first(k));
-  for (const auto& [k, v] : d.ints) sum += sum_values("i_" + k, v.data(), v.size(), first(k));
+  for (const auto& [k, v] : d.reals) sum += sum_values(name_hash("r_" + k), v.data(), v.size(), first(k));
+  for (const auto& [k, v] : d.ints) sum += sum_values(name_hash("i_" + k), v.data(), v.size(), first(k));
   if (g.rank == 0) {
-    for (const auto& [k, v] : scalars) sum += sum_values("s_" + k, &v, 1, 0);
-    for (std::size_t i = 0; i < d.text.size(); ++i) {
-      const auto c = static_cast<std::int64_t>(static_cast<unsigned char>(d.text[i]));
-      sum += sum_values("text", &c, 1, i);
-    }
+    for (const auto& [k, v] : scalars) sum += sum_values(name_hash("s_" + k), &v, 1, 0);
+    std::vector<std::int64_t> text(d.text.size());
+    for (std::size_t i = 0; i < text.size(); ++i) text[i] = static_cast<unsigned char>(d.text[i]);
+    sum += sum_values(name_hash("text"), text.data(), text.size(), 0);
   }
   if (g.parallel()) { // integers: the sum is exact, whatever the order
     if (MPI_Allreduce(MPI_IN_PLACE, &sum, 1, MPI_UINT64_T, MPI_SUM, MPI_Comm_f2c(g.comm)) != MPI_SUCCESS)

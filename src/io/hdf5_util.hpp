@@ -241,36 +241,38 @@ inline std::size_t extent(const H5Check& c, hid_t dset, const std::string& objec
   return static_cast<std::size_t>(dims[0]);
 }
 
-// Rows [first, first + count) of a one-component dataset of `n` rows or more (all when count is
-// the extent); every process of the group calls it.
+// Rows [first, first + count) of the open one-component dataset `dset` (`object` names it).
+template <class T> std::vector<T> read_selection(const H5Check& c, hid_t dset, const std::string& object,
+                                                 hid_t mem_type, std::size_t first, std::size_t count,
+                                                 const FileGroup& g) {
+  std::vector<T> v(count);
+  H5Id space(c.id(H5Dget_space(dset), "reading the dataspace", object), H5Sclose);
+  H5Id mem(-1, H5Sclose);
+  select_rows(c, space.get(), mem, Rows{first, count, 0}, 1, object);
+  const H5Id dxpl = transfer(c, g, object);
+  static char none = 0; // HDF5 wants a buffer even where nothing is selected
+  c.ok(H5Dread(dset, mem_type, mem.get(), space.get(), dxpl.get(), count > 0 ? static_cast<void*>(v.data()) : &none),
+       "reading", object);
+  return v;
+}
+
+// Rows [first, first + count) of a one-component dataset of at least first + count rows; every
+// process of the group calls it.
 template <class T> std::vector<T> read_rows(const H5Check& c, hid_t file, const std::string& name, hid_t mem_type,
                                             std::size_t first, std::size_t count, const FileGroup& g = {}) {
   const std::string path = "/" + name, object = "dataset '" + path + "'";
   H5Id dset(c.id(H5Dopen2(file, path.c_str(), H5P_DEFAULT), "opening", object), H5Dclose);
   if (first + count > extent(c, dset.get(), object))
     throw std::runtime_error(fmt::format("'{}': {} holds fewer than {} values", c.file, object, first + count));
-  std::vector<T> v(count);
-  H5Id space(c.id(H5Dget_space(dset.get()), "reading the dataspace", object), H5Sclose);
-  H5Id mem(-1, H5Sclose);
-  select_rows(c, space.get(), mem, Rows{first, count, 0}, 1, object);
-  const H5Id dxpl = transfer(c, g, object);
-  static char none = 0;
-  c.ok(H5Dread(dset.get(), mem_type, mem.get(), space.get(), dxpl.get(),
-               count > 0 ? static_cast<void*>(v.data()) : &none),
-       "reading", object);
-  return v;
+  return read_selection<T>(c, dset.get(), object, mem_type, first, count, g);
 }
 
 // A whole one-component dataset.
 template <class T> std::vector<T> read_all(const H5Check& c, hid_t file, const std::string& name, hid_t mem_type,
                                            const FileGroup& g = {}) {
   const std::string path = "/" + name, object = "dataset '" + path + "'";
-  std::size_t n = 0;
-  {
-    H5Id dset(c.id(H5Dopen2(file, path.c_str(), H5P_DEFAULT), "opening", object), H5Dclose);
-    n = extent(c, dset.get(), object);
-  }
-  return read_rows<T>(c, file, name, mem_type, 0, n, g);
+  H5Id dset(c.id(H5Dopen2(file, path.c_str(), H5P_DEFAULT), "opening", object), H5Dclose);
+  return read_selection<T>(c, dset.get(), object, mem_type, 0, extent(c, dset.get(), object), g);
 }
 
 inline void write_scalar_attribute(const H5Check& c, hid_t loc, const char* name, hid_t file_type, hid_t mem_type,

@@ -151,13 +151,14 @@ template <int Dim> void Simulation<Dim>::rebalance(bool always) {
   const std::size_t n = P_.n_owned;
   const NeighbourList<Dim>& nl = scheme_.neighbours();
   const bool rows = nl.n_query() == n; // the rows of the last stage still index these particles
-  std::vector<double> xyz(n * Dim), weight(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int a = 0; a < Dim; ++a) xyz[i * Dim + a] = P_.r[i][a];
+  std::vector<double> weight(n);
+  for (std::size_t i = 0; i < n; ++i)
     weight[i] = 1.0 + (rows ? double(nl.count(i)) : 0.0); // the pair loops' work, and the particle's own
-  }
-  imbalance_ = dec_->imbalance(weight); // the same on every rank
+  imbalance_ = dec_->imbalance(weight);                   // the same on every rank
   if (!always && imbalance_ <= comm_->rebalance_above()) return;
+  std::vector<double> xyz(n * Dim);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int a = 0; a < Dim; ++a) xyz[i * Dim + a] = P_.r[i][a];
   const std::vector<int> dest = dec_->partition(xyz, weight);
   std::vector<std::size_t> all(n);
   for (std::size_t i = 0; i < n; ++i) all[i] = i;
