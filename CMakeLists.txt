@@ -71,7 +71,7 @@ find_package(MPI REQUIRED COMPONENTS C)
 sloshsph_library(sloshsph_io DIRS io DEPS fmt::fmt tomlplusplus::tomlplusplus pugixml::pugixml ${HDF5_C_LIBRARIES} MPI::MPI_C)
 target_include_directories(sloshsph_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(sloshsph_io PUBLIC OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX) # the C API only
-sloshsph_library(sloshsph_tank DIRS tank DEPS fmt::fmt)
+sloshsph_library(sloshsph_tank DIRS tank DEPS Eigen3::Eigen fmt::fmt)
 find_package(Zoltan CONFIG REQUIRED)
 sloshsph_library(sloshsph_parallel DIRS parallel DEPS MPI::MPI_C ${Zoltan_LIBRARIES})
 target_include_directories(sloshsph_parallel SYSTEM PRIVATE ${Zoltan_INCLUDE_DIRS})

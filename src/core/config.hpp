@@ -19,6 +19,8 @@ enum class EnvelopeKind { Exponential, Linear };
 enum class TableColumn { Displacement, Acceleration };
 // What a table law does after its last time, when end_time is later (motion.after_table).
 enum class TableEnd { Error, Hold };
+// A lateral translation of the tank along x or y ([motion_x], [motion_y]).
+enum class LateralLawKind { Rest, Harmonic, Table };
 enum class InitialFlow { Rest, TaylorGreen, Shear, StandingWave };
 
 struct FluidConfig {
@@ -70,6 +72,21 @@ struct InitialConfig {
   double amplitude = 0.0; // m/s (taylor_green, shear: U) or m (standing_wave: surface elevation a)
 };
 
+// The tank's translation along one horizontal axis (x, or y in 3D), besides the vertical law of
+// [motion]: the tank does not turn, so its axes stay the inertial ones (docs/motion_laws.md).
+struct LateralMotionConfig {
+  LateralLawKind law = LateralLawKind::Rest;
+  // Harmonic law: x = A (1 - cos(2 pi f (t - t_start))) for `cycles` periods, at rest before and after.
+  double amplitude = 0.0; // m, A
+  double frequency = 1.0; // Hz, f
+  double t_start = 0.0;   // s
+  double cycles = 1.0;    // periods, a multiple of 1/2 (the velocity is zero at the end); 0 = to the end of the run
+  // Table law: as motion.file / motion.column / motion.after_table, along this axis.
+  std::string table_file;
+  TableColumn table_column = TableColumn::Displacement;
+  TableEnd after_table = TableEnd::Error;
+};
+
 struct MotionConfig {
   MotionLawKind law = MotionLawKind::Release;
   double acceleration = 0.0; // m/s^2, Constant law: a_tank
@@ -88,11 +105,13 @@ struct MotionConfig {
   // Spring-mass law (coupled, tank/spring_mass.hpp): released at t_release from `amplitude` below
   // the static equilibrium, natural frequency `frequency` with the liquid moving rigidly. The
   // experiment's values are not public: docs/motion_laws.md gives the assumptions behind these.
-  double mass = 0.0;          // kg (kg/m in 2D), total moving mass M incl. the liquid; 0 = derived
-  double mass_ratio = 10.0;   // M / liquid mass, when neither mass nor stiffness is given
-  double stiffness = 0.0;     // N/m (per m of width in 2D), k; 0 = M (2 pi f0)^2
-  double damping_ratio = 0.0; // zeta_s: viscous structural damping c = 2 zeta_s M (2 pi f0)
-  double friction = 0.0;      // mu: Coulomb friction F_c = mu M g
+  double mass = 0.0;              // kg (kg/m in 2D), total moving mass M incl. the liquid; 0 = derived
+  double mass_ratio = 10.0;       // M / liquid mass, when neither mass nor stiffness is given
+  double stiffness = 0.0;         // N/m (per m of width in 2D), k; 0 = M (2 pi f0)^2
+  double damping_ratio = 0.0;     // zeta_s: viscous structural damping c = 2 zeta_s M (2 pi f0)
+  double friction = 0.0;          // mu: Coulomb friction F_c = mu M g
+  LateralMotionConfig lateral[2]; // along x and along y (3D)
+  bool translates() const { return lateral[0].law != LateralLawKind::Rest || lateral[1].law != LateralLawKind::Rest; }
 };
 
 struct SchemeConfig {

@@ -29,6 +29,7 @@ struct BudgetRow {
   double closure = 0;         // J, (E - E(0)) - integral of all powers
   double closure_rel = 0;     // closure / dE
   double F_z = 0, F_z_momentum = 0, F_z_dyn = 0, F_z_no_weight = 0; // N, eq. (17)
+  double F_x = 0, F_y = 0, F_x_momentum = 0, F_y_momentum = 0;      // N, the horizontal loads
   double W_ext = 0, W_ext_dyn = 0, E_M_stat = 0;                    // J, eqs. (16), (18)
   double wc_ratio = 0;                                              // c0 / max(U, sqrt(dp/rho0)): eq. (4) wants >= 10
   // The spring-mounted tank (zero for a prescribed motion), J: the structure's kinetic energy, the
@@ -111,7 +112,12 @@ template <int Dim> class EnergyBudget {
     r.F_z_no_weight = rep.Fz_pairs + M_ * g_;
     r.W_ext = -I[P_load_work];         // (16)
     r.W_ext_dyn = -I[P_load_work_dyn]; // (18)
+    r.F_x = rep.Fx_pairs[0];
+    r.F_y = rep.Fx_pairs[1];
+    r.F_x_momentum = rep.Fx_momentum[0];
+    r.F_y_momentum = rep.Fx_momentum[1];
     r.E_M_stat = M_ * (0.5 * tank.v * tank.v + g_ * tank.z);
+    for (const TankState::Lateral& h : tank.lateral) r.E_M_stat += M_ * 0.5 * h.v * h.v;
     const double dp = std::max(r.max_p - r.min_p, 0.0);
     const double scale = std::max(r.max_speed, std::sqrt(dp / rho0_));
     r.wc_ratio = scale > 0 ? c0_ / scale : INFINITY;

@@ -37,6 +37,7 @@ class Writer {
       if (next->written_after == k.name) key(*next, section, c);
   }
   std::string str() const { return os_.str(); }
+  void raw(const std::string& text) { os_ << text; }
 
  private:
   std::ostringstream os_;
@@ -78,12 +79,15 @@ std::string to_toml(const Config& c) {
   if (!c.case_file.empty()) w.comment("Read from " + c.case_file + ".");
   w.comment("Units: SI. Layout and ranges: docs/case_file.md.");
   for (const std::string_view s : case_sections()) {
-    if (!s.empty()) w.section(s);
     std::vector<const CaseKey*> keys;
     for (const CaseKey& k : case_keys())
       if (k.section == s) keys.push_back(&k);
+    Writer section; // a section none of whose keys is written (a law not used) is left out
     for (const CaseKey* k : keys)
-      if (k->written_after.empty()) w.key(*k, keys, c);
+      if (k->written_after.empty()) section.key(*k, keys, c);
+    if (section.str().empty()) continue;
+    if (!s.empty()) w.section(s);
+    w.raw(section.str());
   }
   return w.str();
 }

@@ -43,6 +43,8 @@ constexpr Named<WallType> kWalls[] = {{"free_slip", WallType::FreeSlip}, {"no_sl
 constexpr Named<WallModelKind> kWallModels[] = {{"mirror", WallModelKind::Mirror}, {"dummy", WallModelKind::Dummy}};
 constexpr Named<TankShape> kShapes[] = {
     {"box", TankShape::Box}, {"cylinder", TankShape::Cylinder}, {"mesh", TankShape::Mesh}};
+constexpr Named<LateralLawKind> kLateralLaws[] = {
+    {"rest", LateralLawKind::Rest}, {"harmonic", LateralLawKind::Harmonic}, {"table", LateralLawKind::Table}};
 constexpr Named<TableEnd> kTableEnds[] = {{"error", TableEnd::Error}, {"hold", TableEnd::Hold}};
 constexpr Named<PairPrecision> kPrecisions[] = {{"single", PairPrecision::Single}, {"double", PairPrecision::Double}};
 constexpr Named<AleDivergence> kAleDivergences[] = {{"sum", AleDivergence::Sum},
@@ -204,6 +206,18 @@ void read_motion_file(const CaseReader& r, const CaseItem& file, Config& c) {
   require_regular_file(r, file, file_text, c.motion.table_file);
 }
 
+// motion_x.file / motion_y.file, the table of that axis's table law.
+template <int K> void read_lateral_file(const CaseReader& r, const CaseItem& file, Config& c) {
+  LateralMotionConfig& m = c.motion.lateral[K];
+  const sv section = K == 0 ? "motion_x" : "motion_y";
+  std::string file_text;
+  m.table_file = case_file_path(r, file, file_text);
+  if (m.law != LateralLawKind::Table) return;
+  if (m.table_file.empty())
+    r.fail_missing(section, "file", " (required when " + std::string(section) + ".law = \"table\")");
+  require_regular_file(r, file, file_text, m.table_file);
+}
+
 // tank.mesh, the STL file of tank.shape = "mesh" (and only of it). Its contents are read and
 // checked when the tank is built (read_stl).
 void read_tank_mesh(const CaseReader& r, const CaseItem& file, Config& c) {
@@ -332,9 +346,38 @@ template <double FluidPreset::*field, double FluidConfig::*out> void from_preset
   if (const FluidPreset* f = find_preset(c.fluid.preset)) c.fluid.*out = f->*field;
 }
 
+// The keys of [motion_x] (K = 0) or [motion_y] (K = 1). Written only when the tank translates
+// along that axis: the effective case of every other run, which tools/validate.py keys its runs
+// by, stays as it was.
+#define LAT(member) \
+  [](Config & c) -> auto& { return c.motion.lateral[K].member; }
+template <int K> std::vector<CaseKey> lateral_keys() {
+  const sv section = K == 0 ? "motion_x" : "motion_y";
+  constexpr Range kCycles{[](double v) { return v >= 0 && 2 * v == std::round(2 * v); },
+                          "0 (to the end of the run) or a multiple of 1/2 (the tank ends at rest)"};
+  std::vector<CaseKey> keys = {
+      choice(section, "law", "\"rest\", \"harmonic\" or \"table\"", LAT(law), kLateralLaws),
+      real(section, "amplitude", "m", "m, harmonic: A of A (1 - cos(2 pi f (t - t_start)))", LAT(amplitude)),
+      real(section, "frequency", "Hz", "Hz, harmonic", LAT(frequency), kPositive),
+      real(section, "t_start", "s", "s, harmonic", LAT(t_start), kNonNegative),
+      real(section, "cycles", "periods", "periods, harmonic; 0 = to the end", LAT(cycles), kCycles),
+      {section, "file", KeyType::String, "", "table law", read_lateral_file<K>,
+       [](const Config& c) -> std::optional<std::string> { return quote(c.motion.lateral[K].table_file); }},
+      choice(section, "column", "\"displacement\" or \"acceleration\"", LAT(table_column), kColumns),
+      choice(section, "after_table", "\"error\" or \"hold\"", LAT(after_table), kTableEnds),
+  };
+  for (CaseKey& k : keys)
+    k.write = [w = k.write](const Config& c) -> std::optional<std::string> {
+      if (c.motion.lateral[K].law == LateralLawKind::Rest) return std::nullopt;
+      return w(c);
+    };
+  return keys;
+}
+#undef LAT
+
 std::vector<CaseKey> make_keys() {
   // clang-format off
-  return {
+  std::vector<CaseKey> keys = {
     text("", "name", "", AT(name), non_empty, {nullptr, "", [](Config& c) {
       c.name = fs::path(c.case_file).stem().string();
       if (c.name.empty()) c.name = "case";
@@ -450,6 +493,13 @@ std::vector<CaseKey> make_keys() {
     flag("output", "particle_powers", "snapshots carry per-particle powers", AT(output.particle_powers)),
   };
   // clang-format on
+  // The lateral laws' sections, right after [motion].
+  auto at = std::find_if(keys.begin(), keys.end(), [](const CaseKey& k) { return k.section == "walls"; });
+  for (std::vector<CaseKey> lateral : {lateral_keys<0>(), lateral_keys<1>()}) {
+    at = keys.insert(at, lateral.begin(), lateral.end());
+    at += static_cast<std::ptrdiff_t>(lateral.size());
+  }
+  return keys;
 }
 #undef AT
 
@@ -595,6 +645,18 @@ std::vector<CaseProblem> validate(const Config& c) {
   if (m.mass > 0 && m.stiffness > 0)
     return {{"motion.stiffness", "",
              "give motion.mass or motion.stiffness, not both (the other follows from motion.frequency)"}};
+
+  for (int k = 0; k < 2; ++k) {
+    if (m.lateral[k].law == LateralLawKind::Rest) continue;
+    const std::string key = k == 0 ? "motion_x.law" : "motion_y.law";
+    const std::string law = m.lateral[k].law == LateralLawKind::Harmonic ? "\"harmonic\"" : "\"table\"";
+    if (k == 1 && c.dim != 3) return {{key, law, "is for dim = 3 (a 2D tank moves in x and z)"}};
+    if (m.law == MotionLawKind::SpringMass)
+      return {
+          {key, law, "a spring-mounted tank moves vertically only: give motion.law another law, or no lateral law"}};
+    if ((c.periodic >> k) & 1u)
+      return {{key, law, std::string("the tank cannot translate along its periodic axis ") + (k == 0 ? "x" : "y")}};
+  }
 
   const SchemeConfig& s = c.scheme;
   if (std::isfinite(s.min_pressure) && !s.wall_suction) // finite: given

@@ -45,6 +45,15 @@ const std::vector<SeriesColumn>& series_table() {
        [](const SeriesRow& r) { return r.tank.z; }},
       {"v_tank", "m/s", "tank velocity", [](const SeriesRow& r) { return r.tank.v; }},
       {"a_tank", "m/s^2", "tank acceleration; g_eff = -(g + a_tank) e_z", [](const SeriesRow& r) { return r.tank.a; }},
+      {"x_tank", "m", "tank displacement along x (motion_x; a translating tank only)",
+       [](const SeriesRow& r) { return r.tank.lateral[0].d; }, true},
+      {"v_x_tank", "m/s", "tank velocity along x", [](const SeriesRow& r) { return r.tank.lateral[0].v; }, true},
+      {"a_x_tank", "m/s^2", "tank acceleration along x; g_eff = -g e_z - (a_x_tank, a_y_tank, a_tank)",
+       [](const SeriesRow& r) { return r.tank.lateral[0].a; }, true},
+      {"y_tank", "m", "tank displacement along y (motion_y, 3D)",
+       [](const SeriesRow& r) { return r.tank.lateral[1].d; }, true},
+      {"v_y_tank", "m/s", "tank velocity along y", [](const SeriesRow& r) { return r.tank.lateral[1].v; }, true},
+      {"a_y_tank", "m/s^2", "tank acceleration along y", [](const SeriesRow& r) { return r.tank.lateral[1].a; }, true},
       {"E_K", "J", "kinetic energy in the tank frame, sum m |u|^2 / 2 (per m of width in 2D)",
        [](const SeriesRow& r) { return r.b.E_K; }},
       {"E_P", "J", "potential energy sum m g z, z from the tank bottom", [](const SeriesRow& r) { return r.b.E_P; }},
@@ -75,7 +84,7 @@ const std::vector<SeriesColumn>& series_table() {
        [](const SeriesRow& r) { return r.pw[P_shift_mass]; }},
       {"P_shift_pot", "W", "potential-energy part sum m g dw of P_shift (included in it)",
        [](const SeriesRow& r) { return r.pw[P_shift_potential]; }},
-      {"P_NI", "W", "power of the non-inertial force, -a_tank sum m w",
+      {"P_NI", "W", "power of the non-inertial force, -a_tank sum m w (-A . sum m u for a translating tank)",
        [](const SeriesRow& r) { return r.pw[P_non_inertial]; }},
       {"E_D_V", "J", "dissipated by resolved viscosity, -integral P_V dt (eq. 15), >= 0",
        [](const SeriesRow& r) { return r.b.E_D_viscous; }},
@@ -102,9 +111,19 @@ const std::vector<SeriesColumn>& series_table() {
       {"F_z_dyn", "N", "F_z + M (g + a_tank) (eq. 17)", [](const SeriesRow& r) { return r.b.F_z_dyn; }},
       {"F_z_no_weight", "N", "F_z + M g: the force with the liquid weight removed",
        [](const SeriesRow& r) { return r.b.F_z_no_weight; }},
-      {"W_ext", "J", "-integral F_z v_tank dt (eq. 16)", [](const SeriesRow& r) { return r.b.W_ext; }},
-      {"W_ext_dyn", "J", "-integral F_z^dyn v_tank dt (eq. 18)", [](const SeriesRow& r) { return r.b.W_ext_dyn; }},
-      {"E_M_stat", "J", "M (v_tank^2/2 + g z_tank) (eq. 18)", [](const SeriesRow& r) { return r.b.E_M_stat; }},
+      {"F_x", "N", "force of the liquid on the tank along x, from the fluid-ghost pairs (a translating tank only)",
+       [](const SeriesRow& r) { return r.b.F_x; }, true},
+      {"F_x_momentum", "N", "the same from the momentum balance -M a_x_tank - sum m du_x/dt",
+       [](const SeriesRow& r) { return r.b.F_x_momentum; }, true},
+      {"F_y", "N", "force along y, from the fluid-ghost pairs", [](const SeriesRow& r) { return r.b.F_y; }, true},
+      {"F_y_momentum", "N", "the same from the momentum balance", [](const SeriesRow& r) { return r.b.F_y_momentum; },
+       true},
+      {"W_ext", "J", "-integral F_z v_tank dt (eq. 16); -integral F . V dt for a translating tank",
+       [](const SeriesRow& r) { return r.b.W_ext; }},
+      {"W_ext_dyn", "J", "-integral F_z^dyn v_tank dt (eq. 18); along x and y F^dyn = F + M a",
+       [](const SeriesRow& r) { return r.b.W_ext_dyn; }},
+      {"E_M_stat", "J", "M (|V|^2/2 + g z_tank) (eq. 18), V the tank's velocity",
+       [](const SeriesRow& r) { return r.b.E_M_stat; }},
       {"wc_ratio", "", "c0 / max(max_speed, sqrt((max_p - min_p)/rho0)); eq. (4) wants >= 10",
        [](const SeriesRow& r) { return r.b.wc_ratio; }},
       // The tank on springs (motion.law = "spring_mass"); zero for a prescribed motion.
@@ -133,9 +152,17 @@ const std::vector<SeriesColumn>& series_table() {
   return table;
 }
 
-std::vector<Column> timeseries_columns() {
+std::vector<Column> timeseries_columns(bool lateral) {
   std::vector<Column> c;
-  for (const SeriesColumn& s : series_table()) c.push_back({s.name, s.unit, s.description});
+  for (const SeriesColumn& s : series_table())
+    if (lateral || !s.lateral) c.push_back({s.name, s.unit, s.description});
+  return c;
+}
+
+std::vector<const SeriesColumn*> series_columns(const Config& cfg) {
+  std::vector<const SeriesColumn*> c;
+  for (const SeriesColumn& s : series_table())
+    if (cfg.motion.translates() || !s.lateral) c.push_back(&s);
   return c;
 }
 
@@ -200,8 +227,11 @@ RunOutput<Dim>::RunOutput(const Simulation<Dim>& sim, std::FILE* progress, const
       terminal_(progress_ != nullptr && ::isatty(::fileno(progress_))), start_(std::chrono::steady_clock::now()),
       last_progress_(start_) {
   const StepSize st = sim_.step_size(); // collective
+  columns_ = series_columns(sim.config());
   if (writer_) {
-    series_.emplace(prepare_series(dir_, restart), timeseries_columns(), restart != nullptr);
+    std::vector<Column> header;
+    for (const SeriesColumn* c : columns_) header.push_back({c->name, c->unit, c->description});
+    series_.emplace(prepare_series(dir_, restart), std::move(header), restart != nullptr);
     if (sim.ranks() > 1) // the split's own series: timeseries.csv stays the same bytes for any rank count
       split_.emplace(prepare_series(dir_, restart, "parallel.csv"), parallel_columns(), restart != nullptr);
   }
@@ -365,8 +395,8 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
                         double(sim_.interacting_ghosts()),
                         sim_.budget().dE()};
     std::vector<double> values;
-    values.reserve(series_table().size());
-    for (const SeriesColumn& c : series_table()) values.push_back(c.value(row));
+    values.reserve(columns_.size());
+    for (const SeriesColumn* c : columns_) values.push_back(c->value(row));
     if (writer_) series_->write_row(values);
     worst_imbalance_ = std::max(worst_imbalance_, sim_.imbalance());
     if (split_)

@@ -32,10 +32,16 @@ struct SeriesColumn {
   const char* unit;
   const char* description;
   double (*value)(const SeriesRow&);
+  // Written only by a run whose tank translates ([motion_x], [motion_y]): the series of every
+  // other run keeps its columns, so that a run of an earlier version continues (restart appends).
+  bool lateral = false;
 };
 const std::vector<SeriesColumn>& series_table();
-// The time-series columns, in order (documented in docs/outputs.md).
-std::vector<Column> timeseries_columns();
+// The time-series columns of a run, in order (documented in docs/outputs.md); `lateral`: with
+// those of a translating tank (all of them, for the documentation).
+std::vector<Column> timeseries_columns(bool lateral = true);
+// The columns a run of `cfg` writes.
+std::vector<const SeriesColumn*> series_columns(const Config& cfg);
 
 // Every entry a run writes in its output folder: what makes a folder another run's, and what
 // `run --overwrite` removes (a driver's files, such as run.log or validate.key, stay).
@@ -83,8 +89,9 @@ template <int Dim> class RunOutput {
 
   const Simulation<Dim>& sim_;
   std::string dir_;
-  bool writer_;                            // rank 0: the one that writes files
-  std::optional<TimeSeriesWriter> series_; // rank 0 only
+  bool writer_;                              // rank 0: the one that writes files
+  std::vector<const SeriesColumn*> columns_; // of the time series: series_columns(the case)
+  std::optional<TimeSeriesWriter> series_;   // rank 0 only
   std::optional<SnapshotWriter> snapshots_;
   std::optional<TimeSeriesWriter> split_; // parallel.csv, several ranks only
   double worst_imbalance_ = 1;

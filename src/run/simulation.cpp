@@ -205,14 +205,14 @@ template <int Dim> void Simulation<Dim>::set_initial_velocity(const std::functio
 template <int Dim> void Simulation<Dim>::evaluate(double t, const TankDof* y, Rates<Dim>& rates, StageReport& report) {
   if (!spring_) {
     const TankState tank = motion_->at(t);
-    scheme_.evaluate(P_, *walls_, tank.a, rates, report);
+    scheme_.evaluate(P_, *walls_, frame_acceleration<Dim>(tank), rates, report);
     report.tank = tank;
   } else {
     // The tank on springs: this stage's liquid force F_z gives this stage's tank acceleration (S1),
     // and the liquid's body force of (5) uses that same acceleration (reframe), so the energy of
     // tank + liquid closes. Only the ghosts' hydrostatic correction, needed to compute F_z, uses the
     // acceleration of the previous stage (docs/motion_laws.md, "Coupling").
-    scheme_.evaluate(P_, *walls_, a_walls_, rates, report);
+    scheme_.evaluate(P_, *walls_, frame_acceleration<Dim>(TankState{0, 0, a_walls_}), rates, report);
     report.tank = spring_->state(t_ < spring_->release_time(), *y, report.Fz_pairs);
     scheme_.reframe(P_, a_walls_, report.tank.a, rates, report);
     a_walls_ = report.tank.a;
@@ -221,9 +221,15 @@ template <int Dim> void Simulation<Dim>::evaluate(double t, const TankDof* y, Ra
     report.powers[P_struct_coulomb] = spring_->coulomb_power(report.tank.v);
   }
   const TankState& tank = report.tank;
-  // The power of the liquid's force on the moving tank, for W_ext (16) and W_ext^dyn (18).
+  // The power of the liquid's force on the moving tank, for W_ext (16) and W_ext^dyn (18): F . V,
+  // and (F + M (g e_z + A)) . V, the force less that of the liquid held at rest in the frame.
+  const double M = budget_.mass();
   report.powers[P_load_work] = report.Fz_pairs * tank.v;
-  report.powers[P_load_work_dyn] = (report.Fz_pairs + budget_.mass() * (cfg_.scheme.gravity + tank.a)) * tank.v;
+  report.powers[P_load_work_dyn] = (report.Fz_pairs + M * (cfg_.scheme.gravity + tank.a)) * tank.v;
+  for (int k = 0; k < Dim - 1; ++k) { // the lateral translation adds its axes (zero for the heave alone)
+    report.powers[P_load_work] += report.Fx_pairs[k] * tank.lateral[k].v;
+    report.powers[P_load_work_dyn] += (report.Fx_pairs[k] + M * tank.lateral[k].a) * tank.lateral[k].v;
+  }
 }
 
 template <int Dim> void Simulation<Dim>::evaluate_first_stage() {

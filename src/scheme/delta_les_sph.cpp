@@ -136,9 +136,9 @@ template <int Dim> double DeltaLesSph<Dim>::mu_T(double normD) const {
   return k_.les ? std::min(k_.rho0 * k_.CS_l2 * normD, k_.mu_T_max) : 0.0;
 }
 
-template <int Dim> void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const WallModel<Dim>& walls, double a_tank,
+template <int Dim> void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const WallModel<Dim>& walls, const Vec<Dim>& A,
                                                    Rates<Dim>& rates, StageReport& report) {
-  const Vec<Dim> g = g_eff(a_tank);
+  const Vec<Dim> g = g_eff(A);
   timer_.mark(S_ghosts);
   check_state(P); // a non-finite input is named before it spreads to neighbours
   // The list serves while nobody, on any rank, moved more than half the skin; else a new halo.
@@ -168,7 +168,7 @@ template <int Dim> void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const Wall
   sync_->shifting(P);
   walls.update_shifting(P);
   timer_.mark(S_rates);
-  rates_pass(P, a_tank, rates, report); // eq. (5) with (6) and (8); powers; loads
+  rates_pass(P, A, rates, report); // eq. (5) with (6) and (8); powers; loads
   timer_.stop();
 }
 
@@ -313,9 +313,11 @@ template <int Dim> void DeltaLesSph<Dim>::fill_gradient_inputs(const Particles<D
 
 template <int Dim> void DeltaLesSph<Dim>::StageSums::merge(const StageSums& o) {
   for (std::size_t k = 0; k < n_powers; ++k) powers[k].merge(o.powers[k]);
-  f_ghost_z.merge(o.f_ghost_z);
+  for (int a = 0; a < Dim; ++a) {
+    f_ghost[a].merge(o.f_ghost[a]);
+    m_du[a].merge(o.m_du[a]);
+  }
   M.merge(o.M);
-  m_dw.merge(o.m_dw);
   max_acc = std::max(max_acc, o.max_acc);
   max_visc = std::max(max_visc, o.max_visc);
   max_stiffness = std::max(max_stiffness, o.max_stiffness);
@@ -326,10 +328,10 @@ template <int Dim> void DeltaLesSph<Dim>::StageSums::merge(const StageSums& o) {
 // The rates pass for one list of terms: each block's rows from the rates kernel, then per particle
 // its rates and powers into the thread's sums, merged into total (exact: in any order).
 template <int Dim> template <class Terms, class Store>
-void DeltaLesSph<Dim>::rates_blocks(const Store& st, const Particles<Dim>& P, double a_tank, Rates<Dim>& rates,
+void DeltaLesSph<Dim>::rates_blocks(const Store& st, const Particles<Dim>& P, const Vec<Dim>& A, Rates<Dim>& rates,
                                     StageSums& total) const {
   const std::size_t n = P.n_owned;
-  const Vec<Dim> g = g_eff(a_tank);
+  const Vec<Dim> g = g_eff(A);
   constexpr int z = z_axis<Dim>;
   const PairRowsFn<Terms> kernel = pair_rows_for<Terms>(active_isa());
   const std::size_t n_blocks = (n + reduction_block - 1) / reduction_block;
@@ -351,7 +353,10 @@ void DeltaLesSph<Dim>::rates_blocks(const Store& st, const Particles<Dim>& P, do
         rates.du[i] = t.f / rho_i + g;
         rates.dr[i] = u_i + du_i;
         PowerArray& w = t.w;
-        w[P_non_inertial] = -m_i * a_tank * u_i[z];
+        // P_NI = u_i . (-m_i A), axis by axis in the order z, x[, y]: for the heave alone exactly
+        // -m_i a_tank w_i, the other terms adding zero.
+        w[P_non_inertial] = -m_i * A[z] * u_i[z];
+        for (int a = 0; a < z; ++a) w[P_non_inertial] += -m_i * A[a] * u_i[a];
         for (std::size_t k = 0; k < n_powers; ++k) sum.powers[k].add(w[k]);
         const double mu_T_i = mu_T(P.normD[i]);
         if (k_.diagnostics) {
@@ -360,9 +365,11 @@ void DeltaLesSph<Dim>::rates_blocks(const Store& st, const Particles<Dim>& P, do
           diag_.stiffness[i] = q.stiffness;
           diag_.acceleration[i] = rates.du[i].norm();
         }
-        sum.f_ghost_z.add(V_i * t.f_wall[z]);
+        for (int a = 0; a < Dim; ++a) {
+          sum.f_ghost[a].add(V_i * t.f_wall[a]);
+          sum.m_du[a].add(m_i * rates.du[i][a]);
+        }
         sum.M.add(m_i);
-        sum.m_dw.add(m_i * rates.du[i][z]);
         sum.max_acc = std::max(sum.max_acc, rates.du[i].norm());
         sum.max_visc = std::max(sum.max_visc, k_.mu + mu_T_i);
         sum.max_stiffness = std::max(sum.max_stiffness, q.stiffness);
@@ -381,7 +388,7 @@ void DeltaLesSph<Dim>::rates_blocks(const Store& st, const Particles<Dim>& P, do
 // term (scheme/terms/rates_terms.hpp) from the rates kernel; from them, per particle, the rates,
 // the powers of docs/scheme.md section 6 (each term's u_i . f and (p_i / rho_i) drho/dt, fluid and
 // wall pairs apart where it says) and the wall loads (terms::particle_rates).
-template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, double a_tank, Rates<Dim>& rates,
+template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, const Vec<Dim>& A, Rates<Dim>& rates,
                                                      StageReport& report) const {
   const std::size_t n = P.n_owned;
   rates.resize(n);
@@ -397,28 +404,33 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, do
   with_pairs([&](const auto& st) {
     using Real = typename std::decay_t<decltype(st)>::Real;
     if (k_.diffusion) {
-      if (k_.shifting) rates_blocks<terms::RatesTerms<Dim, Real, true, true>>(st, P, a_tank, rates, sum);
-      else rates_blocks<terms::RatesTerms<Dim, Real, true, false>>(st, P, a_tank, rates, sum);
+      if (k_.shifting) rates_blocks<terms::RatesTerms<Dim, Real, true, true>>(st, P, A, rates, sum);
+      else rates_blocks<terms::RatesTerms<Dim, Real, true, false>>(st, P, A, rates, sum);
     } else {
-      if (k_.shifting) rates_blocks<terms::RatesTerms<Dim, Real, false, true>>(st, P, a_tank, rates, sum);
-      else rates_blocks<terms::RatesTerms<Dim, Real, false, false>>(st, P, a_tank, rates, sum);
+      if (k_.shifting) rates_blocks<terms::RatesTerms<Dim, Real, false, true>>(st, P, A, rates, sum);
+      else rates_blocks<terms::RatesTerms<Dim, Real, false, false>>(st, P, A, rates, sum);
     }
   });
   // Across ranks: the same sums and extrema on every one; a non-finite rate on any rank ends the
   // stage on all (NonFiniteError), so that they fail together.
   {
-    std::array<ExactSum, n_powers + 4> all;
+    constexpr std::size_t f0 = n_powers, d0 = n_powers + Dim, m0 = n_powers + 2 * Dim;
+    std::array<ExactSum, n_powers + 2 * Dim + 2> all;
     for (std::size_t k = 0; k < n_powers; ++k) all[k] = sum.powers[k];
-    all[n_powers] = sum.f_ghost_z;
-    all[n_powers + 1] = sum.M;
-    all[n_powers + 2] = sum.m_dw;
-    all[n_powers + 3].add(double(sum.n_free_surface));
+    for (int a = 0; a < Dim; ++a) {
+      all[f0 + a] = sum.f_ghost[a];
+      all[d0 + a] = sum.m_du[a];
+    }
+    all[m0] = sum.M;
+    all[m0 + 1].add(double(sum.n_free_surface));
     sync_->sum(all.data(), all.size());
     for (std::size_t k = 0; k < n_powers; ++k) sum.powers[k] = all[k];
-    sum.f_ghost_z = all[n_powers];
-    sum.M = all[n_powers + 1];
-    sum.m_dw = all[n_powers + 2];
-    sum.n_free_surface = static_cast<std::size_t>(all[n_powers + 3].value());
+    for (int a = 0; a < Dim; ++a) {
+      sum.f_ghost[a] = all[f0 + a];
+      sum.m_du[a] = all[d0 + a];
+    }
+    sum.M = all[m0];
+    sum.n_free_surface = static_cast<std::size_t>(all[m0 + 1].value());
     double x[4] = {sum.max_acc, sum.max_visc, sum.max_stiffness, sum.bad < n ? 1.0 : 0.0};
     sync_->max(x, 4);
     sum.max_acc = x[0];
@@ -438,10 +450,16 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, do
   rep.max_visc = sum.max_visc;
   rep.max_stiffness = sum.max_stiffness;
   rep.n_free_surface = sum.n_free_surface;
-  const double f_ghost_z = sum.f_ghost_z.value(), M = sum.M.value(), sum_m_dw = sum.m_dw.value();
-  // The liquid pushes the tank with minus the force the ghosts exert on it.
-  rep.Fz_pairs = -f_ghost_z;
-  rep.Fz_momentum = -M * (k_.g + a_tank) - sum_m_dw;
+  constexpr int z = z_axis<Dim>;
+  const double M = sum.M.value();
+  // The liquid pushes the tank with minus the force the ghosts exert on it; the momentum balance
+  // of the liquid in the inertial frame gives the same, M g_eff - sum m du/dt.
+  rep.Fz_pairs = -sum.f_ghost[z].value();
+  rep.Fz_momentum = -M * (k_.g + A[z]) - sum.m_du[z].value();
+  for (int a = 0; a < z; ++a) {
+    rep.Fx_pairs[a] = 0.0 - sum.f_ghost[a].value(); // 0 - x: no "-0" in the outputs
+    rep.Fx_momentum[a] = -M * A[a] - sum.m_du[a].value();
+  }
   report = rep;
 }
 

@@ -53,8 +53,11 @@ struct StageReport {
   PowerArray powers{};    // W, see diagnostics/powers.hpp
   double Fz_pairs = 0;    // N, force of the liquid on the tank from the fluid-ghost pairs
   double Fz_momentum = 0; // N, the same from the momentum balance -M (g + a) - sum m dw/dt
-  double max_acc = 0;     // m/s^2, max |du/dt| (for dt_a)
-  double max_visc = 0;    // Pa s, max (mu + mu^T_i) (for dt_v)
+  // N, the horizontal forces along x and y (3D), from the pairs and from the momentum balance
+  // -M A_x - sum m du_x/dt (A the tank's acceleration).
+  double Fx_pairs[2] = {0, 0}, Fx_momentum[2] = {0, 0};
+  double max_acc = 0;  // m/s^2, max |du/dt| (for dt_a)
+  double max_visc = 0; // Pa s, max (mu + mu^T_i) (for dt_v)
   // 1/s, max_i sum_j F_ij V_j (2 delta_ij + K (mu + mu^T_ij) / rho_i): the diagonal rate of the
   // explicit diffusion operators (6) and (8) as the particles actually stand (for dt_d).
   double max_stiffness = 0;
@@ -84,17 +87,19 @@ template <int Dim> class DeltaLesSph {
   explicit DeltaLesSph(const Config& cfg);
 
   // Computes the rates of P's owned particles at the state stored in P, for a tank whose
-  // acceleration is a_tank (m/s^2). Rebuilds ghosts and neighbours when the owned particles have
+  // acceleration is A (m/s^2, frame_acceleration). Rebuilds ghosts and neighbours when the owned particles have
   // moved more than half the skin since the last build, otherwise moves the ghosts with them.
-  void evaluate(Particles<Dim>& P, const WallModel<Dim>& walls, double a_tank, Rates<Dim>& rates, StageReport& report);
+  void evaluate(Particles<Dim>& P, const WallModel<Dim>& walls, const Vec<Dim>& A, Rates<Dim>& rates,
+                StageReport& report);
 
-  // Moves evaluated rates from the frame acceleration a_from to a_to: the body force -(g + a) e_z of
+  // Moves evaluated rates from the vertical frame acceleration a_from to a_to: the body force -(g + a) e_z of
   // (5) in du/dt, P_NI, F_z^momentum and max |du/dt| follow; the ghosts keep their state (a coupled
   // tank learns its acceleration from this stage's F_z, which needs the ghosts first).
   void reframe(const Particles<Dim>& P, double a_from, double a_to, Rates<Dim>& rates, StageReport& report) const;
 
-  // Effective gravity in the tank frame: g_eff = -(g + a_tank) e_z.
-  Vec<Dim> g_eff(double a_tank) const { return -(k_.g + a_tank) * e_z<Dim>(); }
+  // Effective gravity in the tank frame, for a tank accelerating at A: g_eff = -g e_z - A (eq. 5's
+  // body force; -(g + a_tank) e_z for the paper's heave).
+  Vec<Dim> g_eff(const Vec<Dim>& A) const { return -k_.g * e_z<Dim>() - A; }
 
   // hold = true: the next evaluations keep the shifting velocity du, the free-surface flags and
   // the normals of the last evaluation instead of computing them again (the RK4 stages 2 to 4 of
@@ -134,7 +139,7 @@ template <int Dim> class DeltaLesSph {
   void equation_of_state(Particles<Dim>& P) const;
   void gradient_pass(Particles<Dim>& P);
   void surface_pass(Particles<Dim>& P, const WallModel<Dim>& walls);
-  void rates_pass(const Particles<Dim>& P, double a_tank, Rates<Dim>& rates, StageReport& report) const;
+  void rates_pass(const Particles<Dim>& P, const Vec<Dim>& A, Rates<Dim>& rates, StageReport& report) const;
 
  private:
   // An owned or halo particle, or a purely periodic image (no mirrored axis): a fluid-fluid pair.
@@ -164,7 +169,8 @@ template <int Dim> class DeltaLesSph {
   // processes (issue 53); the extrema and counts are exact anyway.
   struct StageSums {
     std::array<ExactSum, n_powers> powers;
-    ExactSum f_ghost_z, M, m_dw;
+    std::array<ExactSum, Dim> f_ghost, m_du; // sum V_i f_wall_i and sum m_i du_i/dt, per axis
+    ExactSum M;
     double max_acc = 0, max_visc = 0, max_stiffness = 0;
     std::size_t n_free_surface = 0;
     std::size_t bad = SIZE_MAX; // first particle with a non-finite rate
@@ -189,8 +195,8 @@ template <int Dim> class DeltaLesSph {
   // The gradient pass for the terms::GradientTerms of Shifting and N4, with the store of its precision.
   template <bool Shifting, bool N4, class Store> void gradient_blocks(const Store& st, Particles<Dim>& P);
   // The rates pass for the terms of Terms (a terms::RatesTerms), with the store of its precision.
-  template <class Terms, class Store>
-  void rates_blocks(const Store& st, const Particles<Dim>& P, double a_tank, Rates<Dim>& rates, StageSums& total) const;
+  template <class Terms, class Store> void rates_blocks(const Store& st, const Particles<Dim>& P, const Vec<Dim>& A,
+                                                        Rates<Dim>& rates, StageSums& total) const;
   void fill_state_inputs(const Particles<Dim>& P) const;
   void fill_gradient_inputs(const Particles<Dim>& P) const;
   bool double_pairs_ = false;

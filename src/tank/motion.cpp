@@ -90,6 +90,40 @@ std::string ReleaseLaw::describe() const {
       expo ? "" : fmt::format(" (at rest at z = A_r from t = {:g} s)", t_r_ + tau_));
 }
 
+// ---- Harmonic (a lateral law) ----------------------------------------------------------------
+
+HarmonicLaw::HarmonicLaw(double amplitude, double frequency, double t_start, double cycles, std::string axis)
+    : A_(amplitude), f_(frequency), t0_(t_start), cycles_(cycles), w_(2 * std::numbers::pi * frequency),
+      axis_(std::move(axis)) {
+  const std::string key = "motion_" + axis_ + ".";
+  require_finite(A_, (key + "amplitude").c_str());
+  require_finite(f_, (key + "frequency").c_str());
+  require_finite(t0_, (key + "t_start").c_str());
+  require_finite(cycles_, (key + "cycles").c_str());
+  if (f_ <= 0) fail(fmt::format("motion law harmonic: {}frequency must be > 0 Hz (got {})", key, f_));
+  if (t0_ < 0) fail(fmt::format("motion law harmonic: {}t_start must be >= 0 s (got {})", key, t0_));
+  if (cycles_ < 0 || 2 * cycles_ != std::round(2 * cycles_))
+    fail(
+        fmt::format("motion law harmonic: {}cycles must be 0 (to the end) or a multiple of 1/2 "
+                    "(so that the tank ends at rest), got {}",
+                    key, cycles_));
+}
+
+TankState HarmonicLaw::at(double t) const {
+  if (t < t0_) return {};
+  // After the last cycle: at rest where it ended (d = 0 after whole cycles, 2 A after half ones).
+  if (cycles_ > 0 && t > t0_ + cycles_ / f_) return {std::fmod(cycles_, 1.0) == 0 ? 0.0 : 2 * A_, 0.0, 0.0};
+  const double c = std::cos(w_ * (t - t0_)), sn = std::sin(w_ * (t - t0_));
+  return {A_ * (1 - c), A_ * w_ * sn, A_ * w_ * w_ * c};
+}
+
+std::string HarmonicLaw::describe() const {
+  return fmt::format("harmonic along {}: {} = A (1 - cos(2 pi f (t - t0))), A = {:g} m, f = {:g} Hz, t0 = {:g} s, {}",
+                     axis_, axis_, A_, f_, t0_,
+                     cycles_ > 0 ? fmt::format("{:g} cycles, then at rest from t = {:g} s", cycles_, t0_ + cycles_ / f_)
+                                 : std::string("to the end of the run"));
+}
+
 // ---- Table ------------------------------------------------------------------------------------
 
 namespace {
@@ -344,18 +378,74 @@ std::unique_ptr<MotionLaw> make_motion_law(const MotionConfig& cfg) {
   fail("motion law: unknown law kind");
 }
 
-std::unique_ptr<MotionLaw> make_motion_law(const Config& cfg) {
-  auto law = make_motion_law(cfg.motion);
-  const auto* table = dynamic_cast<const TableLaw*>(law.get());
+std::unique_ptr<MotionLaw> make_lateral_law(const LateralMotionConfig& cfg, const char* axis) {
+  switch (cfg.law) {
+    case LateralLawKind::Rest:
+      return std::make_unique<RestLaw>();
+    case LateralLawKind::Harmonic:
+      return std::make_unique<HarmonicLaw>(cfg.amplitude, cfg.frequency, cfg.t_start, cfg.cycles, axis);
+    case LateralLawKind::Table:
+      if (cfg.table_file.empty()) fail(fmt::format("motion_{} law table: motion_{}.file is empty", axis, axis));
+      return std::make_unique<TableLaw>(TableLaw::from_file(cfg.table_file, cfg.table_column));
+  }
+  fail("motion law: unknown lateral law kind");
+}
+
+namespace {
+
+// A table that ends before the run does, unless it is to be held (`key`: the section of its keys).
+void check_table_end(const MotionLaw& law, TableEnd after, const Config& cfg, const std::string& key) {
+  const auto* table = dynamic_cast<const TableLaw*>(&law);
   // The run ends at end_time - eps (run/simulation.cpp): a table reaching that far covers it.
   const double eps = 1e-12 * std::max(1.0, cfg.end_time);
-  if (table && cfg.motion.after_table == TableEnd::Error && table->last_time() < cfg.end_time - eps)
-    fail(
-        fmt::format("motion table '{}' ends at t = {:.6g} s, before end_time = {:.6g} s: from there the "
-                    "tank would be held at rest (v jumps from {:.3g} m/s to 0); extend the table, "
-                    "shorten end_time, or set motion.after_table = \"hold\" to hold it on purpose",
-                    printable(table->source()), table->last_time(), cfg.end_time, table->at(table->last_time()).v));
-  return law;
+  if (table && after == TableEnd::Error && table->last_time() < cfg.end_time - eps)
+    fail(fmt::format(
+        "{} table '{}' ends at t = {:.6g} s, before end_time = {:.6g} s: from there the "
+        "tank would be held at rest (v jumps from {:.3g} m/s to 0); extend the table, "
+        "shorten end_time, or set {}.after_table = \"hold\" to hold it on purpose",
+        key, printable(table->source()), table->last_time(), cfg.end_time, table->at(table->last_time()).v, key));
+}
+
+// The vertical law with the lateral ones: z, v, a from the first, TankState::lateral from the others.
+class TranslationLaw final : public MotionLaw {
+ public:
+  TranslationLaw(std::unique_ptr<MotionLaw> vertical, std::unique_ptr<MotionLaw> x, std::unique_ptr<MotionLaw> y)
+      : vertical_(std::move(vertical)), lateral_{std::move(x), std::move(y)} {}
+  TankState at(double t) const override {
+    TankState s = vertical_->at(t);
+    for (int k = 0; k < 2; ++k)
+      if (lateral_[k]) {
+        const TankState q = lateral_[k]->at(t);
+        s.lateral[k] = {q.z, q.v, q.a};
+      }
+    return s;
+  }
+  std::string describe() const override {
+    std::string d = vertical_->describe();
+    for (int k = 0; k < 2; ++k)
+      if (lateral_[k]) d += fmt::format("; along {}: {}", k == 0 ? "x" : "y", lateral_[k]->describe());
+    return d;
+  }
+
+ private:
+  std::unique_ptr<MotionLaw> vertical_, lateral_[2];
+};
+
+} // namespace
+
+std::unique_ptr<MotionLaw> make_motion_law(const Config& cfg) {
+  auto law = make_motion_law(cfg.motion);
+  check_table_end(*law, cfg.motion.after_table, cfg, "motion");
+  std::unique_ptr<MotionLaw> lateral[2];
+  for (int k = 0; k < 2; ++k) {
+    const LateralMotionConfig& m = cfg.motion.lateral[k];
+    if (m.law == LateralLawKind::Rest) continue;
+    const char* axis = k == 0 ? "x" : "y";
+    lateral[k] = make_lateral_law(m, axis);
+    check_table_end(*lateral[k], m.after_table, cfg, std::string("motion_") + axis);
+  }
+  if (!lateral[0] && !lateral[1]) return law; // the tank only heaves: the law itself
+  return std::make_unique<TranslationLaw>(std::move(law), std::move(lateral[0]), std::move(lateral[1]));
 }
 
 } // namespace sloshsph

@@ -1,7 +1,10 @@
 #pragma once
-// Prescribed vertical motion of the tank: z_tank(t), v_tank(t), a_tank(t) (docs/scheme.md,
-// sections 1.1 and 7.1; docs/motion_laws.md). The solver works in the tank frame, where every particle feels
-// g_eff = -(g + a_tank) e_z; the energy budget needs v_tank for W_ext (eq. 16, 18).
+// Prescribed motion of the tank: z_tank(t), v_tank(t), a_tank(t) (docs/scheme.md, sections 1.1
+// and 7.1; docs/motion_laws.md), and a translation along x and y. The tank does not turn, so
+// the solver works in the tank frame, where every particle feels g_eff = -g e_z - A with A the
+// tank's acceleration; the energy budget needs the tank's velocity for W_ext (eq. 16, 18).
+#include "core/types.hpp"
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,8 +17,32 @@ namespace sloshsph {
 // acceleration (m/s^2); up is positive. v and a are always the exact derivatives of the z that
 // the law represents (between its documented discontinuities).
 struct TankState {
+  TankState() = default;
+  TankState(double z_, double v_, double a_) : z(z_), v(v_), a(a_) {} // the vertical motion alone
   double z = 0, v = 0, a = 0;
+  // The translation along x and along y (3D) from the initial position ([motion_x], [motion_y]):
+  // displacement (m), velocity (m/s), acceleration (m/s^2). Zero for a tank that only heaves.
+  struct Lateral {
+    double d = 0, v = 0, a = 0;
+  };
+  Lateral lateral[2];
 };
+
+// The tank's acceleration A and velocity V as vectors of the run's axes (x, z in 2D; x, y, z in 3D).
+template <int Dim> Vec<Dim> frame_acceleration(const TankState& t) {
+  Vec<Dim> A = Vec<Dim>::Zero();
+  A[0] = t.lateral[0].a;
+  if constexpr (Dim == 3) A[1] = t.lateral[1].a;
+  A[Dim - 1] = t.a;
+  return A;
+}
+template <int Dim> Vec<Dim> frame_velocity(const TankState& t) {
+  Vec<Dim> V = Vec<Dim>::Zero();
+  V[0] = t.lateral[0].v;
+  if constexpr (Dim == 3) V[1] = t.lateral[1].v;
+  V[Dim - 1] = t.v;
+  return V;
+}
 
 class MotionLaw {
  public:
@@ -30,9 +57,14 @@ class MotionLaw {
 std::unique_ptr<MotionLaw> make_motion_law(const MotionConfig& cfg);
 
 // The same, checked against the run: a table that ends before cfg.end_time is refused (naming
-// the file, its last time and end_time) unless cfg.motion.after_table = Hold. What `run`,
-// `info` and `restart` check before anything else, and what a Simulation builds.
+// the file, its last time and end_time) unless cfg.motion.after_table = Hold. With a lateral law
+// ([motion_x], [motion_y]) the law returned also fills TankState::lateral. What `run`, `info`
+// and `restart` check before anything else, and what a Simulation builds.
 std::unique_ptr<MotionLaw> make_motion_law(const Config& cfg);
+
+// One lateral law along its axis, as a MotionLaw whose z, v, a are that axis's d, v, a; `axis`
+// ("x" or "y") names its section in messages.
+std::unique_ptr<MotionLaw> make_lateral_law(const LateralMotionConfig& cfg, const char* axis);
 
 // ---- The laws themselves (make_motion_law is the usual entry point) ----------------------------
 
@@ -67,6 +99,21 @@ class ReleaseLaw final : public MotionLaw {
  private:
   double f0_, t_r_, A_r_, tau_, w_;
   EnvelopeKind envelope_;
+};
+
+// d = A (1 - cos(w s)), s = t - t_start, w = 2 pi f, for 0 <= s <= S = cycles / f (S infinite
+// when cycles = 0); at rest at d = 0 before t_start and at d(S) after. v = A w sin(w s) is zero at
+// both ends when cycles is a multiple of 1/2; a = A w^2 cos(w s) jumps at both, as the release
+// law's does.
+class HarmonicLaw final : public MotionLaw {
+ public:
+  HarmonicLaw(double amplitude, double frequency, double t_start, double cycles, std::string axis);
+  TankState at(double t) const override;
+  std::string describe() const override;
+
+ private:
+  double A_, f_, t0_, cycles_, w_;
+  std::string axis_;
 };
 
 // A sampled law (times t_0 < ... < t_n-1, s; values z in m or a in m/s^2).

@@ -182,6 +182,18 @@ void expect_same(const Config& a, const Config& b) {
   EXPECT_EQ(a.motion.stiffness, b.motion.stiffness);
   EXPECT_EQ(a.motion.damping_ratio, b.motion.damping_ratio);
   EXPECT_EQ(a.motion.friction, b.motion.friction);
+  for (int k = 0; k < 2; ++k) { // a lateral law at rest writes no keys: its other values are not kept
+    const LateralMotionConfig &p = a.motion.lateral[k], &q = b.motion.lateral[k];
+    EXPECT_EQ(p.law, q.law);
+    if (p.law == LateralLawKind::Rest) continue;
+    EXPECT_EQ(p.amplitude, q.amplitude);
+    EXPECT_EQ(p.frequency, q.frequency);
+    EXPECT_EQ(p.t_start, q.t_start);
+    EXPECT_EQ(p.cycles, q.cycles);
+    EXPECT_EQ(p.table_file, q.table_file);
+    EXPECT_EQ(p.table_column, q.table_column);
+    EXPECT_EQ(p.after_table, q.after_table);
+  }
   EXPECT_EQ(a.walls, b.walls);
   const SchemeConfig &s = a.scheme, &t = b.scheme;
   EXPECT_EQ(s.c0, t.c0);
@@ -739,6 +751,45 @@ TEST(CaseFile, TankShapesAndBaffles) {
   EXPECT_EQ(box.tank.shape, TankShape::Box);
   EXPECT_TRUE(box.tank.baffles.empty());
   EXPECT_TRUE(box.fill.meniscus);
+}
+
+TEST(CaseFile, LateralMotion) {
+  // No [motion_x] or [motion_y] unless the tank translates: every other run's effective case is
+  // the one it was.
+  const Config still = parse_case(kMinimal, "m.toml");
+  EXPECT_FALSE(still.motion.translates());
+  EXPECT_EQ(to_toml(still).find("[motion_x]"), std::string::npos);
+  EXPECT_EQ(to_toml(still).find("[motion_y]"), std::string::npos);
+  const std::string sway =
+      "dim = 3\nend_time = 0.5\n[resolution]\nN = 12\n[fill]\nheight = 0.03\n[tank]\nwidth = 0.05\n"
+      "[motion_y]\nlaw = \"harmonic\"\namplitude = 0.002\nfrequency = 3.5\ncycles = 2.5\n"
+      "t_start = 0.1\n";
+  const Config c = parse_case(sway, "s.toml");
+  EXPECT_TRUE(c.motion.translates());
+  EXPECT_EQ(c.motion.lateral[1].law, LateralLawKind::Harmonic);
+  EXPECT_EQ(c.motion.lateral[1].amplitude, 0.002);
+  EXPECT_EQ(c.motion.lateral[1].frequency, 3.5);
+  EXPECT_EQ(c.motion.lateral[1].cycles, 2.5);
+  EXPECT_EQ(c.motion.lateral[1].t_start, 0.1);
+  EXPECT_EQ(c.motion.lateral[0].law, LateralLawKind::Rest);
+  const std::string text = to_toml(c);
+  EXPECT_NE(text.find("[motion_y]\nlaw = \"harmonic\""), std::string::npos) << text;
+  EXPECT_EQ(text.find("[motion_x]"), std::string::npos);
+  expect_same(parse_case(text, "s2.toml"), c);
+}
+
+TEST(CaseFileErrors, LateralMotion) {
+  EXPECT_HAS(error_of(minimal_plus("[motion_y]\nlaw = \"harmonic\"\n")),
+             "key 'motion_y.law' = \"harmonic\": is for dim = 3 (a 2D tank moves in x and z)");
+  EXPECT_HAS(
+      error_of(minimal_plus("[motion_x]\nlaw = \"harmonic\"\ncycles = 0.7\n")),
+      "cases/bad.toml:11:1: key 'motion_x.cycles' = 0.7: must be 0 (to the end of the run) or a multiple of 1/2");
+  EXPECT_HAS(error_of(minimal_plus("[motion_x]\nlaw = \"sway\"\n")),
+             "key 'motion_x.law' = \"sway\": must be one of \"rest\", \"harmonic\", \"table\"");
+  EXPECT_HAS(error_of(minimal_plus("[motion]\nlaw = \"spring_mass\"\n[motion_x]\nlaw = \"harmonic\"\n")),
+             "key 'motion_x.law' = \"harmonic\": a spring-mounted tank moves vertically only");
+  EXPECT_HAS(error_of(minimal_plus("[motion_x]\nlaw = \"table\"\n")),
+             "missing required key 'motion_x.file' (required when motion_x.law = \"table\")");
 }
 
 TEST(CaseFileErrors, TankShapesAndBaffles) {

@@ -430,4 +430,82 @@ TEST(MotionTable, WhatIsNotARegularFileIsRefused) {
 }
 
 } // namespace
+// ---- The lateral translation ([motion_x], [motion_y]) -------------------------------------
+
+TEST(MotionHarmonic, DerivativesAreExactAndItEndsAtRest) {
+  const double A = 0.004, f = 1.3, t0 = 0.2, w = 2 * kPi * f;
+  for (const double cycles : {1.0, 1.5}) {
+    const HarmonicLaw law(A, f, t0, cycles, "x");
+    const double t_end = t0 + cycles / f, h = 2e-6;
+    int checked = 0;
+    for (double t = t0 + 1e-4; t < t_end - 1e-4; t += 1.1e-4, ++checked) {
+      const TankState s = law.at(t);
+      EXPECT_NEAR(s.z, A * (1 - std::cos(w * (t - t0))), 1e-15);
+      const double v_fd = (law.at(t + h).z - law.at(t - h).z) / (2 * h);
+      const double a_fd = (law.at(t + h).v - law.at(t - h).v) / (2 * h);
+      ASSERT_LE(std::abs(v_fd - s.v), 1e-6 * A * w) << "t = " << t;
+      ASSERT_LE(std::abs(a_fd - s.a), 1e-6 * A * w * w) << "t = " << t;
+    }
+    EXPECT_GT(checked, 5000);
+    // At rest before t_start and after the last cycle: at 0 after whole cycles, at 2 A after half ones;
+    // d and v are continuous at both ends (a jumps by A w^2, as the release law's does).
+    const TankState before = law.at(t0 - 1e-9), after = law.at(t_end + 1e-9), end = law.at(t_end);
+    EXPECT_EQ(before.z, 0.0);
+    EXPECT_EQ(before.v, 0.0);
+    EXPECT_EQ(after.v, 0.0);
+    EXPECT_EQ(after.a, 0.0);
+    EXPECT_EQ(after.z, cycles == 1.0 ? 0.0 : 2 * A);
+    EXPECT_NEAR(end.z, after.z, 1e-15);
+    EXPECT_NEAR(end.v, 0.0, 1e-15);
+    EXPECT_NEAR(law.at(t0).a, A * w * w, 1e-12);
+  }
+  EXPECT_NE(error_of([] { HarmonicLaw(0.01, 1.0, 0.0, 0.7, "y"); }).find("motion_y.cycles"), std::string::npos);
+  EXPECT_NE(error_of([] { HarmonicLaw(0.01, 0.0, 0.0, 1.0, "x"); }).find("motion_x.frequency"), std::string::npos);
+  // cycles = 0: no end.
+  const HarmonicLaw forever(0.01, 1.0, 0.0, 0.0, "x");
+  EXPECT_NEAR(forever.at(100.25).v, 0.01 * 2 * kPi, 1e-9);
+}
+
+TEST(MotionLateral, AddsItsAxesToTheVerticalLaw) {
+  Config cfg;
+  cfg.dim = 3;
+  cfg.end_time = 2.0;
+  cfg.motion.law = MotionLawKind::Constant;
+  cfg.motion.acceleration = 1.5;
+  cfg.motion.lateral[1].law = LateralLawKind::Harmonic;
+  cfg.motion.lateral[1].amplitude = 0.002;
+  cfg.motion.lateral[1].frequency = 2.0;
+  const auto law = make_motion_law(cfg);
+  const TankState s = law->at(0.1);
+  EXPECT_DOUBLE_EQ(s.a, 1.5);     // the vertical law as it is
+  EXPECT_EQ(s.lateral[0].a, 0.0); // no law along x
+  const TankState y = HarmonicLaw(0.002, 2.0, 0.0, 1.0, "y").at(0.1);
+  EXPECT_EQ(s.lateral[1].d, y.z);
+  EXPECT_EQ(s.lateral[1].v, y.v);
+  EXPECT_EQ(s.lateral[1].a, y.a);
+  EXPECT_NE(law->describe().find("along y"), std::string::npos);
+  const Vec<3> A = frame_acceleration<3>(s), V = frame_velocity<3>(s);
+  EXPECT_EQ(A[1], y.a);
+  EXPECT_EQ(A[2], 1.5);
+  EXPECT_EQ(V[2], s.v);
+  // Without a lateral law the vertical law is returned itself (the heave's path is unchanged).
+  cfg.motion.lateral[1].law = LateralLawKind::Rest;
+  EXPECT_NE(dynamic_cast<const ConstantLaw*>(make_motion_law(cfg).get()), nullptr);
+}
+
+TEST(MotionLateral, ATableThatEndsEarlyIsRefusedNamingItsSection) {
+  const TempFile file(sample_csv(
+      0.0, 0.4, 0.01, [](double t) { return 0.001 * t * t; }, "t,x"));
+  Config cfg;
+  cfg.end_time = 0.5;
+  cfg.motion.law = MotionLawKind::Rest;
+  cfg.motion.lateral[0].law = LateralLawKind::Table;
+  cfg.motion.lateral[0].table_file = file.path();
+  const std::string msg = error_of([&] { make_motion_law(cfg); });
+  EXPECT_NE(msg.find("motion_x table '" + file.path() + "' ends at t = 0.4 s"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("motion_x.after_table"), std::string::npos) << msg;
+  cfg.motion.lateral[0].after_table = TableEnd::Hold;
+  EXPECT_NEAR(make_motion_law(cfg)->at(0.2).lateral[0].d, 0.001 * 0.04, 1e-6);
+}
+
 } // namespace sloshsph

@@ -72,7 +72,7 @@ TYPED_TEST(ConservationTest, MomentumIsConservedWithoutShifting) {
   DeltaLesSph<Dim> scheme(this->cfg);
   const double a_tank = 3.7;
   const auto e = test::evaluate<Dim>(scheme, P, this->no_walls, a_tank);
-  const auto [total, scale] = momentum_rate<Dim>(P, e.rates, scheme.g_eff(a_tank));
+  const auto [total, scale] = momentum_rate<Dim>(P, e.rates, scheme.g_eff(a_tank * e_z<Dim>()));
   ASSERT_GT(scale, 0.0);
   EXPECT_LT(total.norm(), 1e-13 * scale) << "scale " << scale;
 }
@@ -84,7 +84,7 @@ TYPED_TEST(ConservationTest, AngularMomentumIsConservedWithoutShifting) {
   auto P = this->random_patch(202);
   DeltaLesSph<Dim> scheme(this->cfg);
   const auto e = test::evaluate<Dim>(scheme, P, this->no_walls, 0.0);
-  const Vec<Dim> g = scheme.g_eff(0.0);
+  const Vec<Dim> g = scheme.g_eff(Vec<Dim>::Zero());
   Eigen::Vector3d torque = Eigen::Vector3d::Zero();
   double scale = 0;
   for (std::size_t i = 0; i < P.n_owned; ++i) {
@@ -114,7 +114,7 @@ TYPED_TEST(ConservationTest, MomentumIsConservedWithShifting) {
   // The 3D patch (11 layers, l = 2.7 dr) is mostly free-surface region, where du keeps only its
   // tangential part (none without a normal): 212 of its 1331 particles shift.
   ASSERT_GT(shifted, P.n_owned / 10) << "the ALE terms must be active";
-  const auto [total, scale] = momentum_rate<Dim>(P, e.rates, scheme.g_eff(a_tank));
+  const auto [total, scale] = momentum_rate<Dim>(P, e.rates, scheme.g_eff(a_tank * e_z<Dim>()));
   EXPECT_LT(total.norm(), 1e-13 * scale) << "scale " << scale;
   EXPECT_TRUE(std::isfinite(e.report.powers[P_shifting]));
   EXPECT_NE(e.report.powers[P_shifting], 0.0);
@@ -239,7 +239,7 @@ TYPED_TEST(ConservationTest, TankLoadsWithoutWalls) {
     EXPECT_EQ(e.report.Fz_pairs, 0.0);
     EXPECT_NEAR(e.report.Fz_momentum, -M * g - sum_m_dw, 1e-12 * M * std::max(std::abs(g), 1.0));
     // Nothing holds the fluid: the momentum balance sees no load either.
-    const auto [total, scale] = momentum_rate<Dim>(P, e.rates, scheme.g_eff(a_tank));
+    const auto [total, scale] = momentum_rate<Dim>(P, e.rates, scheme.g_eff(a_tank * e_z<Dim>()));
     EXPECT_NEAR(e.report.Fz_momentum, 0.0, 1e-12 * (scale + M * std::abs(g)));
     EXPECT_NEAR(e.report.powers[P_non_inertial], -a_tank * sum_m_w, 1e-12 * std::abs(a_tank * M) + 1e-300);
   }
@@ -261,7 +261,7 @@ TYPED_TEST(ConservationTest, TankLoadsAgreeWithMirrorWalls) {
     ASSERT_GT(Q.n_ghost(), 0u);
     double M = 0;
     for (std::size_t i = 0; i < Q.n_owned; ++i) M += Q.m[i];
-    const auto [total, scale] = momentum_rate<Dim>(Q, e.rates, scheme.g_eff(a_tank));
+    const auto [total, scale] = momentum_rate<Dim>(Q, e.rates, scheme.g_eff(a_tank * e_z<Dim>()));
     EXPECT_NEAR(e.report.Fz_pairs, e.report.Fz_momentum, 1e-12 * (scale + M * 9.81));
     // The total force of the ghosts on the fluid is minus the load on the tank.
     EXPECT_NEAR(total[z_axis<Dim>], -e.report.Fz_pairs, 1e-12 * scale);
@@ -459,7 +459,7 @@ TYPED_TEST(ConservationTest, FragmentedFluidGivesFiniteRates) {
         for (auto& x : P.r) x = x.cwiseMax(0.3 * dr).cwiseMin(0.05 + 0.2 * dr);
       }
       const WallModel<Dim>& W = walls_on ? static_cast<const WallModel<Dim>&>(walls) : this->no_walls;
-      EXPECT_NO_THROW(scheme.evaluate(P, W, 2.0, rates, rep));
+      EXPECT_NO_THROW(scheme.evaluate(P, W, frame_acceleration<Dim>(TankState{0, 0, 2.0}), rates, rep));
       expect_finite<Dim>(scheme, P, rates, rep);
     }
   }
@@ -469,7 +469,7 @@ TYPED_TEST(ConservationTest, FragmentedFluidGivesFiniteRates) {
   DeltaLesSph<Dim> scheme(this->cfg);
   const auto e = test::evaluate<Dim>(scheme, P, this->no_walls, 2.0);
   EXPECT_EQ(e.rates.drho[0], 0.0);
-  EXPECT_LT((e.rates.du[0] - scheme.g_eff(2.0)).norm(), 1e-15);
+  EXPECT_LT((e.rates.du[0] - scheme.g_eff(2.0 * e_z<Dim>())).norm(), 1e-15);
   EXPECT_EQ(P.lambda[0], 0.0);
   EXPECT_TRUE(P.free_surface[0]);
   EXPECT_EQ(P.du[0].norm(), 0.0);

@@ -123,10 +123,17 @@ template <int Dim> struct Evaluation {
   StageReport report;
 };
 
+// a_tank: the tank's vertical acceleration (the heave); A: any (a lateral translation).
+template <int Dim>
+Evaluation<Dim> evaluate(DeltaLesSph<Dim>& scheme, Particles<Dim>& P, const WallModel<Dim>& walls, const Vec<Dim>& A) {
+  Evaluation<Dim> e;
+  scheme.evaluate(P, walls, A, e.rates, e.report);
+  return e;
+}
 template <int Dim> Evaluation<Dim> evaluate(DeltaLesSph<Dim>& scheme, Particles<Dim>& P, const WallModel<Dim>& walls,
                                             double a_tank = 0.0) {
   Evaluation<Dim> e;
-  scheme.evaluate(P, walls, a_tank, e.rates, e.report);
+  scheme.evaluate(P, walls, frame_acceleration<Dim>(TankState{0, 0, a_tank}), e.rates, e.report);
   return e;
 }
 
