@@ -138,7 +138,7 @@ template <int Dim> void DummyWalls<Dim>::make_ghosts(Particles<Dim>& P, double r
   }
 }
 
-template <int Dim> void DummyWalls<Dim>::update_state(Particles<Dim>& P, const Vec<Dim>& g_eff) const {
+template <int Dim> void DummyWalls<Dim>::update_state(Particles<Dim>& P, const BodyForce<Dim>& f) const {
   const std::size_t w0 = P.wall_begin();
 #pragma omp parallel for schedule(static)
   for (std::size_t g = w0; g < P.size(); ++g) {
@@ -159,8 +159,9 @@ template <int Dim> void DummyWalls<Dim>::update_state(Particles<Dim>& P, const V
     Vec<Dim> u_tilde = Vec<Dim>::Zero();
     if (sum_W > 0) {
       // Adami eq. (27): p_w = (sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf) / sum_f W_wf,
-      // r_wf = r_w - r_f. The wall is at rest in the tank frame, whose acceleration is in g_eff.
-      p = (sum_pW + g_eff.dot(sum_rho_rW)) / sum_W;
+      // r_wf = r_w - r_f. The wall is at rest in the tank frame, whose acceleration is in
+      // g_eff = f_NI(r_w, 0) (uniform unless the tank turns).
+      p = (sum_pW + f.at(x).dot(sum_rho_rW)) / sum_W;
       // Adami eq. (22): the Shepard-interpolated fluid velocity u~ at the wall particle.
       u_tilde = sum_uW / sum_W;
     }                                                   // no fluid neighbour: p = 0, rho = rho0, u = 0
@@ -183,12 +184,12 @@ template <int Dim> void DummyWalls<Dim>::update_state(Particles<Dim>& P, const V
   }
 }
 
-template <int Dim> void DummyWalls<Dim>::update_gradients(Particles<Dim>& P, const Vec<Dim>& g_eff) const {
+template <int Dim> void DummyWalls<Dim>::update_gradients(Particles<Dim>& P, const BodyForce<Dim>& f) const {
   // The wall density extrapolates the hydrostatic field (eq. 27), so its gradient is that field's,
   // grad rho_h = rho0 g_eff / c0^2, as the mirror ghosts continue it. ||D|| (for mu_T and the
   // density diffusion of the wall pairs) is the fluid's, Shepard-interpolated like u~; lambda = 1:
   // a dummy particle is no free-surface particle.
-  const Vec<Dim> grad_h = rho0_ * g_eff / (c0_ * c0_);
+  const Vec<Dim> grad_h_uniform = rho0_ * f.g / (c0_ * c0_);
   const std::size_t w0 = P.wall_begin();
 #pragma omp parallel for schedule(static)
   for (std::size_t g = w0; g < P.size(); ++g) {
@@ -200,7 +201,7 @@ template <int Dim> void DummyWalls<Dim>::update_gradients(Particles<Dim>& P, con
       sum_W += W;
       sum_DW += P.normD[f] * W;
     }
-    P.grad_rho[g] = grad_h;
+    P.grad_rho[g] = f.turning ? Vec<Dim>(rho0_ * f.at(P.r[g]) / (c0_ * c0_)) : grad_h_uniform;
     P.normD[g] = sum_W > 0 ? sum_DW / sum_W : 0.0;
     P.lambda[g] = 1.0;
   }

@@ -33,8 +33,8 @@ template <int Dim> class DummyWalls final : public WallModel<Dim> {
   void make_ghosts(Particles<Dim>& P, double reach) const override;
   std::size_t count_images(const Particles<Dim>& P, double reach) const override;
   void move_ghosts(Particles<Dim>&) const override {} // fixed in the tank frame
-  void update_state(Particles<Dim>& P, const Vec<Dim>& g_eff) const override;
-  void update_gradients(Particles<Dim>& P, const Vec<Dim>& g_eff) const override;
+  void update_state(Particles<Dim>& P, const BodyForce<Dim>& f) const override;
+  void update_gradients(Particles<Dim>& P, const BodyForce<Dim>& f) const override;
   void update_surface(Particles<Dim>& P) const override;
   void update_shifting(Particles<Dim>& P) const override;
   bool no_slip() const override { return no_slip_; }

@@ -9,6 +9,7 @@
 #include "core/types.hpp"
 #include "particles/particles.hpp"
 #include "physics/terms.hpp"
+#include "tank/frame.hpp"
 
 #include <array>
 #include <bit>
@@ -30,12 +31,14 @@ template <int Dim> class WallModel {
   // Moves the existing ghosts with their sources (while the neighbour list is reused): the same
   // ghosts, in the same order, at the positions make_ghosts would give them, bit for bit.
   virtual void move_ghosts(Particles<Dim>& P) const = 0;
-  // Fills the wall range's u, u_inviscid, rho, p, V, m from their sources; g_eff is the effective
-  // gravity vector. u is what the viscous terms see (the wall condition), u_inviscid what the
-  // inviscid terms see (the impermeable wall's; the no-slip u with scheme.no_slip_continuity).
-  virtual void update_state(Particles<Dim>& P, const Vec<Dim>& g_eff) const = 0;
+  // Fills the wall range's u, u_inviscid, rho, p, V, m from their sources; f is the frame's body
+  // force (a uniform g_eff, implicitly, for a tank that does not turn), which the hydrostatic
+  // correction takes without Coriolis, f.at(r). u is what the viscous terms see (the wall
+  // condition), u_inviscid what the inviscid terms see (the impermeable wall's; the no-slip u with
+  // scheme.no_slip_continuity).
+  virtual void update_state(Particles<Dim>& P, const BodyForce<Dim>& f) const = 0;
   // Fills grad_rho, normD, lambda after the gradient pass (G is not needed on ghosts).
-  virtual void update_gradients(Particles<Dim>& P, const Vec<Dim>& g_eff) const = 0;
+  virtual void update_gradients(Particles<Dim>& P, const BodyForce<Dim>& f) const = 0;
   // Fills normal and free_surface after the free-surface detection.
   virtual void update_surface(Particles<Dim>& P) const = 0;
   // Fills du after the shifting velocity is known.
@@ -49,8 +52,8 @@ template <int Dim> class NoWalls final : public WallModel<Dim> {
   void make_ghosts(Particles<Dim>& P, double) const override { P.resize(P.wall_begin()); }
   std::size_t count_images(const Particles<Dim>&, double) const override { return 0; }
   void move_ghosts(Particles<Dim>&) const override {}
-  void update_state(Particles<Dim>&, const Vec<Dim>&) const override {}
-  void update_gradients(Particles<Dim>&, const Vec<Dim>&) const override {}
+  void update_state(Particles<Dim>&, const BodyForce<Dim>&) const override {}
+  void update_gradients(Particles<Dim>&, const BodyForce<Dim>&) const override {}
   void update_surface(Particles<Dim>&) const override {}
   void update_shifting(Particles<Dim>&) const override {}
   bool no_slip() const override { return false; }
@@ -126,7 +129,7 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
     }
   }
 
-  void update_state(Particles<Dim>& P, const Vec<Dim>& g_eff) const override {
+  void update_state(Particles<Dim>& P, const BodyForce<Dim>& f) const override {
 #pragma omp parallel for schedule(static)
     for (std::size_t g = P.wall_begin(); g < P.size(); ++g) {
       const std::size_t s = P.source[g];
@@ -138,12 +141,14 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
       const Vec<Dim> u_slip = reflect(P.u[s], mask);
       P.u[g] = no_slip_ ? (std::popcount(mask) % 2 ? -1.0 : 1.0) * P.u[s] : u_slip;
       P.u_inviscid[g] = no_slip_continuity_ ? P.u[g] : u_slip;
-      // Hydrostatic correction with the effective gravity: p_g = p_s + rho0 g_eff . (r_g - r_s).
+      // Hydrostatic correction with the effective gravity: p_g = p_s + rho0 g_eff . (r_g - r_s),
+      // g_eff taken halfway between source and ghost (uniform unless the tank turns).
       // For a free-surface source (flag of the last surface pass) the correction is kept only
       // where it raises the ghost pressure: liquid in contact with air holds on to no wall, and
       // extrapolating its p ~ 0 into a hydrostatic tension behind the wall would pull splashes
       // onto the walls (docs/scheme.md, section 5; docs/verification.md).
       // Only the mirrored axes count: a periodic shift carries the state unchanged.
+      const Vec<Dim> g_eff = f.turning ? f.at(0.5 * (P.r[g] + P.r[s])) : f.g;
       double dp = 0;
       for (int a = 0; a < Dim; ++a)
         if (mask & (1u << a)) dp += rho0_ * g_eff[a] * (P.r[g][a] - P.r[s][a]);
@@ -164,14 +169,16 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
     }
   }
 
-  void update_gradients(Particles<Dim>& P, const Vec<Dim>& g_eff) const override {
+  void update_gradients(Particles<Dim>& P, const BodyForce<Dim>& f) const override {
     // The density is the mirrored perturbation plus the continued hydrostatic field, so its
     // gradient is M (grad rho_s - grad rho_h) + grad rho_h with grad rho_h = rho0 g_eff / c0^2.
-    const Vec<Dim> grad_h = rho0_ * g_eff / (c0_ * c0_);
+    const Vec<Dim> grad_h_uniform = rho0_ * f.g / (c0_ * c0_);
 #pragma omp parallel for schedule(static)
     for (std::size_t g = P.wall_begin(); g < P.size(); ++g) {
       const std::size_t s = P.source[g];
       const unsigned mask = P.flip[g];
+      const Vec<Dim> grad_h =
+          f.turning ? Vec<Dim>(rho0_ * f.at(0.5 * (P.r[g] + P.r[s])) / (c0_ * c0_)) : grad_h_uniform;
       P.grad_rho[g] = reflect(P.grad_rho[s] - grad_h, mask) + grad_h;
       P.normD[g] = P.normD[s];
       P.lambda[g] = P.lambda[s];

@@ -19,8 +19,9 @@ enum class EnvelopeKind { Exponential, Linear };
 enum class TableColumn { Displacement, Acceleration };
 // What a table law does after its last time, when end_time is later (motion.after_table).
 enum class TableEnd { Error, Hold };
-// A lateral translation of the tank along x or y ([motion_x], [motion_y]).
-enum class LateralLawKind { Rest, Harmonic, Table };
+// The law of one axis of the tank's rigid motion besides the vertical one: a translation along x or
+// y ([motion_x], [motion_y]) or a rotation about the pivot ([motion_roll], [motion_pitch], [motion_yaw]).
+enum class AxisLawKind { Rest, Harmonic, Table };
 enum class InitialFlow { Rest, TaylorGreen, Shear, StandingWave };
 
 struct FluidConfig {
@@ -72,12 +73,12 @@ struct InitialConfig {
   double amplitude = 0.0; // m/s (taylor_green, shear: U) or m (standing_wave: surface elevation a)
 };
 
-// The tank's translation along one horizontal axis (x, or y in 3D), besides the vertical law of
-// [motion]: the tank does not turn, so its axes stay the inertial ones (docs/motion_laws.md).
-struct LateralMotionConfig {
-  LateralLawKind law = LateralLawKind::Rest;
-  // Harmonic law: x = A (1 - cos(2 pi f (t - t_start))) for `cycles` periods, at rest before and after.
-  double amplitude = 0.0; // m, A
+// One axis of the tank's motion besides the vertical law of [motion] (docs/motion_laws.md): a
+// displacement (m) along x or y, or an angle (deg) about an axis through the pivot.
+struct AxisLawConfig {
+  AxisLawKind law = AxisLawKind::Rest;
+  // Harmonic law: d = A (1 - cos(2 pi f (t - t_start))) for `cycles` periods, at rest before and after.
+  double amplitude = 0.0; // m (translation) or deg (rotation), A
   double frequency = 1.0; // Hz, f
   double t_start = 0.0;   // s
   double cycles = 1.0;    // periods, a multiple of 1/2 (the velocity is zero at the end); 0 = to the end of the run
@@ -105,13 +106,22 @@ struct MotionConfig {
   // Spring-mass law (coupled, tank/spring_mass.hpp): released at t_release from `amplitude` below
   // the static equilibrium, natural frequency `frequency` with the liquid moving rigidly. The
   // experiment's values are not public: docs/motion_laws.md gives the assumptions behind these.
-  double mass = 0.0;              // kg (kg/m in 2D), total moving mass M incl. the liquid; 0 = derived
-  double mass_ratio = 10.0;       // M / liquid mass, when neither mass nor stiffness is given
-  double stiffness = 0.0;         // N/m (per m of width in 2D), k; 0 = M (2 pi f0)^2
-  double damping_ratio = 0.0;     // zeta_s: viscous structural damping c = 2 zeta_s M (2 pi f0)
-  double friction = 0.0;          // mu: Coulomb friction F_c = mu M g
-  LateralMotionConfig lateral[2]; // along x and along y (3D)
-  bool translates() const { return lateral[0].law != LateralLawKind::Rest || lateral[1].law != LateralLawKind::Rest; }
+  double mass = 0.0;          // kg (kg/m in 2D), total moving mass M incl. the liquid; 0 = derived
+  double mass_ratio = 10.0;   // M / liquid mass, when neither mass nor stiffness is given
+  double stiffness = 0.0;     // N/m (per m of width in 2D), k; 0 = M (2 pi f0)^2
+  double damping_ratio = 0.0; // zeta_s: viscous structural damping c = 2 zeta_s M (2 pi f0)
+  double friction = 0.0;      // mu: Coulomb friction F_c = mu M g
+  AxisLawConfig lateral[2];   // along x and along y (3D)
+  // Rotations about the pivot: roll about x, pitch about y, yaw about z (3D), composed as
+  // Q = R_z(yaw) R_y(pitch) R_x(roll) (tank axes to inertial axes). 2D turns about y only.
+  AxisLawConfig rotation[3];
+  std::vector<double> pivot; // m, Dim entries in tank coordinates: the point the tank turns about
+  bool translates() const { return lateral[0].law != AxisLawKind::Rest || lateral[1].law != AxisLawKind::Rest; }
+  bool rotates() const {
+    for (const AxisLawConfig& r : rotation)
+      if (r.law != AxisLawKind::Rest) return true;
+    return false;
+  }
 };
 
 struct SchemeConfig {

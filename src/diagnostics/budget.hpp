@@ -9,6 +9,7 @@
 #include "physics/terms.hpp"
 #include "scheme/delta_les_sph.hpp"
 #include "scheme/halo_sync.hpp"
+#include "tank/frame.hpp"
 #include "tank/motion.hpp"
 
 #include <algorithm>
@@ -30,8 +31,10 @@ struct BudgetRow {
   double closure_rel = 0;     // closure / dE
   double F_z = 0, F_z_momentum = 0, F_z_dyn = 0, F_z_no_weight = 0; // N, eq. (17)
   double F_x = 0, F_y = 0, F_x_momentum = 0, F_y_momentum = 0;      // N, the horizontal loads
-  double W_ext = 0, W_ext_dyn = 0, E_M_stat = 0;                    // J, eqs. (16), (18)
-  double wc_ratio = 0;                                              // c0 / max(U, sqrt(dp/rho0)): eq. (4) wants >= 10
+  double M_x = 0, M_y = 0, M_z = 0; // N m, the liquid's moment on a turning tank about the pivot, tank axes
+  double W_gravity_turn = 0;        // J, integral of P_gravity_turn
+  double W_ext = 0, W_ext_dyn = 0, E_M_stat = 0; // J, eqs. (16), (18)
+  double wc_ratio = 0;                           // c0 / max(U, sqrt(dp/rho0)): eq. (4) wants >= 10
   // The spring-mounted tank (zero for a prescribed motion), J: the structure's kinetic energy, the
   // spring's (with gravity, about the equilibrium), the liquid's kinetic energy of the frame motion
   // 1/2 sum m (|u + v e_z|^2 - |u|^2), the structural dissipation (positive), the system's energy
@@ -50,7 +53,8 @@ template <int Dim> class EnergyBudget {
  public:
   EnergyBudget() = default;
   EnergyBudget(const Config& cfg, const TankGeometry<Dim>& geometry, double stroke)
-      : rho0_(cfg.fluid.rho0), c0_(cfg.scheme.c0), p_min_(cfg.scheme.min_pressure), g_(cfg.scheme.gravity) {
+      : rho0_(cfg.fluid.rho0), c0_(cfg.scheme.c0), p_min_(cfg.scheme.min_pressure), g_(cfg.scheme.gravity),
+        turning_(cfg.motion.rotates()) {
     // dE = rho0 g L W H 2A (paper, section VI), L W H the tank's volume below the fill height; with
     // no stroke, 2A is replaced by H.
     dE_ = geometry.volume_below(cfg.fill.height, rho0_ * g_) * (stroke > 0 ? stroke : cfg.fill.height);
@@ -59,10 +63,11 @@ template <int Dim> class EnergyBudget {
   // The sums over the particles of other ranks (a run split over MPI ranks); none by default.
   void set_halo_sync(const HaloSync<Dim>* sync) { sync_ = sync; }
 
-  // Call once with the state at t = 0 (the tank at rest), and the tank's energies when it is on springs.
-  void start(const Particles<Dim>& P, const TankEnergy* tank = nullptr) {
+  // Call once with the state at t = 0 (the tank at rest), and the tank's energies when it is on
+  // springs; `state0`: the tank's state at t = 0 (its orientation sets E_P for a tank that turns).
+  void start(const Particles<Dim>& P, const TankEnergy* tank = nullptr, const TankState& state0 = TankState()) {
     integrals_.fill(0.0);
-    const BudgetRow r = measure(P);
+    const BudgetRow r = measure(P, state0);
     E0_ = r.E_total;
     V0_ = r.volume;
     ExactSum M;
@@ -90,7 +95,7 @@ template <int Dim> class EnergyBudget {
   // `structure`: the energies of a spring-mounted tank, null for a prescribed motion.
   BudgetRow row(const Particles<Dim>& P, const StageReport& rep, const TankState& tank,
                 const TankEnergy* structure = nullptr) const {
-    BudgetRow r = measure(P);
+    BudgetRow r = measure(P, tank);
     r.volume_error = V0_ > 0 ? r.volume / V0_ - 1.0 : 0.0;
     const PowerArray& I = integrals_;
     r.E_D_viscous = -I[P_viscous];
@@ -112,12 +117,16 @@ template <int Dim> class EnergyBudget {
     r.F_z_no_weight = rep.Fz_pairs + M_ * g_;
     r.W_ext = -I[P_load_work];         // (16)
     r.W_ext_dyn = -I[P_load_work_dyn]; // (18)
+    r.M_x = rep.moment[0];
+    r.M_y = rep.moment[1];
+    r.M_z = rep.moment[2];
+    r.W_gravity_turn = I[P_gravity_turn];
     r.F_x = rep.Fx_pairs[0];
     r.F_y = rep.Fx_pairs[1];
     r.F_x_momentum = rep.Fx_momentum[0];
     r.F_y_momentum = rep.Fx_momentum[1];
     r.E_M_stat = M_ * (0.5 * tank.v * tank.v + g_ * tank.z);
-    for (const TankState::Lateral& h : tank.lateral) r.E_M_stat += M_ * 0.5 * h.v * h.v;
+    for (const TankState::Axis& h : tank.lateral) r.E_M_stat += M_ * 0.5 * h.v * h.v;
     const double dp = std::max(r.max_p - r.min_p, 0.0);
     const double scale = std::max(r.max_speed, std::sqrt(dp / rho0_));
     r.wc_ratio = scale > 0 ? c0_ / scale : INFINITY;
@@ -148,16 +157,18 @@ template <int Dim> class EnergyBudget {
  private:
   // The sums over particles are exact (parallel/exact_sum.hpp): their bits do not depend on the
   // order of the particles, nor, with MPI, on how they are split among ranks.
-  BudgetRow measure(const Particles<Dim>& P) const {
+  // E_P = sum m g z, or -sum m g_t . r in the axes of a tank that turns (tank/frame.hpp).
+  BudgetRow measure(const Particles<Dim>& P, const TankState& tank) const {
     BudgetRow r;
     r.max_p = -INFINITY;
     r.min_p = INFINITY;
     constexpr int z = z_axis<Dim>;
+    const Vec<Dim> g_t = turning_ ? from_3d<Dim>(frame_kinematics(tank, g_).g_t) : Vec<Dim>();
     ExactSum E_K, E_P, E_C, volume;
     for (std::size_t i = 0; i < P.n_owned; ++i) {
       const double m = P.m[i], rho = P.rho[i];
       E_K.add(0.5 * m * P.u[i].squaredNorm());
-      E_P.add(m * g_ * P.r[i][z]);
+      E_P.add(turning_ ? -m * g_t.dot(P.r[i]) : m * g_ * P.r[i][z]);
       E_C.add(m * terms::elastic_energy(rho, rho0_, c0_, p_min_)); // (12), E_C(rho0) = 0
       volume.add(m / rho);
       r.max_speed = std::max(r.max_speed, P.u[i].norm());
@@ -181,6 +192,7 @@ template <int Dim> class EnergyBudget {
   }
 
   double rho0_ = 1, c0_ = 1, p_min_ = -INFINITY, g_ = 9.81, dE_ = 1;
+  bool turning_ = false;
   double E0_ = 0, V0_ = 0, M_ = 0;
   double E_tank0_ = 0; // J, E_K_tank + E_spring at t = 0 (the frame term is 0: the tank starts at rest)
   PowerArray integrals_{};

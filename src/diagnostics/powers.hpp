@@ -30,6 +30,9 @@ enum Power : std::size_t {
   P_struct_coulomb, // -F_c |w| of the Coulomb friction, plus the energy the stick rule removes
   P_clip_frame,     // (J) change of w_tank sum m w (the liquid's kinetic energy of the frame
                     // motion) by the particles put back inside the tank
+  // A tank that turns (tank/frame.hpp): E_P = -sum m g_t . r changes as gravity turns in tank
+  // axes, -sum m (dg_t/dt) . r. Last, so that checkpoints of earlier versions read (as zero).
+  P_gravity_turn,
   n_powers
 };
 
@@ -51,6 +54,6 @@ inline bool in_system_closure(std::size_t k) {
 inline constexpr std::array<std::string_view, n_powers> power_names = {
     "P_inviscid_fluid", "P_wall_pressure",  "P_viscous",         "P_turbulent",    "P_viscous_wall", "P_diffusion",
     "P_shifting",       "P_shift_mass",     "P_shift_potential", "P_non_inertial", "E_wall_clip",    "Fz_v_tank",
-    "Fz_dyn_v_tank",    "P_struct_viscous", "P_struct_coulomb",  "E_clip_frame"};
+    "Fz_dyn_v_tank",    "P_struct_viscous", "P_struct_coulomb",  "E_clip_frame",   "P_gravity_turn"};
 
 } // namespace sloshsph

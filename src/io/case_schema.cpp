@@ -43,8 +43,8 @@ constexpr Named<WallType> kWalls[] = {{"free_slip", WallType::FreeSlip}, {"no_sl
 constexpr Named<WallModelKind> kWallModels[] = {{"mirror", WallModelKind::Mirror}, {"dummy", WallModelKind::Dummy}};
 constexpr Named<TankShape> kShapes[] = {
     {"box", TankShape::Box}, {"cylinder", TankShape::Cylinder}, {"mesh", TankShape::Mesh}};
-constexpr Named<LateralLawKind> kLateralLaws[] = {
-    {"rest", LateralLawKind::Rest}, {"harmonic", LateralLawKind::Harmonic}, {"table", LateralLawKind::Table}};
+constexpr Named<AxisLawKind> kLateralLaws[] = {
+    {"rest", AxisLawKind::Rest}, {"harmonic", AxisLawKind::Harmonic}, {"table", AxisLawKind::Table}};
 constexpr Named<TableEnd> kTableEnds[] = {{"error", TableEnd::Error}, {"hold", TableEnd::Hold}};
 constexpr Named<PairPrecision> kPrecisions[] = {{"single", PairPrecision::Single}, {"double", PairPrecision::Double}};
 constexpr Named<AleDivergence> kAleDivergences[] = {{"sum", AleDivergence::Sum},
@@ -206,16 +206,39 @@ void read_motion_file(const CaseReader& r, const CaseItem& file, Config& c) {
   require_regular_file(r, file, file_text, c.motion.table_file);
 }
 
-// motion_x.file / motion_y.file, the table of that axis's table law.
-template <int K> void read_lateral_file(const CaseReader& r, const CaseItem& file, Config& c) {
-  LateralMotionConfig& m = c.motion.lateral[K];
-  const sv section = K == 0 ? "motion_x" : "motion_y";
+// The axes of the rigid motion besides the vertical one, K = 0..4: x, y, roll, pitch, yaw.
+constexpr sv kAxisSections[] = {"motion_x", "motion_y", "motion_roll", "motion_pitch", "motion_yaw"};
+template <int K> AxisLawConfig& axis_law(Config& c) {
+  if constexpr (K < 2) return c.motion.lateral[K];
+  else return c.motion.rotation[K - 2];
+}
+template <int K> const AxisLawConfig& axis_law(const Config& c) { return axis_law<K>(const_cast<Config&>(c)); }
+
+// motion_<axis>.file, the table of that axis's table law.
+template <int K> void read_axis_file(const CaseReader& r, const CaseItem& file, Config& c) {
+  AxisLawConfig& m = axis_law<K>(c);
+  const sv section = kAxisSections[K];
   std::string file_text;
   m.table_file = case_file_path(r, file, file_text);
-  if (m.law != LateralLawKind::Table) return;
+  if (m.law != AxisLawKind::Table) return;
   if (m.table_file.empty())
     r.fail_missing(section, "file", " (required when " + std::string(section) + ".law = \"table\")");
   require_regular_file(r, file, file_text, m.table_file);
+}
+
+// motion.pivot: the point a turning tank turns about, in the tank (written only then).
+void read_pivot(const CaseReader& r, const CaseItem& it, Config& c) {
+  for (const sv axis : {"motion_roll", "motion_pitch", "motion_yaw"}) // read before their sections: required?
+    case_key(axis, "law").read(r, r.item(axis, "law"), c);
+  if (!r.get(it, c.motion.pivot)) {
+    if (c.motion.rotates())
+      r.fail_missing("motion", "pivot", " (required when the tank turns: the point it turns about)");
+    return;
+  }
+  if (c.motion.pivot.size() != std::size_t(c.dim))
+    r.fail(it, "expected " + std::to_string(c.dim) + " numbers, the point's " + join(axis_names(c.dim), ", ") + " (m)");
+  for (int a = 0; a < c.dim; ++a)
+    if (!std::isfinite(c.motion.pivot[a])) r.fail(r.element(it, a), "must be finite");
 }
 
 // tank.mesh, the STL file of tank.shape = "mesh" (and only of it). Its contents are read and
@@ -346,34 +369,39 @@ template <double FluidPreset::*field, double FluidConfig::*out> void from_preset
   if (const FluidPreset* f = find_preset(c.fluid.preset)) c.fluid.*out = f->*field;
 }
 
-// The keys of [motion_x] (K = 0) or [motion_y] (K = 1). Written only when the tank translates
-// along that axis: the effective case of every other run, which tools/validate.py keys its runs
-// by, stays as it was.
-#define LAT(member) \
-  [](Config & c) -> auto& { return c.motion.lateral[K].member; }
-template <int K> std::vector<CaseKey> lateral_keys() {
-  const sv section = K == 0 ? "motion_x" : "motion_y";
+// The keys of motion_<axis> (kAxisSections[K]). Written only when the tank moves along that axis:
+// the effective case of every other run, which tools/validate.py keys its runs by, stays as it was.
+#define AXIS(member) \
+  [](Config & c) -> auto& { return axis_law<K>(c).member; }
+template <int K> std::vector<CaseKey> axis_keys() {
+  const sv section = kAxisSections[K];
+  constexpr bool angle = K >= 2;
   constexpr Range kCycles{[](double v) { return v >= 0 && 2 * v == std::round(2 * v); },
                           "0 (to the end of the run) or a multiple of 1/2 (the tank ends at rest)"};
   std::vector<CaseKey> keys = {
-      choice(section, "law", "\"rest\", \"harmonic\" or \"table\"", LAT(law), kLateralLaws),
-      real(section, "amplitude", "m", "m, harmonic: A of A (1 - cos(2 pi f (t - t_start)))", LAT(amplitude)),
-      real(section, "frequency", "Hz", "Hz, harmonic", LAT(frequency), kPositive),
-      real(section, "t_start", "s", "s, harmonic", LAT(t_start), kNonNegative),
-      real(section, "cycles", "periods", "periods, harmonic; 0 = to the end", LAT(cycles), kCycles),
-      {section, "file", KeyType::String, "", "table law", read_lateral_file<K>,
-       [](const Config& c) -> std::optional<std::string> { return quote(c.motion.lateral[K].table_file); }},
-      choice(section, "column", "\"displacement\" or \"acceleration\"", LAT(table_column), kColumns),
-      choice(section, "after_table", "\"error\" or \"hold\"", LAT(after_table), kTableEnds),
+      choice(section, "law", "\"rest\", \"harmonic\" or \"table\"", AXIS(law), kLateralLaws),
+      real(section, "amplitude", angle ? "deg" : "m",
+           angle ? "deg, harmonic: A of A (1 - cos(2 pi f (t - t_start)))"
+                 : "m, harmonic: A of A (1 - cos(2 pi f (t - t_start)))",
+           AXIS(amplitude)),
+      real(section, "frequency", "Hz", "Hz, harmonic", AXIS(frequency), kPositive),
+      real(section, "t_start", "s", "s, harmonic", AXIS(t_start), kNonNegative),
+      real(section, "cycles", "periods", "periods, harmonic; 0 = to the end", AXIS(cycles), kCycles),
+      {section, "file", KeyType::String, "", "table law", read_axis_file<K>,
+       [](const Config& c) -> std::optional<std::string> { return quote(axis_law<K>(c).table_file); }},
+      choice(section, "column",
+             angle ? "\"displacement\" (deg) or \"acceleration\" (deg/s^2)" : "\"displacement\" or \"acceleration\"",
+             AXIS(table_column), kColumns),
+      choice(section, "after_table", "\"error\" or \"hold\"", AXIS(after_table), kTableEnds),
   };
   for (CaseKey& k : keys)
     k.write = [w = k.write](const Config& c) -> std::optional<std::string> {
-      if (c.motion.lateral[K].law == LateralLawKind::Rest) return std::nullopt;
+      if (axis_law<K>(c).law == AxisLawKind::Rest) return std::nullopt;
       return w(c);
     };
   return keys;
 }
-#undef LAT
+#undef AXIS
 
 std::vector<CaseKey> make_keys() {
   // clang-format off
@@ -433,6 +461,13 @@ std::vector<CaseKey> make_keys() {
     real("motion", "stiffness", "N/m (per m in 2D)", "N/m (per m in 2D), spring_mass, 0 = M (2 pi f0)^2", AT(motion.stiffness), kNonNegative),
     real("motion", "damping_ratio", "", "spring_mass: c = 2 zeta_s M 2 pi f0", AT(motion.damping_ratio), kNonNegative),
     real("motion", "friction", "", "spring_mass: Coulomb force F_c = friction M g", AT(motion.friction), kNonNegative),
+    // Written only for a tank that turns.
+    {"motion", "pivot", KeyType::FloatArray, "m", "m, the point the tank turns about (tank coordinates)", read_pivot, [](const Config& c) -> std::optional<std::string> {
+       if (!c.motion.rotates()) return std::nullopt;
+       std::string s = "[";
+       for (const double x : c.motion.pivot) s += (s.size() > 1 ? ", " : "") + toml_float(x);
+       return s + "]";
+     }},
 
     choice("walls", "type", "\"free_slip\" or \"no_slip\"", AT(walls), kWalls, {nullptr, "", [](Config& c) {
       const FluidPreset* f = find_preset(c.fluid.preset);
@@ -495,10 +530,11 @@ std::vector<CaseKey> make_keys() {
   // clang-format on
   // The lateral laws' sections, right after [motion].
   auto at = std::find_if(keys.begin(), keys.end(), [](const CaseKey& k) { return k.section == "walls"; });
-  for (std::vector<CaseKey> lateral : {lateral_keys<0>(), lateral_keys<1>()}) {
-    at = keys.insert(at, lateral.begin(), lateral.end());
-    at += static_cast<std::ptrdiff_t>(lateral.size());
+  for (std::vector<CaseKey> axis : {axis_keys<0>(), axis_keys<1>(), axis_keys<2>(), axis_keys<3>(), axis_keys<4>()}) {
+    at = keys.insert(at, axis.begin(), axis.end());
+    at += static_cast<std::ptrdiff_t>(axis.size());
   }
+
   return keys;
 }
 #undef AT
@@ -646,10 +682,19 @@ std::vector<CaseProblem> validate(const Config& c) {
     return {{"motion.stiffness", "",
              "give motion.mass or motion.stiffness, not both (the other follows from motion.frequency)"}};
 
+  for (int k = 0; k < 3; ++k) {
+    if (m.rotation[k].law == AxisLawKind::Rest) continue;
+    const std::string key = std::string(kAxisSections[k + 2]) + ".law";
+    const std::string law = m.rotation[k].law == AxisLawKind::Harmonic ? "\"harmonic\"" : "\"table\"";
+    if (k != 1 && c.dim != 3) return {{key, law, "is for dim = 3 (a 2D tank turns about y only: motion_pitch)"}};
+    if (m.law == MotionLawKind::SpringMass)
+      return {{key, law, "a spring-mounted tank moves vertically only: give motion.law another law, or no rotation"}};
+    if (c.periodic) return {{key, law, "a tank that turns has no periodic axes"}};
+  }
   for (int k = 0; k < 2; ++k) {
-    if (m.lateral[k].law == LateralLawKind::Rest) continue;
+    if (m.lateral[k].law == AxisLawKind::Rest) continue;
     const std::string key = k == 0 ? "motion_x.law" : "motion_y.law";
-    const std::string law = m.lateral[k].law == LateralLawKind::Harmonic ? "\"harmonic\"" : "\"table\"";
+    const std::string law = m.lateral[k].law == AxisLawKind::Harmonic ? "\"harmonic\"" : "\"table\"";
     if (k == 1 && c.dim != 3) return {{key, law, "is for dim = 3 (a 2D tank moves in x and z)"}};
     if (m.law == MotionLawKind::SpringMass)
       return {

@@ -114,7 +114,7 @@ template <int Dim> RunEstimate estimate_run(const Config& cfg, int threads) {
       cfg.output.snapshot_interval > 0 ? long(std::floor(cfg.end_time / cfg.output.snapshot_interval)) + 2 : 1;
   e.snapshot_bytes = double(e.snapshots) * n * snapshot_bytes_per_particle;
   const double rows = cfg.output.timeseries_interval > 0 ? cfg.end_time / cfg.output.timeseries_interval : e.steps_min;
-  e.timeseries_bytes = rows * double(timeseries_columns(cfg.motion.translates()).size()) * csv_bytes_per_value;
+  e.timeseries_bytes = rows * double(series_columns(cfg).size()) * csv_bytes_per_value;
   e.peak_tank_acceleration = peak_tank_acceleration(cfg.motion);
   e.compression = (cfg.scheme.gravity + e.peak_tank_acceleration) * cfg.fill.height / (s.c0 * s.c0);
   return e;

@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 #include <fmt/os.h>
 #include <fstream>
+#include <numbers>
 #include <stdexcept>
 #include <unistd.h>
 
@@ -46,14 +47,23 @@ const std::vector<SeriesColumn>& series_table() {
       {"v_tank", "m/s", "tank velocity", [](const SeriesRow& r) { return r.tank.v; }},
       {"a_tank", "m/s^2", "tank acceleration; g_eff = -(g + a_tank) e_z", [](const SeriesRow& r) { return r.tank.a; }},
       {"x_tank", "m", "tank displacement along x (motion_x; a translating tank only)",
-       [](const SeriesRow& r) { return r.tank.lateral[0].d; }, true},
-      {"v_x_tank", "m/s", "tank velocity along x", [](const SeriesRow& r) { return r.tank.lateral[0].v; }, true},
+       [](const SeriesRow& r) { return r.tank.lateral[0].d; }, SeriesColumn::Lateral},
+      {"v_x_tank", "m/s", "tank velocity along x", [](const SeriesRow& r) { return r.tank.lateral[0].v; },
+       SeriesColumn::Lateral},
       {"a_x_tank", "m/s^2", "tank acceleration along x; g_eff = -g e_z - (a_x_tank, a_y_tank, a_tank)",
-       [](const SeriesRow& r) { return r.tank.lateral[0].a; }, true},
+       [](const SeriesRow& r) { return r.tank.lateral[0].a; }, SeriesColumn::Lateral},
       {"y_tank", "m", "tank displacement along y (motion_y, 3D)",
-       [](const SeriesRow& r) { return r.tank.lateral[1].d; }, true},
-      {"v_y_tank", "m/s", "tank velocity along y", [](const SeriesRow& r) { return r.tank.lateral[1].v; }, true},
-      {"a_y_tank", "m/s^2", "tank acceleration along y", [](const SeriesRow& r) { return r.tank.lateral[1].a; }, true},
+       [](const SeriesRow& r) { return r.tank.lateral[1].d; }, SeriesColumn::Lateral},
+      {"v_y_tank", "m/s", "tank velocity along y", [](const SeriesRow& r) { return r.tank.lateral[1].v; },
+       SeriesColumn::Lateral},
+      {"a_y_tank", "m/s^2", "tank acceleration along y", [](const SeriesRow& r) { return r.tank.lateral[1].a; },
+       SeriesColumn::Lateral},
+      {"roll", "deg", "tank angle about x (motion_roll; a turning tank only: Q = R_z(yaw) R_y(pitch) R_x(roll))",
+       [](const SeriesRow& r) { return r.tank.rotation[0].d * 180 / std::numbers::pi; }, SeriesColumn::Turning},
+      {"pitch", "deg", "tank angle about y",
+       [](const SeriesRow& r) { return r.tank.rotation[1].d * 180 / std::numbers::pi; }, SeriesColumn::Turning},
+      {"yaw", "deg", "tank angle about z",
+       [](const SeriesRow& r) { return r.tank.rotation[2].d * 180 / std::numbers::pi; }, SeriesColumn::Turning},
       {"E_K", "J", "kinetic energy in the tank frame, sum m |u|^2 / 2 (per m of width in 2D)",
        [](const SeriesRow& r) { return r.b.E_K; }},
       {"E_P", "J", "potential energy sum m g z, z from the tank bottom", [](const SeriesRow& r) { return r.b.E_P; }},
@@ -112,12 +122,22 @@ const std::vector<SeriesColumn>& series_table() {
       {"F_z_no_weight", "N", "F_z + M g: the force with the liquid weight removed",
        [](const SeriesRow& r) { return r.b.F_z_no_weight; }},
       {"F_x", "N", "force of the liquid on the tank along x, from the fluid-ghost pairs (a translating tank only)",
-       [](const SeriesRow& r) { return r.b.F_x; }, true},
+       [](const SeriesRow& r) { return r.b.F_x; }, SeriesColumn::Lateral},
       {"F_x_momentum", "N", "the same from the momentum balance -M a_x_tank - sum m du_x/dt",
-       [](const SeriesRow& r) { return r.b.F_x_momentum; }, true},
-      {"F_y", "N", "force along y, from the fluid-ghost pairs", [](const SeriesRow& r) { return r.b.F_y; }, true},
+       [](const SeriesRow& r) { return r.b.F_x_momentum; }, SeriesColumn::Lateral},
+      {"F_y", "N", "force along y, from the fluid-ghost pairs", [](const SeriesRow& r) { return r.b.F_y; },
+       SeriesColumn::Lateral},
       {"F_y_momentum", "N", "the same from the momentum balance", [](const SeriesRow& r) { return r.b.F_y_momentum; },
-       true},
+       SeriesColumn::Lateral},
+      {"M_x", "N m",
+       "moment of the liquid on the tank about the pivot, tank axes, from the fluid-ghost pairs (a turning tank only)",
+       [](const SeriesRow& r) { return r.b.M_x; }, SeriesColumn::Turning},
+      {"M_y", "N m", "the same about y (N in 2D)", [](const SeriesRow& r) { return r.b.M_y; }, SeriesColumn::Turning},
+      {"M_z", "N m", "the same about z", [](const SeriesRow& r) { return r.b.M_z; }, SeriesColumn::Turning},
+      {"P_grav_turn", "W", "-sum m (dg_t/dt) . r: the change of E_P as gravity turns in tank axes (in the closure)",
+       [](const SeriesRow& r) { return r.pw[P_gravity_turn]; }, SeriesColumn::Turning},
+      {"W_grav_turn", "J", "integral of P_grav_turn dt", [](const SeriesRow& r) { return r.b.W_gravity_turn; },
+       SeriesColumn::Turning},
       {"W_ext", "J", "-integral F_z v_tank dt (eq. 16); -integral F . V dt for a translating tank",
        [](const SeriesRow& r) { return r.b.W_ext; }},
       {"W_ext_dyn", "J", "-integral F_z^dyn v_tank dt (eq. 18); along x and y F^dyn = F + M a",
@@ -152,17 +172,19 @@ const std::vector<SeriesColumn>& series_table() {
   return table;
 }
 
-std::vector<Column> timeseries_columns(bool lateral) {
+std::vector<Column> timeseries_columns() {
   std::vector<Column> c;
-  for (const SeriesColumn& s : series_table())
-    if (lateral || !s.lateral) c.push_back({s.name, s.unit, s.description});
+  for (const SeriesColumn& s : series_table()) c.push_back({s.name, s.unit, s.description});
   return c;
 }
 
 std::vector<const SeriesColumn*> series_columns(const Config& cfg) {
+  const bool turning = cfg.motion.rotates(), moving = turning || cfg.motion.translates();
   std::vector<const SeriesColumn*> c;
   for (const SeriesColumn& s : series_table())
-    if (cfg.motion.translates() || !s.lateral) c.push_back(&s);
+    if (s.written == SeriesColumn::Always || (s.written == SeriesColumn::Lateral && moving) ||
+        (s.written == SeriesColumn::Turning && turning))
+      c.push_back(&s);
   return c;
 }
 

@@ -32,14 +32,14 @@ struct SeriesColumn {
   const char* unit;
   const char* description;
   double (*value)(const SeriesRow&);
-  // Written only by a run whose tank translates ([motion_x], [motion_y]): the series of every
-  // other run keeps its columns, so that a run of an earlier version continues (restart appends).
-  bool lateral = false;
+  // Written only by a run whose tank translates or turns (Lateral) or turns (Turning): the series
+  // of every other run keeps its columns, so that a run of an earlier version continues (restart
+  // appends).
+  enum Written { Always, Lateral, Turning } written = Always;
 };
 const std::vector<SeriesColumn>& series_table();
-// The time-series columns of a run, in order (documented in docs/outputs.md); `lateral`: with
-// those of a translating tank (all of them, for the documentation).
-std::vector<Column> timeseries_columns(bool lateral = true);
+// Every time-series column, in order (documented in docs/outputs.md).
+std::vector<Column> timeseries_columns();
 // The columns a run of `cfg` writes.
 std::vector<const SeriesColumn*> series_columns(const Config& cfg);
 

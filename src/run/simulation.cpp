@@ -86,7 +86,7 @@ template <int Dim> Simulation<Dim>::Simulation(const Config& cfg, const Communic
     a_walls_ = initial_acceleration(nullptr, cfg);
   }
   const TankEnergy e0 = tank_energy();
-  budget_.start(P_, spring_ ? &e0 : nullptr);
+  budget_.start(P_, spring_ ? &e0 : nullptr, motion_ ? motion_->at(0.0) : TankState());
   evaluate_first_stage(); // ghosts, rates and dt bounds of t = 0 are known from construction on
 }
 
@@ -177,6 +177,14 @@ template <int Dim> void Simulation<Dim>::rebalance(bool always) {
   rebalance_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+template <int Dim> BodyForce<Dim> Simulation<Dim>::body_force(const TankState& s) const {
+  if (!cfg_.motion.rotates()) {
+    const Vec<Dim> A = frame_acceleration<Dim>(s);
+    return {scheme_.g_eff(A), A};
+  }
+  return {frame_kinematics(s, cfg_.scheme.gravity), Eigen::Map<const Vec<Dim>>(cfg_.motion.pivot.data())};
+}
+
 template <int Dim> double Simulation<Dim>::sum_all(ExactSum s) const {
   if (split()) halo_->sum(&s, 1);
   return s.value();
@@ -197,7 +205,7 @@ template <int Dim> void Simulation<Dim>::set_initial_velocity(const std::functio
   if (step_ != 0) throw std::logic_error("set_initial_velocity: the run has already started");
   for (std::size_t i = 0; i < P_.n_owned; ++i) P_.u[i] = u_of_r(P_.r[i]);
   const TankEnergy e0 = tank_energy();
-  budget_.start(P_, spring_ ? &e0 : nullptr);
+  budget_.start(P_, spring_ ? &e0 : nullptr, motion_ ? motion_->at(0.0) : TankState());
   k1_valid_ = false;
   evaluate_first_stage();
 }
@@ -205,14 +213,14 @@ template <int Dim> void Simulation<Dim>::set_initial_velocity(const std::functio
 template <int Dim> void Simulation<Dim>::evaluate(double t, const TankDof* y, Rates<Dim>& rates, StageReport& report) {
   if (!spring_) {
     const TankState tank = motion_->at(t);
-    scheme_.evaluate(P_, *walls_, frame_acceleration<Dim>(tank), rates, report);
+    scheme_.evaluate(P_, *walls_, body_force(tank), rates, report);
     report.tank = tank;
   } else {
     // The tank on springs: this stage's liquid force F_z gives this stage's tank acceleration (S1),
     // and the liquid's body force of (5) uses that same acceleration (reframe), so the energy of
     // tank + liquid closes. Only the ghosts' hydrostatic correction, needed to compute F_z, uses the
     // acceleration of the previous stage (docs/motion_laws.md, "Coupling").
-    scheme_.evaluate(P_, *walls_, frame_acceleration<Dim>(TankState{0, 0, a_walls_}), rates, report);
+    scheme_.evaluate(P_, *walls_, body_force(TankState{0, 0, a_walls_}), rates, report);
     report.tank = spring_->state(t_ < spring_->release_time(), *y, report.Fz_pairs);
     scheme_.reframe(P_, a_walls_, report.tank.a, rates, report);
     a_walls_ = report.tank.a;
@@ -224,6 +232,17 @@ template <int Dim> void Simulation<Dim>::evaluate(double t, const TankDof* y, Ra
   // The power of the liquid's force on the moving tank, for W_ext (16) and W_ext^dyn (18): F . V,
   // and (F + M (g e_z + A)) . V, the force less that of the liquid held at rest in the frame.
   const double M = budget_.mass();
+  if (cfg_.motion.rotates()) {
+    // A tank that turns: F . V + M_O . Omega in tank axes, and the dynamic part subtracts
+    // d/dt E_M^stat = M (g e_z + X'') . X' (inertial axes), as the heave's (18) does.
+    const FrameKinematics k = frame_kinematics(tank, cfg_.scheme.gravity);
+    const Vec3 F(report.Fx_pairs[0], report.Fx_pairs[1], report.Fz_pairs);
+    const Vec3 moment(report.moment[0], report.moment[1], report.moment[2]);
+    report.powers[P_load_work] = F.dot(k.V) + moment.dot(k.Omega);
+    report.powers[P_load_work_dyn] =
+        report.powers[P_load_work] + M * (Vec3(0, 0, cfg_.scheme.gravity) + k.X_ddot).dot(k.X_dot);
+    return;
+  }
   report.powers[P_load_work] = report.Fz_pairs * tank.v;
   report.powers[P_load_work_dyn] = (report.Fz_pairs + M * (cfg_.scheme.gravity + tank.a)) * tank.v;
   for (int k = 0; k < Dim - 1; ++k) { // the lateral translation adds its axes (zero for the heave alone)
@@ -340,11 +359,18 @@ template <int Dim> void Simulation<Dim>::keep_inside() {
   constexpr int z = z_axis<Dim>;
   const double margin = 0.05 * cfg_.dr(), depth = 0.5 * cfg_.dr();
   std::array<ExactSum, 3> sums; // dE, dmw and the count: exact, so the same on any split
+  // E_K + E_P of particle i; E_P = -m g_t . r for a tank that turns.
+  const bool turning = cfg_.motion.rotates();
+  const Vec<Dim> g_t = turning ? from_3d<Dim>(frame_kinematics(motion_->at(t_), cfg_.scheme.gravity).g_t) : Vec<Dim>();
+  auto energy = [&](std::size_t i) {
+    const double E_P = turning ? -P_.m[i] * g_t.dot(P_.r[i]) : P_.m[i] * cfg_.scheme.gravity * P_.r[i][z];
+    return 0.5 * P_.m[i] * P_.u[i].squaredNorm() + E_P;
+  };
   for (std::size_t i = 0; i < P_.n_owned; ++i) {
-    const double before = 0.5 * P_.m[i] * P_.u[i].squaredNorm() + P_.m[i] * cfg_.scheme.gravity * P_.r[i][z];
+    const double before = energy(i);
     const double w_before = P_.u[i][z];
     if (geometry_->put_back(P_.r[i], P_.u[i], margin, depth)) {
-      sums[0].add(0.5 * P_.m[i] * P_.u[i].squaredNorm() + P_.m[i] * cfg_.scheme.gravity * P_.r[i][z] - before);
+      sums[0].add(energy(i) - before);
       sums[1].add(P_.m[i] * (P_.u[i][z] - w_before));
       sums[2].add(1.0);
     }

@@ -136,9 +136,8 @@ template <int Dim> double DeltaLesSph<Dim>::mu_T(double normD) const {
   return k_.les ? std::min(k_.rho0 * k_.CS_l2 * normD, k_.mu_T_max) : 0.0;
 }
 
-template <int Dim> void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const WallModel<Dim>& walls, const Vec<Dim>& A,
-                                                   Rates<Dim>& rates, StageReport& report) {
-  const Vec<Dim> g = g_eff(A);
+template <int Dim> void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const WallModel<Dim>& walls,
+                                                   const BodyForce<Dim>& f, Rates<Dim>& rates, StageReport& report) {
   timer_.mark(S_ghosts);
   check_state(P); // a non-finite input is named before it spreads to neighbours
   // The list serves while nobody, on any rank, moved more than half the skin; else a new halo.
@@ -148,7 +147,7 @@ template <int Dim> void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const Wall
   equation_of_state(P);                      // p, V of the owned particles and the halo, eq. (3)
   if (reuse) walls.move_ghosts(P);           // the same ghosts at their sources' new images
   else walls.make_ghosts(P, k_.l + k_.skin); // ghosts of the owned and halo particles within l + skin
-  walls.update_state(P, g);                  // ghost u, p, rho, V, m
+  walls.update_state(P, f);                  // ghost u, p, rho, V, m
   timer_.mark(S_neighbours);
   if (!reuse) {
     nl_.build(P.r, P.n_owned, k_.l, k_.skin, P.order.data()); // neighbours of the owned among all, by key
@@ -157,7 +156,7 @@ template <int Dim> void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const Wall
   timer_.mark(S_gradient);
   gradient_pass(P); // L, lambda, <grad rho>^L, <grad u>^L, ||D||, shifting sums
   sync_->gradients(P);
-  walls.update_gradients(P, g);
+  walls.update_gradients(P, f);
   timer_.mark(S_surface);
   if (!hold_shifting_) {
     surface_pass(P, walls); // normals, free surface, du (eq. 9, docs/scheme.md section 3)
@@ -168,7 +167,7 @@ template <int Dim> void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const Wall
   sync_->shifting(P);
   walls.update_shifting(P);
   timer_.mark(S_rates);
-  rates_pass(P, A, rates, report); // eq. (5) with (6) and (8); powers; loads
+  rates_pass(P, f, rates, report); // eq. (5) with (6) and (8); powers; loads
   timer_.stop();
 }
 
@@ -316,7 +315,9 @@ template <int Dim> void DeltaLesSph<Dim>::StageSums::merge(const StageSums& o) {
   for (int a = 0; a < Dim; ++a) {
     f_ghost[a].merge(o.f_ghost[a]);
     m_du[a].merge(o.m_du[a]);
+    m_f[a].merge(o.m_f[a]);
   }
+  for (int a = 0; a < 3; ++a) moment[a].merge(o.moment[a]);
   M.merge(o.M);
   max_acc = std::max(max_acc, o.max_acc);
   max_visc = std::max(max_visc, o.max_visc);
@@ -328,10 +329,11 @@ template <int Dim> void DeltaLesSph<Dim>::StageSums::merge(const StageSums& o) {
 // The rates pass for one list of terms: each block's rows from the rates kernel, then per particle
 // its rates and powers into the thread's sums, merged into total (exact: in any order).
 template <int Dim> template <class Terms, class Store>
-void DeltaLesSph<Dim>::rates_blocks(const Store& st, const Particles<Dim>& P, const Vec<Dim>& A, Rates<Dim>& rates,
-                                    StageSums& total) const {
+void DeltaLesSph<Dim>::rates_blocks(const Store& st, const Particles<Dim>& P, const BodyForce<Dim>& f,
+                                    Rates<Dim>& rates, StageSums& total) const {
   const std::size_t n = P.n_owned;
-  const Vec<Dim> g = g_eff(A);
+  const Vec<Dim>& g = f.g;
+  const Vec<Dim>& A = f.A;
   constexpr int z = z_axis<Dim>;
   const PairRowsFn<Terms> kernel = pair_rows_for<Terms>(active_isa());
   const std::size_t n_blocks = (n + reduction_block - 1) / reduction_block;
@@ -348,15 +350,28 @@ void DeltaLesSph<Dim>::rates_blocks(const Store& st, const Particles<Dim>& P, co
         const double rho_i = P.rho[i], V_i = P.V[i], e_i = P.p[i] / rho_i, m_i = P.m[i];
         const Vec<Dim>& u_i = P.u[i];
         const Vec<Dim>& du_i = P.du[i];
-        terms::ParticleRates<Dim> t = terms::particle_rates(Terms{}, q, {u_i, e_i, V_i, m_i, k_.g, du_i[z]});
+        // The potential energy moved by du: m g du_z, or -m g_t . du for a tank that turns.
+        const double g_pot = f.turning ? 1.0 : k_.g, dw_pot = f.turning ? -f.g_t.dot(du_i) : du_i[z];
+        terms::ParticleRates<Dim> t = terms::particle_rates(Terms{}, q, {u_i, e_i, V_i, m_i, g_pot, dw_pot});
         rates.drho[i] = t.drho;
-        rates.du[i] = t.f / rho_i + g;
         rates.dr[i] = u_i + du_i;
         PowerArray& w = t.w;
-        // P_NI = u_i . (-m_i A), axis by axis in the order z, x[, y]: for the heave alone exactly
-        // -m_i a_tank w_i, the other terms adding zero.
-        w[P_non_inertial] = -m_i * A[z] * u_i[z];
-        for (int a = 0; a < z; ++a) w[P_non_inertial] += -m_i * A[a] * u_i[a];
+        if (!f.turning) {
+          rates.du[i] = t.f / rho_i + g;
+          // P_NI = u_i . (-m_i A), axis by axis in the order z, x[, y]: for the heave alone exactly
+          // -m_i a_tank w_i, the other terms adding zero.
+          w[P_non_inertial] = -m_i * A[z] * u_i[z];
+          for (int a = 0; a < z; ++a) w[P_non_inertial] += -m_i * A[a] * u_i[a];
+        } else {
+          const Vec<Dim> f_r = f.at(P.r[i]), f_u = f.coriolis(u_i);
+          rates.du[i] = t.f / rho_i + f_r + f_u;
+          // -A - alpha x rho - Omega x (Omega x rho); Coriolis does no work and is left out.
+          w[P_non_inertial] = m_i * u_i.dot(f_r - f.g_t);
+          w[P_gravity_turn] = -m_i * f.dg_t.dot(P.r[i]); // E_P = -sum m g_t . r changes as g_t turns
+          for (int a = 0; a < Dim; ++a) sum.m_f[a].add(m_i * (f_r[a] + f_u[a]));
+          const Vec3 m_O = to_3d<Dim>(Vec<Dim>(P.r[i] - f.pivot)).cross(to_3d<Dim>(Vec<Dim>(V_i * t.f_wall)));
+          for (int a = 0; a < 3; ++a) sum.moment[a].add(m_O[a]);
+        }
         for (std::size_t k = 0; k < n_powers; ++k) sum.powers[k].add(w[k]);
         const double mu_T_i = mu_T(P.normD[i]);
         if (k_.diagnostics) {
@@ -388,8 +403,8 @@ void DeltaLesSph<Dim>::rates_blocks(const Store& st, const Particles<Dim>& P, co
 // term (scheme/terms/rates_terms.hpp) from the rates kernel; from them, per particle, the rates,
 // the powers of docs/scheme.md section 6 (each term's u_i . f and (p_i / rho_i) drho/dt, fluid and
 // wall pairs apart where it says) and the wall loads (terms::particle_rates).
-template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, const Vec<Dim>& A, Rates<Dim>& rates,
-                                                     StageReport& report) const {
+template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, const BodyForce<Dim>& f,
+                                                     Rates<Dim>& rates, StageReport& report) const {
   const std::size_t n = P.n_owned;
   rates.resize(n);
   fill_gradient_inputs(P);
@@ -404,23 +419,25 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, co
   with_pairs([&](const auto& st) {
     using Real = typename std::decay_t<decltype(st)>::Real;
     if (k_.diffusion) {
-      if (k_.shifting) rates_blocks<terms::RatesTerms<Dim, Real, true, true>>(st, P, A, rates, sum);
-      else rates_blocks<terms::RatesTerms<Dim, Real, true, false>>(st, P, A, rates, sum);
+      if (k_.shifting) rates_blocks<terms::RatesTerms<Dim, Real, true, true>>(st, P, f, rates, sum);
+      else rates_blocks<terms::RatesTerms<Dim, Real, true, false>>(st, P, f, rates, sum);
     } else {
-      if (k_.shifting) rates_blocks<terms::RatesTerms<Dim, Real, false, true>>(st, P, A, rates, sum);
-      else rates_blocks<terms::RatesTerms<Dim, Real, false, false>>(st, P, A, rates, sum);
+      if (k_.shifting) rates_blocks<terms::RatesTerms<Dim, Real, false, true>>(st, P, f, rates, sum);
+      else rates_blocks<terms::RatesTerms<Dim, Real, false, false>>(st, P, f, rates, sum);
     }
   });
   // Across ranks: the same sums and extrema on every one; a non-finite rate on any rank ends the
   // stage on all (NonFiniteError), so that they fail together.
   {
-    constexpr std::size_t f0 = n_powers, d0 = n_powers + Dim, m0 = n_powers + 2 * Dim;
-    std::array<ExactSum, n_powers + 2 * Dim + 2> all;
+    constexpr std::size_t f0 = n_powers, d0 = f0 + Dim, b0 = d0 + Dim, o0 = b0 + Dim, m0 = o0 + 3;
+    std::array<ExactSum, m0 + 2> all;
     for (std::size_t k = 0; k < n_powers; ++k) all[k] = sum.powers[k];
     for (int a = 0; a < Dim; ++a) {
       all[f0 + a] = sum.f_ghost[a];
       all[d0 + a] = sum.m_du[a];
+      all[b0 + a] = sum.m_f[a];
     }
+    for (int a = 0; a < 3; ++a) all[o0 + a] = sum.moment[a];
     all[m0] = sum.M;
     all[m0 + 1].add(double(sum.n_free_surface));
     sync_->sum(all.data(), all.size());
@@ -428,7 +445,9 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, co
     for (int a = 0; a < Dim; ++a) {
       sum.f_ghost[a] = all[f0 + a];
       sum.m_du[a] = all[d0 + a];
+      sum.m_f[a] = all[b0 + a];
     }
+    for (int a = 0; a < 3; ++a) sum.moment[a] = all[o0 + a];
     sum.M = all[m0];
     sum.n_free_surface = static_cast<std::size_t>(all[m0 + 1].value());
     double x[4] = {sum.max_acc, sum.max_visc, sum.max_stiffness, sum.bad < n ? 1.0 : 0.0};
@@ -454,12 +473,16 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, co
   const double M = sum.M.value();
   // The liquid pushes the tank with minus the force the ghosts exert on it; the momentum balance
   // of the liquid in the inertial frame gives the same, M g_eff - sum m du/dt.
+  // For a tank that turns the body force varies over the particles: the balance is
+  // sum m f_NI(r, u) - sum m du/dt.
+  const Vec<Dim>& A = f.A;
   rep.Fz_pairs = -sum.f_ghost[z].value();
-  rep.Fz_momentum = -M * (k_.g + A[z]) - sum.m_du[z].value();
+  rep.Fz_momentum = f.turning ? sum.m_f[z].value() - sum.m_du[z].value() : -M * (k_.g + A[z]) - sum.m_du[z].value();
   for (int a = 0; a < z; ++a) {
     rep.Fx_pairs[a] = 0.0 - sum.f_ghost[a].value(); // 0 - x: no "-0" in the outputs
-    rep.Fx_momentum[a] = -M * A[a] - sum.m_du[a].value();
+    rep.Fx_momentum[a] = f.turning ? sum.m_f[a].value() - sum.m_du[a].value() : -M * A[a] - sum.m_du[a].value();
   }
+  for (int a = 0; a < 3; ++a) rep.moment[a] = 0.0 - sum.moment[a].value(); // the liquid's on the tank
   report = rep;
 }
 

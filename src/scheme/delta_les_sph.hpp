@@ -17,6 +17,7 @@
 #include "particles/particles.hpp"
 #include "scheme/halo_sync.hpp"
 #include "scheme/pair_kernels.hpp"
+#include "tank/frame.hpp"
 #include "tank/motion.hpp"
 
 #include <array>
@@ -54,8 +55,11 @@ struct StageReport {
   double Fz_pairs = 0;    // N, force of the liquid on the tank from the fluid-ghost pairs
   double Fz_momentum = 0; // N, the same from the momentum balance -M (g + a) - sum m dw/dt
   // N, the horizontal forces along x and y (3D), from the pairs and from the momentum balance
-  // -M A_x - sum m du_x/dt (A the tank's acceleration).
+  // -M A_x - sum m du_x/dt (A the tank's acceleration). Tank axes.
   double Fx_pairs[2] = {0, 0}, Fx_momentum[2] = {0, 0};
+  // N m (N in 2D, about y), the moment of the liquid on the tank about the pivot from the pairs,
+  // tank axes (a turning tank only).
+  double moment[3] = {0, 0, 0};
   double max_acc = 0;  // m/s^2, max |du/dt| (for dt_a)
   double max_visc = 0; // Pa s, max (mu + mu^T_i) (for dt_v)
   // 1/s, max_i sum_j F_ij V_j (2 delta_ij + K (mu + mu^T_ij) / rho_i): the diagonal rate of the
@@ -86,10 +90,10 @@ template <int Dim> class DeltaLesSph {
  public:
   explicit DeltaLesSph(const Config& cfg);
 
-  // Computes the rates of P's owned particles at the state stored in P, for a tank whose
-  // acceleration is A (m/s^2, frame_acceleration). Rebuilds ghosts and neighbours when the owned particles have
-  // moved more than half the skin since the last build, otherwise moves the ghosts with them.
-  void evaluate(Particles<Dim>& P, const WallModel<Dim>& walls, const Vec<Dim>& A, Rates<Dim>& rates,
+  // Computes the rates of P's owned particles at the state stored in P, with the frame's body
+  // force f (tank/frame.hpp). Rebuilds ghosts and neighbours when the owned particles have moved
+  // more than half the skin since the last build, otherwise moves the ghosts with them.
+  void evaluate(Particles<Dim>& P, const WallModel<Dim>& walls, const BodyForce<Dim>& f, Rates<Dim>& rates,
                 StageReport& report);
 
   // Moves evaluated rates from the vertical frame acceleration a_from to a_to: the body force -(g + a) e_z of
@@ -139,7 +143,7 @@ template <int Dim> class DeltaLesSph {
   void equation_of_state(Particles<Dim>& P) const;
   void gradient_pass(Particles<Dim>& P);
   void surface_pass(Particles<Dim>& P, const WallModel<Dim>& walls);
-  void rates_pass(const Particles<Dim>& P, const Vec<Dim>& A, Rates<Dim>& rates, StageReport& report) const;
+  void rates_pass(const Particles<Dim>& P, const BodyForce<Dim>& f, Rates<Dim>& rates, StageReport& report) const;
 
  private:
   // An owned or halo particle, or a purely periodic image (no mirrored axis): a fluid-fluid pair.
@@ -170,6 +174,8 @@ template <int Dim> class DeltaLesSph {
   struct StageSums {
     std::array<ExactSum, n_powers> powers;
     std::array<ExactSum, Dim> f_ghost, m_du; // sum V_i f_wall_i and sum m_i du_i/dt, per axis
+    std::array<ExactSum, Dim> m_f;           // a turning tank: sum m_i f_NI(r_i, u_i), per axis
+    std::array<ExactSum, 3> moment;          // a turning tank: sum V_i rho_i x f_wall_i
     ExactSum M;
     double max_acc = 0, max_visc = 0, max_stiffness = 0;
     std::size_t n_free_surface = 0;
@@ -195,8 +201,9 @@ template <int Dim> class DeltaLesSph {
   // The gradient pass for the terms::GradientTerms of Shifting and N4, with the store of its precision.
   template <bool Shifting, bool N4, class Store> void gradient_blocks(const Store& st, Particles<Dim>& P);
   // The rates pass for the terms of Terms (a terms::RatesTerms), with the store of its precision.
-  template <class Terms, class Store> void rates_blocks(const Store& st, const Particles<Dim>& P, const Vec<Dim>& A,
-                                                        Rates<Dim>& rates, StageSums& total) const;
+  template <class Terms, class Store> void rates_blocks(const Store& st, const Particles<Dim>& P,
+                                                        const BodyForce<Dim>& f, Rates<Dim>& rates,
+                                                        StageSums& total) const;
   void fill_state_inputs(const Particles<Dim>& P) const;
   void fill_gradient_inputs(const Particles<Dim>& P) const;
   bool double_pairs_ = false;

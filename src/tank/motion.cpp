@@ -118,8 +118,9 @@ TankState HarmonicLaw::at(double t) const {
 }
 
 std::string HarmonicLaw::describe() const {
-  return fmt::format("harmonic along {}: {} = A (1 - cos(2 pi f (t - t0))), A = {:g} m, f = {:g} Hz, t0 = {:g} s, {}",
-                     axis_, axis_, A_, f_, t0_,
+  const bool angle = axis_ != "x" && axis_ != "y";
+  return fmt::format("harmonic: {} = A (1 - cos(2 pi f (t - t0))), A = {:g} {}, f = {:g} Hz, t0 = {:g} s, {}", axis_,
+                     A_, angle ? "deg" : "m", f_, t0_,
                      cycles_ > 0 ? fmt::format("{:g} cycles, then at rest from t = {:g} s", cycles_, t0_ + cycles_ / f_)
                                  : std::string("to the end of the run"));
 }
@@ -378,13 +379,13 @@ std::unique_ptr<MotionLaw> make_motion_law(const MotionConfig& cfg) {
   fail("motion law: unknown law kind");
 }
 
-std::unique_ptr<MotionLaw> make_lateral_law(const LateralMotionConfig& cfg, const char* axis) {
+std::unique_ptr<MotionLaw> make_axis_law(const AxisLawConfig& cfg, const char* axis) {
   switch (cfg.law) {
-    case LateralLawKind::Rest:
+    case AxisLawKind::Rest:
       return std::make_unique<RestLaw>();
-    case LateralLawKind::Harmonic:
+    case AxisLawKind::Harmonic:
       return std::make_unique<HarmonicLaw>(cfg.amplitude, cfg.frequency, cfg.t_start, cfg.cycles, axis);
-    case LateralLawKind::Table:
+    case AxisLawKind::Table:
       if (cfg.table_file.empty()) fail(fmt::format("motion_{} law table: motion_{}.file is empty", axis, axis));
       return std::make_unique<TableLaw>(TableLaw::from_file(cfg.table_file, cfg.table_column));
   }
@@ -406,29 +407,34 @@ void check_table_end(const MotionLaw& law, TableEnd after, const Config& cfg, co
         key, printable(table->source()), table->last_time(), cfg.end_time, table->at(table->last_time()).v, key));
 }
 
-// The vertical law with the lateral ones: z, v, a from the first, TankState::lateral from the others.
-class TranslationLaw final : public MotionLaw {
+// The vertical law with the others: z, v, a from the first, TankState::lateral and ::rotation
+// (angles from degrees to radians) from the others.
+class RigidLaw final : public MotionLaw {
  public:
-  TranslationLaw(std::unique_ptr<MotionLaw> vertical, std::unique_ptr<MotionLaw> x, std::unique_ptr<MotionLaw> y)
-      : vertical_(std::move(vertical)), lateral_{std::move(x), std::move(y)} {}
+  static constexpr const char* names[5] = {"x", "y", "roll", "pitch", "yaw"};
+  RigidLaw(std::unique_ptr<MotionLaw> vertical, std::unique_ptr<MotionLaw> axes[5]) : vertical_(std::move(vertical)) {
+    for (int k = 0; k < 5; ++k) axes_[k] = std::move(axes[k]);
+  }
   TankState at(double t) const override {
     TankState s = vertical_->at(t);
-    for (int k = 0; k < 2; ++k)
-      if (lateral_[k]) {
-        const TankState q = lateral_[k]->at(t);
-        s.lateral[k] = {q.z, q.v, q.a};
+    constexpr double deg = std::numbers::pi / 180;
+    for (int k = 0; k < 5; ++k)
+      if (axes_[k]) {
+        const TankState q = axes_[k]->at(t);
+        if (k < 2) s.lateral[k] = {q.z, q.v, q.a};
+        else s.rotation[k - 2] = {q.z * deg, q.v * deg, q.a * deg};
       }
     return s;
   }
   std::string describe() const override {
     std::string d = vertical_->describe();
-    for (int k = 0; k < 2; ++k)
-      if (lateral_[k]) d += fmt::format("; along {}: {}", k == 0 ? "x" : "y", lateral_[k]->describe());
+    for (int k = 0; k < 5; ++k)
+      if (axes_[k]) d += fmt::format("; {} {}: {}", k < 2 ? "along" : "in", names[k], axes_[k]->describe());
     return d;
   }
 
  private:
-  std::unique_ptr<MotionLaw> vertical_, lateral_[2];
+  std::unique_ptr<MotionLaw> vertical_, axes_[5];
 };
 
 } // namespace
@@ -436,16 +442,17 @@ class TranslationLaw final : public MotionLaw {
 std::unique_ptr<MotionLaw> make_motion_law(const Config& cfg) {
   auto law = make_motion_law(cfg.motion);
   check_table_end(*law, cfg.motion.after_table, cfg, "motion");
-  std::unique_ptr<MotionLaw> lateral[2];
-  for (int k = 0; k < 2; ++k) {
-    const LateralMotionConfig& m = cfg.motion.lateral[k];
-    if (m.law == LateralLawKind::Rest) continue;
-    const char* axis = k == 0 ? "x" : "y";
-    lateral[k] = make_lateral_law(m, axis);
-    check_table_end(*lateral[k], m.after_table, cfg, std::string("motion_") + axis);
+  std::unique_ptr<MotionLaw> axes[5];
+  bool any = false;
+  for (int k = 0; k < 5; ++k) {
+    const AxisLawConfig& m = k < 2 ? cfg.motion.lateral[k] : cfg.motion.rotation[k - 2];
+    if (m.law == AxisLawKind::Rest) continue;
+    axes[k] = make_axis_law(m, RigidLaw::names[k]);
+    check_table_end(*axes[k], m.after_table, cfg, std::string("motion_") + RigidLaw::names[k]);
+    any = true;
   }
-  if (!lateral[0] && !lateral[1]) return law; // the tank only heaves: the law itself
-  return std::make_unique<TranslationLaw>(std::move(law), std::move(lateral[0]), std::move(lateral[1]));
+  if (!any) return law; // the tank only heaves: the law itself
+  return std::make_unique<RigidLaw>(std::move(law), axes);
 }
 
 } // namespace sloshsph

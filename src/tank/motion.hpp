@@ -1,8 +1,8 @@
 #pragma once
 // Prescribed motion of the tank: z_tank(t), v_tank(t), a_tank(t) (docs/scheme.md, sections 1.1
-// and 7.1; docs/motion_laws.md), and a translation along x and y. The tank does not turn, so
-// the solver works in the tank frame, where every particle feels g_eff = -g e_z - A with A the
-// tank's acceleration; the energy budget needs the tank's velocity for W_ext (eq. 16, 18).
+// and 7.1; docs/motion_laws.md), a translation along x and y and rotations about a pivot. The
+// solver works in the tank frame (tank/frame.hpp has its body force); the energy budget needs the
+// tank's velocity for W_ext (eq. 16, 18).
 #include "core/types.hpp"
 
 #include <memory>
@@ -22,13 +22,18 @@ struct TankState {
   double z = 0, v = 0, a = 0;
   // The translation along x and along y (3D) from the initial position ([motion_x], [motion_y]):
   // displacement (m), velocity (m/s), acceleration (m/s^2). Zero for a tank that only heaves.
-  struct Lateral {
+  struct Axis {
     double d = 0, v = 0, a = 0;
   };
-  Lateral lateral[2];
+  Axis lateral[2];
+  // The angles roll, pitch, yaw about the pivot (rad), their rates (rad/s) and second derivatives
+  // (rad/s^2): Q = R_z(yaw) R_y(pitch) R_x(roll) turns tank axes into inertial ones. In the axis
+  // fields d is the angle. The lateral and vertical motion above is then the pivot's, in inertial axes.
+  Axis rotation[3];
 };
 
-// The tank's acceleration A and velocity V as vectors of the run's axes (x, z in 2D; x, y, z in 3D).
+// The tank's acceleration A and velocity V as vectors of the run's axes (x, z in 2D; x, y, z in 3D),
+// inertial axes (the tank's own while it does not turn).
 template <int Dim> Vec<Dim> frame_acceleration(const TankState& t) {
   Vec<Dim> A = Vec<Dim>::Zero();
   A[0] = t.lateral[0].a;
@@ -62,9 +67,9 @@ std::unique_ptr<MotionLaw> make_motion_law(const MotionConfig& cfg);
 // and `restart` check before anything else, and what a Simulation builds.
 std::unique_ptr<MotionLaw> make_motion_law(const Config& cfg);
 
-// One lateral law along its axis, as a MotionLaw whose z, v, a are that axis's d, v, a; `axis`
-// ("x" or "y") names its section in messages.
-std::unique_ptr<MotionLaw> make_lateral_law(const LateralMotionConfig& cfg, const char* axis);
+// The law of one axis, as a MotionLaw whose z, v, a are that axis's d, v, a (in the case's units: m
+// or deg); `axis` ("x", "y", "roll", "pitch", "yaw") names its section, motion_<axis>, in messages.
+std::unique_ptr<MotionLaw> make_axis_law(const AxisLawConfig& cfg, const char* axis);
 
 // ---- The laws themselves (make_motion_law is the usual entry point) ----------------------------
 

@@ -182,10 +182,15 @@ void expect_same(const Config& a, const Config& b) {
   EXPECT_EQ(a.motion.stiffness, b.motion.stiffness);
   EXPECT_EQ(a.motion.damping_ratio, b.motion.damping_ratio);
   EXPECT_EQ(a.motion.friction, b.motion.friction);
-  for (int k = 0; k < 2; ++k) { // a lateral law at rest writes no keys: its other values are not kept
-    const LateralMotionConfig &p = a.motion.lateral[k], &q = b.motion.lateral[k];
+  EXPECT_EQ(a.motion.rotates(), b.motion.rotates());
+  if (a.motion.rotates()) {
+    EXPECT_EQ(a.motion.pivot, b.motion.pivot);
+  }
+  for (int k = 0; k < 5; ++k) { // an axis at rest writes no keys: its other values are not kept
+    const AxisLawConfig &p = k < 2 ? a.motion.lateral[k] : a.motion.rotation[k - 2],
+                        &q = k < 2 ? b.motion.lateral[k] : b.motion.rotation[k - 2];
     EXPECT_EQ(p.law, q.law);
-    if (p.law == LateralLawKind::Rest) continue;
+    if (p.law == AxisLawKind::Rest) continue;
     EXPECT_EQ(p.amplitude, q.amplitude);
     EXPECT_EQ(p.frequency, q.frequency);
     EXPECT_EQ(p.t_start, q.t_start);
@@ -766,16 +771,48 @@ TEST(CaseFile, LateralMotion) {
       "t_start = 0.1\n";
   const Config c = parse_case(sway, "s.toml");
   EXPECT_TRUE(c.motion.translates());
-  EXPECT_EQ(c.motion.lateral[1].law, LateralLawKind::Harmonic);
+  EXPECT_EQ(c.motion.lateral[1].law, AxisLawKind::Harmonic);
   EXPECT_EQ(c.motion.lateral[1].amplitude, 0.002);
   EXPECT_EQ(c.motion.lateral[1].frequency, 3.5);
   EXPECT_EQ(c.motion.lateral[1].cycles, 2.5);
   EXPECT_EQ(c.motion.lateral[1].t_start, 0.1);
-  EXPECT_EQ(c.motion.lateral[0].law, LateralLawKind::Rest);
+  EXPECT_EQ(c.motion.lateral[0].law, AxisLawKind::Rest);
   const std::string text = to_toml(c);
   EXPECT_NE(text.find("[motion_y]\nlaw = \"harmonic\""), std::string::npos) << text;
   EXPECT_EQ(text.find("[motion_x]"), std::string::npos);
   expect_same(parse_case(text, "s2.toml"), c);
+}
+
+TEST(CaseFile, RotatingTank) {
+  const Config still = parse_case(kMinimal, "m.toml");
+  EXPECT_FALSE(still.motion.rotates());
+  EXPECT_EQ(to_toml(still).find("pivot"), std::string::npos);
+  const std::string turn =
+      "dim = 3\nend_time = 0.5\n[resolution]\nN = 12\n[fill]\nheight = 0.03\n[tank]\nwidth = 0.05\n"
+      "[motion]\nlaw = \"rest\"\npivot = [0.05, 0.025, 0.0]\n"
+      "[motion_roll]\nlaw = \"harmonic\"\namplitude = 3.0\nfrequency = 2.0\n"
+      "[motion_yaw]\nlaw = \"harmonic\"\namplitude = 1.5\nfrequency = 1.0\ncycles = 0.5\n";
+  const Config c = parse_case(turn, "r.toml");
+  EXPECT_TRUE(c.motion.rotates());
+  EXPECT_EQ(c.motion.rotation[0].law, AxisLawKind::Harmonic);
+  EXPECT_EQ(c.motion.rotation[0].amplitude, 3.0);
+  EXPECT_EQ(c.motion.rotation[1].law, AxisLawKind::Rest);
+  EXPECT_EQ(c.motion.rotation[2].cycles, 0.5);
+  EXPECT_EQ(c.motion.pivot, (std::vector<double>{0.05, 0.025, 0.0}));
+  const std::string text = to_toml(c);
+  EXPECT_NE(text.find("pivot = [0.05, 0.025, 0.0]"), std::string::npos) << text;
+  EXPECT_NE(text.find("[motion_roll]\nlaw = \"harmonic\""), std::string::npos) << text;
+  EXPECT_EQ(text.find("[motion_pitch]"), std::string::npos);
+  expect_same(parse_case(text, "r2.toml"), c);
+}
+
+TEST(CaseFileErrors, RotatingTank) {
+  EXPECT_HAS(error_of(minimal_plus("[motion_pitch]\nlaw = \"harmonic\"\n")),
+             "missing required key 'motion.pivot' (required when the tank turns: the point it turns about)");
+  EXPECT_HAS(error_of(minimal_plus("[motion]\npivot = [0.05, 0.0]\n[motion_roll]\nlaw = \"harmonic\"\n")),
+             "key 'motion_roll.law' = \"harmonic\": is for dim = 3 (a 2D tank turns about y only: motion_pitch)");
+  EXPECT_HAS(error_of(minimal_plus("[motion]\npivot = [0.05]\n[motion_pitch]\nlaw = \"harmonic\"\n")),
+             "cases/bad.toml:10:1: key 'motion.pivot': expected 2 numbers, the point's x, z (m)");
 }
 
 TEST(CaseFileErrors, LateralMotion) {

@@ -82,7 +82,7 @@ template <int Dim> int check(const Communicator& comm, PairPrecision precision) 
   DeltaLesSph<Dim> one(cfg);
   Rates<Dim> rq;
   StageReport eq;
-  one.evaluate(Q, walls, Vec<Dim>::Zero(), rq, eq);
+  one.evaluate(Q, walls, BodyForce<Dim>(one.g_eff(Vec<Dim>::Zero())), rq, eq);
   // The split: rank k % P offers particle k, RCB decides.
   std::vector<Record<Dim>> offered;
   std::vector<double> xyz, w;
@@ -105,7 +105,7 @@ template <int Dim> int check(const Communicator& comm, PairPrecision precision) 
   split.set_halo_sync(&sync);
   Rates<Dim> rp;
   StageReport ep;
-  split.evaluate(P, walls, Vec<Dim>::Zero(), rp, ep);
+  split.evaluate(P, walls, BodyForce<Dim>(split.g_eff(Vec<Dim>::Zero())), rp, ep);
   // The comparison, particle by particle (by id) and for the stage's sums.
   std::map<Id, std::size_t> index;
   for (std::size_t i = 0; i < Q.n_owned; ++i) index[Q.id[i]] = i;

@@ -19,7 +19,7 @@ TEST(LateralMotion, SwayExcitesTheFirstModeAtItsPeriodAndTheFrameBudgetCloses) {
   const Config cfg = test_support::test_case("cases/test/sway_2d.toml");
   const double k = std::numbers::pi / cfg.tank.length, g = cfg.scheme.gravity;
   const double T1 = 2 * std::numbers::pi / std::sqrt(g * k * std::tanh(k * cfg.fill.height));
-  const LateralMotionConfig& sway = cfg.motion.lateral[0];
+  const AxisLawConfig& sway = cfg.motion.lateral[0];
   const double t_free = sway.t_start + sway.cycles / sway.frequency; // the tank is held from here
   Simulation<2> sim(cfg);
   std::vector<double> t, px; // the liquid's horizontal momentum in the frame, sum m u_x
@@ -42,10 +42,10 @@ TEST(LateralMotion, SwayExcitesTheFirstModeAtItsPeriodAndTheFrameBudgetCloses) {
       crossings.push_back(t[n - 1] - px[n - 1] * (t[n] - t[n - 1]) / (px[n] - px[n - 1]));
   ASSERT_GE(crossings.size(), 4u);
   const double T = 2 * (crossings.back() - crossings.front()) / double(crossings.size() - 1);
-  std::printf("free period %.5f s against %.5f s (%+.3f%%); closure %.2e dE; |F_x - F_x_momentum| <= %.2e of "
-              "max |F_x| = %.4g N; W_ext_dyn %.6g J, W_NI %.6g J\n",
-              T, T1, 100 * (T / T1 - 1), worst_closure, worst_gap / max_Fx, max_Fx, last.W_ext_dyn,
-              last.W_non_inertial);
+  std::printf(
+      "free period %.5f s against %.5f s (%+.3f%%); closure %.2e dE; |F_x - F_x_momentum| <= %.2e of "
+      "max |F_x| = %.4g N; W_ext_dyn %.6g J, W_NI %.6g J\n",
+      T, T1, 100 * (T / T1 - 1), worst_closure, worst_gap / max_Fx, max_Fx, last.W_ext_dyn, last.W_non_inertial);
   EXPECT_LT(std::abs(T / T1 - 1), 0.01); // measured +0.35% (at N = 20: +0.96%)
   // The frame's power closes the budget as the heave's does (measured 2e-9 dE).
   EXPECT_LT(worst_closure, 1e-6);

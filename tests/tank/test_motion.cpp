@@ -472,7 +472,7 @@ TEST(MotionLateral, AddsItsAxesToTheVerticalLaw) {
   cfg.end_time = 2.0;
   cfg.motion.law = MotionLawKind::Constant;
   cfg.motion.acceleration = 1.5;
-  cfg.motion.lateral[1].law = LateralLawKind::Harmonic;
+  cfg.motion.lateral[1].law = AxisLawKind::Harmonic;
   cfg.motion.lateral[1].amplitude = 0.002;
   cfg.motion.lateral[1].frequency = 2.0;
   const auto law = make_motion_law(cfg);
@@ -489,7 +489,7 @@ TEST(MotionLateral, AddsItsAxesToTheVerticalLaw) {
   EXPECT_EQ(A[2], 1.5);
   EXPECT_EQ(V[2], s.v);
   // Without a lateral law the vertical law is returned itself (the heave's path is unchanged).
-  cfg.motion.lateral[1].law = LateralLawKind::Rest;
+  cfg.motion.lateral[1].law = AxisLawKind::Rest;
   EXPECT_NE(dynamic_cast<const ConstantLaw*>(make_motion_law(cfg).get()), nullptr);
 }
 
@@ -499,7 +499,7 @@ TEST(MotionLateral, ATableThatEndsEarlyIsRefusedNamingItsSection) {
   Config cfg;
   cfg.end_time = 0.5;
   cfg.motion.law = MotionLawKind::Rest;
-  cfg.motion.lateral[0].law = LateralLawKind::Table;
+  cfg.motion.lateral[0].law = AxisLawKind::Table;
   cfg.motion.lateral[0].table_file = file.path();
   const std::string msg = error_of([&] { make_motion_law(cfg); });
   EXPECT_NE(msg.find("motion_x table '" + file.path() + "' ends at t = 0.4 s"), std::string::npos) << msg;

@@ -459,7 +459,8 @@ TYPED_TEST(ConservationTest, FragmentedFluidGivesFiniteRates) {
         for (auto& x : P.r) x = x.cwiseMax(0.3 * dr).cwiseMin(0.05 + 0.2 * dr);
       }
       const WallModel<Dim>& W = walls_on ? static_cast<const WallModel<Dim>&>(walls) : this->no_walls;
-      EXPECT_NO_THROW(scheme.evaluate(P, W, frame_acceleration<Dim>(TankState{0, 0, 2.0}), rates, rep));
+      EXPECT_NO_THROW(
+          scheme.evaluate(P, W, BodyForce<Dim>(scheme.g_eff(2.0 * e_z<Dim>()), 2.0 * e_z<Dim>()), rates, rep));
       expect_finite<Dim>(scheme, P, rates, rep);
     }
   }

@@ -218,7 +218,7 @@ TYPED_TEST(WallTest, FreeSlipReflectsTheNormalVelocityOnly) {
   const auto W = this->walls(WallType::FreeSlip);
   EXPECT_FALSE(W.no_slip());
   W.make_ghosts(P, this->l);
-  W.update_state(P, Vec<Dim>::Zero());
+  W.update_state(P, Vec<Dim>(Vec<Dim>::Zero()));
   ASSERT_EQ(P.size(), (std::size_t{1} << Dim));
   for (std::size_t g = 1; g < P.size(); ++g) {
     for (int a = 0; a < Dim; ++a) {
@@ -242,7 +242,7 @@ TYPED_TEST(WallTest, NoSlipReversesTheVelocityOncePerWall) {
   const auto W = this->walls(WallType::NoSlip);
   EXPECT_TRUE(W.no_slip());
   W.make_ghosts(P, this->l);
-  W.update_state(P, Vec<Dim>::Zero());
+  W.update_state(P, Vec<Dim>(Vec<Dim>::Zero()));
   ASSERT_EQ(P.size(), (std::size_t{1} << Dim));
   for (std::size_t g = 1; g < P.size(); ++g) {
     const int k = std::popcount(P.flip[g]);

@@ -127,13 +127,14 @@ template <int Dim> struct Evaluation {
 template <int Dim>
 Evaluation<Dim> evaluate(DeltaLesSph<Dim>& scheme, Particles<Dim>& P, const WallModel<Dim>& walls, const Vec<Dim>& A) {
   Evaluation<Dim> e;
-  scheme.evaluate(P, walls, A, e.rates, e.report);
+  scheme.evaluate(P, walls, BodyForce<Dim>(scheme.g_eff(A), A), e.rates, e.report);
   return e;
 }
 template <int Dim> Evaluation<Dim> evaluate(DeltaLesSph<Dim>& scheme, Particles<Dim>& P, const WallModel<Dim>& walls,
                                             double a_tank = 0.0) {
   Evaluation<Dim> e;
-  scheme.evaluate(P, walls, frame_acceleration<Dim>(TankState{0, 0, a_tank}), e.rates, e.report);
+  const Vec<Dim> A = frame_acceleration<Dim>(TankState{0, 0, a_tank});
+  scheme.evaluate(P, walls, BodyForce<Dim>(scheme.g_eff(A), A), e.rates, e.report);
   return e;
 }
 

@@ -1,0 +1,92 @@
+// A tank that turns about a pivot ([motion_pitch], issue 55; tank/frame.hpp): the Euler and
+// centrifugal forces, Coriolis, gravity turning in tank axes, and the moment of the loads.
+#include "support/run_case.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <vector>
+
+using namespace sloshsph;
+
+// cases/test/pitch_2d.toml: a pitch oscillation of one cycle, then held. The frame's budget closes
+// as the heave's; the loads from the ghost pairs are the liquid's momentum balance; and with the
+// tank at rest again in its initial pose, the work of the loads on the moving tank equals the work
+// of the frame's forces on the liquid, -integral (F . V + M_O . Omega) dt = W_NI + W_grav_turn (the
+// momentum and angular-momentum balances of the liquid, integrated).
+TEST(RotatingTank, PitchOscillationClosesItsBudgetAndTheLoadsDoTheFramesWork) {
+  const Config cfg = test_support::test_case("cases/test/pitch_2d.toml");
+  Simulation<2> sim(cfg);
+  double worst_closure = 0, worst_gap = 0, max_F = 0, max_moment = 0;
+  BudgetRow last;
+  sim.run([&](const Observation<2>& o) {
+    const BudgetRow& b = o.budget;
+    worst_closure = std::max(worst_closure, std::abs(b.closure_rel));
+    worst_gap = std::max({worst_gap, std::abs(b.F_x - b.F_x_momentum), std::abs(b.F_z - b.F_z_momentum)});
+    max_F = std::max({max_F, std::abs(b.F_x), std::abs(b.F_z)});
+    max_moment = std::max(max_moment, std::abs(b.M_y));
+    last = b;
+  });
+  const double frame_work = last.W_non_inertial + last.W_gravity_turn;
+  std::printf(
+      "closure %.2e dE; |F - F_momentum| <= %.2e of %.4g N; max |M_y| %.4g N; W_ext %.6g J, "
+      "W_NI + W_grav_turn %.6g J (%.6g + %.6g), E_D %.6g J\n",
+      worst_closure, worst_gap / max_F, max_F, max_moment, last.W_ext, frame_work, last.W_non_inertial,
+      last.W_gravity_turn, last.E_D_total);
+  EXPECT_LT(worst_closure, 1e-6);     // measured 1.1e-8 dE
+  EXPECT_LT(worst_gap, 1e-5 * max_F); // measured 3e-7
+  EXPECT_GT(max_moment, 1.0);         // the tank did turn the liquid
+  EXPECT_GT(last.W_ext, 0.0);
+  EXPECT_NEAR(last.W_ext, frame_work, 1e-3 * last.W_ext); // measured 2.6e-5
+  // Neither part alone: gravity turning in tank axes and the frame's acceleration both work.
+  EXPECT_GT(last.W_gravity_turn, 0.1 * last.W_ext);
+  EXPECT_GT(last.W_non_inertial, 0.1 * last.W_ext);
+}
+
+// The same tank tilted slowly by 4 degrees (half a cycle of 2 (1 - cos) degrees over 10 s, three of
+// its periods) and held: the free surface stays level in the inertial frame, so in the tank it
+// slopes by tan(theta), the liquid deeper at +x (a positive pitch turns x towards -z). Only the
+// turning gravity g_t makes it so. The slope: a least-squares line through the highest particle of
+// each column dr wide, averaged over the last 4 s (about one period of the residual sloshing).
+TEST(RotatingTank, AHeldTiltLevelsTheSurface) {
+  const Config cfg = test_support::test_case(
+      "cases/test/pitch_2d.toml",
+      {"end_time=20", "motion_pitch.amplitude=2", "motion_pitch.frequency=0.05", "motion_pitch.cycles=0.5"});
+  const double expected = std::tan(4.0 * std::numbers::pi / 180), dr = cfg.dr();
+  const int columns = static_cast<int>(std::round(cfg.tank.length / dr));
+  Simulation<2> sim(cfg);
+  double sum = 0, next = 16.0, worst_closure = 0;
+  int n = 0;
+  sim.run([&](const Observation<2>& o) {
+    worst_closure = std::max(worst_closure, std::abs(o.budget.closure_rel));
+    if (o.t < next) return;
+    next += 0.1;
+    std::vector<double> top(columns, -INFINITY), x_of(columns, 0.0);
+    for (std::size_t i = 0; i < o.particles.n_owned; ++i) {
+      const auto& r = o.particles.r[i];
+      const int c = std::clamp(static_cast<int>(r[0] / dr), 0, columns - 1);
+      if (r[1] > top[c]) {
+        top[c] = r[1];
+        x_of[c] = r[0];
+      }
+    }
+    double sx = 0, sz = 0, sxx = 0, sxz = 0;
+    for (int c = 0; c < columns; ++c) {
+      sx += x_of[c];
+      sz += top[c];
+      sxx += x_of[c] * x_of[c];
+      sxz += x_of[c] * top[c];
+    }
+    sum += (columns * sxz - sx * sz) / (columns * sxx - sx * sx);
+    ++n;
+  });
+  ASSERT_GE(n, 35);
+  const double slope = sum / n; // deeper towards +x, the end that went down
+  std::printf("surface slope %.5f against tan(4 deg) = %.5f (%+.2f%%); closure %.2e dE\n", slope, expected,
+              100 * (slope / expected - 1), worst_closure);
+  EXPECT_NEAR(slope, expected, 0.02 * expected); // measured -0.66% (N = 16); from snapshots +0.8% at N = 32
+  EXPECT_LT(worst_closure, 1e-6);
+}
