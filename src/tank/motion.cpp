@@ -348,11 +348,13 @@ std::string TableLaw::describe() const {
                               "v -= c0 + c1 (t - {:g} s), a -= c1, with "
                               "c0 = {:.6g} m/s, c1 = {:.6g} m/s^2",
                               t_[0], c0_, c1_);
+  const char* unit = unit_.c_str();
   return fmt::format(
       "table '{}': {} rows, t = {:g} .. {:g} s, {}; before t = {:g} s at rest at "
-      "z = {:.6g} m; after t = {:g} s held at rest at z = {:.6g} m (v jumps from "
-      "{:.3g} m/s to 0)",
-      printable(source_), n, t_[0], t_[n - 1], how, t_[0], z_[0], t_[n - 1], z_[n - 1], v_end);
+      "{} = {:.6g} {}; after t = {:g} s held at rest at {} = {:.6g} {} (v jumps from "
+      "{:.3g} {}/s to 0)",
+      printable(source_), n, t_[0], t_[n - 1], how, t_[0], name_, z_[0], unit, t_[n - 1], name_, z_[n - 1], unit, v_end,
+      unit);
 }
 
 // ---- Factory ----------------------------------------------------------------------------------
@@ -387,7 +389,10 @@ std::unique_ptr<MotionLaw> make_axis_law(const AxisLawConfig& cfg, const char* a
       return std::make_unique<HarmonicLaw>(cfg.amplitude, cfg.frequency, cfg.t_start, cfg.cycles, axis);
     case AxisLawKind::Table:
       if (cfg.table_file.empty()) fail(fmt::format("motion_{} law table: motion_{}.file is empty", axis, axis));
-      return std::make_unique<TableLaw>(TableLaw::from_file(cfg.table_file, cfg.table_column));
+      auto table = std::make_unique<TableLaw>(TableLaw::from_file(cfg.table_file, cfg.table_column));
+      const std::string a = axis;
+      table->name_quantity(a, a == "x" || a == "y" ? "m" : "deg");
+      return table;
   }
   fail("motion law: unknown lateral law kind");
 }
@@ -400,11 +405,12 @@ void check_table_end(const MotionLaw& law, TableEnd after, const Config& cfg, co
   // The run ends at end_time - eps (run/simulation.cpp): a table reaching that far covers it.
   const double eps = 1e-12 * std::max(1.0, cfg.end_time);
   if (table && after == TableEnd::Error && table->last_time() < cfg.end_time - eps)
-    fail(fmt::format(
-        "{} table '{}' ends at t = {:.6g} s, before end_time = {:.6g} s: from there the "
-        "tank would be held at rest (v jumps from {:.3g} m/s to 0); extend the table, "
-        "shorten end_time, or set {}.after_table = \"hold\" to hold it on purpose",
-        key, printable(table->source()), table->last_time(), cfg.end_time, table->at(table->last_time()).v, key));
+    fail(
+        fmt::format("{} table '{}' ends at t = {:.6g} s, before end_time = {:.6g} s: from there the "
+                    "tank would be held at rest (v jumps from {:.3g} {}/s to 0); extend the table, "
+                    "shorten end_time, or set {}.after_table = \"hold\" to hold it on purpose",
+                    key, printable(table->source()), table->last_time(), cfg.end_time, table->at(table->last_time()).v,
+                    table->unit(), key));
 }
 
 // The vertical law with the others: z, v, a from the first, TankState::lateral and ::rotation

@@ -146,6 +146,13 @@ class TableLaw final : public MotionLaw {
   double drift_c1() const { return c1_; }
   double last_time() const { return t_.back(); } // s
   const std::string& source() const { return source_; }
+  // What the values are, for describe() and messages: "z" in "m" unless renamed (an axis law's
+  // table: "x" in "m", "pitch" in "deg").
+  void name_quantity(std::string name, std::string unit) {
+    name_ = std::move(name);
+    unit_ = std::move(unit);
+  }
+  const std::string& unit() const { return unit_; }
 
  private:
   std::vector<double> t_; // s
@@ -154,6 +161,7 @@ class TableLaw final : public MotionLaw {
   std::vector<double> a_; // m/s^2: z'' at the samples (spline) or the sampled a (corrected)
   TableColumn column_;
   std::string source_;
+  std::string name_ = "z", unit_ = "m";
   double c0_ = 0, c1_ = 0;
 };
 

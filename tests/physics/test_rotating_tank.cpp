@@ -90,3 +90,35 @@ TEST(RotatingTank, AHeldTiltLevelsTheSurface) {
   EXPECT_NEAR(slope, expected, 0.02 * expected); // measured -0.66% (N = 16); from snapshots +0.8% at N = 32
   EXPECT_LT(worst_closure, 1e-6);
 }
+
+// The same check in 3D with all three angles at once (roll, pitch and yaw of different
+// frequencies, Q = R_z R_y R_x) and a sway: the budget closes and the loads' work is the frame's.
+TEST(RotatingTank, RollPitchYawAndSwayIn3D) {
+  const Config cfg = test_support::test_case(
+      "cases/test/pitch_2d.toml",
+      {"dim=3", "tank.width=0.8", "motion.pivot=[0.5, 0.4, 0.1]", "resolution.N=8", "end_time=4.5",
+       "motion_roll.law=\"harmonic\"", "motion_roll.amplitude=1.5", "motion_roll.frequency=0.5",
+       "motion_yaw.law=\"harmonic\"", "motion_yaw.amplitude=3", "motion_yaw.frequency=0.25", "motion_yaw.cycles=1",
+       "motion_x.law=\"harmonic\"", "motion_x.amplitude=0.01", "motion_x.frequency=0.5", "motion_x.cycles=2"});
+  ASSERT_TRUE(cfg.motion.rotates());
+  Simulation<3> sim(cfg);
+  double worst_closure = 0, worst_gap = 0, max_F = 0;
+  BudgetRow last;
+  sim.run([&](const Observation<3>& o) {
+    const BudgetRow& b = o.budget;
+    worst_closure = std::max(worst_closure, std::abs(b.closure_rel));
+    worst_gap = std::max({worst_gap, std::abs(b.F_x - b.F_x_momentum), std::abs(b.F_y - b.F_y_momentum),
+                          std::abs(b.F_z - b.F_z_momentum)});
+    max_F = std::max({max_F, std::abs(b.F_x), std::abs(b.F_y), std::abs(b.F_z)});
+    last = b;
+  });
+  const double frame_work = last.W_non_inertial + last.W_gravity_turn;
+  std::printf(
+      "3D: closure %.2e dE; |F - F_momentum| <= %.2e of %.4g N; M = (%.3g, %.3g, %.3g) N m; W_ext %.6g J, "
+      "W_NI + W_grav_turn %.6g J\n",
+      worst_closure, worst_gap / max_F, max_F, last.M_x, last.M_y, last.M_z, last.W_ext, frame_work);
+  EXPECT_LT(worst_closure, 1e-6);
+  EXPECT_LT(worst_gap, 1e-5 * max_F);
+  EXPECT_GT(last.W_ext, 0.0);
+  EXPECT_NEAR(last.W_ext, frame_work, 1e-3 * last.W_ext);
+}

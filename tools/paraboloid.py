@@ -1,0 +1,68 @@
+#!/usr/bin/python3
+"""The free surface of a tank spun about a vertical axis against the paraboloid of rigid rotation.
+
+    /usr/bin/python3 tools/paraboloid.py RUN [--last K]
+
+For each of the last K snapshots (default 4) of a run whose tank turns about a vertical axis
+through motion.pivot ([motion_yaw]): the highest particle of each column dr x dr is a point of the
+free surface; with r its distance from the axis, the least-squares fit z = z0 + c r^2 gives the
+curvature c against Omega^2 / (2 g), and the residual of the points about z0 + Omega^2 r^2 / (2 g)
+(z0 fitted alone) is reported relative to the paraboloid's depth over the points, Omega^2 r_max^2 /
+(2 g). Omega is the spin rate at the snapshot, from the time series' yaw column (deg), g is
+scheme.gravity. Needs Debian's python3-numpy and python3-h5py.
+"""
+import argparse
+import glob
+import math
+import os
+import sys
+import tomllib
+
+import h5py
+import numpy as np
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("run")
+    ap.add_argument("--last", type=int, default=4)
+    a = ap.parse_args(argv)
+    with open(os.path.join(a.run, "case.toml"), "rb") as f:
+        case = tomllib.load(f)
+    with open(os.path.join(a.run, "derived.toml"), "rb") as f:
+        dr = tomllib.load(f)["dr"]
+    g = case["scheme"]["gravity"]
+    pivot = case["motion"]["pivot"]
+    ts = np.genfromtxt(os.path.join(a.run, "timeseries.csv"), delimiter=",", names=True, comments="#")
+    yaw = np.radians(ts["yaw"])
+    rate = np.gradient(yaw, ts["time"])
+    snaps = sorted(glob.glob(os.path.join(a.run, "snapshots", "snap_*.h5")))
+    if not snaps:
+        sys.exit(f"paraboloid: no snapshots in {a.run}/snapshots")
+    print("snapshot  t (s)  Omega (rad/s)  c / (Omega^2/2g)  max |residual| / depth  rms / depth")
+    for path in snaps[-a.last:]:
+        with h5py.File(path) as f:
+            r = f["position"][:]
+            t = float(f.attrs["time"])
+        omega = float(np.interp(t, ts["time"], rate))
+        if omega == 0:
+            print(f"{os.path.basename(path)}  {t:6.2f}  not spinning")
+            continue
+        x, y, z = r[:, 0] - pivot[0], r[:, 1] - pivot[1], r[:, 2]
+        cols = {}
+        for key, zz, k in zip(zip(np.floor(x / dr).astype(int), np.floor(y / dr).astype(int)), z, range(len(z))):
+            if key not in cols or zz > z[cols[key]]:
+                cols[key] = k
+        top = np.array(list(cols.values()))
+        r2 = x[top] ** 2 + y[top] ** 2
+        zt = z[top]
+        c = np.linalg.lstsq(np.vstack([np.ones_like(r2), r2]).T, zt, rcond=None)[0][1]
+        k = omega ** 2 / (2 * g)
+        res = zt - (np.mean(zt - k * r2) + k * r2)
+        depth = k * r2.max()
+        print(f"{os.path.basename(path)}  {t:6.2f}  {omega:.4f}  {c / k:.4f}  {np.abs(res).max() / depth:.4f}"
+              f"  {math.sqrt(np.mean(res ** 2)) / depth:.4f}")
+
+
+if __name__ == "__main__":
+    main()
