@@ -32,21 +32,11 @@ struct TankState {
   Axis rotation[3];
 };
 
-// The tank's acceleration A and velocity V as vectors of the run's axes (x, z in 2D; x, y, z in 3D),
-// inertial axes (the tank's own while it does not turn).
+// The tank's acceleration A as a vector of the run's axes (x, z in 2D; x, y, z in 3D), inertial
+// axes (the tank's own while it does not turn).
 template <int Dim> Vec<Dim> frame_acceleration(const TankState& t) {
-  Vec<Dim> A = Vec<Dim>::Zero();
-  A[0] = t.lateral[0].a;
-  if constexpr (Dim == 3) A[1] = t.lateral[1].a;
-  A[Dim - 1] = t.a;
-  return A;
-}
-template <int Dim> Vec<Dim> frame_velocity(const TankState& t) {
-  Vec<Dim> V = Vec<Dim>::Zero();
-  V[0] = t.lateral[0].v;
-  if constexpr (Dim == 3) V[1] = t.lateral[1].v;
-  V[Dim - 1] = t.v;
-  return V;
+  if constexpr (Dim == 3) return Vec<Dim>(t.lateral[0].a, t.lateral[1].a, t.a);
+  else return Vec<Dim>(t.lateral[0].a, t.a);
 }
 
 class MotionLaw {

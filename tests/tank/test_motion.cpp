@@ -484,10 +484,9 @@ TEST(MotionLateral, AddsItsAxesToTheVerticalLaw) {
   EXPECT_EQ(s.lateral[1].v, y.v);
   EXPECT_EQ(s.lateral[1].a, y.a);
   EXPECT_NE(law->describe().find("along y"), std::string::npos);
-  const Vec<3> A = frame_acceleration<3>(s), V = frame_velocity<3>(s);
+  const Vec<3> A = frame_acceleration<3>(s);
   EXPECT_EQ(A[1], y.a);
   EXPECT_EQ(A[2], 1.5);
-  EXPECT_EQ(V[2], s.v);
   // Without a lateral law the vertical law is returned itself (the heave's path is unchanged).
   cfg.motion.lateral[1].law = AxisLawKind::Rest;
   EXPECT_NE(dynamic_cast<const ConstantLaw*>(make_motion_law(cfg).get()), nullptr);
