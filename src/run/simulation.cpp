@@ -180,7 +180,9 @@ template <int Dim> void Simulation<Dim>::rebalance(bool always) {
 template <int Dim> BodyForce<Dim> Simulation<Dim>::body_force(const TankState& s) const {
   if (!cfg_.motion.rotates()) {
     const Vec<Dim> A = frame_acceleration<Dim>(s);
-    return {scheme_.g_eff(A), A};
+    BodyForce<Dim> f(scheme_.g_eff(A), A);
+    f.all_axes = cfg_.motion.translates();
+    return f;
   }
   return {frame_kinematics(s, cfg_.scheme.gravity), Eigen::Map<const Vec<Dim>>(cfg_.motion.pivot.data())};
 }

@@ -380,7 +380,9 @@ void DeltaLesSph<Dim>::rates_blocks(const Store& st, const Particles<Dim>& P, co
           diag_.stiffness[i] = q.stiffness;
           diag_.acceleration[i] = rates.du[i].norm();
         }
-        for (int a = 0; a < Dim; ++a) {
+        // The loads along every axis only where they are written (a tank that translates or
+        // turns): the heave needs z alone, and the exact sums are a part of this loop's cost.
+        for (int a = f.all_axes ? 0 : z; a < Dim; ++a) {
           sum.f_ghost[a].add(V_i * t.f_wall[a]);
           sum.m_du[a].add(m_i * rates.du[i][a]);
         }

@@ -49,12 +49,13 @@ template <int Dim> struct BodyForce {
   BodyForce(const Vec<Dim>& g_eff, const Vec<Dim>& A_) : g(g_eff), A(A_) {}
   // A tank that turns about the pivot r_O (tank coordinates).
   BodyForce(const FrameKinematics& k, const Vec<Dim>& r_O)
-      : g(from_3d<Dim>(k.g_t - k.A)), A(from_3d<Dim>(k.A)), turning(true), Omega(k.Omega), alpha(k.alpha),
-        g_t(from_3d<Dim>(k.g_t)), dg_t(from_3d<Dim>(-k.Omega.cross(k.g_t))), pivot(r_O) {}
+      : g(from_3d<Dim>(k.g_t - k.A)), A(from_3d<Dim>(k.A)), turning(true), all_axes(true), Omega(k.Omega),
+        alpha(k.alpha), g_t(from_3d<Dim>(k.g_t)), dg_t(from_3d<Dim>(-k.Omega.cross(k.g_t))), pivot(r_O) {}
 
-  Vec<Dim> g;           // g_t - A: all but the terms in r and u (g_eff of a tank that does not turn)
-  Vec<Dim> A;           // the pivot's acceleration
-  bool turning = false; // false: Omega, alpha, g_t, dg_t, pivot are not used
+  Vec<Dim> g;            // g_t - A: all but the terms in r and u (g_eff of a tank that does not turn)
+  Vec<Dim> A;            // the pivot's acceleration
+  bool turning = false;  // false: Omega, alpha, g_t, dg_t, pivot are not used
+  bool all_axes = false; // the loads along x (and y) too, not z alone (a tank that translates or turns)
   Vec3 Omega = Vec3::Zero(), alpha = Vec3::Zero();
   Vec<Dim> g_t = Vec<Dim>::Zero(), dg_t = Vec<Dim>::Zero(); // gravity and its rate -Omega x g_t
   Vec<Dim> pivot = Vec<Dim>::Zero();

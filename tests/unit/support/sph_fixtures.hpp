@@ -127,7 +127,9 @@ template <int Dim> struct Evaluation {
 template <int Dim>
 Evaluation<Dim> evaluate(DeltaLesSph<Dim>& scheme, Particles<Dim>& P, const WallModel<Dim>& walls, const Vec<Dim>& A) {
   Evaluation<Dim> e;
-  scheme.evaluate(P, walls, BodyForce<Dim>(scheme.g_eff(A), A), e.rates, e.report);
+  BodyForce<Dim> f(scheme.g_eff(A), A);
+  f.all_axes = true; // the loads along every axis
+  scheme.evaluate(P, walls, f, e.rates, e.report);
   return e;
 }
 template <int Dim> Evaluation<Dim> evaluate(DeltaLesSph<Dim>& scheme, Particles<Dim>& P, const WallModel<Dim>& walls,
