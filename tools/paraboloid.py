@@ -22,46 +22,56 @@ import h5py
 import numpy as np
 
 
+def fit(run, last=4):
+    """Per snapshot of the last `last`: (name, t, Omega, c / (Omega^2 / 2 g), max |residual| / depth,
+    rms residual / depth), the last three None where the tank does not spin."""
+    with open(os.path.join(run, "case.toml"), "rb") as f:
+        case = tomllib.load(f)
+    with open(os.path.join(run, "derived.toml"), "rb") as f:
+        dr = tomllib.load(f)["dr"]
+    g = case["scheme"]["gravity"]
+    pivot = case["motion"]["pivot"]
+    ts = np.genfromtxt(os.path.join(run, "timeseries.csv"), delimiter=",", names=True, comments="#")
+    rate = np.gradient(np.radians(ts["yaw"]), ts["time"])
+    snaps = sorted(glob.glob(os.path.join(run, "snapshots", "snap_*.h5")))
+    if not snaps:
+        sys.exit(f"paraboloid: no snapshots in {run}/snapshots")
+    rows = []
+    for path in snaps[-last:]:
+        with h5py.File(path) as f:
+            r = f["position"][:]
+            t = float(f.attrs["time"])
+        omega = float(np.interp(t, ts["time"], rate))
+        name = os.path.basename(path)
+        if omega == 0:
+            rows.append((name, t, omega, None, None, None))
+            continue
+        x, y, z = r[:, 0] - pivot[0], r[:, 1] - pivot[1], r[:, 2]
+        cols = {}
+        for k, key in enumerate(zip(np.floor(x / dr).astype(int), np.floor(y / dr).astype(int))):
+            if key not in cols or z[k] > z[cols[key]]:
+                cols[key] = k
+        top = np.array(list(cols.values()))
+        r2, zt = x[top] ** 2 + y[top] ** 2, z[top]
+        c = np.linalg.lstsq(np.vstack([np.ones_like(r2), r2]).T, zt, rcond=None)[0][1]
+        k = omega ** 2 / (2 * g)
+        res = zt - (np.mean(zt - k * r2) + k * r2)
+        depth = k * r2.max()
+        rows.append((name, t, omega, c / k, np.abs(res).max() / depth, math.sqrt(np.mean(res ** 2)) / depth))
+    return rows
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("run")
     ap.add_argument("--last", type=int, default=4)
     a = ap.parse_args(argv)
-    with open(os.path.join(a.run, "case.toml"), "rb") as f:
-        case = tomllib.load(f)
-    with open(os.path.join(a.run, "derived.toml"), "rb") as f:
-        dr = tomllib.load(f)["dr"]
-    g = case["scheme"]["gravity"]
-    pivot = case["motion"]["pivot"]
-    ts = np.genfromtxt(os.path.join(a.run, "timeseries.csv"), delimiter=",", names=True, comments="#")
-    yaw = np.radians(ts["yaw"])
-    rate = np.gradient(yaw, ts["time"])
-    snaps = sorted(glob.glob(os.path.join(a.run, "snapshots", "snap_*.h5")))
-    if not snaps:
-        sys.exit(f"paraboloid: no snapshots in {a.run}/snapshots")
     print("snapshot  t (s)  Omega (rad/s)  c / (Omega^2/2g)  max |residual| / depth  rms / depth")
-    for path in snaps[-a.last:]:
-        with h5py.File(path) as f:
-            r = f["position"][:]
-            t = float(f.attrs["time"])
-        omega = float(np.interp(t, ts["time"], rate))
-        if omega == 0:
-            print(f"{os.path.basename(path)}  {t:6.2f}  not spinning")
-            continue
-        x, y, z = r[:, 0] - pivot[0], r[:, 1] - pivot[1], r[:, 2]
-        cols = {}
-        for key, zz, k in zip(zip(np.floor(x / dr).astype(int), np.floor(y / dr).astype(int)), z, range(len(z))):
-            if key not in cols or zz > z[cols[key]]:
-                cols[key] = k
-        top = np.array(list(cols.values()))
-        r2 = x[top] ** 2 + y[top] ** 2
-        zt = z[top]
-        c = np.linalg.lstsq(np.vstack([np.ones_like(r2), r2]).T, zt, rcond=None)[0][1]
-        k = omega ** 2 / (2 * g)
-        res = zt - (np.mean(zt - k * r2) + k * r2)
-        depth = k * r2.max()
-        print(f"{os.path.basename(path)}  {t:6.2f}  {omega:.4f}  {c / k:.4f}  {np.abs(res).max() / depth:.4f}"
-              f"  {math.sqrt(np.mean(res ** 2)) / depth:.4f}")
+    for name, t, omega, ratio, worst, rms in fit(a.run, a.last):
+        if ratio is None:
+            print(f"{name}  {t:6.2f}  not spinning")
+        else:
+            print(f"{name}  {t:6.2f}  {omega:.4f}  {ratio:.4f}  {worst:.4f}  {rms:.4f}")
 
 
 if __name__ == "__main__":
