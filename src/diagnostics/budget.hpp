@@ -121,10 +121,10 @@ template <int Dim> class EnergyBudget {
     r.M_y = rep.moment[1];
     r.M_z = rep.moment[2];
     r.W_gravity_turn = I[P_gravity_turn];
-    r.F_x = rep.Fx_pairs[0];
-    r.F_y = rep.Fx_pairs[1];
-    r.F_x_momentum = rep.Fx_momentum[0];
-    r.F_y_momentum = rep.Fx_momentum[1];
+    r.F_x = rep.Fxy_pairs[0];
+    r.F_y = rep.Fxy_pairs[1];
+    r.F_x_momentum = rep.Fxy_momentum[0];
+    r.F_y_momentum = rep.Fxy_momentum[1];
     r.E_M_stat = M_ * (0.5 * tank.v * tank.v + g_ * tank.z);
     for (const TankState::Axis& h : tank.lateral) r.E_M_stat += M_ * 0.5 * h.v * h.v;
     const double dp = std::max(r.max_p - r.min_p, 0.0);

@@ -4,6 +4,7 @@
 #include "parallel/records.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <array>
 #include <bit>
 #include <tuple>
@@ -177,14 +178,14 @@ template <int Dim> void Simulation<Dim>::rebalance(bool always) {
   rebalance_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-template <int Dim> BodyForce<Dim> Simulation<Dim>::body_force(const TankState& s) const {
-  if (!cfg_.motion.rotates()) {
+template <int Dim> BodyForce<Dim> Simulation<Dim>::body_force(const TankState& s, const FrameKinematics* k) const {
+  if (!k) {
     const Vec<Dim> A = frame_acceleration<Dim>(s);
     BodyForce<Dim> f(scheme_.g_eff(A), A);
     f.all_axes = cfg_.motion.translates();
     return f;
   }
-  return {frame_kinematics(s, cfg_.scheme.gravity), Eigen::Map<const Vec<Dim>>(cfg_.motion.pivot.data())};
+  return {*k, Eigen::Map<const Vec<Dim>>(cfg_.motion.pivot.data())};
 }
 
 template <int Dim> double Simulation<Dim>::sum_all(ExactSum s) const {
@@ -213,9 +214,12 @@ template <int Dim> void Simulation<Dim>::set_initial_velocity(const std::functio
 }
 
 template <int Dim> void Simulation<Dim>::evaluate(double t, const TankDof* y, Rates<Dim>& rates, StageReport& report) {
+  // A tank that turns: its kinematics, once per stage, for the body force and the load powers.
+  std::optional<FrameKinematics> k;
   if (!spring_) {
     const TankState tank = motion_->at(t);
-    scheme_.evaluate(P_, *walls_, body_force(tank), rates, report);
+    if (cfg_.motion.rotates()) k = frame_kinematics(tank, cfg_.scheme.gravity);
+    scheme_.evaluate(P_, *walls_, body_force(tank, k ? &*k : nullptr), rates, report);
     report.tank = tank;
   } else {
     // The tank on springs: this stage's liquid force F_z gives this stage's tank acceleration (S1),
@@ -234,22 +238,21 @@ template <int Dim> void Simulation<Dim>::evaluate(double t, const TankDof* y, Ra
   // The power of the liquid's force on the moving tank, for W_ext (16) and W_ext^dyn (18): F . V,
   // and (F + M (g e_z + A)) . V, the force less that of the liquid held at rest in the frame.
   const double M = budget_.mass();
-  if (cfg_.motion.rotates()) {
+  if (k) {
     // A tank that turns: F . V + M_O . Omega in tank axes, and the dynamic part subtracts
     // d/dt E_M^stat = M (g e_z + X'') . X' (inertial axes), as the heave's (18) does.
-    const FrameKinematics k = frame_kinematics(tank, cfg_.scheme.gravity);
-    const Vec3 F(report.Fx_pairs[0], report.Fx_pairs[1], report.Fz_pairs);
+    const Vec3 F(report.Fxy_pairs[0], report.Fxy_pairs[1], report.Fz_pairs);
     const Vec3 moment(report.moment[0], report.moment[1], report.moment[2]);
-    report.powers[P_load_work] = F.dot(k.V) + moment.dot(k.Omega);
+    report.powers[P_load_work] = F.dot(k->V) + moment.dot(k->Omega);
     report.powers[P_load_work_dyn] =
-        report.powers[P_load_work] + M * (Vec3(0, 0, cfg_.scheme.gravity) + k.X_ddot).dot(k.X_dot);
+        report.powers[P_load_work] + M * (Vec3(0, 0, cfg_.scheme.gravity) + k->X_ddot).dot(k->X_dot);
     return;
   }
   report.powers[P_load_work] = report.Fz_pairs * tank.v;
   report.powers[P_load_work_dyn] = (report.Fz_pairs + M * (cfg_.scheme.gravity + tank.a)) * tank.v;
   for (int k = 0; k < Dim - 1; ++k) { // the lateral translation adds its axes (zero for the heave alone)
-    report.powers[P_load_work] += report.Fx_pairs[k] * tank.lateral[k].v;
-    report.powers[P_load_work_dyn] += (report.Fx_pairs[k] + M * tank.lateral[k].a) * tank.lateral[k].v;
+    report.powers[P_load_work] += report.Fxy_pairs[k] * tank.lateral[k].v;
+    report.powers[P_load_work_dyn] += (report.Fxy_pairs[k] + M * tank.lateral[k].a) * tank.lateral[k].v;
   }
 }
 

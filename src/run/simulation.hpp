@@ -157,8 +157,9 @@ template <int Dim> class Simulation {
   // lengths (migrate_particles). Collective.
   void rebalance(bool always);
   static constexpr long reorder_every = 25; // steps between memory reorderings (and rebalances)
-  // The frame's body force on the liquid for the tank state s (tank/frame.hpp).
-  BodyForce<Dim> body_force(const TankState& s) const;
+  // The frame's body force on the liquid for the tank state s (tank/frame.hpp); `k`: the frame's
+  // kinematics at s, given for a tank that turns (null otherwise).
+  BodyForce<Dim> body_force(const TankState& s, const FrameKinematics* k = nullptr) const;
   // The global sum or maximum over the ranks. Collective.
   double sum_all(ExactSum s) const;
   double max_all(double x) const;

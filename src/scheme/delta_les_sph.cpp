@@ -365,7 +365,8 @@ void DeltaLesSph<Dim>::rates_blocks(const Store& st, const Particles<Dim>& P, co
         } else {
           const Vec<Dim> f_r = f.at(P.r[i]), f_u = f.coriolis(u_i);
           rates.du[i] = t.f / rho_i + f_r + f_u;
-          // -A - alpha x rho - Omega x (Omega x rho); Coriolis does no work and is left out.
+          // The body force of (5) is f_NI(r, u) (tank/frame.hpp); P_NI, the frame's part of P_ext in
+          // (11), is u . (-A - alpha x rho - Omega x (Omega x rho)): Coriolis does no work, left out.
           w[P_non_inertial] = m_i * u_i.dot(f_r - f.g_t);
           w[P_gravity_turn] = -m_i * f.dg_t.dot(P.r[i]); // E_P = -sum m g_t . r changes as g_t turns
           for (int a = 0; a < Dim; ++a) sum.m_f[a].add(m_i * (f_r[a] + f_u[a]));
@@ -481,8 +482,8 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, co
   rep.Fz_pairs = -sum.f_ghost[z].value();
   rep.Fz_momentum = f.turning ? sum.m_f[z].value() - sum.m_du[z].value() : -M * (k_.g + A[z]) - sum.m_du[z].value();
   for (int a = 0; a < z; ++a) {
-    rep.Fx_pairs[a] = 0.0 - sum.f_ghost[a].value(); // 0 - x: no "-0" in the outputs
-    rep.Fx_momentum[a] = f.turning ? sum.m_f[a].value() - sum.m_du[a].value() : -M * A[a] - sum.m_du[a].value();
+    rep.Fxy_pairs[a] = 0.0 - sum.f_ghost[a].value(); // 0 - x: no "-0" in the outputs
+    rep.Fxy_momentum[a] = f.turning ? sum.m_f[a].value() - sum.m_du[a].value() : -M * A[a] - sum.m_du[a].value();
   }
   for (int a = 0; a < 3; ++a) rep.moment[a] = 0.0 - sum.moment[a].value(); // the liquid's on the tank
   report = rep;

@@ -56,7 +56,7 @@ struct StageReport {
   double Fz_momentum = 0; // N, the same from the momentum balance -M (g + a) - sum m dw/dt
   // N, the horizontal forces along x and y (3D), from the pairs and from the momentum balance
   // -M A_x - sum m du_x/dt (A the tank's acceleration). Tank axes.
-  double Fx_pairs[2] = {0, 0}, Fx_momentum[2] = {0, 0};
+  double Fxy_pairs[2] = {0, 0}, Fxy_momentum[2] = {0, 0};
   // N m (N in 2D, about y), the moment of the liquid on the tank about the pivot from the pairs,
   // tank axes (a turning tank only).
   double moment[3] = {0, 0, 0};
