@@ -77,6 +77,11 @@ void Communicator::max(double* x, std::size_t n) const {
         "MPI_Allreduce (max)");
 }
 
+void Communicator::sum_counts(double* x, std::size_t n) const {
+  check(MPI_Allreduce(MPI_IN_PLACE, x, static_cast<int>(n), MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD),
+        "MPI_Allreduce (sum of counts)");
+}
+
 double Communicator::max(double x) const {
   double r = x;
   check(MPI_Allreduce(&x, &r, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD), "MPI_Allreduce (max)");

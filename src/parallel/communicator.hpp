@@ -32,6 +32,9 @@ class Communicator {
   void sum(const ExactSum* partial, double* out, std::size_t n) const;
   double max(double x) const;
   void max(double* x, std::size_t n) const; // in place, one MPI_Allreduce
+  // In place, one MPI_Allreduce: the sums of counts held as doubles, exact (integers below 2^53)
+  // in any order.
+  void sum_counts(double* x, std::size_t n) const;
   double min(double x) const;
   // Sends `out` (fixed-size records grouped by destination: send_count[r] of them for rank r) and
   // returns what arrives (recv_count[r] records from rank r, in rank order). Collective, but only

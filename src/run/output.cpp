@@ -168,6 +168,10 @@ const std::vector<SeriesColumn>& series_table() {
        [](const SeriesRow& r) { return r.b.closure_system; }},
       {"closure_system_rel", "", "closure_system / dE (spring_mass)",
        [](const SeriesRow& r) { return r.b.closure_system_rel; }},
+      {"lambda_interior", "",
+       "median lambda (eq. 7) of the particles not flagged free surface: about 1 while they fill the liquid's volume "
+       "(dummy walls)",
+       [](const SeriesRow& r) { return r.lambda_interior; }, SeriesColumn::Dummy},
   };
   return table;
 }
@@ -180,10 +184,11 @@ std::vector<Column> timeseries_columns() {
 
 std::vector<const SeriesColumn*> series_columns(const Config& cfg) {
   const bool turning = cfg.motion.rotates(), moving = turning || cfg.motion.translates();
+  const bool dummy = cfg.wall_model == WallModelKind::Dummy;
   std::vector<const SeriesColumn*> c;
   for (const SeriesColumn& s : series_table())
     if (s.written == SeriesColumn::Always || (s.written == SeriesColumn::Lateral && moving) ||
-        (s.written == SeriesColumn::Turning && turning))
+        (s.written == SeriesColumn::Turning && turning) || (s.written == SeriesColumn::Dummy && dummy))
       c.push_back(&s);
   return c;
 }
@@ -269,6 +274,7 @@ RunOutput<Dim>::RunOutput(const Simulation<Dim>& sim, std::FILE* progress, const
     worst_volume_ = d.scalar("out_worst_volume");
     min_wc_ratio_ = d.scalar("out_min_wc_ratio");
     wc_warned_ = d.scalar("out_wc_warned") != 0;
+    lambda_warned_ = d.scalars.count("out_lambda_warned") && d.scalar("out_lambda_warned") != 0;
     // Older checkpoints lack the wall time: the summary then counts this process only.
     wall_before_ = d.scalars.count("out_wall_time") ? d.scalar("out_wall_time") : 0.0;
     step_start_ = long(d.scalar("step"));
@@ -316,6 +322,7 @@ template <int Dim> void RunOutput<Dim>::save(CheckpointData& d) const {
   d.scalars["out_worst_volume"] = worst_volume_;
   d.scalars["out_min_wc_ratio"] = min_wc_ratio_;
   d.scalars["out_wc_warned"] = wc_warned_ ? 1.0 : 0.0;
+  d.scalars["out_lambda_warned"] = lambda_warned_ ? 1.0 : 0.0;
   d.scalars["out_wall_time"] =
       wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
@@ -405,6 +412,20 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
                "(ratio {:.2f}): the weak-compressibility condition (4) is violated\n",
                obs.t, cfg.scheme.c0, b.wc_ratio);
   }
+  // The particle cloud can swell without a change of density (ALE shifting next to dummy walls
+  // under lateral forcing, docs/notes/tank_shapes.md): the volume error does not see it, the
+  // interior lambda does.
+  if (cfg.wall_model == WallModelKind::Dummy && obs.report.lambda_interior < lambda_interior_warn && !lambda_warned_ &&
+      progress_) {
+    lambda_warned_ = true;
+    if (line_open_) std::fputc('\n', progress_);
+    line_open_ = false;
+    fmt::print(progress_,
+               "warning: t = {:.5f} s: the median lambda of the interior particles is {:.4f} (below {}): the particles "
+               "no longer fill the liquid's volume, and the energy split is not to be trusted (dummy walls with "
+               "shifting, docs/notes/tank_shapes.md)\n",
+               obs.t, obs.report.lambda_interior, lambda_interior_warn);
+  }
   if (obs.t >= next_series_ || last) {
     const SeriesRow row{obs.t,
                         obs.step,
@@ -415,7 +436,8 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
                         obs.report.powers,
                         double(obs.report.n_free_surface),
                         double(sim_.interacting_ghosts()),
-                        sim_.budget().dE()};
+                        sim_.budget().dE(),
+                        obs.report.lambda_interior};
     std::vector<double> values;
     values.reserve(columns_.size());
     for (const SeriesColumn* c : columns_) values.push_back(c->value(row));

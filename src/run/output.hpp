@@ -25,6 +25,7 @@ struct SeriesRow {
   const BudgetRow& b;
   const PowerArray& pw;
   double n_free_surface, n_ghosts, dE;
+  double lambda_interior; // StageReport::lambda_interior of the step's first stage
 };
 // A time-series column: adding one is one entry of series_table() (and its row in docs/outputs.md).
 struct SeriesColumn {
@@ -32,10 +33,10 @@ struct SeriesColumn {
   const char* unit;
   const char* description;
   double (*value)(const SeriesRow&);
-  // Written only by a run whose tank translates or turns (Lateral) or turns (Turning): the series
-  // of every other run keeps its columns, so that a run of an earlier version continues (restart
-  // appends).
-  enum Written { Always, Lateral, Turning } written = Always;
+  // Written only by a run whose tank translates or turns (Lateral), turns (Turning), or has dummy
+  // walls (Dummy): the series of every other run keeps its columns, so that a run of an earlier
+  // version continues (restart appends).
+  enum Written { Always, Lateral, Turning, Dummy } written = Always;
 };
 const std::vector<SeriesColumn>& series_table();
 // Every time-series column, in order (documented in docs/outputs.md).
@@ -117,6 +118,12 @@ template <int Dim> class RunOutput {
   double worst_closure_ = 0, worst_volume_ = 0, min_wc_ratio_ = INFINITY;
   double worst_closure_system_ = 0; // spring_mass: largest |closure_system_rel|
   bool wc_warned_ = false;
+  bool lambda_warned_ = false; // the interior lambda has fallen below lambda_interior_warn
+  // Below this median interior lambda the particles no longer fill the liquid: a swollen cloud
+  // (0.87 at the end of the sway of docs/notes/tank_shapes.md, 0.997 with mirror ghosts). A
+  // fragmented liquid lowers it too, not as far (the paper's 2D case at N = 22: 0.95 at 2.5 T with
+  // either wall model, 0.935 at the lowest with the dummy walls).
+  static constexpr double lambda_interior_warn = 0.9;
   long last_snapshot_step_ = -1;
 };
 

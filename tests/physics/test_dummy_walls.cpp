@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <vector>
 
 using namespace sloshsph;
 
@@ -130,4 +131,31 @@ TEST(DummyWalls, LidSlab2D) {
       EXPECT_EQ(on_lid, 0);
     }
   }
+}
+
+// StageReport::lambda_interior, the time series' warning of a swollen particle cloud
+// (docs/notes/tank_shapes.md): the median lambda of the particles not flagged free surface, to
+// the histogram's 1/128, read here from the particles of every observed stage; about 1 in the
+// paper's tank up to its first impacts (the sway of the notes falls to 0.87).
+TEST(DummyWalls, InteriorLambdaIsTheMedianOfTheUnflagged2D) {
+  const Config cfg = test_support::test_case("cases/test/paper_2d_lowres.toml", {kDummy, "end_time=0.2"});
+  Simulation<2> sim(cfg);
+  double worst = 0, lowest = 2;
+  int seen = 0;
+  sim.run(
+      [&](const Observation<2>& o) {
+        std::vector<double> lam;
+        for (std::size_t i = 0; i < o.particles.n_owned; ++i)
+          if (!o.particles.free_surface[i]) lam.push_back(o.particles.lambda[i]);
+        ASSERT_FALSE(lam.empty());
+        std::nth_element(lam.begin(), lam.begin() + lam.size() / 2, lam.end());
+        worst = std::max(worst, std::abs(o.report.lambda_interior - lam[lam.size() / 2]));
+        lowest = std::min(lowest, o.report.lambda_interior);
+        ++seen;
+      },
+      300);
+  std::printf("%d stages: largest |lambda_interior - median| %.2e, lowest lambda_interior %.4f\n", seen, worst, lowest);
+  EXPECT_GT(seen, 100);
+  EXPECT_LT(worst, 1.0 / 128);
+  EXPECT_GT(lowest, 0.98);
 }

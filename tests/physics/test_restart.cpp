@@ -104,6 +104,29 @@ TEST(Restart, Bitwise3D) {
   check_restart<3>(test_support::test_case("cases/test/hydrostatic_3d.toml", {"motion.law=\"release\""}), 15, 30);
 }
 
+// A tank that sways and pitches (motion_x, motion_pitch about a pivot; issue 55), with the dummy
+// walls, and one that sways along y, rolls and yaws in 3D with the mirror ghosts: the frame's
+// state comes from the time alone, so the checkpoint carries nothing new, and the runs continue
+// bitwise through the turning body force and its Coriolis term.
+TEST(Restart, Bitwise2DSwayingAndPitchingTank) {
+  check_restart<2>(
+      test_support::test_case("cases/test/pitch_2d.toml",
+                              {"walls.model=\"dummy\"", "motion_x.law=\"harmonic\"", "motion_x.amplitude=0.02",
+                               "motion_x.frequency=0.5", "motion_x.cycles=1", "motion_pitch.frequency=0.5"}),
+      200, 400);
+}
+
+TEST(Restart, Bitwise3DSwayingRollingYawingTank) {
+  check_restart<3>(
+      test_support::test_case(
+          "cases/test/hydrostatic_3d.toml",
+          {"motion.pivot=[0.015, 0.015, 0.0]", "motion_y.law=\"harmonic\"", "motion_y.amplitude=0.002",
+           "motion_y.frequency=5.0", "motion_y.cycles=1", "motion_roll.law=\"harmonic\"", "motion_roll.amplitude=2.0",
+           "motion_roll.frequency=5.0", "motion_roll.cycles=1", "motion_yaw.law=\"harmonic\"",
+           "motion_yaw.amplitude=5.0", "motion_yaw.frequency=5.0", "motion_yaw.cycles=1"}),
+      100, 200);
+}
+
 // A checkpoint without the order keys (an older version's, written whole): the particles are in
 // the order of their last sort, so the index stands in for the key and the run continues bitwise (steps 310 to
 // 360 of the paper's 2D case cross the sorts at 325 and 350 and the release).
