@@ -62,10 +62,6 @@ template <int Dim> class MpiHaloSync final : public HaloSync<Dim> {
     const Timed t(*this);
     comm_.max(x, n);
   }
-  void sum_counts(double* x, std::size_t n) const override {
-    const Timed t(*this);
-    comm_.sum_counts(x, n);
-  }
 
   // Wall seconds spent in the calls above (the exchanges and reductions, with the waiting for the
   // slowest rank), and the bytes of halo records this rank sent: the benchmark's communication.

@@ -415,8 +415,8 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
   // The particle cloud can swell without a change of density (ALE shifting next to dummy walls
   // under lateral forcing, docs/notes/tank_shapes.md): the volume error does not see it, the
   // interior lambda does.
-  if (cfg.wall_model == WallModelKind::Dummy && obs.report.lambda_interior < lambda_interior_warn && !lambda_warned_ &&
-      progress_) {
+  const double lambda_interior = cfg.wall_model == WallModelKind::Dummy ? sim_.lambda_interior() : 1.0; // collective
+  if (lambda_interior < lambda_interior_warn && !lambda_warned_ && progress_) {
     lambda_warned_ = true;
     if (line_open_) std::fputc('\n', progress_);
     line_open_ = false;
@@ -424,7 +424,7 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
                "warning: t = {:.5f} s: the median lambda of the interior particles is {:.4f} (below {}): the particles "
                "no longer fill the liquid's volume, and the energy split is not to be trusted (dummy walls with "
                "shifting, docs/notes/tank_shapes.md)\n",
-               obs.t, obs.report.lambda_interior, lambda_interior_warn);
+               obs.t, lambda_interior, lambda_interior_warn);
   }
   if (obs.t >= next_series_ || last) {
     const SeriesRow row{obs.t,
@@ -437,7 +437,7 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
                         double(obs.report.n_free_surface),
                         double(sim_.interacting_ghosts()),
                         sim_.budget().dE(),
-                        obs.report.lambda_interior};
+                        lambda_interior};
     std::vector<double> values;
     values.reserve(columns_.size());
     for (const SeriesColumn* c : columns_) values.push_back(c->value(row));

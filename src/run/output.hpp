@@ -25,7 +25,7 @@ struct SeriesRow {
   const BudgetRow& b;
   const PowerArray& pw;
   double n_free_surface, n_ghosts, dE;
-  double lambda_interior; // StageReport::lambda_interior of the step's first stage
+  double lambda_interior; // Simulation::lambda_interior at the step's first stage (dummy walls)
 };
 // A time-series column: adding one is one entry of series_table() (and its row in docs/outputs.md).
 struct SeriesColumn {

@@ -1,17 +1,17 @@
 #include "run/simulation.hpp"
 
-#include "particles/initial_state.hpp"
 #include "parallel/records.hpp"
+#include "particles/initial_state.hpp"
 
 #include <algorithm>
-#include <optional>
 #include <array>
 #include <bit>
-#include <tuple>
-#include <utility>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
 namespace sloshsph {
 
@@ -202,6 +202,25 @@ template <int Dim> std::size_t Simulation<Dim>::interacting_ghosts() const {
   ExactSum n;
   n.add(double(walls_->count_images(P_, cfg_.l())));
   return static_cast<std::size_t>(sum_all(n));
+}
+
+template <int Dim> double Simulation<Dim>::lambda_interior() const {
+  // Counts in bins of 1/128, the last one open; the median linear within its bin.
+  constexpr std::size_t bins = 160;
+  std::array<double, bins> counts{};
+  for (std::size_t i = 0; i < P_.n_owned; ++i)
+    if (!P_.free_surface[i])
+      counts[std::min(static_cast<std::size_t>(std::max(P_.lambda[i], 0.0) * 128), bins - 1)] += 1;
+  if (split()) comm_->sum_counts(counts.data(), bins); // integers: exact in any order
+  double total = 0;
+  for (const double c : counts) total += c;
+  double below = 0;
+  for (std::size_t b = 0; b < bins && total > 0; ++b) {
+    const double c = counts[b];
+    if (below + c >= 0.5 * total) return (double(b) + (c > 0 ? (0.5 * total - below) / c : 0.0)) / 128;
+    below += c;
+  }
+  return 1; // no interior particle
 }
 
 template <int Dim> void Simulation<Dim>::set_initial_velocity(const std::function<Vec<Dim>(const Vec<Dim>&)>& u_of_r) {

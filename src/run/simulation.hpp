@@ -112,6 +112,12 @@ template <int Dim> class Simulation {
   // the list was built, so a restarted run would report another; this one depends on the state alone.
   // Collective.
   std::size_t interacting_ghosts() const;
+  // The median lambda of the owned particles not flagged free surface, over all ranks, to the
+  // 1/128 of its histogram: about 1 while the particles fill the liquid's volume, lower when the
+  // cloud swells (dummy walls with shifting, docs/notes/tank_shapes.md). A median, so that the
+  // fringes of a fragmented liquid the scan does not flag leave it. Reads the flags and lambda of
+  // the last evaluated stage (the step's first at an observation). Collective.
+  double lambda_interior() const;
   const Config& config() const { return cfg_; }
   // The tank's shape (make_tank_geometry): the fill, keep_inside, sort_by_cell and dE use it.
   const TankGeometry<Dim>& geometry() const { return *geometry_; }

@@ -319,7 +319,6 @@ template <int Dim> void DeltaLesSph<Dim>::StageSums::merge(const StageSums& o) {
   }
   for (int a = 0; a < 3; ++a) moment[a].merge(o.moment[a]);
   M.merge(o.M);
-  for (std::size_t b = 0; b < lambda_bins; ++b) lambda_hist[b] += o.lambda_hist[b];
   max_acc = std::max(max_acc, o.max_acc);
   max_visc = std::max(max_visc, o.max_visc);
   max_stiffness = std::max(max_stiffness, o.max_stiffness);
@@ -393,9 +392,6 @@ void DeltaLesSph<Dim>::rates_blocks(const Store& st, const Particles<Dim>& P, co
         sum.max_visc = std::max(sum.max_visc, k_.mu + mu_T_i);
         sum.max_stiffness = std::max(sum.max_stiffness, q.stiffness);
         sum.n_free_surface += P.free_surface[i] ? 1 : 0;
-        if (!P.free_surface[i])
-          ++sum.lambda_hist[std::min(static_cast<std::size_t>(std::max(P.lambda[i], 0.0) * 128),
-                                     StageSums::lambda_bins - 1)];
         if (sum.bad == SIZE_MAX &&
             !(std::isfinite(rates.drho[i]) && rates.du[i].allFinite() && rates.dr[i].allFinite()))
           sum.bad = i;
@@ -476,23 +472,6 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, co
   rep.max_visc = sum.max_visc;
   rep.max_stiffness = sum.max_stiffness;
   rep.n_free_surface = sum.n_free_surface;
-  {
-    // The median from the counts over all ranks, linear within its bin.
-    std::array<double, StageSums::lambda_bins> counts;
-    for (std::size_t b = 0; b < counts.size(); ++b) counts[b] = double(sum.lambda_hist[b]);
-    sync_->sum_counts(counts.data(), counts.size());
-    double total = 0;
-    for (const double c : counts) total += c;
-    double below = 0;
-    for (std::size_t b = 0; b < StageSums::lambda_bins && total > 0; ++b) {
-      const double c = counts[b];
-      if (below + c >= 0.5 * total) {
-        rep.lambda_interior = (double(b) + (c > 0 ? (0.5 * total - below) / c : 0.0)) / 128;
-        break;
-      }
-      below += c;
-    }
-  }
   constexpr int z = z_axis<Dim>;
   const double M = sum.M.value();
   // The liquid pushes the tank with minus the force the ghosts exert on it; the momentum balance

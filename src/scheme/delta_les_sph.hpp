@@ -66,10 +66,6 @@ struct StageReport {
   // explicit diffusion operators (6) and (8) as the particles actually stand (for dt_d).
   double max_stiffness = 0;
   std::size_t n_free_surface = 0;
-  // The median lambda of the particles not flagged free surface (to 1/128): about 1 while the
-  // particles fill the liquid's volume (docs/notes/tank_shapes.md, the inflation next to dummy
-  // walls). A median, so that the fringes of a fragmented liquid the scan does not flag leave it.
-  double lambda_interior = 1;
   TankState tank; // the tank state the stage was evaluated with (set by the simulation)
 };
 
@@ -181,10 +177,6 @@ template <int Dim> class DeltaLesSph {
     std::array<ExactSum, Dim> m_f;           // a turning tank: sum m_i f_NI(r_i, u_i), per axis
     std::array<ExactSum, 3> moment;          // a turning tank: sum V_i rho_i x f_wall_i
     ExactSum M;
-    // Counts of the particles not flagged free surface by lambda, in bins of 1/128 (the last one
-    // open): their median lambda_interior.
-    static constexpr std::size_t lambda_bins = 160;
-    std::array<std::size_t, lambda_bins> lambda_hist{};
     double max_acc = 0, max_visc = 0, max_stiffness = 0;
     std::size_t n_free_surface = 0;
     std::size_t bad = SIZE_MAX; // first particle with a non-finite rate

@@ -32,8 +32,6 @@ template <int Dim> class HaloSync {
   // The global sums and maxima of a stage, in place: every rank gets the same bits.
   virtual void sum(ExactSum* sums, std::size_t n) const = 0;
   virtual void max(double* x, std::size_t n) const = 0;
-  // Counts held as doubles, summed in place (exact: integers).
-  virtual void sum_counts(double* x, std::size_t n) const = 0;
 };
 
 // One process: no halo, nothing to exchange, the local sums are the global ones.
@@ -50,7 +48,6 @@ template <int Dim> class LocalSync final : public HaloSync<Dim> {
   void shifting(Particles<Dim>&) const override {}
   void sum(ExactSum*, std::size_t) const override {}
   void max(double*, std::size_t) const override {}
-  void sum_counts(double*, std::size_t) const override {}
 };
 
 } // namespace sloshsph

@@ -133,7 +133,7 @@ TEST(DummyWalls, LidSlab2D) {
   }
 }
 
-// StageReport::lambda_interior, the time series' warning of a swollen particle cloud
+// Simulation::lambda_interior, the time series' warning of a swollen particle cloud
 // (docs/notes/tank_shapes.md): the median lambda of the particles not flagged free surface, to
 // the histogram's 1/128, read here from the particles of every observed stage; about 1 in the
 // paper's tank up to its first impacts (the sway of the notes falls to 0.87).
@@ -149,8 +149,9 @@ TEST(DummyWalls, InteriorLambdaIsTheMedianOfTheUnflagged2D) {
           if (!o.particles.free_surface[i]) lam.push_back(o.particles.lambda[i]);
         ASSERT_FALSE(lam.empty());
         std::nth_element(lam.begin(), lam.begin() + lam.size() / 2, lam.end());
-        worst = std::max(worst, std::abs(o.report.lambda_interior - lam[lam.size() / 2]));
-        lowest = std::min(lowest, o.report.lambda_interior);
+        const double li = sim.lambda_interior();
+        worst = std::max(worst, std::abs(li - lam[lam.size() / 2]));
+        lowest = std::min(lowest, li);
         ++seen;
       },
       300);
