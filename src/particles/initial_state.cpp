@@ -78,16 +78,22 @@ template <int Dim> Lattice<Dim> fill_lattice(const Config& cfg) {
   return fill_lattice<Dim>(cfg, *make_tank_geometry<Dim>(cfg));
 }
 
+template <int Dim> bool fill_holds(const Config& cfg, const TankGeometry<Dim>& geometry, const Lattice<Dim>& lat,
+                                   const Vec<Dim>& x, double surface) {
+  // In a box every lattice point is at least half a spacing from the walls by construction; in
+  // another shape (a curved wall, a baffle) the lattice is cut by the walls anywhere, and a point
+  // closer than half a spacing would sit on the wall's own particles: it is left out (fill_clearance).
+  bool inside = geometry.inside(x) && (geometry.is_box() || geometry.signed_distance(x) <= -fill_clearance(lat));
+  if (cfg.fill.block)
+    for (int a = 0; a < Dim; ++a) inside = inside && x[a] > cfg.fill.block_min[a] && x[a] < cfg.fill.block_max[a];
+  return inside && x[z_axis<Dim>] < surface;
+}
+
 template <int Dim> Particles<Dim> initial_state(const Config& cfg, const TankGeometry<Dim>& geometry, double a_tank0,
                                                 int rank, int ranks) {
   const Lattice<Dim> lat = fill_lattice<Dim>(cfg, geometry);
   const double g = cfg.scheme.gravity + a_tank0; // |g_eff| at t = 0
   const double rho0 = cfg.fluid.rho0, c0 = cfg.scheme.c0;
-  // In a box every lattice point is at least half a spacing from the walls by construction; in
-  // another shape (a curved wall, a baffle) the lattice is cut by the walls anywhere, and a point
-  // closer than half a spacing would sit on the wall's own particles: it is left out (fill_clearance).
-  const bool clip = !geometry.is_box();
-  const double clearance = fill_clearance(lat);
   Particles<Dim> P;
   Id next = 0; // the id of the next particle of the whole lattice
   Vec<Dim> x;
@@ -96,11 +102,8 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, const TankGeo
     for (k[1] = 0; k[1] < lat.count[1]; ++k[1])
       for (k[2] = 0; k[2] < lat.count[2]; ++k[2]) {
         for (int a = 0; a < Dim; ++a) x[a] = lat.coord(k[a], a);
-        bool inside = geometry.inside(x) && (!clip || geometry.signed_distance(x) <= -clearance);
-        if (cfg.fill.block)
-          for (int a = 0; a < Dim; ++a) inside = inside && x[a] > cfg.fill.block_min[a] && x[a] < cfg.fill.block_max[a];
         const double surface = initial_surface<Dim>(cfg, geometry, x);
-        if (!inside || x[z_axis<Dim>] >= surface) continue;
+        if (!fill_holds<Dim>(cfg, geometry, lat, x, surface)) continue;
         const Id id = next++;
         if (id % ranks != rank) continue;
         const InitialFlowValue<Dim> flow = initial_flow<Dim>(cfg, x);
@@ -136,6 +139,8 @@ template Lattice<2> fill_lattice<2>(const Config&, const TankGeometry<2>&);
 template Lattice<3> fill_lattice<3>(const Config&, const TankGeometry<3>&);
 template Lattice<2> fill_lattice<2>(const Config&);
 template Lattice<3> fill_lattice<3>(const Config&);
+template bool fill_holds<2>(const Config&, const TankGeometry<2>&, const Lattice<2>&, const Vec<2>&, double);
+template bool fill_holds<3>(const Config&, const TankGeometry<3>&, const Lattice<3>&, const Vec<3>&, double);
 template Particles<2> initial_state<2>(const Config&, const TankGeometry<2>&, double, int, int);
 template Particles<3> initial_state<3>(const Config&, const TankGeometry<3>&, double, int, int);
 template Particles<2> initial_state<2>(const Config&, double);

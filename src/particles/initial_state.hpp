@@ -54,6 +54,12 @@ template <int Dim> Lattice<Dim> fill_lattice(const Config& cfg, const TankGeomet
 template <int Dim> double fill_clearance(const Lattice<Dim>& lat) { return 0.5 * lat.spacing.minCoeff() * (1 - 1e-9); }
 // The same in the case's own tank (make_tank_geometry).
 template <int Dim> Lattice<Dim> fill_lattice(const Config& cfg);
+// True where the fill puts a particle at the lattice point x, `surface` its initial_surface:
+// inside the walls (in a tank that is not a box, at least fill_clearance from them), inside the
+// block of [fill] if there is one, and below the surface. initial_state builds and count_fill
+// (run/fill_count.hpp) counts the particles of the same test.
+template <int Dim> bool fill_holds(const Config& cfg, const TankGeometry<Dim>& geometry, const Lattice<Dim>& lat,
+                                   const Vec<Dim>& x, double surface);
 
 // Fills P with the owned fluid particles inside the tank (ids 0..n-1 in lattice order); a_tank0
 // is the tank acceleration at t = 0 (m/s^2).

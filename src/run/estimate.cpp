@@ -64,6 +64,7 @@ template <int Dim> RunEstimate estimate_run(const Config& cfg, int threads) {
   e.n_fluid = fc.fluid;
   e.n_ghost = fc.ghosts;
   e.counts_exact = fc.exact;
+  e.counts_about = fc.exact ? "" : fc.about;
   const double per_particle = Dim == 3 ? bytes_per_particle_3d : bytes_per_particle_2d;
   const double n = e.n_fluid;
   e.memory_bytes = bytes_base + n * per_particle;
@@ -172,11 +173,9 @@ std::string describe(const RunEstimate& e, const Config& cfg, double wall_s) {
   auto gib = [](double b) { return b / (1024.0 * 1024.0 * 1024.0); };
   std::string s;
   s += fmt::format("case {}: {}D, N = {}, dr = {:.4g} m, l = {:.4g} m\n", cfg.name, cfg.dim, cfg.N, cfg.dr(), cfg.l());
-  const bool box = cfg.tank.shape == TankShape::Box && cfg.tank.baffles.empty();
-  s += fmt::format("particles: {:.0f} fluid, {:.0f} wall ghosts at t = 0{}\n", e.n_fluid, e.n_ghost,
-                   e.counts_exact ? ""
-                   : box          ? " (about: the wall bands of the lattice were sampled)"
-                                  : " (about: those of the tank's bounding box, the fluid scaled by the volumes)");
+  s += fmt::format("particles: {:.0f} fluid, {:.0f} wall {} at t = 0{}\n", e.n_fluid, e.n_ghost,
+                   cfg.wall_model == WallModelKind::Dummy ? "particles" : "ghosts",
+                   e.counts_exact ? "" : fmt::format(" (about: {})", e.counts_about));
   s += fmt::format("memory: about {:.2f} GiB (machine: {:.1f} GiB available)\n", gib(e.memory_bytes),
                    gib(e.machine_memory));
   s += fmt::format(

@@ -10,9 +10,11 @@ namespace sloshsph {
 
 struct RunEstimate {
   // From the lattice formula (run/fill_count.hpp), never by building the particles; double, so
-  // that no resolution wraps around. counts_exact: false where the wall bands were sampled.
+  // that no resolution wraps around. counts_exact: false where the count is approximate,
+  // counts_about says why (FillCount::about).
   double n_fluid = 0, n_ghost = 0;
   bool counts_exact = true;
+  std::string counts_about;
   double memory_bytes = 0;         // peak resident memory of the run, estimated
   double machine_memory = 0;       // bytes available on this machine (MemAvailable), 0 if unknown
   double dt0 = 0;                  // s, step size at t = 0 (the liquid at rest: acoustic bound)

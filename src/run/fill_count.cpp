@@ -1,9 +1,11 @@
 #include "run/fill_count.hpp"
 
+#include "boundary/dummy_walls.hpp"
 #include "particles/initial_state.hpp"
 #include "tank/meniscus.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -72,23 +74,80 @@ std::vector<Run> lateral_runs(const Config& cfg, std::int64_t n, double s, doubl
   return runs;
 }
 
+// Any shape, point by point: the lattice points that fill_holds fills, and the dummy wall
+// particles (DummyWalls::positions) with one of them closer than `reach`, the test of
+// DummyWalls::make_ghosts with the same arithmetic. Exact; one bit per lattice point.
+template <int Dim> FillCount count_points(const Config& cfg, const TankGeometry<Dim>& geometry, double reach) {
+  const Lattice<Dim> lat = fill_lattice<Dim>(cfg, geometry);
+  const std::int64_t n1 = lat.count[1], n2 = lat.count[2];
+  auto flat = [&](const std::int64_t* k) { return static_cast<std::size_t>((k[0] * n1 + k[1]) * n2 + k[2]); };
+  std::vector<bool> filled(static_cast<std::size_t>(lat.count[0] * n1 * n2));
+  FillCount out;
+  Vec<Dim> x;
+  std::int64_t k[3] = {0, 0, 0};
+  for (k[0] = 0; k[0] < lat.count[0]; ++k[0])
+    for (k[1] = 0; k[1] < n1; ++k[1])
+      for (k[2] = 0; k[2] < n2; ++k[2]) {
+        for (int a = 0; a < Dim; ++a) x[a] = lat.coord(k[a], a);
+        if (!fill_holds<Dim>(cfg, geometry, lat, x, initial_surface<Dim>(cfg, geometry, x))) continue;
+        filled[flat(k)] = true;
+        out.fluid += 1;
+      }
+  const double reach2 = reach * reach;
+  const DummyWalls<Dim> walls(cfg, geometry);
+  for (const Vec<Dim>& w : walls.positions()) {
+    // The lattice indices within reach of w along each axis, one more each side against rounding
+    // (the distance decides).
+    std::int64_t lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+    bool empty = false;
+    for (int a = 0; a < Dim; ++a) {
+      const double s = lat.spacing[a], u = (w[a] - lat.origin[a]) / s - 0.5, r = reach / s;
+      lo[a] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor(u - r)) - 1);
+      hi[a] = std::min<std::int64_t>(lat.count[a] - 1, static_cast<std::int64_t>(std::ceil(u + r)) + 1);
+      empty = empty || lo[a] > hi[a];
+    }
+    bool near = false;
+    for (k[0] = lo[0]; k[0] <= hi[0] && !near && !empty; ++k[0])
+      for (k[1] = lo[1]; k[1] <= hi[1] && !near; ++k[1])
+        for (k[2] = lo[2]; k[2] <= hi[2] && !near; ++k[2]) {
+          if (!filled[flat(k)]) continue;
+          for (int a = 0; a < Dim; ++a) x[a] = lat.coord(k[a], a);
+          near = (x - w).squaredNorm() < reach2;
+        }
+    out.ghosts += near ? 1 : 0;
+  }
+  return out;
+}
+
 } // namespace
 
 template <int Dim>
 FillCount count_fill(const Config& cfg, const TankGeometry<Dim>& geometry, double reach, long max_explicit) {
   constexpr int z = Dim - 1;
   const BoundingBox<Dim> bounds = geometry.bounding_box();
-  if (!geometry.is_box()) {
-    // Another shape (a cylinder, baffles): the count of its bounding box, the liquid scaled by the
-    // ratio of the volumes below the fill height; approximate (the wall particles of DummyWalls
-    // are not counted either: the ghosts are the box's mirror ghosts).
-    const BoxTank<Dim> box(bounds.hi - bounds.lo);
-    FillCount c = count_fill<Dim>(cfg, box, reach, max_explicit);
-    const double top = cfg.fill.block ? cfg.fill.block_max[z] : cfg.fill.height;
-    const double in_box = box.volume_below(top, 1.0);
-    if (in_box > 0) c.fluid *= geometry.volume_below(bounds.lo[z] + top, 1.0) / in_box;
-    c.exact = false;
-    return c;
+  const bool dummy = cfg.wall_model == WallModelKind::Dummy;
+  if (!geometry.is_box() || dummy) {
+    // Another shape (a cylinder, baffles, a mesh) or dummy walls: point by point, up to
+    // max_points lattice points (16 MiB of bits; a huge N in a box goes on to the formula).
+    const Lattice<Dim> lat = fill_lattice<Dim>(cfg, geometry);
+    if (double(lat.count[0]) * double(lat.count[1]) * double(lat.count[2]) <= double(max_points))
+      return count_points<Dim>(cfg, geometry, reach);
+    if (!geometry.is_box()) {
+      // Beyond: the count of the bounding box, the liquid scaled by the ratio of the volumes
+      // below the fill height, the ghosts the box's mirror ghosts.
+      const BoxTank<Dim> box(bounds.hi - bounds.lo);
+      Config as_box = cfg;
+      as_box.wall_model = WallModelKind::Mirror;
+      FillCount c = count_fill<Dim>(as_box, box, reach, max_explicit);
+      const double top = cfg.fill.block ? cfg.fill.block_max[z] : cfg.fill.height;
+      const double in_box = box.volume_below(top, 1.0);
+      if (in_box > 0) c.fluid *= geometry.volume_below(bounds.lo[z] + top, 1.0) / in_box;
+      c.exact = false;
+      c.about =
+          "beyond 2^27 lattice points: the fluid of the tank's bounding box scaled by the volumes, the ghosts "
+          "of its mirror walls";
+      return c;
+    }
   }
   if (bounds.lo != Vec<Dim>::Zero())
     throw std::invalid_argument("count_fill: the fill is counted in a box tank [0, L] x [0, W] x [0, D] only");
@@ -151,6 +210,11 @@ FillCount count_fill(const Config& cfg, const TankGeometry<Dim>& geometry, doubl
     }
   }
   out.ghosts = all - out.fluid;
+  if (!out.exact) out.about = "the wall bands of the lattice were sampled";
+  if (dummy) { // beyond max_points: the fluid is exact, the ghosts those of mirror walls
+    out.exact = false;
+    out.about = "beyond 2^27 lattice points: the ghosts of mirror walls, not of the dummy walls";
+  }
   return out;
 }
 

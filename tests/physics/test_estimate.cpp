@@ -75,6 +75,7 @@ template <int Dim> void check_counts(const std::string& case_file, const std::ve
   EXPECT_TRUE(c.exact) << case_file;
   EXPECT_EQ(c.fluid, double(P.n_owned)) << case_file << " " << ::testing::PrintToString(overrides);
   EXPECT_EQ(c.ghosts, double(P.n_ghost())) << case_file << " " << ::testing::PrintToString(overrides);
+  EXPECT_EQ(c.about, nullptr) << case_file;
   // Sampling the bands (a huge N) gives nearly the same.
   const FillCount s = count_fill<Dim>(cfg, reach, 3);
   EXPECT_NEAR(s.fluid / double(P.n_owned), 1.0, 0.05) << case_file;
@@ -93,6 +94,14 @@ TEST(Estimate, CountsFromTheLatticeAreThoseOfTheBuiltState) {
   check_counts<3>("cases/test/hydrostatic_3d.toml", {});
   check_counts<3>("cases/paper/oil_3d_N22.toml", {"resolution.N=10"});
   check_counts<3>("cases/paper/water_3d_N22.toml", {"resolution.N=13", "tank.width=0.02"});
+  // Tanks that are not boxes, and dummy walls in a box: counted point by point (issue 55), the
+  // wall range that of DummyWalls::make_ghosts.
+  check_counts<2>("cases/test/cylinder_2d.toml", {});
+  check_counts<2>("cases/test/baffle_2d.toml", {});
+  check_counts<2>("cases/examples/wing_tank_2d.toml", {});
+  check_counts<2>("cases/test/paper_2d_lowres.toml", {"walls.model=\"dummy\""});
+  check_counts<3>("cases/test/cylinder_3d.toml", {});
+  check_counts<3>("cases/test/mesh_tank_3d.toml", {});
 }
 
 // `info` at a resolution far beyond any machine: counts, dt and steps from the case alone,

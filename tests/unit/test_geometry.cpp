@@ -220,8 +220,8 @@ TYPED_TEST(GeometryTest, TheFillIsInsideTheTank) {
 }
 
 // A shape that is not a box (a stand-in for issue 55's tanks): the mirror walls, which need a box,
-// refuse it; the counted fill is its bounding box's, scaled by the volumes below the fill height
-// (approximate).
+// refuse it; the counted fill (sloshsph info) is that of the built state, point by point, with
+// the dummy walls' range.
 template <int Dim> class Ball final : public TankGeometry<Dim> {
  public:
   bool inside(const Vec<Dim>& x) const override { return signed_distance(x) < 0; }
@@ -238,14 +238,19 @@ template <int Dim> class Ball final : public TankGeometry<Dim> {
   static Vec<Dim> centre() { return Vec<Dim>::Constant(0.05); }
 };
 
-TYPED_TEST(GeometryTest, MirrorWallsNeedABoxAndTheCountedFillIsApproximate) {
+TYPED_TEST(GeometryTest, MirrorWallsNeedABoxAndTheFillOfAnyShapeIsCountedPointByPoint) {
   constexpr int Dim = TestFixture::Dim;
-  const Config cfg = test::make_config<Dim>();
+  Config cfg = test::make_config<Dim>();
   const Ball<Dim> ball;
   EXPECT_THROW(make_wall_model<Dim>(cfg, ball), std::invalid_argument);
+  cfg.wall_model = WallModelKind::Dummy;
   const FillCount c = count_fill<Dim>(cfg, ball, cfg.l());
-  EXPECT_FALSE(c.exact);
-  EXPECT_EQ(c.fluid, 0.0); // the stand-in's volume_below is 0
+  EXPECT_TRUE(c.exact);
+  Particles<Dim> P = initial_state<Dim>(cfg, ball, 0.0);
+  EXPECT_EQ(c.fluid, double(P.n_owned)); // the lattice points of the ball, below the fill height
+  make_wall_model<Dim>(cfg, ball)->make_ghosts(P, cfg.l());
+  EXPECT_EQ(c.ghosts, double(P.n_ghost()));
+  EXPECT_GT(c.ghosts, 0.0);
 }
 
 } // namespace
