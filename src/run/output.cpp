@@ -15,6 +15,7 @@
 #include <fmt/os.h>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 #include <unistd.h>
 
@@ -246,6 +247,24 @@ std::string prepare_series(const std::string& dir, const CheckpointData* restart
   }
   return path;
 }
+
+// A restart writes the columns its series already has, in their order, so that a run begun by an
+// earlier version (which lacked a column added since) goes on appending; a column the file has
+// and this version does not write is refused by the writer, naming both lists.
+std::vector<const SeriesColumn*> columns_of(const std::string& path, std::vector<const SeriesColumn*> ours) {
+  std::ifstream in(path);
+  std::string first;
+  if (!in || !std::getline(in, first) || first.empty()) return ours;
+  if (first.back() == '\r') first.pop_back();
+  std::vector<const SeriesColumn*> theirs;
+  std::stringstream names(first);
+  for (std::string name; std::getline(names, name, ',');) {
+    const auto c = std::find_if(ours.begin(), ours.end(), [&](const SeriesColumn* s) { return name == s->name; });
+    if (c == ours.end()) return ours; // not ours: the writer says what differs
+    theirs.push_back(*c);
+  }
+  return theirs;
+}
 } // namespace
 
 template <int Dim>
@@ -256,9 +275,11 @@ RunOutput<Dim>::RunOutput(const Simulation<Dim>& sim, std::FILE* progress, const
   const StepSize st = sim_.step_size(); // collective
   columns_ = series_columns(sim.config());
   if (writer_) {
+    const std::string path = prepare_series(dir_, restart);
+    if (restart) columns_ = columns_of(path, std::move(columns_));
     std::vector<Column> header;
     for (const SeriesColumn* c : columns_) header.push_back({c->name, c->unit, c->description});
-    series_.emplace(prepare_series(dir_, restart), std::move(header), restart != nullptr);
+    series_.emplace(path, std::move(header), restart != nullptr);
     if (sim.ranks() > 1) // the split's own series: timeseries.csv stays the same bytes for any rank count
       split_.emplace(prepare_series(dir_, restart, "parallel.csv"), parallel_columns(), restart != nullptr);
   }

@@ -222,3 +222,57 @@ TEST(Restart, SignalThenRestartFromTheCommandLine) {
   EXPECT_NE(summary.find("all processes of the run; this one:"), std::string::npos) << summary;
   EXPECT_EQ(slurp(base / "whole" / "summary.md").find("all processes"), std::string::npos);
 }
+
+// A run begun by an earlier version, whose time series lacks a column added since (here
+// n_ghosts, taken out of the file by hand): its restart appends the columns the file has, and
+// the series is that of an uninterrupted run without the column.
+TEST(Restart, ASeriesBegunWithFewerColumnsGoesOnWithThem) {
+  namespace fs = std::filesystem;
+  const fs::path base = fs::temp_directory_path() / "sloshsph_fewer_columns";
+  fs::remove_all(base);
+  fs::create_directories(base);
+  const std::string bin = SLOSHSPH_BINARY, cs = std::string(SLOSHSPH_SOURCE_DIR) + "/cases/test/paper_2d_lowres.toml";
+  const std::string common = " --threads 1 --max-steps 600 --set output.snapshot_interval=0 ";
+  ASSERT_EQ(std::system((bin + " run " + cs + common + "-o " + (base / "whole").string() + " 2>/dev/null").c_str()), 0);
+  const int status = std::system(
+      (bin + " run " + cs + common + "--signal-at-step 300 -o " + (base / "cut").string() + " 2>/dev/null").c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 75);
+  auto slurp = [](const fs::path& p) {
+    std::ifstream f(p);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+  };
+  // The text without the column `name`: its field in the names line and in every row, and its
+  // line among the header's comments.
+  auto without = [](const std::string& text, const std::string& name) {
+    std::stringstream in(text);
+    std::string line, out;
+    std::size_t k = std::string::npos;
+    for (bool first = true; std::getline(in, line); first = false) {
+      if (!first && line.rfind("# " + name + " ", 0) == 0) continue;
+      if (!first && (line.empty() || line[0] == '#')) {
+        out += line + "\n";
+        continue;
+      }
+      std::vector<std::string> f;
+      std::stringstream fields(line);
+      for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+      if (first) k = std::find(f.begin(), f.end(), name) - f.begin();
+      std::string row;
+      for (std::size_t i = 0; i < f.size(); ++i)
+        if (i != k) row += (row.empty() ? "" : ",") + f[i];
+      out += row + "\n";
+    }
+    return out;
+  };
+  const fs::path cut = base / "cut" / "timeseries.csv";
+  const std::string older = without(slurp(cut), "n_ghosts");
+  ASSERT_NE(older, slurp(cut));
+  std::ofstream(cut, std::ios::trunc) << older;
+  ASSERT_EQ(
+      std::system((bin + " restart " + (base / "cut").string() + " --threads 1 --max-steps 600 2>/dev/null").c_str()),
+      0);
+  EXPECT_EQ(without(slurp(base / "whole" / "timeseries.csv"), "n_ghosts"), slurp(cut));
+}
