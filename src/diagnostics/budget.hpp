@@ -32,9 +32,10 @@ struct BudgetRow {
   double F_z = 0, F_z_momentum = 0, F_z_dyn = 0, F_z_no_weight = 0; // N, eq. (17)
   double F_x = 0, F_y = 0, F_x_momentum = 0, F_y_momentum = 0;      // N, the horizontal loads
   double M_x = 0, M_y = 0, M_z = 0; // N m, the liquid's moment on a turning tank about the pivot, tank axes
-  double W_gravity_turn = 0;        // J, integral of P_gravity_turn
-  double W_ext = 0, W_ext_dyn = 0, E_M_stat = 0; // J, eqs. (16), (18)
-  double wc_ratio = 0;                           // c0 / max(U, sqrt(dp/rho0)): eq. (4) wants >= 10
+  double M_x_momentum = 0, M_y_momentum = 0, M_z_momentum = 0; // N m, the same from the angular-momentum balance
+  double W_gravity_turn = 0;                                   // J, integral of P_gravity_turn
+  double W_ext = 0, W_ext_dyn = 0, E_M_stat = 0;               // J, eqs. (16), (18)
+  double wc_ratio = 0;                                         // c0 / max(U, sqrt(dp/rho0)): eq. (4) wants >= 10
   // The spring-mounted tank (zero for a prescribed motion), J: the structure's kinetic energy, the
   // spring's (with gravity, about the equilibrium), the liquid's kinetic energy of the frame motion
   // 1/2 sum m (|u + v e_z|^2 - |u|^2), the structural dissipation (positive), the system's energy
@@ -120,6 +121,9 @@ template <int Dim> class EnergyBudget {
     r.M_x = rep.moment[0];
     r.M_y = rep.moment[1];
     r.M_z = rep.moment[2];
+    r.M_x_momentum = rep.moment_balance[0];
+    r.M_y_momentum = rep.moment_balance[1];
+    r.M_z_momentum = rep.moment_balance[2];
     r.W_gravity_turn = I[P_gravity_turn];
     r.F_x = rep.Fxy_pairs[0];
     r.F_y = rep.Fxy_pairs[1];

@@ -317,7 +317,10 @@ template <int Dim> void DeltaLesSph<Dim>::StageSums::merge(const StageSums& o) {
     m_du[a].merge(o.m_du[a]);
     m_f[a].merge(o.m_f[a]);
   }
-  for (int a = 0; a < 3; ++a) moment[a].merge(o.moment[a]);
+  for (int a = 0; a < 3; ++a) {
+    moment[a].merge(o.moment[a]);
+    moment_balance[a].merge(o.moment_balance[a]);
+  }
   M.merge(o.M);
   max_acc = std::max(max_acc, o.max_acc);
   max_visc = std::max(max_visc, o.max_visc);
@@ -370,8 +373,15 @@ void DeltaLesSph<Dim>::rates_blocks(const Store& st, const Particles<Dim>& P, co
           w[P_non_inertial] = m_i * u_i.dot(f_r - f.g_t);
           w[P_gravity_turn] = -m_i * f.dg_t.dot(P.r[i]); // E_P = -sum m g_t . r changes as g_t turns
           for (int a = 0; a < Dim; ++a) sum.m_f[a].add(m_i * (f_r[a] + f_u[a]));
-          const Vec3 m_O = to_3d<Dim>(Vec<Dim>(P.r[i] - f.pivot)).cross(to_3d<Dim>(Vec<Dim>(V_i * t.f_wall)));
-          for (int a = 0; a < 3; ++a) sum.moment[a].add(m_O[a]);
+          const Vec3 arm = to_3d<Dim>(Vec<Dim>(P.r[i] - f.pivot));
+          const Vec3 m_O = arm.cross(to_3d<Dim>(Vec<Dim>(V_i * t.f_wall)));
+          // The angular-momentum balance's share: the moment of m (du/dt - f_NI), the force of
+          // the walls and of the other particles on this one.
+          const Vec3 m_b = arm.cross(to_3d<Dim>(Vec<Dim>(m_i * (rates.du[i] - f_r - f_u))));
+          for (int a = 0; a < 3; ++a) {
+            sum.moment[a].add(m_O[a]);
+            sum.moment_balance[a].add(m_b[a]);
+          }
         }
         for (std::size_t k = 0; k < n_powers; ++k) sum.powers[k].add(w[k]);
         const double mu_T_i = mu_T(P.normD[i]);
@@ -432,7 +442,7 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, co
   // Across ranks: the same sums and extrema on every one; a non-finite rate on any rank ends the
   // stage on all (NonFiniteError), so that they fail together.
   {
-    constexpr std::size_t f0 = n_powers, d0 = f0 + Dim, b0 = d0 + Dim, o0 = b0 + Dim, m0 = o0 + 3;
+    constexpr std::size_t f0 = n_powers, d0 = f0 + Dim, b0 = d0 + Dim, o0 = b0 + Dim, q0 = o0 + 3, m0 = q0 + 3;
     std::array<ExactSum, m0 + 2> all;
     for (std::size_t k = 0; k < n_powers; ++k) all[k] = sum.powers[k];
     for (int a = 0; a < Dim; ++a) {
@@ -440,7 +450,10 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, co
       all[d0 + a] = sum.m_du[a];
       all[b0 + a] = sum.m_f[a];
     }
-    for (int a = 0; a < 3; ++a) all[o0 + a] = sum.moment[a];
+    for (int a = 0; a < 3; ++a) {
+      all[o0 + a] = sum.moment[a];
+      all[q0 + a] = sum.moment_balance[a];
+    }
     all[m0] = sum.M;
     all[m0 + 1].add(double(sum.n_free_surface));
     sync_->sum(all.data(), all.size());
@@ -450,7 +463,10 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, co
       sum.m_du[a] = all[d0 + a];
       sum.m_f[a] = all[b0 + a];
     }
-    for (int a = 0; a < 3; ++a) sum.moment[a] = all[o0 + a];
+    for (int a = 0; a < 3; ++a) {
+      sum.moment[a] = all[o0 + a];
+      sum.moment_balance[a] = all[q0 + a];
+    }
     sum.M = all[m0];
     sum.n_free_surface = static_cast<std::size_t>(all[m0 + 1].value());
     double x[4] = {sum.max_acc, sum.max_visc, sum.max_stiffness, sum.bad < n ? 1.0 : 0.0};
@@ -485,7 +501,13 @@ template <int Dim> void DeltaLesSph<Dim>::rates_pass(const Particles<Dim>& P, co
     rep.Fxy_pairs[a] = 0.0 - sum.f_ghost[a].value(); // 0 - x: no "-0" in the outputs
     rep.Fxy_momentum[a] = f.turning ? sum.m_f[a].value() - sum.m_du[a].value() : -M * A[a] - sum.m_du[a].value();
   }
-  for (int a = 0; a < 3; ++a) rep.moment[a] = 0.0 - sum.moment[a].value(); // the liquid's on the tank
+  // The moment likewise: from the pairs, and from the balance -sum (r - r_O) x m (du/dt - f_NI),
+  // which also holds the moment of the liquid's own pair forces: zero for central ones (pressure
+  // and viscosity, eq. 5 and 8), not for the ALE momentum term, whose pair force is along u.
+  for (int a = 0; a < 3; ++a) {
+    rep.moment[a] = 0.0 - sum.moment[a].value(); // the liquid's on the tank
+    rep.moment_balance[a] = 0.0 - sum.moment_balance[a].value();
+  }
   report = rep;
 }
 

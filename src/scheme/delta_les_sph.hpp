@@ -60,6 +60,9 @@ struct StageReport {
   // N m (N in 2D, about y), the moment of the liquid on the tank about the pivot from the pairs,
   // tank axes (a turning tank only).
   double moment[3] = {0, 0, 0};
+  // N m, the same from the angular-momentum balance -sum (r - r_O) x m (du/dt - f_NI); it differs
+  // from `moment` by the moment of the liquid's own pair forces (the ALE momentum term of (5)).
+  double moment_balance[3] = {0, 0, 0};
   double max_acc = 0;  // m/s^2, max |du/dt| (for dt_a)
   double max_visc = 0; // Pa s, max (mu + mu^T_i) (for dt_v)
   // 1/s, max_i sum_j F_ij V_j (2 delta_ij + K (mu + mu^T_ij) / rho_i): the diagonal rate of the
@@ -176,6 +179,7 @@ template <int Dim> class DeltaLesSph {
     std::array<ExactSum, Dim> f_ghost, m_du; // sum V_i f_wall_i and sum m_i du_i/dt, per axis
     std::array<ExactSum, Dim> m_f;           // a turning tank: sum m_i f_NI(r_i, u_i), per axis
     std::array<ExactSum, 3> moment;          // a turning tank: sum V_i rho_i x f_wall_i
+    std::array<ExactSum, 3> moment_balance;  // a turning tank: sum rho_i x m_i (du_i/dt - f_NI_i)
     ExactSum M;
     double max_acc = 0, max_visc = 0, max_stiffness = 0;
     std::size_t n_free_surface = 0;

@@ -13,17 +13,19 @@
 using namespace sloshsph;
 
 // cases/test/pitch_2d.toml: a pitch oscillation of one cycle, then held. The frame's budget closes
-// as the heave's; the loads from the ghost pairs are the liquid's momentum balance; and with the
+// as the heave's; the loads from the ghost pairs are the liquid's momentum balance, and its moment
+// the angular-momentum balance up to the ALE momentum term's moment; and with the
 // tank at rest again in its initial pose, the work of the loads on the moving tank equals the work
 // of the frame's forces on the liquid, -integral (F . V + M_O . Omega) dt = W_NI + W_grav_turn (the
 // momentum and angular-momentum balances of the liquid, integrated).
 TEST(RotatingTank, PitchOscillationClosesItsBudgetAndTheLoadsDoTheFramesWork) {
   const Config cfg = test_support::test_case("cases/test/pitch_2d.toml");
   Simulation<2> sim(cfg);
-  double worst_closure = 0, worst_gap = 0, max_F = 0, max_moment = 0;
+  double worst_closure = 0, worst_gap = 0, max_F = 0, max_moment = 0, worst_moment_gap = 0;
   BudgetRow last;
   sim.run([&](const Observation<2>& o) {
     const BudgetRow& b = o.budget;
+    worst_moment_gap = std::max(worst_moment_gap, std::abs(b.M_y - b.M_y_momentum));
     worst_closure = std::max(worst_closure, std::abs(b.closure_rel));
     worst_gap = std::max({worst_gap, std::abs(b.F_x - b.F_x_momentum), std::abs(b.F_z - b.F_z_momentum)});
     max_F = std::max({max_F, std::abs(b.F_x), std::abs(b.F_z)});
@@ -32,13 +34,16 @@ TEST(RotatingTank, PitchOscillationClosesItsBudgetAndTheLoadsDoTheFramesWork) {
   });
   const double frame_work = last.W_non_inertial + last.W_gravity_turn;
   std::printf(
-      "closure %.2e dE; |F - F_momentum| <= %.2e of %.4g N; max |M_y| %.4g N; W_ext %.6g J, "
-      "W_NI + W_grav_turn %.6g J (%.6g + %.6g), E_D %.6g J\n",
-      worst_closure, worst_gap / max_F, max_F, max_moment, last.W_ext, frame_work, last.W_non_inertial,
-      last.W_gravity_turn, last.E_D_total);
+      "closure %.2e dE; |F - F_momentum| <= %.2e of %.4g N; max |M_y| %.4g N, |M_y - M_y_momentum| <= %.2e of it; "
+      "W_ext %.6g J, W_NI + W_grav_turn %.6g J (%.6g + %.6g), E_D %.6g J\n",
+      worst_closure, worst_gap / max_F, max_F, max_moment, worst_moment_gap / max_moment, last.W_ext, frame_work,
+      last.W_non_inertial, last.W_gravity_turn, last.E_D_total);
   EXPECT_LT(worst_closure, 1e-6);     // measured 1.1e-8 dE
   EXPECT_LT(worst_gap, 1e-5 * max_F); // measured 3e-7
   EXPECT_GT(max_moment, 1.0);         // the tank did turn the liquid
+  // Measured 3.9e-6; 3.0e-7 with scheme.shifting = false (the pair kernels' rounding): the rest is
+  // the moment of the ALE momentum term.
+  EXPECT_LT(worst_moment_gap, 1e-4 * max_moment);
   EXPECT_GT(last.W_ext, 0.0);
   EXPECT_NEAR(last.W_ext, frame_work, 1e-3 * last.W_ext); // measured 2.6e-5
   // Neither part alone: gravity turning in tank axes and the frame's acceleration both work.
