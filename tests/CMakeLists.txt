@@ -62,6 +62,9 @@ add_test(NAME tools.damping COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}
 set_tests_properties(tools.damping PROPERTIES LABELS tools)
 add_test(NAME tools.paraboloid COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_paraboloid.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.paraboloid PROPERTIES LABELS tools)
+add_test(NAME tools.tank_generators COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_tank_generators.py
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.tank_generators PROPERTIES LABELS tools)
 add_test(NAME tools.validate COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_validate.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools.validate PROPERTIES LABELS tools)
 add_test(NAME tools.run_archive COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_run_archive.py ${PROJECT_SOURCE_DIR})

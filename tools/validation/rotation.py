@@ -1,0 +1,50 @@
+"""Rigid rotation in a vertical cylinder (issue 55): its case file, the free surface against the
+paraboloid z = z0 + Omega^2 r^2 / (2 g) (tools/paraboloid.py), and its check."""
+import math
+import os
+
+import numpy as np
+import paraboloid
+
+from validation.common import REPO, read_meta, RunData, COST_HEADER, cost, fmt, R
+
+
+RC = "cases/validation/rotating_cylinder.toml"
+
+
+def post_rotation(folders, figdir, quick=False):
+    res = dict(tables=[], checks=[], figures=[], text=[])
+    tol = read_meta(os.path.join(REPO, RC)).get("tolerance", 0.02)
+    rows, finest = [], None
+    for rid, folder in folders:
+        if folder is None:
+            rows.append([rid, "not run yet"] + [""] * 7)
+            continue
+        rd = RunData(folder)
+        fits = [f for f in paraboloid.fit(folder, last=4) if f[3] is not None]
+        ts = rd.ts
+        lam = ts["lambda_interior"] if "lambda_interior" in ts.dtype.names else None
+        c = cost(rd)
+        ratios = [f[3] for f in fits]
+        mean = float(np.mean(ratios)) if ratios else float("nan")
+        per = ", ".join(f"{f[1]:.0f} s: {f[3]:.4f}" for f in fits)
+        rows.append([rid, f"{rd.N} ({rd.n})", per, fmt(mean), f"{100 * (mean - 1):+.2f}%",
+                     fmt(max(f[5] for f in fits)) if fits else "—",
+                     fmt(float(np.min(lam)), ".3f") if lam is not None else "—",
+                     fmt(float(np.max(np.abs(ts["closure_rel"]))), ".1e") if "closure_rel" in ts.dtype.names else "—",
+                     f"{fmt(c['wall'], '.0f')} s / {fmt(c['rate'], '.3g')}"])
+        finest = mean
+    res["tables"].append(dict(header=["run", "N (particles)", "c / (Omega^2 / 2 g) per snapshot",
+                                      "mean of the last four", "error", "rms residual / depth (largest)",
+                                      "lowest interior lambda", "largest |closure| / dE", COST_HEADER], rows=rows))
+    if finest is not None:
+        res["checks"].append(dict(name="paraboloid depth (curvature) / Omega^2 R^2 / (2 g)", measured=fmt(finest),
+                                  reference="1", error=f"{100 * (finest - 1):+.2f}%", tolerance=f"{100 * tol:.0f}%",
+                                  passed=bool(math.isfinite(finest) and abs(finest - 1) <= tol)))
+    return res
+
+
+SUITE = {"rotating_cylinder": dict(
+    title="Rigid rotation in a vertical cylinder (3D, dummy walls, an STL mesh)",
+    runs=[R("N12", RC, label="validation-long")],
+    quick=[], post=post_rotation)}
