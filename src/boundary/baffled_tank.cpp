@@ -26,6 +26,17 @@ template <int Dim> bool in_opening(const Plate<Dim>& p, const Vec<Dim>& x) {
 
 template <int Dim> BaffledTank<Dim>::BaffledTank(const Vec<Dim>& size, std::vector<Plate<Dim>> plates)
     : box_(size), size_(size), plates_(std::move(plates)) {
+  build();
+}
+
+template <int Dim>
+BaffledTank<Dim>::BaffledTank(std::unique_ptr<CylinderTank<Dim>> cylinder, std::vector<Plate<Dim>> plates)
+    : box_(cylinder->bounding_box().hi), cylinder_(std::move(cylinder)), size_(cylinder_->bounding_box().hi),
+      plates_(std::move(plates)) {
+  build();
+}
+
+template <int Dim> void BaffledTank<Dim>::build() {
   double face = 0; // the last face to the left
   for (Plate<Dim>& p : plates_) {
     if (!(p.x0 > face && p.x1 > p.x0 && p.x1 < size_[0]))
@@ -54,8 +65,16 @@ template <int Dim> BaffledTank<Dim>::BaffledTank(const Vec<Dim>& size, std::vect
   pieces_.push_back(last);
 }
 
+template <int Dim> double BaffledTank<Dim>::base_distance(const Vec<Dim>& x) const {
+  return cylinder_ ? cylinder_->signed_distance(x) : box_.signed_distance(x);
+}
+
+template <int Dim> Vec<Dim> BaffledTank<Dim>::base_normal(const Vec<Dim>& x) const {
+  return cylinder_ ? cylinder_->normal(x) : box_.normal(x);
+}
+
 template <int Dim> bool BaffledTank<Dim>::inside(const Vec<Dim>& x) const {
-  if (!box_.inside(x)) return false;
+  if (!(cylinder_ ? cylinder_->inside(x) : box_.inside(x))) return false;
   for (const Plate<Dim>& p : plates_)
     if (x[0] >= p.x0 && x[0] <= p.x1 && !in_opening(p, x)) return false;
   return true;
@@ -90,10 +109,10 @@ template <int Dim> Vec<Dim> BaffledTank<Dim>::nearest_in_liquid(const Vec<Dim>& 
   return best;
 }
 
-// In the liquid's closure the nearest point outside it is outside the box or in a plate, so the
-// distance is the smaller of the box's and the plates' (ties: the box's wall).
+// In the liquid's closure the nearest point outside it is outside the base or in a plate, so the
+// distance is the smaller of the base's and the plates' (ties: the base's wall).
 template <int Dim> double BaffledTank<Dim>::inner_distance(const Vec<Dim>& x, Vec<Dim>* n) const {
-  double sd = box_.signed_distance(x);
+  double sd = base_distance(x);
   const Plate<Dim>* nearest = nullptr;
   Vec<Dim> q_nearest = x;
   for (const Plate<Dim>& p : plates_) {
@@ -103,7 +122,7 @@ template <int Dim> double BaffledTank<Dim>::inner_distance(const Vec<Dim>& x, Ve
   }
   if (!n) return sd;
   if (!nearest) {
-    *n = box_.normal(x);
+    *n = base_normal(x);
   } else if (sd < 0) {
     *n = (q_nearest - x) / (-sd); // towards the plate: out of the liquid
   } else {                        // on the plate's surface: its face, or the opening's edge
@@ -120,15 +139,49 @@ template <int Dim> double BaffledTank<Dim>::inner_distance(const Vec<Dim>& x, Ve
   return sd;
 }
 
+// Beyond the curved wall the distance is the cylinder's; strictly inside a plate (not in its
+// opening) it is the depth to the plate's faces or to its opening; the larger of the two.
+template <int Dim> double BaffledTank<Dim>::outer_distance(const Vec<Dim>& x, Vec<Dim>* away) const {
+  double depth = 0;
+  Vec<Dim> from_plate = Vec<Dim>::Zero();
+  for (const Plate<Dim>& p : plates_) {
+    if (!(x[0] > p.x0 && x[0] < p.x1) || in_opening(p, x)) continue;
+    const double d0 = x[0] - p.x0, d1 = p.x1 - x[0];
+    depth = std::min(d0, d1);
+    from_plate = Vec<Dim>::Zero();
+    from_plate[0] = d0 <= d1 ? 1.0 : -1.0;
+    if (p.open) { // the nearest point of the opening's slab
+      Vec<Dim> q = x;
+      for (int a = 1; a < Dim; ++a) q[a] = std::clamp(x[a], p.lo[a], p.hi[a]);
+      const double e = (x - q).norm();
+      if (e < depth) depth = e, from_plate = (x - q) / e;
+    }
+    break; // the plates are apart: x is in one at most
+  }
+  const double beyond = cylinder_->signed_distance(x);
+  if (beyond <= 0 && depth == 0) return 0.0;
+  if (beyond >= depth) {
+    if (away) *away = cylinder_->normal(x);
+    return beyond;
+  }
+  if (away) *away = from_plate;
+  return depth;
+}
+
 template <int Dim> double BaffledTank<Dim>::signed_distance(const Vec<Dim>& x) const {
-  const double d = (nearest_in_liquid(x) - x).norm();
+  const double d = cylinder_ ? outer_distance(x, nullptr) : (nearest_in_liquid(x) - x).norm();
   return d > 0 ? d : inner_distance(x, nullptr);
 }
 
 template <int Dim> Vec<Dim> BaffledTank<Dim>::normal(const Vec<Dim>& x) const {
-  const Vec<Dim> away = x - nearest_in_liquid(x);
-  const double d = away.norm();
-  if (d > 0) return away / d;
+  if (cylinder_) {
+    Vec<Dim> away;
+    if (outer_distance(x, &away) > 0) return away;
+  } else {
+    const Vec<Dim> away = x - nearest_in_liquid(x);
+    const double d = away.norm();
+    if (d > 0) return away / d;
+  }
   Vec<Dim> n;
   inner_distance(x, &n);
   return n;
@@ -136,6 +189,39 @@ template <int Dim> Vec<Dim> BaffledTank<Dim>::normal(const Vec<Dim>& x) const {
 
 template <int Dim> double BaffledTank<Dim>::volume_below(double z, double factor) const {
   constexpr int Z = z_axis<Dim>;
+  if (cylinder_) {
+    // The plate's section of the disc below z: its chord [R - s, R + s] at x, s = sqrt(R^2 - (x - R)^2),
+    // below z, less the opening's part, integrated across the thickness.
+    const double R = cylinder_->radius(), zc = std::clamp(z, 0.0, 2 * R);
+    static constexpr double node[8] = {0.0950125098376374, 0.2816035507792589, 0.4580167776572274, 0.6178762444026438,
+                                       0.7554044083550030, 0.8656312023878318, 0.9445750230732326, 0.9894009349916499};
+    static constexpr double weight[8] = {0.1894506104550685, 0.1826034150449236, 0.1691565193950025,
+                                         0.1495959888165767, 0.1246289712555339, 0.0951585116824928,
+                                         0.0622535239386479, 0.0271524594117541};
+    double width = 1; // the lateral extent other than z (3D: W)
+    if constexpr (Dim == 3) width = size_[1];
+    double v = cylinder_->volume_below(zc, 1.0);
+    for (const Plate<Dim>& p : plates_) {
+      double across = 0, lo = 0, hi = 0; // the opening: its extent other than z, and along z
+      if (p.open) {
+        across = 1;
+        if constexpr (Dim == 3) across = p.hi[1] - p.lo[1];
+        lo = p.lo[Z];
+        hi = p.hi[Z];
+      }
+      auto section = [&](double x) {
+        const double s = std::sqrt(std::max(0.0, R * R - (x - R) * (x - R)));
+        const double solid = std::max(0.0, std::min(zc, R + s) - (R - s));
+        const double hole = std::max(0.0, std::min({zc, R + s, hi}) - std::max(R - s, lo));
+        return width * solid - across * hole;
+      };
+      const double mid = 0.5 * (p.x0 + p.x1), half = 0.5 * (p.x1 - p.x0);
+      double solid = 0;
+      for (int k = 0; k < 8; ++k) solid += weight[k] * (section(mid - half * node[k]) + section(mid + half * node[k]));
+      v -= half * solid;
+    }
+    return factor * v;
+  }
   const double zc = std::clamp(z, 0.0, size_[Z]);
   double width = 1; // the lateral extent other than z (3D: W)
   if constexpr (Dim == 3) width = size_[1];

@@ -1,13 +1,19 @@
 #pragma once
-// The box of [tank] with baffles as a TankGeometry ([[tank.baffles]], issue 55): the liquid's
-// domain is the box minus thin vertical plates across the whole tank, each normal to x and
-// pierced by at most one rectangular opening. Exact everywhere: inside the liquid the distance is
-// the smaller of the box's and the plates' (a plate is a product of an x interval and the plane
-// minus its opening, whose distance is exact); outside, the liquid's closure is a union of boxes
-// (the compartments between the plates and the openings through them), so the distance is the
-// smallest distance to one of them. No periodic axes; not a box, so it needs dummy walls.
+// A tank with baffles as a TankGeometry ([[tank.baffles]], issue 55): the liquid's domain is a
+// base tank, the box of [tank] or the horizontal cylinder inscribed in it, minus thin vertical
+// plates across the whole tank, each normal to x and pierced by at most one rectangular opening.
+// Inside the liquid the distance is exact: the smaller of the base's and the plates' (a plate is a
+// product of an x interval and the plane minus its opening, whose distance is exact). Outside, in
+// the box the liquid's closure is a union of boxes (the compartments between the plates and the
+// openings through them), so the distance is exact too, the smallest distance to one of them; in
+// the cylinder it is the larger of the distance beyond the curved wall and the depth inside a
+// plate, exact but where both are positive (there a lower bound: the dummy walls' band then holds
+// a few points more, which no liquid particle reaches). No periodic axes; not a box, so it needs
+// dummy walls.
+#include "boundary/cylinder_tank.hpp"
 #include "boundary/geometry.hpp"
 
+#include <memory>
 #include <vector>
 
 namespace sloshsph {
@@ -24,16 +30,21 @@ template <int Dim> class BaffledTank final : public TankGeometry<Dim> {
  public:
   // The box [0, size] and its plates, in increasing x, inside the box and apart.
   BaffledTank(const Vec<Dim>& size, std::vector<Plate<Dim>> plates);
+  // The same in a horizontal cylinder (the plates clipped to its bounding box).
+  BaffledTank(std::unique_ptr<CylinderTank<Dim>> cylinder, std::vector<Plate<Dim>> plates);
 
   // Strictly inside the box and outside every (closed) plate.
   bool inside(const Vec<Dim>& x) const override;
   double signed_distance(const Vec<Dim>& x) const override;
   Vec<Dim> normal(const Vec<Dim>& x) const override;
   double volume() const override { return volume_below(size_[z_axis<Dim>], 1.0); }
-  // factor times the box's volume below z less the plates' (each its thickness times its
-  // cross-section below z, the opening's part taken out).
+  // factor times the base's volume below z less the plates' (in the box each its thickness times
+  // its cross-section below z, the opening's part taken out; in the cylinder the same cut by the
+  // circle, by 16-point Gauss-Legendre quadrature across the thickness).
   double volume_below(double z, double factor) const override;
   BoundingBox<Dim> bounding_box() const override { return {Vec<Dim>::Zero(), size_}; }
+  // The base's curved wall (null in a box).
+  const CylinderTank<Dim>* cylinder() const { return cylinder_.get(); }
   unsigned periodic() const override { return 0; }
   bool is_box() const override { return false; }
   bool put_back(Vec<Dim>& x, Vec<Dim>& u, double margin, double depth) const override {
@@ -43,14 +54,22 @@ template <int Dim> class BaffledTank final : public TankGeometry<Dim> {
   const std::vector<Plate<Dim>>& plates() const { return plates_; }
 
  private:
+  void build(); // checks the plates, clips their openings, lays out pieces_
   // The point of plate p nearest to x (x itself inside the plate).
   Vec<Dim> nearest_on_plate(const Plate<Dim>& p, const Vec<Dim>& x) const;
   // Outside the liquid's closure: the nearest point of it (x itself when x is in the closure).
   Vec<Dim> nearest_in_liquid(const Vec<Dim>& x) const;
   // In the liquid's closure: the signed distance (<= 0) and the outward normal of the nearest wall.
   double inner_distance(const Vec<Dim>& x, Vec<Dim>* n) const;
+  // In the cylinder: the distance from x to the liquid's closure (0 in it, a lower bound where x
+  // is beyond the curved wall and inside a plate) and the direction away from it.
+  double outer_distance(const Vec<Dim>& x, Vec<Dim>* away) const;
+  // The base's signed distance and normal.
+  double base_distance(const Vec<Dim>& x) const;
+  Vec<Dim> base_normal(const Vec<Dim>& x) const;
 
   BoxTank<Dim> box_;
+  std::unique_ptr<CylinderTank<Dim>> cylinder_;
   Vec<Dim> size_;
   std::vector<Plate<Dim>> plates_;
   std::vector<BoundingBox<Dim>> pieces_; // the compartments and the openings: the liquid's closure

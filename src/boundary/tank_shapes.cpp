@@ -11,7 +11,7 @@ namespace sloshsph {
 
 template <int Dim> std::unique_ptr<TankGeometry<Dim>> make_tank_geometry(const Config& cfg) {
   const Vec<Dim> box = tank_box<Dim>(cfg);
-  if (cfg.tank.shape == TankShape::Cylinder) // the case's rules: L = D, no baffles (io/case_schema.cpp)
+  if (cfg.tank.shape == TankShape::Cylinder && cfg.tank.baffles.empty()) // the case's rules: L = D
     return std::make_unique<CylinderTank<Dim>>(0.5 * cfg.tank.length, cfg.tank.width);
   if (cfg.tank.shape == TankShape::Mesh) {
     if constexpr (Dim == 3) { // the case's rules: 3D, no baffles
@@ -33,6 +33,7 @@ template <int Dim> std::unique_ptr<TankGeometry<Dim>> make_tank_geometry(const C
     }
   }
   if (cfg.tank.baffles.empty()) return std::make_unique<BoxTank<Dim>>(box, cfg.periodic);
+  // Plates across the box or the cylinder.
   std::vector<Plate<Dim>> plates;
   for (const BaffleConfig& b : cfg.tank.baffles) {
     Plate<Dim> p;
@@ -49,6 +50,9 @@ template <int Dim> std::unique_ptr<TankGeometry<Dim>> make_tank_geometry(const C
     }
     plates.push_back(p);
   }
+  if (cfg.tank.shape == TankShape::Cylinder)
+    return std::make_unique<BaffledTank<Dim>>(
+        std::make_unique<CylinderTank<Dim>>(0.5 * cfg.tank.length, cfg.tank.width), std::move(plates));
   return std::make_unique<BaffledTank<Dim>>(box, std::move(plates));
 }
 

@@ -638,13 +638,12 @@ std::vector<CaseProblem> validate(const Config& c) {
                "must equal tank.length = " + num(tank.length) +
                    " for tank.shape = \"cylinder\" (both are the cylinder's diameter)"},
               {"tank.shape", "\"cylinder\"", "needs tank.height = tank.length (the diameter)"}};
-    if (!tank.baffles.empty())
-      return {{"tank.baffles", "", "baffles need tank.shape = \"box\" (not yet in a cylinder)"}};
   }
   if (tank.shape == TankShape::Mesh) {
     if (c.dim != 3) return {{"tank.shape", "\"mesh\"", "a mesh tank is 3D: needs dim = 3"}};
     if (!tank.baffles.empty())
-      return {{"tank.baffles", "", "baffles need tank.shape = \"box\" (a mesh tank has its own walls)"}};
+      return {
+          {"tank.baffles", "", "baffles need tank.shape = \"box\" or \"cylinder\" (a mesh tank has its own walls)"}};
   }
   if (!plain_box(c)) {
     const char* shape_name = tank.shape == TankShape::Cylinder ? "\"cylinder\"" : "\"mesh\"";

@@ -844,8 +844,11 @@ TEST(CaseFileErrors, TankShapesAndBaffles) {
   EXPECT_HAS(error_of(minimal_plus("[walls]\nmodel = \"mirror\"\n" + cyl)), "cases/bad.toml:10:1: key 'walls.model'");
   EXPECT_HAS(error_of(minimal_plus("meniscus = true\n" + dummy + cyl)),
              "cases/bad.toml:9:1: key 'fill.meniscus' = true: the static meniscus is drawn at the box's faces only");
-  EXPECT_HAS(error_of(minimal_plus(dummy + cyl + "[[tank.baffles]]\nx = 0.03\nthickness = 0.004\n")),
-             "key 'tank.baffles': baffles need tank.shape = \"box\"");
+  // Baffles go in a box or a cylinder (not a mesh tank, which has its own walls).
+  const Config in_cylinder = parse_case(
+      minimal_plus("meniscus = false\n" + dummy + cyl + "[[tank.baffles]]\nx = 0.03\nthickness = 0.004\n"), "c.toml");
+  EXPECT_EQ(in_cylinder.tank.shape, TankShape::Cylinder);
+  ASSERT_EQ(in_cylinder.tank.baffles.size(), 1u);
   // A baffle's keys, each at its line.
   const std::string plate = dummy + "[tank]\nlength = 0.1\n[[tank.baffles]]\n";
   EXPECT_HAS(error_of(minimal_plus(plate + "x = 0.05\nthickness = 0.004\nhole = [0.0, 0.01]\n")),

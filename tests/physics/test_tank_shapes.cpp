@@ -78,6 +78,19 @@ TEST(TankShapes, HydrostaticBaffleOffLattice2D) {
   test_support::expect_still_liquid<2>(cfg, 0.0);
 }
 
+// The disc with a rib: a plate 2 dr thick at a third of the diameter, open below 8 mm (3.2 dr), as
+// a fuel tank's rib with its drain hole; every particle stays in the liquid's domain. (Across the
+// lowest line instead, the bottom rows the pressure is measured on are the few particles in the
+// drain hole: 1.9%, and E_K does not settle within 0.3 s; docs/notes/tank_shapes.md.)
+TEST(TankShapes, HydrostaticCylinderWithABaffle2D) {
+  const std::string rib = "tank.baffles=[{x = 0.02, thickness = 0.005, hole_z = [0.0, 0.008]}]";
+  const Config cfg = test_support::test_case("cases/test/cylinder_2d.toml", {rib});
+  ASSERT_EQ(cfg.tank.shape, TankShape::Cylinder);
+  ASSERT_EQ(cfg.tank.baffles.size(), 1u);
+  test_support::expect_still_liquid<2>(cfg, 0.0, cylinder_bottom_pressure<2>);
+  expect_all_inside<2>(test_support::test_case("cases/test/cylinder_2d.toml", {rib, "end_time=0.1"}));
+}
+
 // The cylinder 0.03 m long (flat end walls), N = 10 (1380 particles), l = 3 dr as in
 // Hydrostatic.Tank3D (at 2.7 dr the lattice biases the pressure by 1.6%).
 TEST(TankShapes, HydrostaticCylinder3D) {

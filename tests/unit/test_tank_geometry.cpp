@@ -263,6 +263,76 @@ TYPED_TEST(BaffleTest, VolumeBelowTakesOutThePlate) {
     EXPECT_NEAR(counted_volume_below<Dim>(t, h), t.volume_below(h, 1.0), 3e-3 * t.volume_below(h, 1.0)) << h;
 }
 
+// ---- the cylinder with a baffle: R = 0.03 m (3D: 0.1 m long), a plate 4 mm thick at x = 0.035,
+// open for z in [0, 0.01] (and y in [0.03, 0.07] in 3D) ----
+
+template <class T> class CylinderBaffleTest : public ::testing::Test {
+ protected:
+  static constexpr int Dim = T::value;
+  static constexpr int z = z_axis<Dim>;
+  static constexpr double R = 0.03, W = 0.1;
+  static BaffledTank<Dim> tank() {
+    Plate<Dim> p;
+    p.x0 = 0.033;
+    p.x1 = 0.037;
+    p.open = true;
+    p.lo[z] = 0.0;
+    p.hi[z] = 0.01;
+    if constexpr (Dim == 3) {
+      p.lo[1] = 0.03;
+      p.hi[1] = 0.07;
+    }
+    return BaffledTank<Dim>(std::make_unique<CylinderTank<Dim>>(R, W), {p});
+  }
+};
+TYPED_TEST_SUITE(CylinderBaffleTest, test::Dims);
+
+// Inside: the disc (the capped cylinder) less the plate; the distances inside exact (the nearer
+// of the curved wall and the plate), outside the larger of the two depths.
+TYPED_TEST(CylinderBaffleTest, TheDiscLessThePlate) {
+  constexpr int Dim = TestFixture::Dim;
+  const auto t = TestFixture::tank();
+  const double R = TestFixture::R;
+  const double y = 0.05; // the middle of the 3D cylinder (at() ignores it in 2D)
+  auto P = [&](double x, double zz) { return at<Dim>(x, zz, y); };
+  EXPECT_TRUE(t.inside(P(0.035, 0.005)));                          // in the opening
+  EXPECT_FALSE(t.inside(P(0.035, 0.03)));                          // in the plate
+  EXPECT_TRUE(t.inside(P(0.02, 0.03)));                            // in the liquid
+  EXPECT_FALSE(t.inside(P(0.002, 0.002)));                         // outside the disc
+  EXPECT_NEAR(t.signed_distance(P(0.03, 0.03)), -0.003, 1e-15);    // the plate's face is nearer than the wall
+  EXPECT_NEAR(t.signed_distance(P(0.015, 0.03)), -0.015, 1e-15);   // the curved wall
+  EXPECT_NEAR(t.signed_distance(P(0.035, 0.03)), 0.002, 1e-15);    // in the plate: to its faces
+  EXPECT_NEAR(t.signed_distance(P(0.035, 0.0105)), 0.0005, 1e-15); // just above the opening
+  EXPECT_NEAR(t.signed_distance(P(0.03, -0.002)), 0.002, 1e-15);   // below the bottom line
+  EXPECT_NEAR(t.signed_distance(P(0.035, 2 * R + 0.003)), std::hypot(0.005, R + 0.003) - R,
+              1e-15); // above the plate's top, beyond the wall
+  EXPECT_EQ(t.normal(P(0.03, 0.03)), (at<Dim>(1, 0, 0)));
+  EXPECT_EQ(t.normal(P(0.0345, 0.03)), (at<Dim>(1, 0, 0))); // in the plate: away from the nearer face
+  expect_consistent<Dim>(t, 0.005);
+}
+
+// The volume below z: the disc's segment less the plate's section of it (quadrature), against a
+// count of a fine lattice and, with no plate, the segment itself.
+TYPED_TEST(CylinderBaffleTest, VolumeBelowTakesOutThePlatesSection) {
+  constexpr int Dim = TestFixture::Dim;
+  const auto t = TestFixture::tank();
+  const CylinderTank<Dim> plain(TestFixture::R, TestFixture::W);
+  for (const double h : {0.005, 0.02, 0.045}) {
+    if (h > 0.01) {
+      EXPECT_LT(t.volume_below(h, 1.0), plain.volume_below(h, 1.0)) << h;
+    }
+    EXPECT_NEAR(counted_volume_below<Dim>(t, h), t.volume_below(h, 1.0), 3e-3 * t.volume_below(h, 1.0)) << h;
+  }
+  EXPECT_NEAR(t.volume_below(0.03, 2.0), 2 * t.volume_below(0.03, 1.0), 1e-18);
+  // Below the opening's top the plate takes out only its parts beside the opening (3D) or none.
+  const double below = plain.volume_below(0.005, 1.0) - t.volume_below(0.005, 1.0);
+  if constexpr (Dim == 2) {
+    EXPECT_NEAR(below, 0.0, 1e-18);
+  } else {
+    EXPECT_GT(below, 0.0);
+  }
+}
+
 // ---- the factory and the fill ----
 
 TYPED_TEST(BaffleTest, TheFactoryBuildsTheCasesShapes) {
@@ -291,6 +361,17 @@ TYPED_TEST(BaffleTest, TheFactoryBuildsTheCasesShapes) {
   }
   cfg.tank.baffles.clear();
   EXPECT_TRUE(make_tank_geometry<Dim>(cfg)->is_box());
+  // Baffles in the cylinder.
+  cfg.tank.shape = TankShape::Cylinder;
+  cfg.tank.length = 0.06;
+  cfg.tank.baffles = {{0.03, 0.004, {0.0, 0.01}, {}}};
+  const auto cb = make_tank_geometry<Dim>(cfg);
+  const auto* in_cylinder = dynamic_cast<const BaffledTank<Dim>*>(cb.get());
+  ASSERT_NE(in_cylinder, nullptr);
+  ASSERT_NE(in_cylinder->cylinder(), nullptr);
+  EXPECT_EQ(in_cylinder->cylinder()->radius(), 0.03);
+  EXPECT_EQ(in_cylinder->bounding_box().hi, cb->bounding_box().hi);
+  EXPECT_FALSE(cb->inside(at<Dim>(0.002, 0.002, 0.02))); // outside the disc, where the box is inside
 }
 
 // The fill of a cylinder and of a baffled box: inside, at least half a spacing from every wall
