@@ -36,7 +36,7 @@ def post_rotation(folders, figdir, quick=False):
         finest = mean
     res["tables"].append(dict(header=["run", "N (particles)", "c / (Omega^2 / 2 g) per snapshot",
                                       "mean of the last four", "error", "rms residual / depth (largest)",
-                                      "lowest interior lambda", "largest |closure| / dE", COST_HEADER], rows=rows))
+                                      "lowest interior lambda", "largest closure residual / dE", COST_HEADER], rows=rows))
     if finest is not None:
         res["checks"].append(dict(name="paraboloid depth (curvature) / Omega^2 R^2 / (2 g)", measured=fmt(finest),
                                   reference="1", error=f"{100 * (finest - 1):+.2f}%", tolerance=f"{100 * tol:.0f}%",
