@@ -14,6 +14,41 @@
 using namespace sloshsph;
 
 namespace {
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// The command-line tests' runs of the low-resolution 2D case in a fresh folder `base`: one of
+// `steps` steps in base/whole, and the same stopped by the signal path at `cut_at`
+// (--signal-at-step: a checkpoint, exit 75) in base/cut.
+struct CliRuns {
+  fs::path base;
+  std::string bin = SLOSHSPH_BINARY, cs = std::string(SLOSHSPH_SOURCE_DIR) + "/cases/test/paper_2d_lowres.toml";
+  std::string common;
+  CliRuns(const std::string& name, long steps)
+      : base(fs::temp_directory_path() / name),
+        common(" --threads 1 --max-steps " + std::to_string(steps) + " --set output.snapshot_interval=0 ") {
+    fs::remove_all(base);
+    fs::create_directories(base);
+  }
+  int run(const std::string& args) const { return std::system((bin + " " + args + " 2>/dev/null").c_str()); }
+  void whole() const { ASSERT_EQ(run("run " + cs + common + "-o " + (base / "whole").string()), 0); }
+  void cut(long cut_at) const {
+    const int status =
+        run("run " + cs + common + "--signal-at-step " + std::to_string(cut_at) + " -o " + (base / "cut").string());
+    ASSERT_TRUE(WIFEXITED(status));
+    ASSERT_EQ(WEXITSTATUS(status), 75);
+  }
+  void restart_cut(long steps) const {
+    ASSERT_EQ(run("restart " + (base / "cut").string() + " --threads 1 --max-steps " + std::to_string(steps)), 0);
+  }
+};
+
 template <int Dim> void expect_same_state(const Simulation<Dim>& a, const Simulation<Dim>& b) {
   ASSERT_EQ(a.steps(), b.steps());
   const double ta = a.time(), tb = b.time();
@@ -176,19 +211,14 @@ TEST(Restart, MissingKeysAreNamed) {
 // the run, and its time series is byte for byte that of an uninterrupted run; its summary
 // counts the wall time of both processes; its case.toml and derived.toml are those of the start.
 TEST(Restart, SignalThenRestartFromTheCommandLine) {
-  namespace fs = std::filesystem;
-  const fs::path base = fs::temp_directory_path() / "sloshsph_signal";
-  fs::remove_all(base);
-  fs::create_directories(base);
-  const std::string bin = SLOSHSPH_BINARY, cs = std::string(SLOSHSPH_SOURCE_DIR) + "/cases/test/paper_2d_lowres.toml";
-  const std::string common = " --threads 1 --max-steps 1500 --set output.snapshot_interval=0 ";
-  ASSERT_EQ(std::system((bin + " run " + cs + common + "-o " + (base / "whole").string() + " 2>/dev/null").c_str()), 0);
+  const CliRuns runs("sloshsph_signal", 1500);
+  const fs::path& base = runs.base;
+  const std::string &bin = runs.bin, &cs = runs.cs;
+  runs.whole();
   // The signal path at a known step (--signal-at-step), then a real SIGTERM to a run that cannot
   // end before it comes (end_time = 1000 s).
-  const int status = std::system(
-      (bin + " run " + cs + common + "--signal-at-step 700 -o " + (base / "cut").string() + " 2>/dev/null").c_str());
-  ASSERT_TRUE(WIFEXITED(status));
-  ASSERT_EQ(WEXITSTATUS(status), 75);
+  runs.cut(700);
+  ASSERT_FALSE(HasFatalFailure());
   // It prints "motion:" once its handlers are in place.
   const std::string log = (base / "term.log").string();
   const std::string script = bin + " run " + cs + " --threads 1 --set end_time=1000 -o " + (base / "term").string() +
@@ -201,17 +231,9 @@ TEST(Restart, SignalThenRestartFromTheCommandLine) {
   ASSERT_EQ(code, 75);
   ASSERT_FALSE(CheckpointStore((base / "term" / "checkpoints").string()).files().empty());
   ASSERT_FALSE(CheckpointStore((base / "cut" / "checkpoints").string()).files().empty());
-  auto slurp = [](const fs::path& p) {
-    std::ifstream f(p);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-  };
   const std::string case_before = slurp(base / "cut" / "case.toml"),
                     derived_before = slurp(base / "cut" / "derived.toml");
-  ASSERT_EQ(
-      std::system((bin + " restart " + (base / "cut").string() + " --threads 1 --max-steps 1500 2>/dev/null").c_str()),
-      0);
+  runs.restart_cut(1500);
   // The restart keeps the start's case.toml and t = 0 derived.toml.
   EXPECT_EQ(case_before, slurp(base / "cut" / "case.toml"));
   EXPECT_EQ(derived_before, slurp(base / "cut" / "derived.toml"));
@@ -227,23 +249,11 @@ TEST(Restart, SignalThenRestartFromTheCommandLine) {
 // n_ghosts, taken out of the file by hand): its restart appends the columns the file has, and
 // the series is that of an uninterrupted run without the column.
 TEST(Restart, ASeriesBegunWithFewerColumnsGoesOnWithThem) {
-  namespace fs = std::filesystem;
-  const fs::path base = fs::temp_directory_path() / "sloshsph_fewer_columns";
-  fs::remove_all(base);
-  fs::create_directories(base);
-  const std::string bin = SLOSHSPH_BINARY, cs = std::string(SLOSHSPH_SOURCE_DIR) + "/cases/test/paper_2d_lowres.toml";
-  const std::string common = " --threads 1 --max-steps 600 --set output.snapshot_interval=0 ";
-  ASSERT_EQ(std::system((bin + " run " + cs + common + "-o " + (base / "whole").string() + " 2>/dev/null").c_str()), 0);
-  const int status = std::system(
-      (bin + " run " + cs + common + "--signal-at-step 300 -o " + (base / "cut").string() + " 2>/dev/null").c_str());
-  ASSERT_TRUE(WIFEXITED(status));
-  ASSERT_EQ(WEXITSTATUS(status), 75);
-  auto slurp = [](const fs::path& p) {
-    std::ifstream f(p);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-  };
+  const CliRuns runs("sloshsph_fewer_columns", 600);
+  const fs::path& base = runs.base;
+  runs.whole();
+  runs.cut(300);
+  ASSERT_FALSE(HasFatalFailure());
   // The text without the column `name`: its field in the names line and in every row, and its
   // line among the header's comments.
   auto without = [](const std::string& text, const std::string& name) {
@@ -271,8 +281,6 @@ TEST(Restart, ASeriesBegunWithFewerColumnsGoesOnWithThem) {
   const std::string older = without(slurp(cut), "n_ghosts");
   ASSERT_NE(older, slurp(cut));
   std::ofstream(cut, std::ios::trunc) << older;
-  ASSERT_EQ(
-      std::system((bin + " restart " + (base / "cut").string() + " --threads 1 --max-steps 600 2>/dev/null").c_str()),
-      0);
+  runs.restart_cut(600);
   EXPECT_EQ(without(slurp(base / "whole" / "timeseries.csv"), "n_ghosts"), slurp(cut));
 }
