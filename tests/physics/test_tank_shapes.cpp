@@ -98,6 +98,15 @@ TEST(TankShapes, HydrostaticCylinder3D) {
   test_support::expect_still_liquid<3>(cfg, 0.0, cylinder_bottom_pressure<3>);
 }
 
+// The same cylinder with a rib (a plate 0.0065 m thick at x = D / 3, open below 8 mm across the
+// whole width): the first run of a baffle in 3D.
+TEST(TankShapes, HydrostaticCylinderWithABaffle3D) {
+  const std::string rib = "tank.baffles=[{x = 0.02, thickness = 0.0065, hole_z = [0.0, 0.008]}]";
+  const Config cfg = test_support::test_case("cases/test/cylinder_3d.toml", {"scheme.kernel_radius=3.0", rib});
+  ASSERT_EQ(cfg.tank.baffles.size(), 1u);
+  test_support::expect_still_liquid<3>(cfg, 0.0, cylinder_bottom_pressure<3>);
+}
+
 // The prism of chamfered_tank.stl (its lower edges cut at 45 degrees), N = 10, l = 3 dr as the
 // cylinder's; every particle stays inside the mesh.
 TEST(TankShapes, HydrostaticMeshTank3D) {
