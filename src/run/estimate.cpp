@@ -212,9 +212,17 @@ std::string describe(const RunEstimate& e, const Config& cfg, double wall_s) {
   }
   s += fmt::format("output: {} snapshots, {:.2f} GiB; time series {:.3f} GiB\n", e.snapshots, gib(e.snapshot_bytes),
                    gib(e.timeseries_bytes));
+  s += dummy_wall_note(cfg);
   const std::string absurd = absurd_cost(e, cfg);
   if (!absurd.empty()) s += "warning: " + absurd + ": `run` refuses it unless --force\n";
   return s;
+}
+
+std::string dummy_wall_note(const Config& cfg) {
+  if (cfg.wall_model != WallModelKind::Dummy || !(cfg.motion.translates() || cfg.motion.rotates())) return "";
+  return "note: dummy walls under a lateral or turning motion: the particle cloud next to them can swell "
+         "(docs/notes/tank_shapes.md), which flattens the liquid and falsifies its energy split; the time "
+         "series' lambda_interior shows it, and the run warns below 0.9\n";
 }
 
 std::string absurd_cost(const RunEstimate& e, const Config& cfg) {

@@ -104,6 +104,18 @@ TEST(Estimate, CountsFromTheLatticeAreThoseOfTheBuiltState) {
   check_counts<3>("cases/test/mesh_tank_3d.toml", {});
 }
 
+// `info` says that dummy walls swell under a lateral or turning motion (the wing bay pitches), and
+// says nothing of it for the heave of the paper's case with the same walls.
+TEST(Estimate, DummyWallsUnderLateralOrTurningMotionAreFlagged) {
+  const std::string flag = "dummy walls under a lateral or turning motion";
+  const Config wing = test_support::test_case("cases/examples/wing_tank_2d.toml");
+  EXPECT_NE(describe(estimate_run<2>(wing, 1), wing).find(flag), std::string::npos);
+  const Config heave = test_support::test_case("cases/paper/oil_2d_N22.toml", {"walls.model=\"dummy\""});
+  EXPECT_EQ(describe(estimate_run<2>(heave, 1), heave).find(flag), std::string::npos);
+  const Config mirror = test_support::test_case("cases/test/pitch_2d.toml");
+  EXPECT_EQ(describe(estimate_run<2>(mirror, 1), mirror).find(flag), std::string::npos);
+}
+
 // `info` at a resolution far beyond any machine: counts, dt and steps from the case alone,
 // finite and non-zero (it printed 0 ghosts, dt 0 and 0 steps).
 TEST(Estimate, AHugeResolutionIsEstimatedNotBuilt) {
