@@ -65,16 +65,8 @@ template <int Dim> void BaffledTank<Dim>::build() {
   pieces_.push_back(last);
 }
 
-template <int Dim> double BaffledTank<Dim>::base_distance(const Vec<Dim>& x) const {
-  return cylinder_ ? cylinder_->signed_distance(x) : box_.signed_distance(x);
-}
-
-template <int Dim> Vec<Dim> BaffledTank<Dim>::base_normal(const Vec<Dim>& x) const {
-  return cylinder_ ? cylinder_->normal(x) : box_.normal(x);
-}
-
 template <int Dim> bool BaffledTank<Dim>::inside(const Vec<Dim>& x) const {
-  if (!(cylinder_ ? cylinder_->inside(x) : box_.inside(x))) return false;
+  if (!base().inside(x)) return false;
   for (const Plate<Dim>& p : plates_)
     if (x[0] >= p.x0 && x[0] <= p.x1 && !in_opening(p, x)) return false;
   return true;
@@ -112,7 +104,7 @@ template <int Dim> Vec<Dim> BaffledTank<Dim>::nearest_in_liquid(const Vec<Dim>& 
 // In the liquid's closure the nearest point outside it is outside the base or in a plate, so the
 // distance is the smaller of the base's and the plates' (ties: the base's wall).
 template <int Dim> double BaffledTank<Dim>::inner_distance(const Vec<Dim>& x, Vec<Dim>* n) const {
-  double sd = base_distance(x);
+  double sd = base().signed_distance(x);
   const Plate<Dim>* nearest = nullptr;
   Vec<Dim> q_nearest = x;
   for (const Plate<Dim>& p : plates_) {
@@ -122,7 +114,7 @@ template <int Dim> double BaffledTank<Dim>::inner_distance(const Vec<Dim>& x, Ve
   }
   if (!n) return sd;
   if (!nearest) {
-    *n = base_normal(x);
+    *n = base().normal(x);
   } else if (sd < 0) {
     *n = (q_nearest - x) / (-sd); // towards the plate: out of the liquid
   } else {                        // on the plate's surface: its face, or the opening's edge

@@ -64,9 +64,8 @@ template <int Dim> class BaffledTank final : public TankGeometry<Dim> {
   // In the cylinder: the distance from x to the liquid's closure (0 in it, a lower bound where x
   // is beyond the curved wall and inside a plate) and the direction away from it.
   double outer_distance(const Vec<Dim>& x, Vec<Dim>* away) const;
-  // The base's signed distance and normal.
-  double base_distance(const Vec<Dim>& x) const;
-  Vec<Dim> base_normal(const Vec<Dim>& x) const;
+  // The tank the plates stand in: the cylinder, or the box.
+  const TankGeometry<Dim>& base() const { return cylinder_ ? static_cast<const TankGeometry<Dim>&>(*cylinder_) : box_; }
 
   BoxTank<Dim> box_;
   std::unique_ptr<CylinderTank<Dim>> cylinder_;
