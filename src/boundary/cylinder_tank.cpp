@@ -59,6 +59,35 @@ template <int Dim> Vec<Dim> CylinderTank<Dim>::normal(const Vec<Dim>& x) const {
   }
 }
 
+template <int Dim> bool CylinderTank<Dim>::faces_near(const Vec<Dim>& x, double reach, NearFaces<Dim>& out) const {
+  out.count = 0;
+  const double rho = radial(x).norm();
+  if (rho > 0 && R_ - rho < reach) out.face[out.count++] = face(0, x); // on the axis: no nearest point
+  if constexpr (Dim == 3) {
+    const double d_lo = x[1], d_hi = W_ - x[1];
+    if (d_lo < reach && d_lo <= d_hi) out.face[out.count++] = face(1, x);
+    else if (d_hi < reach) out.face[out.count++] = face(2, x);
+  }
+  return true;
+}
+
+template <int Dim> WallFace<Dim> CylinderTank<Dim>::face(int id, const Vec<Dim>& x) const {
+  WallFace<Dim> f{id, x, Vec<Dim>::Zero(), id != 0};
+  if (id == 0) {
+    const Vec<2> q = radial(x);
+    const double rho = q.norm();
+    const Vec<2> e = rho > 0 ? Vec<2>(q / rho) : Vec<2>(0.0, -1.0);
+    f.normal[0] = e[0];
+    f.normal[z_axis<Dim>] = e[1];
+    f.point[0] = R_ + R_ * e[0];
+    f.point[z_axis<Dim>] = R_ + R_ * e[1];
+  } else if constexpr (Dim == 3) {
+    f.point[1] = id == 2 ? W_ : 0.0;
+    f.normal[1] = id == 2 ? 1.0 : -1.0;
+  }
+  return f;
+}
+
 template <int Dim> double CylinderTank<Dim>::volume() const { return volume_below(2 * R_, 1.0); }
 
 template <int Dim> double CylinderTank<Dim>::volume_below(double z, double factor) const {

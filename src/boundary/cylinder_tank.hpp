@@ -27,6 +27,9 @@ template <int Dim> class CylinderTank final : public TankGeometry<Dim> {
     return reflect_inside(*this, x, u, margin, depth);
   }
 
+  // Face 0 is the curved wall, faces 1 and 2 (3D) the end walls y = 0 and y = W.
+  bool faces_near(const Vec<Dim>& x, double reach, NearFaces<Dim>& out) const override;
+  WallFace<Dim> face(int id, const Vec<Dim>& x) const override;
   double radius() const { return R_; }
 
  private:

@@ -14,6 +14,7 @@
 #include "core/types.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -31,6 +32,20 @@ template <int Dim> Vec<Dim> tank_box(const Config& cfg) {
 
 // An axis-aligned box [lo, hi] (m).
 template <int Dim> struct BoundingBox { Vec<Dim> lo, hi; };
+
+// One smooth piece of the walls as seen from a point x, for the moving images (image_walls.hpp):
+// face `id` of the shape, its point nearest to x, the outward normal there, and whether the face
+// is a plane (an image across a plane keeps its source's volume exactly).
+template <int Dim> struct WallFace {
+  int id = -1;
+  Vec<Dim> point = Vec<Dim>::Zero(), normal = Vec<Dim>::Zero();
+  bool flat = true;
+};
+// The faces near a point: at most three (a box's corner; the rim of a capped cylinder).
+template <int Dim> struct NearFaces {
+  int count = 0;
+  std::array<WallFace<Dim>, 3> face{};
+};
 
 template <int Dim> class TankGeometry {
  public:
@@ -63,6 +78,12 @@ template <int Dim> class TankGeometry {
   // from the wall, and loses the velocity component into the wall. True when a wall moved it
   // (the energy that changes is then booked; a periodic wrap books nothing).
   virtual bool put_back(Vec<Dim>& x, Vec<Dim>& u, double margin, double depth) const = 0;
+  // The faces closer than reach to x, ascending id (the three nearest if more are), for the
+  // moving images; false where the shape has no such faces (the default: baffles, whose plates
+  // are thinner than the reach, and periodic axes).
+  virtual bool faces_near(const Vec<Dim>& /*x*/, double /*reach*/, NearFaces<Dim>& /*out*/) const { return false; }
+  // Face id (one of faces_near's) seen from x: its nearest point and normal.
+  virtual WallFace<Dim> face(int /*id*/, const Vec<Dim>& /*x*/) const { return {}; }
 };
 
 // put_back for a tank without periodic axes, from its signed distance and normal: a particle
@@ -155,6 +176,27 @@ template <int Dim> class BoxTank final : public TankGeometry<Dim> {
       }
     }
     return moved;
+  }
+
+  // Face 2 a is the wall x_a = 0, face 2 a + 1 the wall x_a = size_a: along each walled axis the
+  // nearer one, as the mirror ghosts take it (the low one on a tie).
+  bool faces_near(const Vec<Dim>& x, double reach, NearFaces<Dim>& out) const override {
+    if (periodic_) return false;
+    out.count = 0;
+    for (int a = 0; a < Dim; ++a) {
+      const double d_lo = x[a], d_hi = size_[a] - x[a];
+      if (d_lo < reach && d_lo <= d_hi) out.face[out.count++] = face(2 * a, x);
+      else if (d_hi < reach) out.face[out.count++] = face(2 * a + 1, x);
+    }
+    return true;
+  }
+  WallFace<Dim> face(int id, const Vec<Dim>& x) const override {
+    const int a = id / 2;
+    const bool high = id % 2;
+    WallFace<Dim> f{id, x, Vec<Dim>::Zero(), true};
+    f.point[a] = high ? size_[a] : 0.0;
+    f.normal[a] = high ? 1.0 : -1.0;
+    return f;
   }
 
   const Vec<Dim>& size() const { return size_; }

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <numbers>
+#include <utility>
 
 namespace sloshsph {
 
@@ -56,6 +59,91 @@ MeshTank::MeshTank(TriangleMesh mesh) : mesh_(std::move(mesh)) {
   check_closed_mesh(mesh_, "the tank's mesh");
   volume_ = mesh_.volume();
   mesh_.bounds(box_.lo, box_.hi);
+  // The smooth patches: union-find over the edges whose two triangles' normals are closer than
+  // kPatchAngle.
+  const std::size_t nt = mesh_.triangles.size();
+  tri_normal_.resize(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    const auto& v = mesh_.triangles[t];
+    tri_normal_[t] =
+        (mesh_.vertices[v[1]] - mesh_.vertices[v[0]]).cross(mesh_.vertices[v[2]] - mesh_.vertices[v[0]]).normalized();
+  }
+  std::vector<std::size_t> parent(nt);
+  for (std::size_t t = 0; t < nt; ++t) parent[t] = t;
+  auto root = [&](std::size_t t) {
+    while (parent[t] != t) t = parent[t] = parent[parent[t]];
+    return t;
+  };
+  std::map<std::pair<std::size_t, std::size_t>, std::size_t> first_user;
+  const double cos_max = std::cos(kPatchAngle * std::numbers::pi / 180.0);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t a = mesh_.triangles[t][k], b = mesh_.triangles[t][(k + 1) % 3];
+      const auto [it, fresh] = first_user.try_emplace({std::min(a, b), std::max(a, b)}, t);
+      if (!fresh && tri_normal_[it->second].dot(tri_normal_[t]) > cos_max) parent[root(t)] = root(it->second);
+    }
+  std::map<std::size_t, int> patch_of_root; // patches numbered by their first triangle
+  for (std::size_t t = 0; t < nt; ++t) {
+    const auto [it, fresh] = patch_of_root.try_emplace(root(t), static_cast<int>(patches_.size()));
+    if (fresh) patches_.push_back({{}, true, tri_normal_[t]});
+    Patch& p = patches_[static_cast<std::size_t>(it->second)];
+    p.triangles.push_back(t);
+    if (p.normal.dot(tri_normal_[t]) < 1 - 1e-12) p.flat = false;
+  }
+}
+
+WallFace<3> MeshTank::nearest_on_patch(int id, const Vec<3>& x, double& distance) const {
+  const Patch& patch = patches_[static_cast<std::size_t>(id)];
+  double d2 = std::numeric_limits<double>::infinity();
+  Vec<3> best = x;
+  std::size_t best_t = patch.triangles.front();
+  for (const std::size_t t : patch.triangles) {
+    const auto& v = mesh_.triangles[t];
+    const Vec<3> p = closest_on_triangle(x, mesh_.vertices[v[0]], mesh_.vertices[v[1]], mesh_.vertices[v[2]]);
+    const double e = (p - x).squaredNorm();
+    if (e < d2) {
+      d2 = e;
+      best = p;
+      best_t = t;
+    }
+  }
+  distance = std::sqrt(d2);
+  WallFace<3> f{id, best, tri_normal_[best_t], patch.flat};
+  if (patch.flat) {
+    // The plane itself: x's projection on it (the images reflect across the plane).
+    f.normal = patch.normal;
+    f.point = x - (x - mesh_.vertices[mesh_.triangles[best_t][0]]).dot(f.normal) * f.normal;
+  } else if (distance > 0) {
+    // At an edge or a vertex the normal turns with x: the direction to the nearest point, outward.
+    Vec<3> n = (best - x) / distance;
+    if (n.dot(tri_normal_[best_t]) < 0) n = -n;
+    f.normal = n;
+  }
+  return f;
+}
+
+WallFace<3> MeshTank::face(int id, const Vec<3>& x) const {
+  double d = 0;
+  return nearest_on_patch(id, x, d);
+}
+
+bool MeshTank::faces_near(const Vec<3>& x, double reach, NearFaces<3>& out) const {
+  std::array<std::pair<double, WallFace<3>>, 4> near{};
+  int n = 0;
+  for (int id = 0; id < static_cast<int>(patches_.size()); ++id) {
+    double d = 0;
+    const WallFace<3> f = nearest_on_patch(id, x, d);
+    if (!(d < reach)) continue;
+    near[n++] = {d, f};
+    // Keep the three nearest (the nearer first; equal distances by id).
+    for (int k = n - 1; k > 0 && near[k].first < near[k - 1].first; --k) std::swap(near[k], near[k - 1]);
+    n = std::min(n, 3);
+  }
+  for (int k = 1; k < n; ++k) // by id
+    for (int j = k; j > 0 && near[j].second.id < near[j - 1].second.id; --j) std::swap(near[j], near[j - 1]);
+  out.count = n;
+  for (int k = 0; k < n; ++k) out.face[k] = near[k].second;
+  return true;
 }
 
 // The winding number is 1 inside, 0 outside and 1/2 on the wall, which is not inside.

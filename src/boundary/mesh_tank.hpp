@@ -6,6 +6,8 @@
 #include "boundary/geometry.hpp"
 #include "boundary/stl_mesh.hpp"
 
+#include <vector>
+
 namespace sloshsph {
 
 class MeshTank final : public TankGeometry<3> {
@@ -27,9 +29,27 @@ class MeshTank final : public TankGeometry<3> {
   // loses its velocity into the wall.
   bool put_back(Vec<3>& x, Vec<3>& u, double margin, double depth) const override;
 
+  // The faces are the mesh's smooth patches: triangles joined across every edge where their
+  // normals differ by less than kPatchAngle (the sides of a faceted cylinder are one face, its
+  // caps two others). A patch whose triangles all share one normal is flat.
+  bool faces_near(const Vec<3>& x, double reach, NearFaces<3>& out) const override;
+  WallFace<3> face(int id, const Vec<3>& x) const override;
+  std::size_t face_count() const { return patches_.size(); }
+  static constexpr double kPatchAngle = 30.0; // degrees
+
   const TriangleMesh& mesh() const { return mesh_; }
 
  private:
+  struct Patch {
+    std::vector<std::size_t> triangles;
+    bool flat = true;
+    Vec<3> normal = Vec<3>::Zero(); // a flat patch's
+  };
+  // Face id's point nearest to x and its distance.
+  WallFace<3> nearest_on_patch(int id, const Vec<3>& x, double& distance) const;
+  std::vector<Patch> patches_;
+  std::vector<Vec<3>> tri_normal_;
+
   // The point of the walls nearest to x.
   Vec<3> closest_point(const Vec<3>& x) const;
   TriangleMesh mesh_;

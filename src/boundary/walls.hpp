@@ -253,13 +253,17 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
 // Dummy wall particles (walls.model = "dummy"): boundary/dummy_walls.hpp.
 template <int Dim>
 std::unique_ptr<WallModel<Dim>> make_dummy_walls(const Config& cfg, const TankGeometry<Dim>& geometry);
+// Moving mirror images about the nearest wall point (walls.model = "image"): boundary/image_walls.hpp.
+template <int Dim> std::unique_ptr<WallModel<Dim>> make_image_walls(const Config& cfg);
 
 // The wall model of a case in its tank: with walls.model = "mirror" (the default), mirror ghosts
 // across the walls of the box (none along a periodic axis), which need a box with a corner at the
-// origin (another shape is refused); with "dummy", dummy particles in any tank.
+// origin (another shape is refused); with "dummy", dummy particles in any tank; with "image",
+// moving images in the case's own tank (a box, a cylinder or a mesh, without baffles).
 template <int Dim>
 std::unique_ptr<WallModel<Dim>> make_wall_model(const Config& cfg, const TankGeometry<Dim>& geometry) {
   if (cfg.wall_model == WallModelKind::Dummy) return make_dummy_walls<Dim>(cfg, geometry);
+  if (cfg.wall_model == WallModelKind::Image) return make_image_walls<Dim>(cfg);
   const BoundingBox<Dim> box = geometry.bounding_box();
   if (!geometry.is_box() || box.lo != Vec<Dim>::Zero())
     throw std::invalid_argument("mirror walls need a box tank [0, L] x [0, W] x [0, D]");

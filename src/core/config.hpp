@@ -10,7 +10,7 @@ namespace sloshsph {
 enum class WallType { FreeSlip, NoSlip };
 // How the walls are represented (walls.model): mirror ghosts of the box (MirrorWalls) or dummy
 // particles with Adami's extrapolated pressure (DummyWalls, issue 55).
-enum class WallModelKind { Mirror, Dummy };
+enum class WallModelKind { Mirror, Dummy, Image };
 // The discrete div(rho du) of the ALE continuity (5): the paper's sum or the difference form.
 enum class AleDivergence { Sum, Difference };
 enum class PairPrecision { Single, Double };

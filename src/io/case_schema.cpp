@@ -40,7 +40,8 @@ constexpr Named<InitialFlow> kFlows[] = {{"rest", InitialFlow::Rest},
                                          {"shear", InitialFlow::Shear},
                                          {"standing_wave", InitialFlow::StandingWave}};
 constexpr Named<WallType> kWalls[] = {{"free_slip", WallType::FreeSlip}, {"no_slip", WallType::NoSlip}};
-constexpr Named<WallModelKind> kWallModels[] = {{"mirror", WallModelKind::Mirror}, {"dummy", WallModelKind::Dummy}};
+constexpr Named<WallModelKind> kWallModels[] = {
+    {"mirror", WallModelKind::Mirror}, {"dummy", WallModelKind::Dummy}, {"image", WallModelKind::Image}};
 constexpr Named<TankShape> kShapes[] = {
     {"box", TankShape::Box}, {"cylinder", TankShape::Cylinder}, {"mesh", TankShape::Mesh}};
 constexpr Named<AxisLawKind> kLateralLaws[] = {
@@ -473,7 +474,10 @@ std::vector<CaseKey> make_keys() {
       const FluidPreset* f = find_preset(c.fluid.preset);
       c.walls = f ? f->walls : WallType::NoSlip;
     }}),
-    choice("walls", "model", "\"mirror\" (ghosts) or \"dummy\" (particles, Adami 2012)", AT(wall_model), kWallModels),
+    choice("walls", "model",
+           "\"mirror\" (ghosts, a box), \"dummy\" (particles, Adami 2012) or \"image\" (moving mirror images about "
+           "the nearest wall point: curved tanks without baffles)",
+           AT(wall_model), kWallModels),
     {"walls", "periodic", KeyType::StringArray, "", "axes without walls", read_periodic, write_periodic},
 
     choice("initial", "flow", "\"rest\", \"taylor_green\", \"shear\" or \"standing_wave\"", AT(initial.flow), kFlows),
@@ -657,8 +661,13 @@ std::vector<CaseProblem> validate(const Config& c) {
       return std::vector<CaseProblem>{first, second};
     };
     if (c.wall_model == WallModelKind::Mirror)
-      return both({"walls.model", "\"mirror\"", ""},
-                  "mirror ghosts need the plane walls of a box: " + what + " needs walls.model = \"dummy\"");
+      return both({"walls.model", "\"mirror\"", ""}, "mirror ghosts need the plane walls of a box: " + what +
+                                                         " needs walls.model = \"dummy\"" +
+                                                         (tank.baffles.empty() ? " or \"image\"" : ""));
+    if (c.wall_model == WallModelKind::Image && !tank.baffles.empty())
+      return both({"walls.model", "\"image\"", ""},
+                  "moving images cannot serve baffles (a plate thinner than the kernel would have one side's images "
+                  "among the other side's liquid): tank.baffles needs walls.model = \"dummy\"");
     if (c.fill.meniscus && !c.fill.block)
       return both({"fill.meniscus", "true", ""},
                   "the static meniscus is drawn at the box's faces only: " + what + " needs fill.meniscus = false");
@@ -675,6 +684,8 @@ std::vector<CaseProblem> validate(const Config& c) {
 
   if (c.wall_model == WallModelKind::Dummy && c.periodic)
     return {{"walls.model", "\"dummy\"", "dummy walls do not handle walls.periodic yet: use \"mirror\""}};
+  if (c.wall_model == WallModelKind::Image && c.periodic)
+    return {{"walls.model", "\"image\"", "moving images do not handle walls.periodic: use \"mirror\""}};
 
   const MotionConfig& m = c.motion;
   if (m.mass > 0 && m.stiffness > 0)

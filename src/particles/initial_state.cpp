@@ -82,8 +82,12 @@ template <int Dim> bool fill_holds(const Config& cfg, const TankGeometry<Dim>& g
                                    const Vec<Dim>& x, double surface) {
   // In a box every lattice point is at least half a spacing from the walls by construction; in
   // another shape (a curved wall, a baffle) the lattice is cut by the walls anywhere, and a point
-  // closer than half a spacing would sit on the wall's own particles: it is left out (fill_clearance).
-  bool inside = geometry.inside(x) && (geometry.is_box() || geometry.signed_distance(x) <= -fill_clearance(lat));
+  // closer than half a spacing would sit on the dummy walls' own particles: it is left out
+  // (fill_clearance). Moving images have no particles of their own at the wall: there every point
+  // inside is filled, so that the particles' volume is the liquid's (each point stands for its
+  // cell, and the cells of the points inside tile the tank's volume, on average, at a cut wall).
+  const bool clear = geometry.is_box() || cfg.wall_model == WallModelKind::Image;
+  bool inside = geometry.inside(x) && (clear || geometry.signed_distance(x) <= -fill_clearance(lat));
   if (cfg.fill.block)
     for (int a = 0; a < Dim; ++a) inside = inside && x[a] > cfg.fill.block_min[a] && x[a] < cfg.fill.block_max[a];
   return inside && x[z_axis<Dim>] < surface;

@@ -56,8 +56,10 @@ inline constexpr double absurd_wall_s = 365 * 86400.0; // a year at the sound bo
 inline constexpr double absurd_compression =
     1.0; // the density doubled: 100 times what a weakly compressible run allows
 
-// The known defect of the dummy walls under a lateral or turning motion (docs/notes/tank_shapes.md),
-// one line said by `info` and at the start of `run` before the run is paid for; "" otherwise.
+// The known defects of the wall models beyond the mirror ghosts, one line said by `info` and at the
+// start of `run` before the run is paid for: the dummy walls under a lateral or turning motion
+// (docs/notes/tank_shapes.md), the moving images at a curved wall (docs/notes/wall_models.md);
+// "" otherwise.
 std::string dummy_wall_note(const Config& cfg);
 // Why the run is absurd, with its numbers; empty when it is not.
 std::string absurd_cost(const RunEstimate& e, const Config& cfg);

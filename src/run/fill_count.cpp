@@ -93,6 +93,18 @@ template <int Dim> FillCount count_points(const Config& cfg, const TankGeometry<
         filled[flat(k)] = true;
         out.fluid += 1;
       }
+  if (cfg.wall_model == WallModelKind::Image) { // ImageWalls: 2^k - 1 images of a point near k faces
+    for (k[0] = 0; k[0] < lat.count[0]; ++k[0])
+      for (k[1] = 0; k[1] < n1; ++k[1])
+        for (k[2] = 0; k[2] < n2; ++k[2]) {
+          if (!filled[flat(k)]) continue;
+          for (int a = 0; a < Dim; ++a) x[a] = lat.coord(k[a], a);
+          NearFaces<Dim> nf;
+          geometry.faces_near(x, reach, nf);
+          out.ghosts += double((std::size_t{1} << nf.count) - 1);
+        }
+    return out;
+  }
   const double reach2 = reach * reach;
   const DummyWalls<Dim> walls(cfg, geometry);
   for (const Vec<Dim>& w : walls.positions()) {

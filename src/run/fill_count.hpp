@@ -8,7 +8,8 @@
 // more than `max_explicit` columns (a huge N with a meniscus) every few columns stand for their
 // neighbours and the count is approximate. That is for a box tank with mirror ghosts
 // (TankGeometry::is_box, boundary/geometry.hpp). Another shape, or dummy walls, is counted point by
-// point over the lattice (the fill's test, fill_holds, and DummyWalls' positions), exactly, up to
+// point over the lattice (the fill's test, fill_holds, and DummyWalls' positions or the faces the
+// moving images reflect across, TankGeometry::faces_near), exactly, up to
 // max_points lattice points; beyond, another shape gets its bounding box's count, the liquid
 // scaled by the ratio of the volumes below the fill (approximate: `exact` false).
 #include "boundary/geometry.hpp"

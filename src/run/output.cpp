@@ -179,7 +179,7 @@ const std::vector<SeriesColumn>& series_table() {
        [](const SeriesRow& r) { return r.b.closure_system_rel; }},
       {"lambda_interior", "",
        "median lambda (eq. 7) of the particles not flagged free surface: about 1 while they fill the liquid's volume "
-       "(dummy walls)",
+       "(dummy walls and moving images)",
        [](const SeriesRow& r) { return r.lambda_interior; }, SeriesColumn::Dummy},
   };
   return table;
@@ -193,7 +193,7 @@ std::vector<Column> timeseries_columns() {
 
 std::vector<const SeriesColumn*> series_columns(const Config& cfg) {
   const bool turning = cfg.motion.rotates(), moving = turning || cfg.motion.translates();
-  const bool dummy = cfg.wall_model == WallModelKind::Dummy;
+  const bool dummy = cfg.wall_model != WallModelKind::Mirror; // dummy walls or moving images
   std::vector<const SeriesColumn*> c;
   for (const SeriesColumn& s : series_table())
     if (s.written == SeriesColumn::Always || (s.written == SeriesColumn::Lateral && moving) ||
@@ -444,15 +444,15 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
   // The particle cloud can swell without a change of density (ALE shifting next to dummy walls
   // under lateral forcing, docs/notes/tank_shapes.md): the volume error does not see it, the
   // interior lambda does.
-  const double lambda_interior = cfg.wall_model == WallModelKind::Dummy ? sim_.lambda_interior() : 1.0; // collective
+  const double lambda_interior = cfg.wall_model != WallModelKind::Mirror ? sim_.lambda_interior() : 1.0; // collective
   if (lambda_interior < lambda_interior_warn && !lambda_warned_ && progress_) {
     lambda_warned_ = true;
     if (line_open_) std::fputc('\n', progress_);
     line_open_ = false;
     fmt::print(progress_,
                "warning: t = {:.5f} s: the median lambda of the interior particles is {:.4f} (below {}): the particles "
-               "no longer fill the liquid's volume, and the energy split is not to be trusted (dummy walls with "
-               "shifting, docs/notes/tank_shapes.md)\n",
+               "no longer fill the liquid's volume, and the energy split is not to be trusted (walls other than the "
+               "mirror ghosts, with shifting: docs/notes/tank_shapes.md)\n",
                obs.t, lambda_interior, lambda_interior_warn);
   }
   if (obs.t >= next_series_ || last) {

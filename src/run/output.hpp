@@ -33,8 +33,8 @@ struct SeriesColumn {
   const char* unit;
   const char* description;
   double (*value)(const SeriesRow&);
-  // Written only by a run whose tank translates or turns (Lateral), turns (Turning), or has dummy
-  // walls (Dummy): the series of every other run keeps its columns, so that a run of an earlier
+  // Written only by a run whose tank translates or turns (Lateral), turns (Turning), or has walls
+  // other than the mirror ghosts (Dummy: dummy particles or moving images): the series of every other run keeps its columns, so that a run of an earlier
   // version continues (restart appends).
   enum Written { Always, Lateral, Turning, Dummy } written = Always;
 };

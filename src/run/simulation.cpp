@@ -69,7 +69,9 @@ template <int Dim> Simulation<Dim>::Simulation(const Config& cfg, const Communic
     // are made from it; dummy wall particles read fluid up to 2 l away, periodic images the other
     // side of the box: neither has its halo yet.
     if (cfg.wall_model != WallModelKind::Mirror)
-      throw std::runtime_error("walls.model = \"dummy\" runs on one process only (not under mpirun -np > 1)");
+      throw std::runtime_error(std::string("walls.model = \"") +
+                               (cfg.wall_model == WallModelKind::Dummy ? "dummy" : "image") +
+                               "\" runs on one process only (not under mpirun -np > 1)");
     if (cfg.periodic != 0) throw std::runtime_error("periodic axes run on one process only (not under mpirun -np > 1)");
     dec_ = std::make_unique<Decomposition>(*comm_, Dim);
     halo_ = std::make_unique<MpiHaloSync<Dim>>(*comm_);

@@ -102,6 +102,10 @@ TEST(Estimate, CountsFromTheLatticeAreThoseOfTheBuiltState) {
   check_counts<2>("cases/test/paper_2d_lowres.toml", {"walls.model=\"dummy\""});
   check_counts<3>("cases/test/cylinder_3d.toml", {});
   check_counts<3>("cases/test/mesh_tank_3d.toml", {});
+  // Moving images: the fill without the dummy walls' clearance, the images of ImageWalls.
+  check_counts<2>("cases/test/cylinder_2d.toml", {"walls.model=\"image\""});
+  check_counts<3>("cases/test/cylinder_3d.toml", {"walls.model=\"image\""});
+  check_counts<2>("cases/test/paper_2d_lowres.toml", {"walls.model=\"image\""});
 }
 
 // `info` says that dummy walls swell under a lateral or turning motion (the wing bay pitches), and
@@ -114,6 +118,12 @@ TEST(Estimate, DummyWallsUnderLateralOrTurningMotionAreFlagged) {
   EXPECT_EQ(describe(estimate_run<2>(heave, 1), heave).find(flag), std::string::npos);
   const Config mirror = test_support::test_case("cases/test/pitch_2d.toml");
   EXPECT_EQ(describe(estimate_run<2>(mirror, 1), mirror).find(flag), std::string::npos);
+  // Moving images are flagged at a curved wall, not in a box (where they are the mirror ghosts).
+  const std::string first = "moving images at a curved wall are a first version";
+  const Config disc = test_support::test_case("cases/test/cylinder_2d.toml", {"walls.model=\"image\""});
+  EXPECT_NE(describe(estimate_run<2>(disc, 1), disc).find(first), std::string::npos);
+  const Config box = test_support::test_case("cases/test/pitch_2d.toml", {"walls.model=\"image\""});
+  EXPECT_EQ(describe(estimate_run<2>(box, 1), box).find(first), std::string::npos);
 }
 
 // `info` at a resolution far beyond any machine: counts, dt and steps from the case alone,

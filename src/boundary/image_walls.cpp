@@ -1,0 +1,170 @@
+#include "boundary/image_walls.hpp"
+
+#include "physics/terms.hpp"
+
+#include <bit>
+#include <cmath>
+#include <stdexcept>
+
+namespace sloshsph {
+
+template <int Dim> ImageWalls<Dim>::ImageWalls(const Config& cfg)
+    : geometry_(make_tank_geometry<Dim>(cfg)), rho0_(cfg.fluid.rho0), c0_(cfg.scheme.c0),
+      p_min_(cfg.scheme.min_pressure), h_(0.25 * cfg.dr()), no_slip_(cfg.walls == WallType::NoSlip),
+      surface_tension_(cfg.scheme.ghost_tension_at_surface), suction_(cfg.scheme.wall_suction),
+      no_slip_continuity_(cfg.scheme.no_slip_continuity) {
+  NearFaces<Dim> probe;
+  if (!geometry_->faces_near(geometry_->bounding_box().lo, 0.0, probe))
+    throw std::invalid_argument(
+        "walls.model = \"image\" needs a tank of known faces (a box, a cylinder or an STL "
+        "mesh) without baffles or periodic axes");
+}
+
+template <int Dim> Vec<Dim> ImageWalls<Dim>::place(const Vec<Dim>& x, const Image& im, Mat* R) const {
+  Vec<Dim> y = x;
+  if (R) R->setIdentity();
+  for (int k = 0; k < im.count; ++k) {
+    if (!(im.combo & (1u << k))) continue;
+    const WallFace<Dim> f = geometry_->face(im.face[k], x);
+    y -= (2.0 * (y - f.point).dot(f.normal)) * f.normal; // across the tangent plane at x's nearest point
+    if (R) *R = (Mat::Identity() - 2.0 * f.normal * f.normal.transpose()) * *R;
+  }
+  return y;
+}
+
+template <int Dim> double ImageWalls<Dim>::jacobian(const Vec<Dim>& x, const Image& im) const {
+  if (im.flat) return 1.0;
+  Mat D;
+  for (int a = 0; a < Dim; ++a) {
+    Vec<Dim> lo = x, hi = x;
+    lo[a] -= h_;
+    hi[a] += h_;
+    D.col(a) = (place(hi, im, nullptr) - place(lo, im, nullptr)) / (2 * h_);
+  }
+  const double J = std::abs(D.determinant());
+  return std::isfinite(J) && J > 0 ? J : 1.0;
+}
+
+template <int Dim> std::size_t ImageWalls<Dim>::count_images(const Particles<Dim>& P, double reach) const {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < P.n_owned; ++i) {
+    NearFaces<Dim> nf;
+    geometry_->faces_near(P.r[i], reach, nf);
+    n += (std::size_t{1} << nf.count) - 1;
+  }
+  return n;
+}
+
+template <int Dim> void ImageWalls<Dim>::make_ghosts(Particles<Dim>& P, double reach) const {
+  const std::size_t n = P.wall_begin(); // the owned particles and the halo are sources
+  std::vector<NearFaces<Dim>> near(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) geometry_->faces_near(P.r[i], reach, near[i]);
+  std::size_t count = 0;
+  for (const NearFaces<Dim>& nf : near) count += (std::size_t{1} << nf.count) - 1;
+  P.resize(n + count);
+  images_.assign(count, Image{});
+  R_.assign(count, Mat::Identity());
+  J_.assign(count, 1.0);
+  std::size_t g = n;
+  for (std::size_t i = 0; i < n; ++i) {
+    const NearFaces<Dim>& nf = near[i];
+    for (unsigned c = 1; c < (1u << nf.count); ++c) {
+      Image& im = images_[g - n];
+      im.count = nf.count;
+      im.combo = c;
+      for (int k = 0; k < nf.count; ++k) {
+        im.face[k] = nf.face[k].id;
+        if ((c & (1u << k)) && !nf.face[k].flat) im.flat = false;
+      }
+      P.id[g] = P.id[i];
+      P.order[g] = image_order(P.order[i], c);
+      P.source[g] = i;
+      P.flip[g] = 0; // no axis is mirrored as such: the reflection is R_
+      P.kind[g] = WallImage;
+      ++g;
+    }
+  }
+  move_ghosts(P);
+}
+
+template <int Dim> void ImageWalls<Dim>::move_ghosts(Particles<Dim>& P) const {
+  const std::size_t w0 = P.wall_begin();
+#pragma omp parallel for schedule(static)
+  for (std::size_t g = w0; g < P.size(); ++g) {
+    const Vec<Dim> s = P.r[P.source[g]];
+    const Image& im = images_[g - w0];
+    P.r[g] = place(s, im, &R_[g - w0]);
+    J_[g - w0] = jacobian(s, im);
+  }
+}
+
+template <int Dim> void ImageWalls<Dim>::update_state(Particles<Dim>& P, const BodyForce<Dim>& f) const {
+  const std::size_t w0 = P.wall_begin();
+#pragma omp parallel for schedule(static)
+  for (std::size_t g = w0; g < P.size(); ++g) {
+    const std::size_t s = P.source[g];
+    const Mat& R = R_[g - w0];
+    const int k = std::popcount(images_[g - w0].combo);
+    // As MirrorWalls::update_state (walls.hpp), with the reflection R for the mirrored axes:
+    // no-slip reverses the velocity once per face, the inviscid terms see the free-slip image.
+    const Vec<Dim> u_slip = R * P.u[s];
+    P.u[g] = no_slip_ ? Vec<Dim>((k % 2 ? -1.0 : 1.0) * P.u[s]) : u_slip;
+    P.u_inviscid[g] = no_slip_continuity_ ? P.u[g] : u_slip;
+    const Vec<Dim> g_eff = f.turning ? f.at(0.5 * (P.r[g] + P.r[s])) : f.g;
+    double dp = 0; // axis by axis, as the mirror ghosts sum it (their unmirrored axes add nothing)
+    for (int a = 0; a < Dim; ++a)
+      if (P.r[g][a] != P.r[s][a]) dp += rho0_ * g_eff[a] * (P.r[g][a] - P.r[s][a]);
+    if (!surface_tension_ && P.free_surface[s] && dp < 0) dp = 0;
+    if (std::isfinite(p_min_)) {
+      P.rho[g] = P.rho[s] + dp / (c0_ * c0_);
+      P.p[g] = terms::pressure(P.rho[g], rho0_, c0_, p_min_);
+    } else {
+      P.p[g] = P.p[s] + dp;
+      if (!suction_ && P.p[g] < 0) P.p[g] = 0;
+      P.rho[g] = rho0_ + P.p[g] / (c0_ * c0_);
+    }
+    P.m[g] = J_[g - w0] * P.m[s];
+    P.V[g] = J_[g - w0] * P.V[s];
+  }
+}
+
+template <int Dim> void ImageWalls<Dim>::update_gradients(Particles<Dim>& P, const BodyForce<Dim>& f) const {
+  const Vec<Dim> grad_h_uniform = rho0_ * f.g / (c0_ * c0_);
+  const std::size_t w0 = P.wall_begin();
+#pragma omp parallel for schedule(static)
+  for (std::size_t g = w0; g < P.size(); ++g) {
+    const std::size_t s = P.source[g];
+    const Vec<Dim> grad_h = f.turning ? Vec<Dim>(rho0_ * f.at(0.5 * (P.r[g] + P.r[s])) / (c0_ * c0_)) : grad_h_uniform;
+    P.grad_rho[g] = R_[g - w0] * (P.grad_rho[s] - grad_h) + grad_h; // the reflected perturbation
+    P.normD[g] = P.normD[s];
+    P.lambda[g] = P.lambda[s];
+  }
+}
+
+template <int Dim> void ImageWalls<Dim>::update_surface(Particles<Dim>& P) const {
+  const std::size_t w0 = P.wall_begin();
+#pragma omp parallel for schedule(static)
+  for (std::size_t g = w0; g < P.size(); ++g) {
+    const std::size_t s = P.source[g];
+    P.normal[g] = R_[g - w0] * P.normal[s];
+    P.free_surface[g] = P.free_surface[s];
+  }
+}
+
+template <int Dim> void ImageWalls<Dim>::update_shifting(Particles<Dim>& P) const {
+  const std::size_t w0 = P.wall_begin();
+#pragma omp parallel for schedule(static)
+  for (std::size_t g = w0; g < P.size(); ++g) P.du[g] = R_[g - w0] * P.du[P.source[g]];
+}
+
+template <int Dim> std::unique_ptr<WallModel<Dim>> make_image_walls(const Config& cfg) {
+  return std::make_unique<ImageWalls<Dim>>(cfg);
+}
+
+template class ImageWalls<2>;
+template class ImageWalls<3>;
+template std::unique_ptr<WallModel<2>> make_image_walls<2>(const Config&);
+template std::unique_ptr<WallModel<3>> make_image_walls<3>(const Config&);
+
+} // namespace sloshsph

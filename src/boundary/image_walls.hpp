@@ -1,0 +1,75 @@
+#pragma once
+// Moving mirror images (walls.model = "image"; issue 55): the mirror ghosts' construction for
+// curved walls. A fluid particle (owned or halo) closer than `reach` to k faces of the walls
+// (TankGeometry::faces_near: a box's planes, a cylinder's curved wall and end walls, an STL mesh's
+// smooth patches) has 2^k - 1 images: its reflections across the tangent planes of those faces at
+// its nearest points, alone and combined, as a box's edge and corner images are. The images move
+// with their sources (a tangent point slides along a curved wall), carry the source's state
+// reflected, with the mirror ghosts' rules (the hydrostatic correction in g_eff, the free-surface
+// rule, scheme.wall_suction and scheme.min_pressure), and across a curved face the source's volume
+// and mass times the Jacobian of the reflection: a concave wall spreads the images apart, and
+// without it the kernel behind the wall would be less full than the liquid.
+//
+// Why a third model: dummy walls, fixed in the tank frame, let the density diffusion and the
+// shifting swell the liquid next to them under lateral or turning motion
+// (docs/notes/tank_shapes.md); images move with the liquid's layer, as the mirror ghosts do, whose
+// box they reproduce. Not for baffles (a plate thinner than the reach would put one side's images
+// among the other side's liquid) nor periodic axes: both refused.
+//
+// Determinism: each image is written from its source alone, in source order.
+#include "boundary/geometry.hpp"
+#include "boundary/walls.hpp"
+#include "core/config.hpp"
+#include "core/types.hpp"
+#include "particles/particles.hpp"
+
+#include <array>
+#include <memory>
+#include <vector>
+
+namespace sloshsph {
+
+template <int Dim> class ImageWalls final : public WallModel<Dim> {
+ public:
+  // The images of the tank of `cfg` (make_tank_geometry, kept for the run); throws
+  // std::invalid_argument for a tank whose faces are not known (baffles, periodic axes).
+  explicit ImageWalls(const Config& cfg);
+
+  void make_ghosts(Particles<Dim>& P, double reach) const override;
+  std::size_t count_images(const Particles<Dim>& P, double reach) const override;
+  void move_ghosts(Particles<Dim>& P) const override;
+  void update_state(Particles<Dim>& P, const BodyForce<Dim>& f) const override;
+  void update_gradients(Particles<Dim>& P, const BodyForce<Dim>& f) const override;
+  void update_surface(Particles<Dim>& P) const override;
+  void update_shifting(Particles<Dim>& P) const override;
+  bool no_slip() const override { return no_slip_; }
+
+  using Mat = Eigen::Matrix<double, Dim, Dim>;
+  // The image's linear part (the product of its reflections) and volume factor, by wall index
+  // g - wall_begin() (for tests).
+  const Mat& reflection(std::size_t k) const { return R_[k]; }
+  double volume_factor(std::size_t k) const { return J_[k]; }
+
+ private:
+  // Which faces of its source an image reflects across: the source's faces at the build, and the
+  // bits of those taken.
+  struct Image {
+    std::array<int, 3> face{-1, -1, -1};
+    int count = 0;
+    unsigned combo = 0;
+    bool flat = true; // every face taken is a plane
+  };
+  // The image of x across the faces of `im` (their tangent planes seen from x); R its linear part.
+  Vec<Dim> place(const Vec<Dim>& x, const Image& im, Mat* R) const;
+  // |det| of the derivative of place at x (1 across planes), by central differences.
+  double jacobian(const Vec<Dim>& x, const Image& im) const;
+
+  std::unique_ptr<TankGeometry<Dim>> geometry_;
+  double rho0_, c0_, p_min_, h_;
+  bool no_slip_, surface_tension_, suction_, no_slip_continuity_;
+  mutable std::vector<Image> images_; // by g - wall_begin()
+  mutable std::vector<Mat> R_;
+  mutable std::vector<double> J_;
+};
+
+} // namespace sloshsph
