@@ -16,8 +16,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <memory>
+#include <vector>
 
 namespace sloshsph {
 
@@ -84,6 +86,15 @@ template <int Dim> class TankGeometry {
   virtual bool faces_near(const Vec<Dim>& /*x*/, double /*reach*/, NearFaces<Dim>& /*out*/) const { return false; }
   // Face id (one of faces_near's) seen from x: its nearest point and normal.
   virtual WallFace<Dim> face(int /*id*/, const Vec<Dim>& /*x*/) const { return {}; }
+  // A face made of pieces (a mesh's triangles): those of face id that can hold the nearest point
+  // of any point within `slack` of x, in the face's order, so that face(id, y, pieces) for such
+  // a y is face(id, y) bit for bit, at the cost of a few pieces; empty for the other shapes.
+  virtual void face_pieces(int /*id*/, const Vec<Dim>& /*x*/, double /*slack*/, std::vector<std::uint32_t>& out) const {
+    out.clear();
+  }
+  virtual WallFace<Dim> face(int id, const Vec<Dim>& x, const std::vector<std::uint32_t>& /*pieces*/) const {
+    return face(id, x);
+  }
 };
 
 // put_back for a tank without periodic axes, from its signed distance and normal: a particle

@@ -9,7 +9,7 @@
 namespace sloshsph {
 
 template <int Dim> ImageWalls<Dim>::ImageWalls(const Config& cfg)
-    : geometry_(make_tank_geometry<Dim>(cfg)), rho0_(cfg.fluid.rho0), c0_(cfg.scheme.c0),
+    : geometry_(make_tank_geometry<Dim>(cfg)), l_(cfg.l()), rho0_(cfg.fluid.rho0), c0_(cfg.scheme.c0),
       p_min_(cfg.scheme.min_pressure), h_(0.25 * cfg.dr()), no_slip_(cfg.walls == WallType::NoSlip),
       surface_tension_(cfg.scheme.ghost_tension_at_surface), suction_(cfg.scheme.wall_suction),
       no_slip_continuity_(cfg.scheme.no_slip_continuity) {
@@ -25,7 +25,7 @@ template <int Dim> Vec<Dim> ImageWalls<Dim>::place(const Vec<Dim>& x, const Imag
   if (R) R->setIdentity();
   for (int k = 0; k < im.count; ++k) {
     if (!(im.combo & (1u << k))) continue;
-    const WallFace<Dim> f = geometry_->face(im.face[k], x);
+    const WallFace<Dim> f = geometry_->face(im.face[k], x, pieces_[im.pieces[k]]);
     y -= (2.0 * (y - f.point).dot(f.normal)) * f.normal; // across the tangent plane at x's nearest point
     if (R) *R = (Mat::Identity() - 2.0 * f.normal * f.normal.transpose()) * *R;
   }
@@ -58,10 +58,18 @@ template <int Dim> std::size_t ImageWalls<Dim>::count_images(const Particles<Dim
 template <int Dim> void ImageWalls<Dim>::make_ghosts(Particles<Dim>& P, double reach) const {
   const std::size_t n = P.wall_begin(); // the owned particles and the halo are sources
   std::vector<NearFaces<Dim>> near(n);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) geometry_->faces_near(P.r[i], reach, near[i]);
+  std::vector<std::array<std::vector<std::uint32_t>, 3>> pieces(n);
+  // A source moves less than half the skin before the next make_ghosts; the volume factor looks h
+  // further.
+  const double slack = 0.5 * (reach - l_) + h_;
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::size_t i = 0; i < n; ++i) {
+    geometry_->faces_near(P.r[i], reach, near[i]);
+    for (int k = 0; k < near[i].count; ++k) geometry_->face_pieces(near[i].face[k].id, P.r[i], slack, pieces[i][k]);
+  }
   std::size_t count = 0;
   for (const NearFaces<Dim>& nf : near) count += (std::size_t{1} << nf.count) - 1;
+  pieces_.assign(1, {}); // entry 0: none (the analytic shapes)
   P.resize(n + count);
   images_.assign(count, Image{});
   R_.assign(count, Mat::Identity());
@@ -69,10 +77,17 @@ template <int Dim> void ImageWalls<Dim>::make_ghosts(Particles<Dim>& P, double r
   std::size_t g = n;
   for (std::size_t i = 0; i < n; ++i) {
     const NearFaces<Dim>& nf = near[i];
+    std::array<std::uint32_t, 3> at{0, 0, 0};
+    for (int k = 0; k < nf.count; ++k)
+      if (!pieces[i][k].empty()) {
+        at[k] = static_cast<std::uint32_t>(pieces_.size());
+        pieces_.push_back(std::move(pieces[i][k]));
+      }
     for (unsigned c = 1; c < (1u << nf.count); ++c) {
       Image& im = images_[g - n];
       im.count = nf.count;
       im.combo = c;
+      im.pieces = at;
       for (int k = 0; k < nf.count; ++k) {
         im.face[k] = nf.face[k].id;
         if ((c & (1u << k)) && !nf.face[k].flat) im.flat = false;

@@ -24,6 +24,7 @@
 #include "particles/particles.hpp"
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -57,7 +58,8 @@ template <int Dim> class ImageWalls final : public WallModel<Dim> {
     std::array<int, 3> face{-1, -1, -1};
     int count = 0;
     unsigned combo = 0;
-    bool flat = true; // every face taken is a plane
+    bool flat = true;                      // every face taken is a plane
+    std::array<std::uint32_t, 3> pieces{}; // the faces' candidate pieces in pieces_ (a mesh's)
   };
   // The image of x across the faces of `im` (their tangent planes seen from x); R its linear part.
   Vec<Dim> place(const Vec<Dim>& x, const Image& im, Mat* R) const;
@@ -65,9 +67,12 @@ template <int Dim> class ImageWalls final : public WallModel<Dim> {
   double jacobian(const Vec<Dim>& x, const Image& im) const;
 
   std::unique_ptr<TankGeometry<Dim>> geometry_;
-  double rho0_, c0_, p_min_, h_;
+  double l_, rho0_, c0_, p_min_, h_;
   bool no_slip_, surface_tension_, suction_, no_slip_continuity_;
   mutable std::vector<Image> images_; // by g - wall_begin()
+  // Per source face at the last make_ghosts: the pieces that can hold the nearest point while the
+  // list is reused (TankGeometry::face_pieces, with the half skin and the difference step as slack).
+  mutable std::vector<std::vector<std::uint32_t>> pieces_;
   mutable std::vector<Mat> R_;
   mutable std::vector<double> J_;
 };

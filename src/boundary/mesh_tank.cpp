@@ -87,17 +87,35 @@ MeshTank::MeshTank(TriangleMesh mesh) : mesh_(std::move(mesh)) {
     const auto [it, fresh] = patch_of_root.try_emplace(root(t), static_cast<int>(patches_.size()));
     if (fresh) patches_.push_back({{}, true, tri_normal_[t]});
     Patch& p = patches_[static_cast<std::size_t>(it->second)];
-    p.triangles.push_back(t);
+    p.triangles.push_back(static_cast<std::uint32_t>(t));
     if (p.normal.dot(tri_normal_[t]) < 1 - 1e-12) p.flat = false;
   }
+  // The vertex normals of each patch, weighted by the triangles' angles at the vertex.
+  std::vector<std::map<std::size_t, Vec<3>>> sums(patches_.size());
+  auto angle_at = [&](const std::array<std::size_t, 3>& v, int k) {
+    const Vec<3> a = mesh_.vertices[v[(k + 1) % 3]] - mesh_.vertices[v[k]];
+    const Vec<3> b = mesh_.vertices[v[(k + 2) % 3]] - mesh_.vertices[v[k]];
+    return std::atan2(a.cross(b).norm(), a.dot(b));
+  };
+  for (std::size_t k = 0; k < patches_.size(); ++k)
+    for (const std::size_t t : patches_[k].triangles)
+      for (int c = 0; c < 3; ++c) {
+        auto [it, fresh] = sums[k].try_emplace(mesh_.triangles[t][c], Vec<3>::Zero());
+        it->second += angle_at(mesh_.triangles[t], c) * tri_normal_[t];
+      }
+  vertex_normal_.resize(nt);
+  for (std::size_t k = 0; k < patches_.size(); ++k)
+    for (const std::size_t t : patches_[k].triangles)
+      for (int c = 0; c < 3; ++c) vertex_normal_[t][c] = sums[k].at(mesh_.triangles[t][c]).normalized();
 }
 
-WallFace<3> MeshTank::nearest_on_patch(int id, const Vec<3>& x, double& distance) const {
+WallFace<3> MeshTank::nearest_on_patch(int id, const Vec<3>& x, const std::vector<std::uint32_t>& triangles,
+                                       double& distance) const {
   const Patch& patch = patches_[static_cast<std::size_t>(id)];
   double d2 = std::numeric_limits<double>::infinity();
   Vec<3> best = x;
-  std::size_t best_t = patch.triangles.front();
-  for (const std::size_t t : patch.triangles) {
+  std::size_t best_t = triangles.empty() ? patch.triangles.front() : triangles.front();
+  for (const std::size_t t : triangles) {
     const auto& v = mesh_.triangles[t];
     const Vec<3> p = closest_on_triangle(x, mesh_.vertices[v[0]], mesh_.vertices[v[1]], mesh_.vertices[v[2]]);
     const double e = (p - x).squaredNorm();
@@ -113,18 +131,45 @@ WallFace<3> MeshTank::nearest_on_patch(int id, const Vec<3>& x, double& distance
     // The plane itself: x's projection on it (the images reflect across the plane).
     f.normal = patch.normal;
     f.point = x - (x - mesh_.vertices[mesh_.triangles[best_t][0]]).dot(f.normal) * f.normal;
-  } else if (distance > 0) {
-    // At an edge or a vertex the normal turns with x: the direction to the nearest point, outward.
-    Vec<3> n = (best - x) / distance;
-    if (n.dot(tri_normal_[best_t]) < 0) n = -n;
-    f.normal = n;
+  } else {
+    // The vertices' normals interpolated at the nearest point (its barycentric coordinates).
+    const auto& v = mesh_.triangles[best_t];
+    const Vec<3> a = mesh_.vertices[v[0]], e1 = mesh_.vertices[v[1]] - a, e2 = mesh_.vertices[v[2]] - a;
+    const Vec<3> q = best - a;
+    const double d11 = e1.dot(e1), d12 = e1.dot(e2), d22 = e2.dot(e2), q1 = q.dot(e1), q2 = q.dot(e2);
+    const double det = d11 * d22 - d12 * d12;
+    const double w1 = (d22 * q1 - d12 * q2) / det, w2 = (d11 * q2 - d12 * q1) / det;
+    const auto& vn = vertex_normal_[best_t];
+    const Vec<3> n = (1 - w1 - w2) * vn[0] + w1 * vn[1] + w2 * vn[2];
+    if (n.squaredNorm() > 0) f.normal = n.normalized();
   }
   return f;
 }
 
 WallFace<3> MeshTank::face(int id, const Vec<3>& x) const {
   double d = 0;
-  return nearest_on_patch(id, x, d);
+  return nearest_on_patch(id, x, patches_[static_cast<std::size_t>(id)].triangles, d);
+}
+
+void MeshTank::face_pieces(int id, const Vec<3>& x, double slack, std::vector<std::uint32_t>& out) const {
+  // For y within slack of x the nearest triangle T* has |y - T*| <= d0 + slack (d0 = x's distance),
+  // hence |x - T*| <= d0 + 2 slack: the triangles within that of x, in the patch's order.
+  const Patch& patch = patches_[static_cast<std::size_t>(id)];
+  double d0 = 0;
+  (void)nearest_on_patch(id, x, patch.triangles, d0);
+  const double bound = (d0 + 2 * slack) * (1 + 1e-12) + 1e-300;
+  out.clear();
+  for (const std::size_t t : patch.triangles) {
+    const auto& v = mesh_.triangles[t];
+    const Vec<3> p = closest_on_triangle(x, mesh_.vertices[v[0]], mesh_.vertices[v[1]], mesh_.vertices[v[2]]);
+    if ((p - x).norm() <= bound) out.push_back(static_cast<std::uint32_t>(t));
+  }
+}
+
+WallFace<3> MeshTank::face(int id, const Vec<3>& x, const std::vector<std::uint32_t>& pieces) const {
+  if (pieces.empty()) return face(id, x);
+  double d = 0;
+  return nearest_on_patch(id, x, pieces, d);
 }
 
 bool MeshTank::faces_near(const Vec<3>& x, double reach, NearFaces<3>& out) const {
@@ -132,7 +177,7 @@ bool MeshTank::faces_near(const Vec<3>& x, double reach, NearFaces<3>& out) cons
   int n = 0;
   for (int id = 0; id < static_cast<int>(patches_.size()); ++id) {
     double d = 0;
-    const WallFace<3> f = nearest_on_patch(id, x, d);
+    const WallFace<3> f = nearest_on_patch(id, x, patches_[static_cast<std::size_t>(id)].triangles, d);
     if (!(d < reach)) continue;
     near[n++] = {d, f};
     // Keep the three nearest (the nearer first; equal distances by id).

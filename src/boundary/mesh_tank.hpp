@@ -6,6 +6,8 @@
 #include "boundary/geometry.hpp"
 #include "boundary/stl_mesh.hpp"
 
+#include <array>
+#include <cstdint>
 #include <vector>
 
 namespace sloshsph {
@@ -34,6 +36,8 @@ class MeshTank final : public TankGeometry<3> {
   // caps two others). A patch whose triangles all share one normal is flat.
   bool faces_near(const Vec<3>& x, double reach, NearFaces<3>& out) const override;
   WallFace<3> face(int id, const Vec<3>& x) const override;
+  void face_pieces(int id, const Vec<3>& x, double slack, std::vector<std::uint32_t>& out) const override;
+  WallFace<3> face(int id, const Vec<3>& x, const std::vector<std::uint32_t>& pieces) const override;
   std::size_t face_count() const { return patches_.size(); }
   static constexpr double kPatchAngle = 30.0; // degrees
 
@@ -41,14 +45,20 @@ class MeshTank final : public TankGeometry<3> {
 
  private:
   struct Patch {
-    std::vector<std::size_t> triangles;
+    std::vector<std::uint32_t> triangles;
     bool flat = true;
     Vec<3> normal = Vec<3>::Zero(); // a flat patch's
   };
-  // Face id's point nearest to x and its distance.
-  WallFace<3> nearest_on_patch(int id, const Vec<3>& x, double& distance) const;
+  // Face id's point nearest to x among `triangles` (indices into the mesh, in the patch's order)
+  // and its distance. On a curved patch the normal is interpolated from the vertices' normals over
+  // the nearest triangle (Phong), so that it turns smoothly along a faceted wall.
+  WallFace<3> nearest_on_patch(int id, const Vec<3>& x, const std::vector<std::uint32_t>& triangles,
+                               double& distance) const;
   std::vector<Patch> patches_;
   std::vector<Vec<3>> tri_normal_;
+  // Each triangle's vertex normals within its patch: the angle-weighted mean of the normals of the
+  // patch's triangles at the vertex.
+  std::vector<std::array<Vec<3>, 3>> vertex_normal_;
 
   // The point of the walls nearest to x.
   Vec<3> closest_point(const Vec<3>& x) const;
