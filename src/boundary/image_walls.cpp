@@ -2,6 +2,9 @@
 
 #include "physics/terms.hpp"
 
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <stdexcept>
@@ -32,8 +35,7 @@ template <int Dim> Vec<Dim> ImageWalls<Dim>::place(const Vec<Dim>& x, const Imag
   return y;
 }
 
-template <int Dim> double ImageWalls<Dim>::jacobian(const Vec<Dim>& x, const Image& im) const {
-  if (im.flat) return 1.0;
+template <int Dim> typename ImageWalls<Dim>::Mat ImageWalls<Dim>::derivative(const Vec<Dim>& x, const Image& im) const {
   Mat D;
   for (int a = 0; a < Dim; ++a) {
     Vec<Dim> lo = x, hi = x;
@@ -41,7 +43,12 @@ template <int Dim> double ImageWalls<Dim>::jacobian(const Vec<Dim>& x, const Ima
     hi[a] += h_;
     D.col(a) = (place(hi, im, nullptr) - place(lo, im, nullptr)) / (2 * h_);
   }
-  const double J = std::abs(D.determinant());
+  return D;
+}
+
+template <int Dim> double ImageWalls<Dim>::jacobian(const Vec<Dim>& x, const Image& im) const {
+  if (im.flat) return 1.0;
+  const double J = std::abs(derivative(x, im).determinant());
   return std::isfinite(J) && J > 0 ? J : 1.0;
 }
 
@@ -101,6 +108,15 @@ template <int Dim> void ImageWalls<Dim>::make_ghosts(Particles<Dim>& P, double r
     }
   }
   move_ghosts(P);
+  double s2 = 1.0; // the largest squared singular value
+  for (std::size_t g = n; g < P.size(); ++g) {
+    const Image& im = images_[g - n];
+    if (im.flat) continue;
+    const Mat D = derivative(P.r[P.source[g]], im);
+    s2 = std::max(
+        s2, Eigen::SelfAdjointEigenSolver<Mat>(D.transpose() * D, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff());
+  }
+  stretch_ = s2 > 1.0 ? 1.1 * std::sqrt(s2) : 1.0;
 }
 
 template <int Dim> void ImageWalls<Dim>::move_ghosts(Particles<Dim>& P) const {

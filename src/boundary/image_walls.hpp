@@ -44,6 +44,10 @@ template <int Dim> class ImageWalls final : public WallModel<Dim> {
   void update_surface(Particles<Dim>& P) const override;
   void update_shifting(Particles<Dim>& P) const override;
   bool no_slip() const override { return no_slip_; }
+  // Across a concave curved face an image moves faster than its source (by (R + d) / (R - d) at
+  // a circle): the largest singular value of the images' derivative at the last make_ghosts, with
+  // a tenth more for the change while the list is reused; 1 across planes.
+  double image_stretch() const override { return stretch_; }
 
   using Mat = Eigen::Matrix<double, Dim, Dim>;
   // The image's linear part (the product of its reflections) and volume factor, by wall index
@@ -63,7 +67,9 @@ template <int Dim> class ImageWalls final : public WallModel<Dim> {
   };
   // The image of x across the faces of `im` (their tangent planes seen from x); R its linear part.
   Vec<Dim> place(const Vec<Dim>& x, const Image& im, Mat* R) const;
-  // |det| of the derivative of place at x (1 across planes), by central differences.
+  // The derivative of place at x, by central differences of step h_.
+  Mat derivative(const Vec<Dim>& x, const Image& im) const;
+  // Its |det| (1 across planes).
   double jacobian(const Vec<Dim>& x, const Image& im) const;
 
   std::unique_ptr<TankGeometry<Dim>> geometry_;
@@ -75,6 +81,7 @@ template <int Dim> class ImageWalls final : public WallModel<Dim> {
   mutable std::vector<std::vector<std::uint32_t>> pieces_;
   mutable std::vector<Mat> R_;
   mutable std::vector<double> J_;
+  mutable double stretch_ = 1.0;
 };
 
 } // namespace sloshsph

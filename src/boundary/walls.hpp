@@ -44,6 +44,9 @@ template <int Dim> class WallModel {
   // Fills du after the shifting velocity is known.
   virtual void update_shifting(Particles<Dim>& P) const = 0;
   virtual bool no_slip() const = 0;
+  // The most a ghost moves per unit of its source's displacement (1: a mirror image), which the
+  // neighbour list's reuse allows for (NeighbourList::valid).
+  virtual double image_stretch() const { return 1.0; }
 };
 
 // No walls at all: an unbounded patch of fluid (conservation tests, free drops).

@@ -129,13 +129,17 @@ template <int Dim> class NeighbourList {
   // True when the list can serve the points pos (the same count, the same n_query) for the radius:
   // no query point has moved more than skin / 2 since the build, so no pair can have come within
   // the radius unlisted. The images of the query points (ghosts) must move with their sources.
-  bool valid(const std::vector<Vec<Dim>>& pos, std::size_t n_query) const {
+  // `stretch`: how much faster than its source a ghost can move (WallModel::image_stretch); a
+  // pair of a particle and a ghost then closes by at most (1 + stretch) times the particle's
+  // displacement, which must stay below the skin.
+  bool valid(const std::vector<Vec<Dim>>& pos, std::size_t n_query, double stretch = 1.0) const {
     if (!built_ || half_skin_ <= 0 || pos.size() != n_points_ || n_query != this->n_query()) return false;
+    const double limit = stretch == 1.0 ? half_skin_ : 2 * half_skin_ / (1 + stretch);
     double d2max = 0;
 #pragma omp parallel for schedule(static) reduction(max : d2max)
     for (std::size_t i = 0; i < n_query; ++i)
       d2max = std::max(d2max, (pos[i] - ref_[i].template cast<double>()).squaredNorm());
-    return d2max < half_skin_ * half_skin_;
+    return d2max < limit * limit;
   }
   // The indices no longer mean the particles they meant (reordering, a new state): rebuild next time.
   void invalidate() { built_ = false; }

@@ -441,21 +441,22 @@ template <int Dim> void RunOutput<Dim>::observe(const Observation<Dim>& obs) {
                "(ratio {:.2f}): the weak-compressibility condition (4) is violated\n",
                obs.t, cfg.scheme.c0, b.wc_ratio);
   }
-  // The particle cloud can swell without a change of density (ALE shifting next to dummy walls
-  // under lateral forcing, docs/notes/tank_shapes.md): the volume error does not see it, the
-  // interior lambda does.
-  const double lambda_interior = cfg.wall_model != WallModelKind::Mirror ? sim_.lambda_interior() : 1.0; // collective
-  if (lambda_interior < lambda_interior_warn && !lambda_warned_ && progress_) {
-    lambda_warned_ = true;
-    if (line_open_) std::fputc('\n', progress_);
-    line_open_ = false;
-    fmt::print(progress_,
-               "warning: t = {:.5f} s: the median lambda of the interior particles is {:.4f} (below {}): the particles "
-               "no longer fill the liquid's volume, and the energy split is not to be trusted (walls other than the "
-               "mirror ghosts, with shifting: docs/notes/tank_shapes.md)\n",
-               obs.t, lambda_interior, lambda_interior_warn);
-  }
   if (obs.t >= next_series_ || last) {
+    // The particle cloud can swell without a change of density (ALE shifting next to dummy walls
+    // under lateral forcing, docs/notes/tank_shapes.md): the volume error does not see it, the
+    // interior lambda does. Computed for the rows only (a histogram over all particles).
+    const double lambda_interior = cfg.wall_model != WallModelKind::Mirror ? sim_.lambda_interior() : 1.0; // collective
+    if (lambda_interior < lambda_interior_warn && !lambda_warned_ && progress_) {
+      lambda_warned_ = true;
+      if (line_open_) std::fputc('\n', progress_);
+      line_open_ = false;
+      fmt::print(
+          progress_,
+          "warning: t = {:.5f} s: the median lambda of the interior particles is {:.4f} (below {}): the particles "
+          "no longer fill the liquid's volume, and the energy split is not to be trusted (walls other than the "
+          "mirror ghosts, with shifting: docs/notes/tank_shapes.md)\n",
+          obs.t, lambda_interior, lambda_interior_warn);
+    }
     const SeriesRow row{obs.t,
                         obs.step,
                         obs.step_size,

@@ -121,6 +121,7 @@ template <int Dim> class Simulation {
   const Config& config() const { return cfg_; }
   // The tank's shape (make_tank_geometry): the fill, keep_inside, sort_by_cell and dE use it.
   const TankGeometry<Dim>& geometry() const { return *geometry_; }
+  const WallModel<Dim>& walls() const { return *walls_; }
   const DeltaLesSph<Dim>& scheme() const { return scheme_; }
   // The tank motion: a prescribed law, or the spring-mounted tank (coupled; then spring() is set).
   std::string describe_motion() const { return spring_ ? spring_->describe() : motion_->describe(); }

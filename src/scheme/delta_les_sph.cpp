@@ -141,7 +141,7 @@ template <int Dim> void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const Wall
   timer_.mark(S_ghosts);
   check_state(P); // a non-finite input is named before it spreads to neighbours
   // The list serves while nobody, on any rank, moved more than half the skin; else a new halo.
-  const bool reuse = sync_->all(nl_.valid(P.r, P.n_owned));
+  const bool reuse = sync_->all(nl_.valid(P.r, P.n_owned, walls.image_stretch()));
   if (!reuse) sync_->plan(P, k_.l + k_.skin);
   sync_->state(P);
   equation_of_state(P);                      // p, V of the owned particles and the halo, eq. (3)

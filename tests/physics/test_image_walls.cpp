@@ -7,6 +7,7 @@
 #include "boundary/mesh_tank.hpp"
 #include "io/case_file.hpp"
 #include "particles/initial_state.hpp"
+#include "support/checks.hpp"
 #include "support/run_case.hpp"
 
 #include <gtest/gtest.h>
@@ -180,6 +181,33 @@ TEST(ImageWalls, TheyFollowTheirSourcesAsMakeGhostsPlacesThem) {
     curved += J[g - P.wall_begin()] != 1.0;
   }
   EXPECT_GT(curved, 0u); // the side wall's images have factors, the bottom's do not
+}
+
+// The images of the disc move faster than their sources by up to (R + d) / (R - d): the
+// neighbour list's reuse allows for it (NeighbourList::valid), and a swayed disc, in which the
+// liquid slides along the curved wall, gives the same bits with the list rebuilt at every stage
+// and reused over a skin of 0.3 l; across planes the stretch is 1 (the mirror ghosts' rule).
+TEST(ImageWalls, SkinBitwiseIndependentInASwayedDisc2D) {
+  Config cfg = test_support::test_case(
+      "cases/test/cylinder_2d.toml", {"walls.model=\"image\"", "motion_x.law=\"harmonic\"", "motion_x.amplitude=0.002",
+                                      "motion_x.frequency=2.5", "end_time=0.1"});
+  cfg.scheme.neighbour_skin = 0.0;
+  Simulation<2> fresh(cfg);
+  fresh.run(nullptr, 400);
+  cfg.scheme.neighbour_skin = 0.3;
+  Simulation<2> reused(cfg);
+  reused.run(nullptr, 400);
+  EXPECT_LT(reused.scheme().neighbour_builds(), 0.5 * fresh.scheme().neighbour_builds());
+  test_support::expect_bitwise_equal(fresh.particles(), reused.particles());
+  // The stretch of the last build: above 1, below that of the deepest image at the reach.
+  const auto& images = dynamic_cast<const ImageWalls<2>&>(reused.walls());
+  const double R = 0.03, reach = 1.3 * cfg.l();
+  EXPECT_GT(images.image_stretch(), 1.1);
+  EXPECT_LT(images.image_stretch(), 1.1 * 1.05 * (R + reach) / (R - reach));
+  Config box = test_support::test_case("cases/test/hydrostatic_2d.toml", {"walls.model=\"image\"", "end_time=0.01"});
+  Simulation<2> in_box(box);
+  in_box.run(nullptr, 2);
+  EXPECT_EQ(in_box.walls().image_stretch(), 1.0);
 }
 
 // The STL cylinder's smooth patches: its 96 sides are one face, its two caps two more.
