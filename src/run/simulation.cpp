@@ -8,6 +8,7 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <tuple>
@@ -39,17 +40,41 @@ namespace {
 bool coupled(const Config& cfg) { return cfg.motion.law == MotionLawKind::SpringMass; }
 
 // Peak-to-peak tank displacement over the run: the 2A of dE = rho0 g L W H 2A. A spring-mounted
-// tank's motion is not known in advance: 2 A_r, its undamped stroke.
-double stroke(const MotionLaw* law, const Config& cfg) {
+// tank's motion is not known in advance: 2 A_r, its undamped stroke. A tank that turns: the
+// largest peak-to-peak height of a corner of its bounding box (inertial axes, the heave
+// included), the lift its liquid's far end goes through.
+template <int Dim> double stroke(const MotionLaw* law, const Config& cfg, const BoundingBox<Dim>& box) {
   if (!law) return 2 * std::abs(cfg.motion.amplitude);
-  double lo = 0, hi = 0;
   const int samples = 20000;
-  for (int s = 0; s <= samples; ++s) {
-    const double z = law->at(cfg.end_time * s / samples).z;
-    lo = std::min(lo, z);
-    hi = std::max(hi, z);
+  if (!cfg.motion.rotates()) {
+    double lo = 0, hi = 0;
+    for (int s = 0; s <= samples; ++s) {
+      const double z = law->at(cfg.end_time * s / samples).z;
+      lo = std::min(lo, z);
+      hi = std::max(hi, z);
+    }
+    return hi - lo;
   }
-  return hi - lo;
+  Vec<Dim> pivot = Vec<Dim>::Zero();
+  for (int a = 0; a < Dim && a < int(cfg.motion.pivot.size()); ++a) pivot[a] = cfg.motion.pivot[a];
+  constexpr int corners = 1 << Dim;
+  std::array<double, corners> lo, hi;
+  lo.fill(std::numeric_limits<double>::infinity());
+  hi.fill(-std::numeric_limits<double>::infinity());
+  for (int s = 0; s <= samples; ++s) {
+    const TankState state = law->at(cfg.end_time * s / samples);
+    const Mat3 Q = frame_kinematics(state, cfg.scheme.gravity).Q;
+    for (int c = 0; c < corners; ++c) {
+      Vec<Dim> x;
+      for (int a = 0; a < Dim; ++a) x[a] = (c >> a) & 1 ? box.hi[a] : box.lo[a];
+      const double z = state.z + (Q * to_3d<Dim>(Vec<Dim>(x - pivot)))[2];
+      lo[c] = std::min(lo[c], z);
+      hi[c] = std::max(hi[c], z);
+    }
+  }
+  double best = 0;
+  for (int c = 0; c < corners; ++c) best = std::max(best, hi[c] - lo[c]);
+  return best;
 }
 
 double initial_acceleration(const MotionLaw* law, const Config& cfg) {
@@ -62,7 +87,7 @@ template <int Dim> Simulation<Dim>::Simulation(const Config& cfg, const Communic
       geometry_(make_tank_geometry<Dim>(cfg)), walls_(make_wall_model<Dim>(cfg, *geometry_)), scheme_(cfg),
       P_(initial_state<Dim>(cfg, *geometry_, initial_acceleration(motion_.get(), cfg), comm ? comm->rank() : 0,
                             comm ? comm->size() : 1)),
-      budget_(cfg, *geometry_, stroke(motion_.get(), cfg)) {
+      budget_(cfg, *geometry_, stroke<Dim>(motion_.get(), cfg, geometry_->bounding_box())) {
   n_fluid_ = P_.n_owned;
   if (comm_ && comm_->size() > 1) {
     // The halo carries the fluid within l (1 + skin) of a rank's particles, and the mirror images

@@ -12,6 +12,19 @@
 
 using namespace sloshsph;
 
+// The energy scale of a tank that turns: dE = rho0 g V 2A with 2A the largest peak-to-peak height
+// of a corner of the tank's box over the run. pitch_2d tilts the 1 m x 1.3 m box from 0 to 2
+// degrees and back about the middle of its bottom; the top corner on the far side of the pivot
+// falls most, 0.5 sin 2 deg + 1.3 (1 - cos 2 deg).
+TEST(RotatingTank, TheEnergyScaleIsTheStrokeOfTheTanksCorners) {
+  const Config cfg = test_support::test_case("cases/test/pitch_2d.toml");
+  const Simulation<2> sim(cfg);
+  const double theta = 2.0 * std::numbers::pi / 180.0;
+  const double stroke = 0.5 * std::sin(theta) + 1.3 * (1 - std::cos(theta));
+  const double V = 1.0 * 0.5; // the liquid, per m of width
+  EXPECT_NEAR(sim.budget().dE(), cfg.fluid.rho0 * cfg.scheme.gravity * V * stroke, 1e-6 * sim.budget().dE());
+}
+
 // cases/test/pitch_2d.toml: a pitch oscillation of one cycle, then held. The frame's budget closes
 // as the heave's; the loads from the ghost pairs are the liquid's momentum balance, and its moment
 // the angular-momentum balance up to the ALE momentum term's moment; and with the
@@ -38,7 +51,7 @@ TEST(RotatingTank, PitchOscillationClosesItsBudgetAndTheLoadsDoTheFramesWork) {
       "W_ext %.6g J, W_NI + W_grav_turn %.6g J (%.6g + %.6g), E_D %.6g J\n",
       worst_closure, worst_gap / max_F, max_F, max_moment, worst_moment_gap / max_moment, last.W_ext, frame_work,
       last.W_non_inertial, last.W_gravity_turn, last.E_D_total);
-  EXPECT_LT(worst_closure, 1e-6);     // measured 1.1e-8 dE
+  EXPECT_LT(worst_closure, 1e-6);     // measured 3.0e-7 dE (1.1e-8 of the earlier dE with H for 2A)
   EXPECT_LT(worst_gap, 1e-5 * max_F); // measured 3e-7
   EXPECT_GT(max_moment, 1.0);         // the tank did turn the liquid
   // Measured 3.9e-6; 3.0e-7 with scheme.shifting = false (the pair kernels' rounding): the rest is
