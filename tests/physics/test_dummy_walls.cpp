@@ -90,15 +90,8 @@ TEST(DummyWalls, ThreadsBitwiseIdentical2D) {
 // The skin decides only which dummy particles are in the wall range and when the searches are
 // redone; the sums run over the neighbours within l in index order either way.
 TEST(DummyWalls, SkinBitwiseIndependent2D) {
-  Config cfg = test_support::test_case("cases/test/paper_2d_lowres.toml", {kDummy, "end_time=0.2"});
-  cfg.scheme.neighbour_skin = 0.0;
-  Simulation<2> fresh(cfg);
-  fresh.run(nullptr, 300);
-  cfg.scheme.neighbour_skin = 0.3;
-  Simulation<2> reused(cfg);
-  reused.run(nullptr, 300);
-  EXPECT_LT(reused.scheme().neighbour_builds(), 0.5 * fresh.scheme().neighbour_builds());
-  expect_bitwise_equal(fresh.particles(), reused.particles());
+  test_support::expect_skin_independent<2>(
+      test_support::test_case("cases/test/paper_2d_lowres.toml", {kDummy, "end_time=0.2"}), 300);
 }
 
 TEST(DummyWalls, PeriodicRefused) {

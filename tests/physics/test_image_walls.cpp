@@ -188,19 +188,12 @@ TEST(ImageWalls, TheyFollowTheirSourcesAsMakeGhostsPlacesThem) {
 // liquid slides along the curved wall, gives the same bits with the list rebuilt at every stage
 // and reused over a skin of 0.3 l; across planes the stretch is 1 (the mirror ghosts' rule).
 TEST(ImageWalls, SkinBitwiseIndependentInASwayedDisc2D) {
-  Config cfg = test_support::test_case(
+  const Config cfg = test_support::test_case(
       "cases/test/cylinder_2d.toml", {"walls.model=\"image\"", "motion_x.law=\"harmonic\"", "motion_x.amplitude=0.002",
                                       "motion_x.frequency=2.5", "end_time=0.1"});
-  cfg.scheme.neighbour_skin = 0.0;
-  Simulation<2> fresh(cfg);
-  fresh.run(nullptr, 400);
-  cfg.scheme.neighbour_skin = 0.3;
-  Simulation<2> reused(cfg);
-  reused.run(nullptr, 400);
-  EXPECT_LT(reused.scheme().neighbour_builds(), 0.5 * fresh.scheme().neighbour_builds());
-  test_support::expect_bitwise_equal(fresh.particles(), reused.particles());
+  const auto reused = test_support::expect_skin_independent<2>(cfg, 400);
   // The stretch of the last build: above 1, below that of the deepest image at the reach.
-  const auto& images = dynamic_cast<const ImageWalls<2>&>(reused.walls());
+  const auto& images = dynamic_cast<const ImageWalls<2>&>(reused->walls());
   const double R = 0.03, reach = 1.3 * cfg.l();
   EXPECT_GT(images.image_stretch(), 1.1);
   EXPECT_LT(images.image_stretch(), 1.1 * 1.05 * (R + reach) / (R - reach));

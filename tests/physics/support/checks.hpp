@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <memory>
 #include <vector>
 
 namespace sloshsph::test_support {
@@ -97,6 +98,20 @@ template <int Dim> void expect_bitwise_equal(const Particles<Dim>& a, const Part
     ASSERT_EQ(std::memcmp(a.u[i].data(), b.u[i].data(), sizeof(double) * Dim), 0) << "u of particle " << i;
     ASSERT_EQ(std::memcmp(&a.rho[i], &b.rho[i], sizeof(double)), 0) << "rho of particle " << i;
   }
+}
+
+// The same bits after `steps` steps with the neighbour list rebuilt at every stage (skin 0) and
+// reused over a skin of 0.3 l, which rebuilds less than half as often; the reused run is returned.
+template <int Dim> std::unique_ptr<Simulation<Dim>> expect_skin_independent(Config cfg, long steps) {
+  cfg.scheme.neighbour_skin = 0.0;
+  Simulation<Dim> fresh(cfg);
+  fresh.run(nullptr, steps);
+  cfg.scheme.neighbour_skin = 0.3;
+  auto reused = std::make_unique<Simulation<Dim>>(cfg);
+  reused->run(nullptr, steps);
+  EXPECT_LT(reused->scheme().neighbour_builds(), 0.5 * fresh.scheme().neighbour_builds());
+  expect_bitwise_equal(fresh.particles(), reused->particles());
+  return reused;
 }
 
 } // namespace sloshsph::test_support
