@@ -469,6 +469,8 @@ SUITE = {
     "paper_3d": dict(
         title="The paper's case in 3D, and 2D against 3D at equal N",
         runs=[R(f"{fl}_N22", f"cases/paper/{fl}_3d_N22.toml", [f"end_time={5.25 * T_PAPER:.5f}"], label="validation-long")
-              for fl in ("oil", "water")],
+              for fl in ("oil", "water")]
+        # The first 3D convergence step (issue 51): 240 268 particles, about 19 core-hours.
+        + [R("oil_N33", "cases/paper/oil_3d_N33.toml", [f"end_time={5.25 * T_PAPER:.5f}"], label="validation-long")],
         quick=[], partial=True, post=post_paper_3d),
 }
