@@ -94,7 +94,7 @@ template <int Dim> int run_case(const Config& cfg, long max_steps, const Checkpo
              Dim, cfg.N, sim.n_fluid(), sim.ranks(), omp_get_max_threads(), out.directory(),
              restart ? fmt::format(" (restarted at t = {:.6g} s, step {})", sim.time(), sim.steps()) : "");
   fmt::print(stderr, "motion: {}\n", sim.describe_motion()); // after the handlers: from here a signal checkpoints
-  fmt::print(stderr, "{}", dummy_wall_note(cfg));
+  fmt::print(stderr, "{}", wall_model_note(cfg));
   const OutputConfig& oc = cfg.output;
   auto next_multiple = [](double t, double every) {
     return every > 0 ? (std::floor(t / every + 1e-9) + 1) * every : INFINITY;

@@ -1,7 +1,5 @@
 #include "boundary/image_walls.hpp"
 
-#include "physics/terms.hpp"
-
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -13,9 +11,9 @@ namespace sloshsph {
 
 template <int Dim> ImageWalls<Dim>::ImageWalls(const Config& cfg)
     : geometry_(make_tank_geometry<Dim>(cfg)), l_(cfg.l()), rho0_(cfg.fluid.rho0), c0_(cfg.scheme.c0),
-      p_min_(cfg.scheme.min_pressure), h_(0.25 * cfg.dr()), no_slip_(cfg.walls == WallType::NoSlip),
-      surface_tension_(cfg.scheme.ghost_tension_at_surface), suction_(cfg.scheme.wall_suction),
-      no_slip_continuity_(cfg.scheme.no_slip_continuity) {
+      h_(0.25 * cfg.dr()), pressure_{cfg.fluid.rho0, cfg.scheme.c0, cfg.scheme.min_pressure,
+                                     cfg.scheme.ghost_tension_at_surface, cfg.scheme.wall_suction},
+      no_slip_(cfg.walls == WallType::NoSlip), no_slip_continuity_(cfg.scheme.no_slip_continuity) {
   NearFaces<Dim> probe;
   if (!geometry_->faces_near(geometry_->bounding_box().lo, 0.0, probe))
     throw std::invalid_argument(
@@ -44,12 +42,6 @@ template <int Dim> typename ImageWalls<Dim>::Mat ImageWalls<Dim>::derivative(con
     D.col(a) = (place(hi, im, nullptr) - place(lo, im, nullptr)) / (2 * h_);
   }
   return D;
-}
-
-template <int Dim> double ImageWalls<Dim>::jacobian(const Vec<Dim>& x, const Image& im) const {
-  if (im.flat) return 1.0;
-  const double J = std::abs(derivative(x, im).determinant());
-  return std::isfinite(J) && J > 0 ? J : 1.0;
 }
 
 template <int Dim> std::size_t ImageWalls<Dim>::count_images(const Particles<Dim>& P, double reach) const {
@@ -107,27 +99,29 @@ template <int Dim> void ImageWalls<Dim>::make_ghosts(Particles<Dim>& P, double r
       ++g;
     }
   }
-  move_ghosts(P);
-  double s2 = 1.0; // the largest squared singular value
-  for (std::size_t g = n; g < P.size(); ++g) {
-    const Image& im = images_[g - n];
-    if (im.flat) continue;
-    const Mat D = derivative(P.r[P.source[g]], im);
-    s2 = std::max(
-        s2, Eigen::SelfAdjointEigenSolver<Mat>(D.transpose() * D, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff());
-  }
-  stretch_ = s2 > 1.0 ? 1.1 * std::sqrt(s2) : 1.0;
+  place_images(P, &stretch_);
 }
 
-template <int Dim> void ImageWalls<Dim>::move_ghosts(Particles<Dim>& P) const {
+template <int Dim> void ImageWalls<Dim>::move_ghosts(Particles<Dim>& P) const { place_images(P, nullptr); }
+
+template <int Dim> void ImageWalls<Dim>::place_images(Particles<Dim>& P, double* stretch) const {
   const std::size_t w0 = P.wall_begin();
-#pragma omp parallel for schedule(static)
+  double s2 = 1.0; // the largest squared singular value of the derivatives
+#pragma omp parallel for schedule(static) reduction(max : s2)
   for (std::size_t g = w0; g < P.size(); ++g) {
     const Vec<Dim> s = P.r[P.source[g]];
     const Image& im = images_[g - w0];
     P.r[g] = place(s, im, &R_[g - w0]);
-    J_[g - w0] = jacobian(s, im);
+    J_[g - w0] = 1.0;
+    if (im.flat) continue;
+    const Mat D = derivative(s, im);
+    const double J = std::abs(D.determinant());
+    if (std::isfinite(J) && J > 0) J_[g - w0] = J;
+    if (stretch)
+      s2 = std::max(
+          s2, Eigen::SelfAdjointEigenSolver<Mat>(D.transpose() * D, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff());
   }
+  if (stretch) *stretch = s2 > 1.0 ? 1.1 * std::sqrt(s2) : 1.0;
 }
 
 template <int Dim> void ImageWalls<Dim>::update_state(Particles<Dim>& P, const BodyForce<Dim>& f) const {
@@ -146,15 +140,7 @@ template <int Dim> void ImageWalls<Dim>::update_state(Particles<Dim>& P, const B
     double dp = 0; // axis by axis, as the mirror ghosts sum it (their unmirrored axes add nothing)
     for (int a = 0; a < Dim; ++a)
       if (P.r[g][a] != P.r[s][a]) dp += rho0_ * g_eff[a] * (P.r[g][a] - P.r[s][a]);
-    if (!surface_tension_ && P.free_surface[s] && dp < 0) dp = 0;
-    if (std::isfinite(p_min_)) {
-      P.rho[g] = P.rho[s] + dp / (c0_ * c0_);
-      P.p[g] = terms::pressure(P.rho[g], rho0_, c0_, p_min_);
-    } else {
-      P.p[g] = P.p[s] + dp;
-      if (!suction_ && P.p[g] < 0) P.p[g] = 0;
-      P.rho[g] = rho0_ + P.p[g] / (c0_ * c0_);
-    }
+    pressure_(P.p[s], P.rho[s], P.free_surface[s], dp, P.p[g], P.rho[g]);
     P.m[g] = J_[g - w0] * P.m[s];
     P.V[g] = J_[g - w0] * P.V[s];
   }

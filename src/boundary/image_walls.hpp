@@ -69,12 +69,14 @@ template <int Dim> class ImageWalls final : public WallModel<Dim> {
   Vec<Dim> place(const Vec<Dim>& x, const Image& im, Mat* R) const;
   // The derivative of place at x, by central differences of step h_.
   Mat derivative(const Vec<Dim>& x, const Image& im) const;
-  // Its |det| (1 across planes).
-  double jacobian(const Vec<Dim>& x, const Image& im) const;
+  // Every image at its source's image now, with R_ and J_ (|det| of the derivative, 1 across
+  // planes); with `stretch`, the largest singular value of the derivatives plus a tenth, or 1.
+  void place_images(Particles<Dim>& P, double* stretch) const;
 
   std::unique_ptr<TankGeometry<Dim>> geometry_;
-  double l_, rho0_, c0_, p_min_, h_;
-  bool no_slip_, surface_tension_, suction_, no_slip_continuity_;
+  double l_, rho0_, c0_, h_;
+  ImagePressure pressure_; // the mirror ghosts' pressure rules (walls.hpp)
+  bool no_slip_, no_slip_continuity_;
   mutable std::vector<Image> images_; // by g - wall_begin()
   // Per source face at the last make_ghosts: the pieces that can hold the nearest point while the
   // list is reused (TankGeometry::face_pieces, with the half skin and the difference step as slack).

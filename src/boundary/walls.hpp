@@ -49,6 +49,32 @@ template <int Dim> class WallModel {
   virtual double image_stretch() const { return 1.0; }
 };
 
+// The pressure and density of a wall image (the mirror ghosts' rules, docs/scheme.md, section 5),
+// from its source's p_s, rho_s and free-surface flag and the hydrostatic correction
+// dp = rho0 g_eff . (r_g - r_s). For a free-surface source a correction that would lower the
+// image's pressure is dropped (unless ghost_tension_at_surface): liquid in contact with air holds
+// on to no wall, and extrapolating its p ~ 0 into a hydrostatic tension behind the wall would pull
+// splashes onto the walls (docs/verification.md). With a finite scheme.min_pressure the image
+// carries the source's density plus the correction, and its pressure comes from the same cut
+// state equation (3); else p_s + dp, kept >= 0 with scheme.wall_suction = false
+// (docs/notes/wall_suction.md), and the density from the inverse of (3). MirrorWalls and
+// ImageWalls (image_walls.hpp) say it here once.
+struct ImagePressure {
+  double rho0, c0, p_min;
+  bool tension_at_surface, suction;
+  void operator()(double p_s, double rho_s, bool free_surface_s, double dp, double& p, double& rho) const {
+    if (!tension_at_surface && free_surface_s && dp < 0) dp = 0;
+    if (std::isfinite(p_min)) {
+      rho = rho_s + dp / (c0 * c0);
+      p = terms::pressure(rho, rho0, c0, p_min);
+    } else {
+      p = p_s + dp;
+      if (!suction && p < 0) p = 0;
+      rho = rho0 + p / (c0 * c0);
+    }
+  }
+};
+
 // No walls at all: an unbounded patch of fluid (conservation tests, free drops).
 template <int Dim> class NoWalls final : public WallModel<Dim> {
  public:
@@ -72,9 +98,9 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
   MirrorWalls(const Vec<Dim>& box, WallType type, double rho0, double c0, bool ghost_tension_at_surface = false,
               unsigned periodic = 0, bool wall_suction = true,
               double min_pressure = -std::numeric_limits<double>::infinity(), bool no_slip_continuity = false)
-      : box_(box), no_slip_(type == WallType::NoSlip), rho0_(rho0), c0_(c0), p_min_(min_pressure),
-        surface_tension_(ghost_tension_at_surface), suction_(wall_suction), no_slip_continuity_(no_slip_continuity),
-        periodic_(periodic) {}
+      : box_(box), no_slip_(type == WallType::NoSlip), rho0_(rho0),
+        c0_(c0), pressure_{rho0, c0, min_pressure, ghost_tension_at_surface, wall_suction},
+        no_slip_continuity_(no_slip_continuity), periodic_(periodic) {}
 
   std::size_t count_images(const Particles<Dim>& P, double reach) const override {
     return count_images(P, reach, P.n_owned);
@@ -145,27 +171,18 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
       P.u[g] = no_slip_ ? (std::popcount(mask) % 2 ? -1.0 : 1.0) * P.u[s] : u_slip;
       P.u_inviscid[g] = no_slip_continuity_ ? P.u[g] : u_slip;
       // Hydrostatic correction with the effective gravity: p_g = p_s + rho0 g_eff . (r_g - r_s),
-      // g_eff taken halfway between source and ghost (uniform unless the tank turns).
-      // For a free-surface source (flag of the last surface pass) the correction is kept only
-      // where it raises the ghost pressure: liquid in contact with air holds on to no wall, and
-      // extrapolating its p ~ 0 into a hydrostatic tension behind the wall would pull splashes
-      // onto the walls (docs/scheme.md, section 5; docs/verification.md).
-      // Only the mirrored axes count: a periodic shift carries the state unchanged.
-      const Vec<Dim> g_eff = f.turning ? f.at(0.5 * (P.r[g] + P.r[s])) : f.g;
-      double dp = 0;
-      for (int a = 0; a < Dim; ++a)
-        if (mask & (1u << a)) dp += rho0_ * g_eff[a] * (P.r[g][a] - P.r[s][a]);
-      if (!surface_tension_ && P.free_surface[s] && dp < 0) dp = 0;
-      if (mask && std::isfinite(p_min_)) {
-        // scheme.min_pressure: the image carries the source's density plus the hydrostatic
-        // correction, and its pressure comes from the same cut state equation (3).
-        P.rho[g] = P.rho[s] + dp / (c0_ * c0_);
-        P.p[g] = terms::pressure(P.rho[g], rho0_, c0_, p_min_);
+      // g_eff taken halfway between source and ghost (uniform unless the tank turns), under the
+      // rules of ImagePressure. Only the mirrored axes count: a periodic shift carries the state
+      // unchanged.
+      if (mask) {
+        const Vec<Dim> g_eff = f.turning ? f.at(0.5 * (P.r[g] + P.r[s])) : f.g;
+        double dp = 0;
+        for (int a = 0; a < Dim; ++a)
+          if (mask & (1u << a)) dp += rho0_ * g_eff[a] * (P.r[g][a] - P.r[s][a]);
+        pressure_(P.p[s], P.rho[s], P.free_surface[s], dp, P.p[g], P.rho[g]);
       } else {
-        P.p[g] = P.p[s] + dp;
-        // scheme.wall_suction = false: a wall image never pulls (docs/notes/wall_suction.md).
-        if (!suction_ && mask && P.p[g] < 0) P.p[g] = 0;
-        P.rho[g] = mask ? rho0_ + P.p[g] / (c0_ * c0_) : P.rho[s];
+        P.p[g] = P.p[s];
+        P.rho[g] = P.rho[s];
       }
       P.m[g] = P.m[s];
       P.V[g] = P.V[s];
@@ -248,8 +265,9 @@ template <int Dim> class MirrorWalls final : public WallModel<Dim> {
 
   Vec<Dim> box_;
   bool no_slip_;
-  double rho0_, c0_, p_min_;
-  bool surface_tension_, suction_, no_slip_continuity_;
+  double rho0_, c0_;
+  ImagePressure pressure_;
+  bool no_slip_continuity_;
   unsigned periodic_;
 };
 

@@ -212,13 +212,13 @@ std::string describe(const RunEstimate& e, const Config& cfg, double wall_s) {
   }
   s += fmt::format("output: {} snapshots, {:.2f} GiB; time series {:.3f} GiB\n", e.snapshots, gib(e.snapshot_bytes),
                    gib(e.timeseries_bytes));
-  s += dummy_wall_note(cfg);
+  s += wall_model_note(cfg);
   const std::string absurd = absurd_cost(e, cfg);
   if (!absurd.empty()) s += "warning: " + absurd + ": `run` refuses it unless --force\n";
   return s;
 }
 
-std::string dummy_wall_note(const Config& cfg) {
+std::string wall_model_note(const Config& cfg) {
   if (cfg.wall_model == WallModelKind::Image && !(cfg.tank.shape == TankShape::Box && cfg.tank.baffles.empty()))
     return "note: moving images at a curved wall are a first version: at rest in the 2D disc of cases/test "
            "(l / R = 1/3) the bottom pressure is 2.6% off (dummy walls: 0.26%) (docs/notes/wall_models.md)\n";

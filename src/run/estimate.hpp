@@ -60,7 +60,7 @@ inline constexpr double absurd_compression =
 // start of `run` before the run is paid for: the dummy walls under a lateral or turning motion
 // (docs/notes/tank_shapes.md), the moving images at a curved wall (docs/notes/wall_models.md);
 // "" otherwise.
-std::string dummy_wall_note(const Config& cfg);
+std::string wall_model_note(const Config& cfg);
 // Why the run is absurd, with its numbers; empty when it is not.
 std::string absurd_cost(const RunEstimate& e, const Config& cfg);
 
