@@ -63,6 +63,8 @@ struct FillConfig {
   bool block = false;            // true: fill the box [block_min, block_max] instead of a layer
   std::vector<double> block_min; // m, Dim entries (x[, y], z)
   std::vector<double> block_max; // m
+  int packing = -1;              // iterations of the packing against the walls (particles/packing.hpp);
+                                 // -1: automatic (packing_iterations)
 };
 
 // Velocity field at t = 0 (docs/case_file.md has the formulas). Known-answer flows for the
@@ -240,5 +242,16 @@ struct Config {
   double delta_max() const { return scheme.delta_cap * l() * scheme.c0; }
   double mu_T_max() const { return scheme.mu_T_cap * l() * scheme.c0 * fluid.rho0 / K(); }
 };
+
+// The packing's iterations (particles/packing.hpp): fill.packing when given, else
+// kDefaultPackingIterations with moving images in a tank that is not a box and a layer fill (a
+// box's lattice meets its walls at half a spacing already; dummy walls stand on the lattice), else
+// none.
+constexpr int kDefaultPackingIterations = 200;
+inline int packing_iterations(const Config& c) {
+  if (c.fill.packing >= 0) return c.fill.packing;
+  const bool box = c.tank.shape == TankShape::Box && c.tank.baffles.empty();
+  return c.wall_model == WallModelKind::Image && !box && !c.fill.block ? kDefaultPackingIterations : 0;
+}
 
 } // namespace sloshsph

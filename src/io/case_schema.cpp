@@ -436,6 +436,13 @@ std::vector<CaseKey> make_keys() {
     flag("fill", "block", "true: fill the box [block_min, block_max]", AT(fill.block)),
     reals("fill", "block_min", "m", "m", AT(fill.block_min), {[](const Config& c) { return c.fill.block; }, kBlockNote}),
     reals("fill", "block_max", "m", "m", AT(fill.block_max), {[](const Config& c) { return c.fill.block; }, kBlockNote}),
+    // Absent: automatic (-1), resolved by packing_iterations (core/config.hpp) from keys read
+    // later (walls.model); the effective case writes the resolved count.
+    {"fill", "packing", KeyType::Integer, "", "iterations of the fill's packing against the walls before t = 0",
+     [](const CaseReader& r, const CaseItem& it, Config& c) {
+       if (r.get(it, c.fill.packing)) r.check(it, c.fill.packing, c.fill.packing >= 0, "must be >= 0");
+     },
+     [](const Config& c) -> std::optional<std::string> { return std::to_string(packing_iterations(c)); }},
 
     text("fluid", "preset", "\"water\", \"oil\" or \"custom\"", AT(fluid.preset), a_preset),
     real("fluid", "rho0", "kg/m^3", "kg/m^3", AT(fluid.rho0), kPositive, {custom_fluid, kCustomNote, from_preset<&FluidPreset::rho0, &FluidConfig::rho0>}),

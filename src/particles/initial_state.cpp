@@ -1,5 +1,6 @@
 #include "particles/initial_state.hpp"
 
+#include "particles/packing.hpp"
 #include "physics/terms.hpp"
 #include "tank/meniscus.hpp"
 
@@ -98,8 +99,9 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, const TankGeo
   const Lattice<Dim> lat = fill_lattice<Dim>(cfg, geometry);
   const double g = cfg.scheme.gravity + a_tank0; // |g_eff| at t = 0
   const double rho0 = cfg.fluid.rho0, c0 = cfg.scheme.c0;
-  Particles<Dim> P;
-  Id next = 0; // the id of the next particle of the whole lattice
+  // The sites of the whole fill, in lattice order (the ids), with their surface heights.
+  std::vector<Vec<Dim>> sites;
+  std::vector<double> surfaces;
   Vec<Dim> x;
   std::int64_t k[3] = {0, 0, 0};
   for (k[0] = 0; k[0] < lat.count[0]; ++k[0])
@@ -108,17 +110,30 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, const TankGeo
         for (int a = 0; a < Dim; ++a) x[a] = lat.coord(k[a], a);
         const double surface = initial_surface<Dim>(cfg, geometry, x);
         if (!fill_holds<Dim>(cfg, geometry, lat, x, surface)) continue;
-        const Id id = next++;
-        if (id % ranks != rank) continue;
-        const InitialFlowValue<Dim> flow = initial_flow<Dim>(cfg, x);
-        const double p = rho0 * g * (surface - x[z_axis<Dim>]) + flow.p;
-        const double rho = rho0 + p / (c0 * c0); // inverse of (3)
-        P.id.push_back(id);
-        P.r.push_back(x);
-        P.u.push_back(flow.u);
-        P.rho.push_back(rho);
-        P.m.push_back(rho * lat.cell_volume);
+        sites.push_back(x);
+        surfaces.push_back(surface);
       }
+  const Id next = static_cast<Id>(sites.size());
+  double cell_volume = lat.cell_volume;
+  if (const int packing = packing_iterations(cfg); packing > 0 && next > 0) {
+    // Packed against the walls (particles/packing.hpp), the particles share the liquid's volume
+    // equally; its surface is flat at H (no meniscus outside a plain box, no block).
+    pack_fill<Dim>(cfg, geometry, cfg.fill.height, lat.cell_volume, packing, sites);
+    cell_volume = geometry.volume_below(cfg.fill.height, 1.0) / static_cast<double>(next);
+  }
+  Particles<Dim> P;
+  for (Id id = 0; id < next; ++id) {
+    if (id % ranks != rank) continue;
+    const Vec<Dim>& xi = sites[id];
+    const InitialFlowValue<Dim> flow = initial_flow<Dim>(cfg, xi);
+    const double p = rho0 * g * (surfaces[id] - xi[z_axis<Dim>]) + flow.p;
+    const double rho = rho0 + p / (c0 * c0); // inverse of (3)
+    P.id.push_back(id);
+    P.r.push_back(xi);
+    P.u.push_back(flow.u);
+    P.rho.push_back(rho);
+    P.m.push_back(rho * cell_volume);
+  }
   if (next == 0) throw std::runtime_error("initial state: the fill holds no particle at this resolution");
   P.n_owned = P.id.size();
   P.resize(P.n_owned);

@@ -103,6 +103,10 @@ template <int Dim> FillCount count_points(const Config& cfg, const TankGeometry<
           geometry.faces_near(x, reach, nf);
           out.ghosts += double((std::size_t{1} << nf.count) - 1);
         }
+    if (packing_iterations(cfg) > 0) { // the packing moves the sites, and some in or out of reach
+      out.exact = false;
+      out.about = "the images counted at the lattice sites, before the fill's packing";
+    }
     return out;
   }
   const double reach2 = reach * reach;

@@ -11,7 +11,8 @@
 // point over the lattice (the fill's test, fill_holds, and DummyWalls' positions or the faces the
 // moving images reflect across, TankGeometry::faces_near), exactly, up to
 // max_points lattice points; beyond, another shape gets its bounding box's count, the liquid
-// scaled by the ratio of the volumes below the fill (approximate: `exact` false).
+// scaled by the ratio of the volumes below the fill (approximate: `exact` false). A packed fill
+// (fill.packing) has its images counted at the lattice sites before the packing (approximate).
 #include "boundary/geometry.hpp"
 #include "core/config.hpp"
 

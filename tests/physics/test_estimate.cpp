@@ -72,8 +72,14 @@ template <int Dim> void check_counts(const std::string& case_file, const std::ve
   Particles<Dim> P = initial_state<Dim>(cfg, 0.0);
   make_wall_model<Dim>(cfg)->make_ghosts(P, reach);
   const FillCount c = count_fill<Dim>(cfg, reach);
-  EXPECT_TRUE(c.exact) << case_file;
   EXPECT_EQ(c.fluid, double(P.n_owned)) << case_file << " " << ::testing::PrintToString(overrides);
+  if (packing_iterations(cfg) > 0) { // images counted at the sites before the packing moved them
+    EXPECT_FALSE(c.exact) << case_file;
+    EXPECT_NE(c.about, nullptr) << case_file;
+    EXPECT_NEAR(c.ghosts / double(P.n_ghost()), 1.0, 0.05) << case_file;
+    return;
+  }
+  EXPECT_TRUE(c.exact) << case_file;
   EXPECT_EQ(c.ghosts, double(P.n_ghost())) << case_file << " " << ::testing::PrintToString(overrides);
   EXPECT_EQ(c.about, nullptr) << case_file;
   // Sampling the bands (a huge N) gives nearly the same.
@@ -103,6 +109,9 @@ TEST(Estimate, CountsFromTheLatticeAreThoseOfTheBuiltState) {
   check_counts<3>("cases/test/cylinder_3d.toml", {});
   check_counts<3>("cases/test/mesh_tank_3d.toml", {});
   // Moving images: the fill without the dummy walls' clearance, the images of ImageWalls.
+  check_counts<2>("cases/test/cylinder_2d.toml", {"walls.model=\"image\"", "fill.packing=0"});
+  check_counts<3>("cases/test/cylinder_3d.toml", {"walls.model=\"image\"", "fill.packing=0"});
+  // Packed (the default there): the fluid exactly, the images within 5%.
   check_counts<2>("cases/test/cylinder_2d.toml", {"walls.model=\"image\""});
   check_counts<3>("cases/test/cylinder_3d.toml", {"walls.model=\"image\""});
   check_counts<2>("cases/test/paper_2d_lowres.toml", {"walls.model=\"image\""});

@@ -62,6 +62,15 @@ TEST(TankShapes, HydrostaticCylinder2D) {
   test_support::expect_still_liquid<2>(cfg, 0.0, cylinder_bottom_pressure<2>);
 }
 
+// The same disc with moving images (walls.model = "image"), the fill packed against the curved
+// wall (fill.packing, its default with images; unpacked, the bottom pressure is 2.6% off and E_K
+// reaches 14 times the limit: docs/notes/wall_models.md).
+TEST(TankShapes, HydrostaticCylinderImages2D) {
+  const Config cfg = test_support::test_case("cases/test/cylinder_2d.toml", {"walls.model=\"image\""});
+  ASSERT_EQ(packing_iterations(cfg), kDefaultPackingIterations);
+  test_support::expect_still_liquid<2>(cfg, 0.0, cylinder_bottom_pressure<2>);
+}
+
 // The box of hydrostatic_2d.toml with a plate 2 dr thick across its middle, open below 1 cm.
 TEST(TankShapes, HydrostaticBaffle2D) {
   const Config cfg = test_support::test_case("cases/test/baffle_2d.toml");
