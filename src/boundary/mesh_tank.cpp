@@ -107,6 +107,92 @@ MeshTank::MeshTank(TriangleMesh mesh) : mesh_(std::move(mesh)) {
   for (std::size_t k = 0; k < patches_.size(); ++k)
     for (const std::size_t t : patches_[k].triangles)
       for (int c = 0; c < 3; ++c) vertex_normal_[t][c] = sums[k].at(mesh_.triangles[t][c]).normalized();
+  build_sides();
+}
+
+void MeshTank::build_sides() {
+  Sides& g = sides_;
+  const Vec<3> extent = (box_.hi - box_.lo).cwiseMax(1e-300);
+  // About eight cells per triangle over the box, 8 to 128 along the longest axis.
+  const double along = std::clamp(std::ceil(std::cbrt(8.0 * static_cast<double>(mesh_.triangles.size()))), 8.0, 128.0);
+  g.cell = extent.maxCoeff() / along;
+  g.lo = box_.lo;
+  for (int a = 0; a < 3; ++a) g.n[a] = std::max(1, static_cast<int>(std::ceil(extent[a] / g.cell)));
+  g.side.assign(static_cast<std::size_t>(g.n[0]) * g.n[1] * g.n[2], Sides::Outside);
+  std::vector<char> walls(g.side.size(), 0);
+  const auto cell_of = [&](double x, int a) {
+    return std::clamp(static_cast<int>(std::floor((x - g.lo[a]) / g.cell)), 0, g.n[a] - 1);
+  };
+  for (const auto& t : mesh_.triangles) {
+    Vec<3> lo = mesh_.vertices[t[0]], hi = lo;
+    for (int c = 1; c < 3; ++c) {
+      lo = lo.cwiseMin(mesh_.vertices[t[c]]);
+      hi = hi.cwiseMax(mesh_.vertices[t[c]]);
+    }
+    // One cell more each side: a box on a cell's face (or within rounding of it) marks both.
+    int a0[3], a1[3];
+    for (int a = 0; a < 3; ++a) {
+      a0[a] = std::max(cell_of(lo[a], a) - 1, 0);
+      a1[a] = std::min(cell_of(hi[a], a) + 1, g.n[a] - 1);
+    }
+    for (int i = a0[0]; i <= a1[0]; ++i)
+      for (int j = a0[1]; j <= a1[1]; ++j)
+        for (int k = a0[2]; k <= a1[2]; ++k) walls[g.index(i, j, k)] = 1;
+  }
+  // The empty cells, by groups joined through faces (a flood fill in index order).
+  std::vector<char> seen(g.side.size(), 0);
+  std::vector<std::array<int, 3>> stack;
+  for (int i = 0; i < g.n[0]; ++i)
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int k = 0; k < g.n[2]; ++k) {
+        const std::size_t c = g.index(i, j, k);
+        if (walls[c]) g.side[c] = Sides::Walls;
+        if (walls[c] || seen[c]) continue;
+        const Vec<3> centre = g.lo + g.cell * Vec<3>(i + 0.5, j + 0.5, k + 0.5);
+        const std::uint8_t side = mesh_.winding_number(centre) > 0.5 ? Sides::Inside : Sides::Outside;
+        seen[c] = 1;
+        stack.push_back({i, j, k});
+        while (!stack.empty()) {
+          const auto q = stack.back();
+          stack.pop_back();
+          g.side[g.index(q[0], q[1], q[2])] = side;
+          for (int a = 0; a < 3; ++a)
+            for (const int step : {-1, 1}) {
+              auto m = q;
+              m[a] += step;
+              if (m[a] < 0 || m[a] >= g.n[a]) continue;
+              const std::size_t e = g.index(m[0], m[1], m[2]);
+              if (walls[e] || seen[e]) continue;
+              seen[e] = 1;
+              stack.push_back(m);
+            }
+        }
+      }
+}
+
+std::uint8_t MeshTank::side_within(const Vec<3>& x, double r) const {
+  const Sides& g = sides_;
+  int lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) {
+    if (!(x[a] - r > box_.lo[a] && x[a] + r < box_.hi[a])) {
+      // Near or beyond the box: outside where the whole cube is beyond it.
+      return x[a] + r < box_.lo[a] || x[a] - r > box_.hi[a] ? Sides::Outside : Sides::Walls;
+    }
+    lo[a] = std::clamp(static_cast<int>(std::floor((x[a] - r - g.lo[a]) / g.cell)), 0, g.n[a] - 1);
+    hi[a] = std::clamp(static_cast<int>(std::floor((x[a] + r - g.lo[a]) / g.cell)), 0, g.n[a] - 1);
+  }
+  const std::uint8_t side = g.side[g.index(lo[0], lo[1], lo[2])];
+  for (int i = lo[0]; i <= hi[0]; ++i)
+    for (int j = lo[1]; j <= hi[1]; ++j)
+      for (int k = lo[2]; k <= hi[2]; ++k)
+        if (g.side[g.index(i, j, k)] != side) return Sides::Walls;
+  return side;
+}
+
+bool MeshTank::inside_walls(const Vec<3>& x) const {
+  const std::uint8_t side = side_within(x, 0.0);
+  if (side != Sides::Walls) return side == Sides::Inside;
+  return mesh_.winding_number(x) > 0.5;
 }
 
 WallFace<3> MeshTank::nearest_on_patch(int id, const Vec<3>& x, const std::vector<std::uint32_t>& triangles,
@@ -192,7 +278,7 @@ bool MeshTank::faces_near(const Vec<3>& x, double reach, NearFaces<3>& out) cons
 }
 
 // The winding number is 1 inside, 0 outside and 1/2 on the wall, which is not inside.
-bool MeshTank::inside(const Vec<3>& x) const { return mesh_.winding_number(x) > 0.5; }
+bool MeshTank::inside(const Vec<3>& x) const { return inside_walls(x); }
 
 Vec<3> MeshTank::closest_point(const Vec<3>& x) const {
   Vec<3> best = x;
@@ -210,14 +296,14 @@ Vec<3> MeshTank::closest_point(const Vec<3>& x) const {
 
 double MeshTank::signed_distance(const Vec<3>& x) const {
   const double d = (closest_point(x) - x).norm();
-  return mesh_.winding_number(x) > 0.5 ? -d : d;
+  return inside_walls(x) ? -d : d;
 }
 
 Vec<3> MeshTank::normal(const Vec<3>& x) const {
   const Vec<3> p = closest_point(x);
   const Vec<3> away = x - p;
   const double d = away.norm();
-  if (d > 0) return (mesh_.winding_number(x) > 0.5 ? -away : away) / d;
+  if (d > 0) return (inside_walls(x) ? -away : away) / d;
   // On the wall: the normal of the first triangle through p (a face's, or an edge's neighbour's).
   for (const auto& t : mesh_.triangles) {
     const Vec<3>&a = mesh_.vertices[t[0]], &b = mesh_.vertices[t[1]], &c = mesh_.vertices[t[2]];
@@ -234,6 +320,8 @@ double MeshTank::volume_below(double z, double factor) const {
 }
 
 bool MeshTank::put_back(Vec<3>& x, Vec<3>& u, double margin, double depth) const {
+  // Inside and no wall within the margin: nothing to do (most particles, at every step).
+  if (side_within(x, std::max(margin, 0.0)) == Sides::Inside) return false;
   const double inward = -signed_distance(x); // distance to the wall, negative outside
   if (inward >= margin) return false;
   const Vec<3> n = normal(x); // outward

@@ -1,8 +1,10 @@
 #pragma once
 // A 3D tank whose walls are a closed triangle mesh (an STL file: stl_mesh.hpp), as a TankGeometry
-// (issue 55). Exact for any closed shape, not fast: signed_distance and normal look at every
-// triangle (a bounding-volume tree is the step before meshes of many triangles are run). No
-// periodic axes; not a box, so mirror ghosts cannot serve it (its wall model is issue 55's).
+// (issue 55). Exact for any closed shape. The nearest point of the walls looks at every triangle
+// (a bounding-volume tree is the step before meshes of many triangles are run); the side of a
+// point away from the walls comes from a grid of cells (Sides), so that the fill's inside test and
+// put_back, which every particle calls at every step, sum the winding number only near the walls.
+// No periodic axes; not a box, so mirror ghosts cannot serve it.
 #include "boundary/geometry.hpp"
 #include "boundary/stl_mesh.hpp"
 
@@ -62,6 +64,29 @@ class MeshTank final : public TankGeometry<3> {
 
   // The point of the walls nearest to x.
   Vec<3> closest_point(const Vec<3>& x) const;
+  // x strictly inside the walls: the side of its cell where that is known, else the winding number.
+  bool inside_walls(const Vec<3>& x) const;
+
+  // A uniform grid of cubic cells over the mesh's box; a cell that no triangle's bounding box
+  // (closed) meets holds no point of the walls, so all its points are on one side, as are those
+  // of every empty cell joined to it through faces: the side of each such group of cells is the
+  // winding number's at one cell's centre, once, at construction.
+  struct Sides {
+    enum : std::uint8_t { Walls = 0, Inside = 1, Outside = 2 };
+    Vec<3> lo;
+    double cell = 1;
+    std::array<int, 3> n{1, 1, 1};
+    std::vector<std::uint8_t> side; // by cell (i n1 + j) n2 + k
+    std::size_t index(int i, int j, int k) const {
+      return (static_cast<std::size_t>(i) * static_cast<std::size_t>(n[1]) + static_cast<std::size_t>(j)) *
+                 static_cast<std::size_t>(n[2]) +
+             static_cast<std::size_t>(k);
+    }
+  } sides_;
+  void build_sides();
+  // Inside or Outside where every cell within r of x (r >= 0) is known to be on that side (then
+  // no wall is within r of x); Walls where not; Outside beyond the mesh's box.
+  std::uint8_t side_within(const Vec<3>& x, double r) const;
   TriangleMesh mesh_;
   double volume_;
   BoundingBox<3> box_;

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <random>
 #include <string>
 #include <utility>
@@ -248,6 +249,40 @@ TEST(MeshTank, VolumeBelowAHeightOfANonConvexTank) {
   EXPECT_FALSE(side.inside(Vec<3>(1.5, -0.5, 1.5))); // the notch
   EXPECT_TRUE(side.inside(Vec<3>(0.5, -0.5, 1.5)));
   EXPECT_NEAR(side.signed_distance(Vec<3>(1.5, -0.5, 1.5)), 0.5, 1e-14);
+}
+
+// The inside test and put_back take the side of a point away from the walls from a grid of
+// cells (MeshTank::Sides): they agree with the winding number and with the nearest-point rule at
+// every point, near the walls, in the notch of a non-convex tank and beyond its box, on the L
+// prism and on a cylinder of 192 sides (many cells, thin triangles).
+TEST(MeshTank, TheCellsSideIsTheWindingNumbers) {
+  std::vector<std::pair<double, double>> circle;
+  for (int k = 0; k < 192; ++k) {
+    const double a = 2 * std::numbers::pi * k / 192;
+    circle.emplace_back(0.5 + 0.5 * std::cos(a), 0.5 + 0.5 * std::sin(a));
+  }
+  for (const auto& tris : {l_prism(), prism(circle, 0, 1)}) {
+    const TriangleMesh m = mesh_of(tris);
+    const MeshTank tank(m);
+    std::mt19937_64 gen(7);
+    std::uniform_real_distribution<double> u(-0.3, 2.3);
+    int inside = 0, near = 0;
+    for (int k = 0; k < 20000; ++k) {
+      const Vec<3> x(u(gen), u(gen), 0.5 * u(gen));
+      const bool w = m.winding_number(x) > 0.5;
+      ASSERT_EQ(tank.inside(x), w) << x.transpose();
+      inside += w;
+      const double d = tank.signed_distance(x);
+      ASSERT_EQ(d < 0, w) << x.transpose();
+      // put_back moves exactly the points closer than the margin to a wall, or outside.
+      Vec<3> y = x, v(0.1, 0.2, -0.3);
+      const double margin = 0.03;
+      ASSERT_EQ(tank.put_back(y, v, margin, 0.05), -d < margin) << x.transpose();
+      near += std::abs(d) < margin;
+    }
+    EXPECT_GT(inside, 1000);
+    EXPECT_GT(near, 100);
+  }
 }
 
 } // namespace
