@@ -95,6 +95,11 @@ template <int Dim> int run_case(const Config& cfg, long max_steps, const Checkpo
              restart ? fmt::format(" (restarted at t = {:.6g} s, step {})", sim.time(), sim.steps()) : "");
   fmt::print(stderr, "motion: {}\n", sim.describe_motion()); // after the handlers: from here a signal checkpoints
   fmt::print(stderr, "{}", wall_model_note(cfg));
+  if (const PackingReport& pk = sim.packing(); pk.iterations > 0 && !restart)
+    fmt::print(stderr,
+               "fill: packed against the walls in {} iterations (fill.packing): the largest step {:.3g} dr at the "
+               "first, {:.3g} dr at the last; no particle moved more than {:.3g} dr from its lattice site\n",
+               pk.iterations, pk.first_step, pk.last_step, pk.moved);
   const OutputConfig& oc = cfg.output;
   auto next_multiple = [](double t, double every) {
     return every > 0 ? (std::floor(t / every + 1e-9) + 1) * every : INFINITY;

@@ -95,7 +95,7 @@ template <int Dim> bool fill_holds(const Config& cfg, const TankGeometry<Dim>& g
 }
 
 template <int Dim> Particles<Dim> initial_state(const Config& cfg, const TankGeometry<Dim>& geometry, double a_tank0,
-                                                int rank, int ranks) {
+                                                int rank, int ranks, PackingReport* packing_report) {
   const Lattice<Dim> lat = fill_lattice<Dim>(cfg, geometry);
   const double g = cfg.scheme.gravity + a_tank0; // |g_eff| at t = 0
   const double rho0 = cfg.fluid.rho0, c0 = cfg.scheme.c0;
@@ -118,7 +118,8 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, const TankGeo
   if (const int packing = packing_iterations(cfg); packing > 0 && next > 0) {
     // Packed against the walls (particles/packing.hpp), the particles share the liquid's volume
     // equally; its surface is flat at H (no meniscus outside a plain box, no block).
-    pack_fill<Dim>(cfg, geometry, cfg.fill.height, lat.cell_volume, packing, sites);
+    const PackingReport rep = pack_fill<Dim>(cfg, geometry, cfg.fill.height, lat.cell_volume, packing, sites);
+    if (packing_report) *packing_report = rep;
     cell_volume = geometry.volume_below(cfg.fill.height, 1.0) / static_cast<double>(next);
   }
   Particles<Dim> P;
@@ -160,8 +161,8 @@ template Lattice<2> fill_lattice<2>(const Config&);
 template Lattice<3> fill_lattice<3>(const Config&);
 template bool fill_holds<2>(const Config&, const TankGeometry<2>&, const Lattice<2>&, const Vec<2>&, double);
 template bool fill_holds<3>(const Config&, const TankGeometry<3>&, const Lattice<3>&, const Vec<3>&, double);
-template Particles<2> initial_state<2>(const Config&, const TankGeometry<2>&, double, int, int);
-template Particles<3> initial_state<3>(const Config&, const TankGeometry<3>&, double, int, int);
+template Particles<2> initial_state<2>(const Config&, const TankGeometry<2>&, double, int, int, PackingReport*);
+template Particles<3> initial_state<3>(const Config&, const TankGeometry<3>&, double, int, int, PackingReport*);
 template Particles<2> initial_state<2>(const Config&, double);
 template Particles<3> initial_state<3>(const Config&, double);
 

@@ -10,6 +10,7 @@
 // cell's volume.
 #include "boundary/geometry.hpp"
 #include "core/config.hpp"
+#include "particles/packing.hpp"
 #include "particles/particles.hpp"
 
 #include <cstdint>
@@ -66,9 +67,11 @@ template <int Dim> bool fill_holds(const Config& cfg, const TankGeometry<Dim>& g
 // With `ranks` > 1 (a run split over MPI ranks), only every ranks-th particle of the lattice,
 // from `rank` on, is kept (the ids stay those of the whole lattice): each rank holds its share,
 // which the run's first rebalance sends where the split puts it. Throws when the whole lattice
-// holds no particle.
+// holds no particle. Where packing_iterations(cfg) > 0 the sites are packed against the walls
+// first (particles/packing.hpp), every rank packing the whole fill; `packing`, when given, gets
+// its report.
 template <int Dim> Particles<Dim> initial_state(const Config& cfg, const TankGeometry<Dim>& geometry, double a_tank0,
-                                                int rank = 0, int ranks = 1);
+                                                int rank = 0, int ranks = 1, PackingReport* packing = nullptr);
 // The same in the case's own tank (make_tank_geometry).
 template <int Dim> Particles<Dim> initial_state(const Config& cfg, double a_tank0);
 

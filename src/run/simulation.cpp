@@ -86,7 +86,7 @@ template <int Dim> Simulation<Dim>::Simulation(const Config& cfg, const Communic
     : cfg_(cfg), comm_(comm), motion_(coupled(cfg) ? nullptr : make_motion_law(cfg)),
       geometry_(make_tank_geometry<Dim>(cfg)), walls_(make_wall_model<Dim>(cfg, *geometry_)), scheme_(cfg),
       P_(initial_state<Dim>(cfg, *geometry_, initial_acceleration(motion_.get(), cfg), comm ? comm->rank() : 0,
-                            comm ? comm->size() : 1)),
+                            comm ? comm->size() : 1, &packing_)),
       budget_(cfg, *geometry_, stroke<Dim>(motion_.get(), cfg, geometry_->bounding_box())) {
   n_fluid_ = P_.n_owned;
   if (comm_ && comm_->size() > 1) {

@@ -9,6 +9,7 @@
 #include "parallel/communicator.hpp"
 #include "parallel/decomposition.hpp"
 #include "parallel/mpi_halo_sync.hpp"
+#include "particles/packing.hpp"
 #include "particles/particles.hpp"
 #include "scheme/delta_les_sph.hpp"
 #include "tank/motion.hpp"
@@ -106,6 +107,9 @@ template <int Dim> class Simulation {
   double time() const { return t_; }
   long steps() const { return step_; }
   const Particles<Dim>& particles() const { return P_; }
+  // What the fill's packing against the walls did (particles/packing.hpp); no iterations when
+  // the fill was not packed.
+  const PackingReport& packing() const { return packing_; }
   Particles<Dim>& particles() { return P_; }
   // The wall images that can interact now: those of the owned particles within l of a wall. The
   // ghost range holds more (within l + skin at the last list build), a number that depends on when
@@ -188,6 +192,7 @@ template <int Dim> class Simulation {
   std::unique_ptr<WallModel<Dim>> walls_;
   DeltaLesSph<Dim> scheme_;
   RK4<Dim> rk4_;
+  PackingReport packing_; // the fill's packing (before P_, whose construction writes it)
   Particles<Dim> P_;
   EnergyBudget<Dim> budget_;
   Rates<Dim> k1_; // stage-1 rates while k1_valid_; RK4 reuses it for stages 2-4

@@ -65,6 +65,24 @@ TEST(Cli, RunWritesTheDocumentedOutputs) {
       << read_text(out.string() + ".log2");
 }
 
+// A packed fill (moving images in the disc) says so at the start, with what the packing did; a
+// box's fill, which is not packed, says nothing of it.
+TEST(Cli, APackedFillIsReported) {
+  const fs::path out = fs::temp_directory_path() / "sloshsph_cli_packing";
+  fs::remove_all(out);
+  const std::string disc = std::string(SLOSHSPH_SOURCE_DIR) + "/cases/test/cylinder_2d.toml";
+  ASSERT_EQ(run("run " + disc + " --max-steps 1 --set walls.model='\"image\"' --output " + (out / "a").string(),
+                out.string() + ".log"),
+            0)
+      << read_text(out.string() + ".log");
+  const std::string log = read_text(out.string() + ".log");
+  EXPECT_NE(log.find("fill: packed against the walls in 200 iterations"), std::string::npos) << log;
+  EXPECT_NE(read_text(out / "a" / "case.toml").find("packing = 200"), std::string::npos);
+  ASSERT_EQ(run("run " + disc + " --max-steps 1 --output " + (out / "b").string(), out.string() + ".log2"), 0);
+  EXPECT_EQ(read_text(out.string() + ".log2").find("fill: packed"), std::string::npos);
+  fs::remove_all(out);
+}
+
 TEST(Cli, BadCaseIsRefusedBeforeRunning) {
   const fs::path dir = fs::temp_directory_path() / "sloshsph_cli_bad";
   fs::remove_all(dir);
