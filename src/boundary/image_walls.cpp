@@ -175,6 +175,21 @@ template <int Dim> void ImageWalls<Dim>::update_shifting(Particles<Dim>& P) cons
   for (std::size_t g = w0; g < P.size(); ++g) P.du[g] = R_[g - w0] * P.du[P.source[g]];
 }
 
+template <int Dim> void ImageWalls<Dim>::constrain_shifting(Particles<Dim>& P) const {
+  const std::size_t w0 = P.wall_begin();
+  for (std::size_t g = w0; g < P.size(); ++g) {
+    const Image& im = images_[g - w0];
+    const std::size_t s = P.source[g];
+    if (im.flat || std::popcount(im.combo) != 1 || s >= P.n_owned) continue; // one curved face
+    // Across one face the image is the source moved 2 d along the face's normal.
+    const Vec<Dim> across = P.r[s] - P.r[g];
+    const double two_d = across.norm();
+    if (!(two_d > 0 && two_d < 2 * l_)) continue;
+    const Vec<Dim> n = across / two_d;
+    P.du[s] -= P.du[s].dot(n) * n;
+  }
+}
+
 template <int Dim> std::unique_ptr<WallModel<Dim>> make_image_walls(const Config& cfg) {
   return std::make_unique<ImageWalls<Dim>>(cfg);
 }

@@ -43,6 +43,11 @@ template <int Dim> class ImageWalls final : public WallModel<Dim> {
   void update_gradients(Particles<Dim>& P, const BodyForce<Dim>& f) const override;
   void update_surface(Particles<Dim>& P) const override;
   void update_shifting(Particles<Dim>& P) const override;
+  // Within l of a curved face the normal component of du is removed, as at a free surface: the
+  // images across a curved face are not the liquid's mirror, and a shifting velocity into or
+  // away from the wall there feeds energy into the liquid at rest (docs/notes/wall_models.md).
+  // Plane faces keep the mirror ghosts' rule (nothing removed). Each source's images in order.
+  void constrain_shifting(Particles<Dim>& P) const override;
   bool no_slip() const override { return no_slip_; }
   // Across a concave curved face an image moves faster than its source (by (R + d) / (R - d) at
   // a circle): the largest singular value of the images' derivative at the last make_ghosts, with

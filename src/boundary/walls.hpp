@@ -43,6 +43,9 @@ template <int Dim> class WallModel {
   virtual void update_surface(Particles<Dim>& P) const = 0;
   // Fills du after the shifting velocity is known.
   virtual void update_shifting(Particles<Dim>& P) const = 0;
+  // The walls' condition on the owned particles' shifting velocity du, where the scheme makes it
+  // (after the free-surface treatment, before update_shifting); none by default.
+  virtual void constrain_shifting(Particles<Dim>& /*P*/) const {}
   virtual bool no_slip() const = 0;
   // The most a ghost moves per unit of its source's displacement (1: a mirror image), which the
   // neighbour list's reuse allows for (NeighbourList::valid).

@@ -220,9 +220,9 @@ std::string describe(const RunEstimate& e, const Config& cfg, double wall_s) {
 
 std::string wall_model_note(const Config& cfg) {
   if (cfg.wall_model == WallModelKind::Image && !(cfg.tank.shape == TankShape::Box && cfg.tank.baffles.empty()))
-    return "note: moving images at a curved wall are a first version: with the fill packed (fill.packing) the 2D "
-           "disc of cases/test is at rest within 0.22% (dummy walls: 0.26%), but in the 3D cylinder the shifting "
-           "drives a slow flow that grows (docs/notes/wall_models.md)\n";
+    return "note: moving images at a curved wall are a first version: at rest in the disc and the cylinder of "
+           "cases/test they hold the bottom pressure within 0.14% (packed fill, du's normal part removed at the "
+           "wall), but they have not yet been validated in motion (docs/notes/wall_models.md)\n";
   if (cfg.wall_model != WallModelKind::Dummy || !(cfg.motion.translates() || cfg.motion.rotates())) return "";
   return "note: dummy walls under a lateral or turning motion: the particle cloud next to them can swell "
          "(docs/notes/tank_shapes.md), which flattens the liquid and falsifies its energy split; the time "

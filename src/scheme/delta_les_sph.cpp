@@ -159,7 +159,8 @@ template <int Dim> void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const Wall
   walls.update_gradients(P, f);
   timer_.mark(S_surface);
   if (!hold_shifting_) {
-    surface_pass(P, walls); // normals, free surface, du (eq. 9, docs/scheme.md section 3)
+    surface_pass(P, walls);      // normals, free surface, du (eq. 9, docs/scheme.md section 3)
+    walls.constrain_shifting(P); // the walls' condition on du (moving images at a curved face)
   } else {
     sync_->surface(P);
     walls.update_surface(P); // held: ghosts made since get their sources' flags and normals

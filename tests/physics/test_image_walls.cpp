@@ -144,7 +144,9 @@ TEST(ImageWalls, AtTheRimOfACylinderThreeImages3D) {
 // Sources moved by less than the skin: move_ghosts puts every image where make_ghosts would, bit
 // for bit, and with the same volume factor (a curved mesh wall: the vertical cylinder of 96 sides).
 TEST(ImageWalls, TheyFollowTheirSourcesAsMakeGhostsPlacesThem) {
-  const Config cfg = test_support::test_case("cases/validation/rotating_cylinder.toml", {"walls.model=\"image\""});
+  // Unpacked: the packing of this fill (13 s) changes nothing the test looks at.
+  const Config cfg =
+      test_support::test_case("cases/validation/rotating_cylinder.toml", {"walls.model=\"image\"", "fill.packing=0"});
   const auto W = make_wall_model<3>(cfg);
   Particles<3> P = initial_state<3>(cfg, 0.0);
   const double reach = 1.2 * cfg.l();

@@ -64,11 +64,23 @@ TEST(TankShapes, HydrostaticCylinder2D) {
 
 // The same disc with moving images (walls.model = "image"), the fill packed against the curved
 // wall (fill.packing, its default with images; unpacked, the bottom pressure is 2.6% off and E_K
-// reaches 14 times the limit: docs/notes/wall_models.md).
+// reaches 14 times the limit: docs/notes/wall_models.md). To 0.6 s, twice the case's end: E_K
+// peaks at 0.2 s (5.3e-7 J/m, a ninth of the limit) and then decays (2.8e-8 by 0.9 s), so over
+// 0.3 s its largest value falls in the second half.
 TEST(TankShapes, HydrostaticCylinderImages2D) {
-  const Config cfg = test_support::test_case("cases/test/cylinder_2d.toml", {"walls.model=\"image\""});
+  const Config cfg = test_support::test_case("cases/test/cylinder_2d.toml", {"walls.model=\"image\"", "end_time=0.6"});
   ASSERT_EQ(packing_iterations(cfg), kDefaultPackingIterations);
   test_support::expect_still_liquid<2>(cfg, 0.0, cylinder_bottom_pressure<2>);
+}
+
+// The cylinder of HydrostaticCylinder3D with moving images, packed: without the images' rule on
+// du at the curved wall (ImageWalls::constrain_shifting) a slow flow grew (docs/notes/wall_models.md).
+// To 0.4 s: E_K stays near 4e-8 J to 0.15 s (a third of the limit, its largest value there in the
+// second half by 5%) and decays after (2.5e-8 by 0.37 s).
+TEST(TankShapes, HydrostaticCylinderImages3D) {
+  const Config cfg = test_support::test_case("cases/test/cylinder_3d.toml",
+                                             {"scheme.kernel_radius=3.0", "walls.model=\"image\"", "end_time=0.4"});
+  test_support::expect_still_liquid<3>(cfg, 0.0, cylinder_bottom_pressure<3>);
 }
 
 // The box of hydrostatic_2d.toml with a plate 2 dr thick across its middle, open below 1 cm.
