@@ -123,6 +123,39 @@ TEST(ImageWalls, AtACurvedWallTheImageIsAcrossTheTangent2D) {
   EXPECT_NEAR(P.p[1], P.p[0] + cfg.fluid.rho0 * -9.81 * (P.r[1][1] - P.r[0][1]), 1e-9);
 }
 
+// The images' condition on du (ImageWalls::constrain_shifting): within l of the disc's curved
+// wall the normal component is removed and the tangential one kept; beyond l, and at a box's
+// plane walls, du is left as it is.
+TEST(ImageWalls, AtACurvedWallDuLosesItsNormalPart2D) {
+  const Config cfg = test_support::test_case("cases/test/cylinder_2d.toml", {"walls.model=\"image\""});
+  const double R = 0.03, angle = -1.1, l = cfg.l();
+  const Vec<2> e(std::cos(angle), std::sin(angle)), c(R, R), t(-e[1], e[0]);
+  Particles<2> P = initial_state<2>(cfg, 0.0);
+  P.resize(2);
+  P.n_owned = 2;
+  P.r[0] = c + (R - 0.5 * l) * e; // within l
+  P.r[1] = c + (R - 1.1 * l) * e; // beyond l, within the reach of make_ghosts
+  give_state(P, cfg);
+  const Vec<2> du = 0.01 * e + 0.02 * t;
+  P.du[0] = P.du[1] = du;
+  const auto W = make_wall_model<2>(cfg);
+  W->make_ghosts(P, 1.2 * l);
+  ASSERT_EQ(P.n_wall(), 2u);
+  W->constrain_shifting(P);
+  EXPECT_NEAR(P.du[0].dot(e), 0.0, 1e-15);
+  EXPECT_NEAR(P.du[0].dot(t), 0.02, 1e-15);
+  EXPECT_EQ(P.du[1], du);
+  // A box: the mirror ghosts' rule, nothing removed.
+  const Config box = test_support::test_case("cases/test/hydrostatic_2d.toml", {"walls.model=\"image\""});
+  Particles<2> Q = initial_state<2>(box, 0.0);
+  for (std::size_t i = 0; i < Q.n_owned; ++i) Q.du[i] = du;
+  const auto B = make_wall_model<2>(box);
+  B->make_ghosts(Q, box.l());
+  ASSERT_GT(Q.n_wall(), 0u);
+  B->constrain_shifting(Q);
+  for (std::size_t i = 0; i < Q.n_owned; ++i) EXPECT_EQ(Q.du[i], du) << i;
+}
+
 // Near the rim of the capped cylinder (the curved wall and an end wall): three images, as a box's
 // edge has, the double one across both tangent planes.
 TEST(ImageWalls, AtTheRimOfACylinderThreeImages3D) {
