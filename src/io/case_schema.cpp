@@ -622,6 +622,12 @@ std::vector<CaseProblem> validate(const Config& c) {
     }
   }
 
+  // The packing closes the liquid by a flat surface at H (particles/packing.hpp).
+  if (c.fill.packing > 0 && (c.fill.block || c.fill.meniscus))
+    return {{"fill.packing", std::to_string(c.fill.packing),
+             std::string("needs a layer with a flat surface (not fill.") + (c.fill.block ? "block" : "meniscus") +
+                 " = true): the packing closes the liquid by its surface at fill.height"}};
+
   // Periodic axes: the liquid must fill the period with a whole number of lattice spacings.
   for (int a = 0; a < c.dim; ++a) {
     if (!((c.periodic >> a) & 1u)) continue;

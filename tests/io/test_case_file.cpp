@@ -911,6 +911,19 @@ TEST(CaseFileErrors, BlockOutsideTank) {
   EXPECT_HAS(m, "key 'fill.block_max[0]' = 0.02: must be > fill.block_min[0] = 0.05");
 }
 
+// The packing closes the liquid by its flat surface at H: not with a block or a meniscus (a box's
+// default); a negative count is refused as a value.
+TEST(CaseFileErrors, PackingNeedsAFlatLayer) {
+  std::string m = error_of(minimal_plus("packing = 10\n"));
+  EXPECT_HAS(m, "key 'fill.packing' = 10: needs a layer with a flat surface (not fill.meniscus = true)");
+  m =
+      error_of(minimal_plus("packing = 10\nmeniscus = false\nblock = true\nblock_min = [0.0, 0.0]\n"
+                            "block_max = [0.03, 0.03]\n"));
+  EXPECT_HAS(m, "key 'fill.packing' = 10: needs a layer with a flat surface (not fill.block = true)");
+  m = error_of(minimal_plus("packing = -1\n"));
+  EXPECT_HAS(m, "cases/bad.toml:9:1: key 'fill.packing' = -1: must be >= 0");
+}
+
 // walls.periodic: axis names by dimension, a whole number of spacings per period, the liquid
 // filling the period, and no gravity along a periodic z; [initial] flows and their needs.
 TEST(CaseFile, PeriodicAxesAndInitialFlow) {
