@@ -99,9 +99,13 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, const TankGeo
   const Lattice<Dim> lat = fill_lattice<Dim>(cfg, geometry);
   const double g = cfg.scheme.gravity + a_tank0; // |g_eff| at t = 0
   const double rho0 = cfg.fluid.rho0, c0 = cfg.scheme.c0;
-  // The sites of the whole fill, in lattice order (the ids), with their surface heights.
+  // The sites of this rank's share of the fill (of the whole fill when it is packed, which moves
+  // each site with its neighbours'), with their ids (the lattice order) and surface heights.
+  const int packing = packing_iterations(cfg);
   std::vector<Vec<Dim>> sites;
   std::vector<double> surfaces;
+  std::vector<Id> ids;
+  Id next = 0; // the id of the next particle of the whole lattice
   Vec<Dim> x;
   std::int64_t k[3] = {0, 0, 0};
   for (k[0] = 0; k[0] < lat.count[0]; ++k[0])
@@ -110,31 +114,37 @@ template <int Dim> Particles<Dim> initial_state(const Config& cfg, const TankGeo
         for (int a = 0; a < Dim; ++a) x[a] = lat.coord(k[a], a);
         const double surface = initial_surface<Dim>(cfg, geometry, x);
         if (!fill_holds<Dim>(cfg, geometry, lat, x, surface)) continue;
+        const Id id = next++;
+        if (packing == 0 && id % ranks != rank) continue;
         sites.push_back(x);
         surfaces.push_back(surface);
+        ids.push_back(id);
       }
-  const Id next = static_cast<Id>(sites.size());
   double cell_volume = lat.cell_volume;
-  if (const int packing = packing_iterations(cfg); packing > 0 && next > 0) {
+  if (packing > 0 && next > 0) {
     // Packed against the walls (particles/packing.hpp), the particles share the liquid's volume
-    // equally; its surface is flat at H (no meniscus outside a plain box, no block).
+    // equally; its surface is flat at H (no meniscus, no block: validate refuses them).
     const PackingReport rep = pack_fill<Dim>(cfg, geometry, cfg.fill.height, lat.cell_volume, packing, sites);
     if (packing_report) *packing_report = rep;
     cell_volume = geometry.volume_below(cfg.fill.height, 1.0) / static_cast<double>(next);
   }
   Particles<Dim> P;
-  for (Id id = 0; id < next; ++id) {
+  for (std::size_t s = 0; s < sites.size(); ++s) {
+    const Id id = ids[s];
     if (id % ranks != rank) continue;
-    const Vec<Dim>& xi = sites[id];
-    const InitialFlowValue<Dim> flow = initial_flow<Dim>(cfg, xi);
-    const double p = rho0 * g * (surfaces[id] - xi[z_axis<Dim>]) + flow.p;
+    const InitialFlowValue<Dim> flow = initial_flow<Dim>(cfg, sites[s]);
+    const double p = rho0 * g * (surfaces[s] - sites[s][z_axis<Dim>]) + flow.p;
     const double rho = rho0 + p / (c0 * c0); // inverse of (3)
     P.id.push_back(id);
-    P.r.push_back(xi);
+    P.r.push_back(sites[s]);
     P.u.push_back(flow.u);
     P.rho.push_back(rho);
     P.m.push_back(rho * cell_volume);
   }
+  // Given back before P's other arrays are made (the run's peak of memory).
+  std::vector<Vec<Dim>>().swap(sites);
+  std::vector<double>().swap(surfaces);
+  std::vector<Id>().swap(ids);
   if (next == 0) throw std::runtime_error("initial state: the fill holds no particle at this resolution");
   P.n_owned = P.id.size();
   P.resize(P.n_owned);
