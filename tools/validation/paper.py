@@ -179,7 +179,10 @@ def closure_origin(runs):
     for rid, rd, t_end in runs:
         ts, T, dE = rd.ts, 1.0 / rd.case["motion"]["frequency"], float(rd.derived["dE"])
         t = np.asarray(ts["time"], float)
-        blocks = run_archive.make_blocks(ts[(t >= 1.2 * T) & (t <= t_end)], T / run_archive.BLOCKS_PER_PERIOD)
+        window = (t >= 1.2 * T) & (t <= t_end)
+        if not window.any():  # a run that has not reached 1.2 T yet (a long run in progress)
+            continue
+        blocks = run_archive.make_blocks(ts[window], T / run_archive.BLOCKS_PER_PERIOD)
         if len(blocks["time"]) < 11:
             continue
         grow = lambda c: np.diff(np.asarray(blocks[c], float))
@@ -307,7 +310,9 @@ def post_paper_3d(folders, figdir, quick=False):
         t = min(rd.ts["time"][-1], r2.ts["time"][-1])
         at = lambda r: float(np.interp(t, r.ts["time"], r.ts["E_D"])) / float(r.derived["dE"])
         e3, e2 = at(rd), at(r2)
-        compare.append([rid, f"{t / T:.2f}", fmt(e2, ".3f"), fmt(e3, ".3f"), f"{100 * (e3 / e2 - 1):+.1f}%" if e2 else "—"])
+        # Before 1.2 T the liquid barely moves: E_D is round-off, its ratio meaningless.
+        ratio = f"{100 * (e3 / e2 - 1):+.1f}%" if e2 and t >= 1.2 * T else "— (before 1.2 T)"
+        compare.append([rid, f"{t / T:.2f}", fmt(e2, ".3f"), fmt(e3, ".3f"), ratio])
         pairs.append((rid, rd, r2, T))
     if compare:
         res["tables"].append(dict(header=["3D run", "t / T (both reached)", "E_D / dE, 2D", "E_D / dE, 3D", "3D against 2D"],
