@@ -1,5 +1,6 @@
 #include "boundary/dummy_walls.hpp"
 
+#include "boundary/baffled_tank.hpp"
 #include "particles/initial_state.hpp"
 #include "physics/terms.hpp"
 
@@ -50,6 +51,61 @@ template <int Dim> DummyWalls<Dim>::DummyWalls(const Config& cfg, const TankGeom
         const bool in = geometry.inside(x);
         if ((d > 0 && d < l && !in) || (band && in && d > -clearance)) x_.push_back(x);
       }
+  label_.assign(x_.size(), 0);
+  if (const auto* baffled = dynamic_cast<const BaffledTank<Dim>*>(&geometry)) {
+    // Each side of a plate has wall particles of its own, labelled with the side, seen only from
+    // it and filled from its own liquid (plate_view.hpp): the plate's (shared, the two sides'
+    // pressures would be averaged and couple the compartments: in baffle_2d with a closed plate
+    // both compartments' first mode then grew from 0.3 s on), and for a plate thinner than l the
+    // face's layers past the far face to the depth l. Laterally every lattice point outside the
+    // opening, the layers beyond the box included (the floor's and the lid's continuation); an
+    // opening that reaches a wall of the box is open beyond it, where that wall's own particles
+    // are seen through it.
+    const std::vector<Plate<Dim>>& plates = baffled->plates();
+    plates_.n = static_cast<int>(plates.size());
+    if (plates_.n > 127) throw std::invalid_argument("dummy walls: at most 127 baffles"); // int8 labels
+    for (const Plate<Dim>& q : plates) {
+      plates_.x0.push_back(q.x0);
+      plates_.x1.push_back(q.x1);
+      for (int a = 0; a < Dim; ++a) {
+        const bool lateral = a > 0 && q.open;
+        const double inf = std::numeric_limits<double>::infinity();
+        plates_.lo.push_back(!lateral ? 0.0 : q.lo[a] <= box.lo[a] ? -inf : q.lo[a]);
+        plates_.hi.push_back(!lateral ? 0.0 : q.hi[a] >= box.hi[a] ? inf : q.hi[a]);
+      }
+    }
+    auto in_opening = [&](const Vec<Dim>& x, int p) {
+      for (int a = 1; a < Dim; ++a)
+        if (!(x[a] > plates_.lo[p * Dim + a] && x[a] < plates_.hi[p * Dim + a])) return false;
+      return true;
+    };
+    // The plate's own particles: the low side's, and the same places again for the high side.
+    const std::size_t n_geometric = x_.size();
+    for (std::size_t w = 0; w < n_geometric; ++w)
+      for (int p = 0; p < plates_.n; ++p)
+        if (x_[w][0] >= plates[p].x0 && x_[w][0] <= plates[p].x1 && !in_opening(x_[w], p)) {
+          label_[w] = static_cast<std::int8_t>(-(p + 1));
+          x_.push_back(x_[w]);
+          label_.push_back(static_cast<std::int8_t>(p + 1));
+        }
+    std::array<std::size_t, 3> m{1, 1, 1}, c{0, 0, 0};
+    for (int a = 1; a < Dim; ++a) m[a] = axis[a].size();
+    for (int p = 0; p < plates_.n; ++p)
+      for (const double X : axis[0]) {
+        const Plate<Dim>& q = plates[p];
+        const int side = X > q.x1 && X < q.x0 + l ? -1 : X < q.x0 && X > q.x1 - l ? 1 : 0;
+        if (!side) continue;
+        for (c[1] = 0; c[1] < m[1]; ++c[1])
+          for (c[2] = 0; c[2] < m[2]; ++c[2]) {
+            Vec<Dim> x;
+            x[0] = X;
+            for (int a = 1; a < Dim; ++a) x[a] = axis[a][c[a]];
+            if (in_opening(x, p)) continue;
+            x_.push_back(x);
+            label_.push_back(static_cast<std::int8_t>(side * (p + 1)));
+          }
+      }
+  }
   if (x_.size() >= std::numeric_limits<std::uint32_t>::max())
     throw std::invalid_argument("dummy walls: too many wall particles");
 }
@@ -121,10 +177,12 @@ template <int Dim> void DummyWalls<Dim>::make_ghosts(Particles<Dim>& P, double r
   for (const auto& v : near) count += v.empty() ? 0 : 1;
   P.resize(P.wall_begin() + count);
   near_.resize(count);
+  wall_label_.resize(count);
   std::size_t g = P.wall_begin();
   for (std::size_t w = 0; w < x_.size(); ++w) {
     if (near[w].empty()) continue;
     near_[g - P.wall_begin()] = std::move(near[w]);
+    wall_label_[g - P.wall_begin()] = label_[w];
     // A dummy particle is no fluid particle's image: its id is negative (-1 - its index), its
     // key orders the wall range by index after every fluid particle, `source` is its index in
     // positions() and flip is 0 (nothing is mirrored).
@@ -136,6 +194,8 @@ template <int Dim> void DummyWalls<Dim>::make_ghosts(Particles<Dim>& P, double r
     P.kind[g] = WallImage;
     ++g;
   }
+  view_ = {plates_.n,         plates_.x0.data(), plates_.x1.data(), plates_.lo.data(),
+           plates_.hi.data(), P.wall_begin(),    wall_label_.data()};
 }
 
 template <int Dim> void DummyWalls<Dim>::update_state(Particles<Dim>& P, const BodyForce<Dim>& f) const {
@@ -148,7 +208,7 @@ template <int Dim> void DummyWalls<Dim>::update_state(Particles<Dim>& P, const B
     for (const std::uint32_t f : near_[g - w0]) {
       const Vec<Dim> r_wf = x - P.r[f];
       const double r2 = r_wf.squaredNorm();
-      if (r2 >= l2_) continue;
+      if (r2 >= l2_ || !sees(P, g, f)) continue;
       const double W = kernel_.W(std::sqrt(r2));
       sum_W += W;
       sum_pW += P.p[f] * W;
@@ -196,7 +256,7 @@ template <int Dim> void DummyWalls<Dim>::update_gradients(Particles<Dim>& P, con
     double sum_W = 0, sum_DW = 0;
     for (const std::uint32_t f : near_[g - w0]) {
       const double r2 = (P.r[g] - P.r[f]).squaredNorm();
-      if (r2 >= l2_) continue;
+      if (r2 >= l2_ || !sees(P, g, f)) continue;
       const double W = kernel_.W(std::sqrt(r2));
       sum_W += W;
       sum_DW += P.normD[f] * W;

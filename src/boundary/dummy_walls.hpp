@@ -8,6 +8,11 @@
 // `reach` of an owned fluid particle; each is filled from its fluid neighbours, found by a search
 // of its own (wall -> fluid) at make_ghosts and reused while the scheme reuses its neighbour list.
 //
+// Baffles thinner than l: each face's layers continue past the plate's far face to the depth l
+// (particles of their own, labelled with the face's side), and the plates hide the pairs across
+// them from every pass (plate_view), so the liquid on one side sees a full wall and nothing of the
+// other side but through the opening.
+//
 // Determinism: each dummy particle writes only itself, and its sums run over its fluid neighbours
 // in ascending index (= Particles::order on one process), whatever the thread count.
 #include "boundary/geometry.hpp"
@@ -38,6 +43,7 @@ template <int Dim> class DummyWalls final : public WallModel<Dim> {
   void update_surface(Particles<Dim>& P) const override;
   void update_shifting(Particles<Dim>& P) const override;
   bool no_slip() const override { return no_slip_; }
+  const PlateView<Dim>* plate_view() const override { return plates_.n ? &view_ : nullptr; }
 
   // Every dummy particle, in the order of the wall range (its `source` indexes this).
   const std::vector<Vec<Dim>>& positions() const { return x_; }
@@ -48,7 +54,24 @@ template <int Dim> class DummyWalls final : public WallModel<Dim> {
   // For each dummy particle, the fluid particles [0, wall_begin()) closer than `reach`, ascending.
   std::vector<std::vector<std::uint32_t>> search(const Particles<Dim>& P, double reach) const;
 
+  // The baffles' plates (a BaffledTank), opaque to the kernel (neighbours/plate_view.hpp): their
+  // faces and extended openings, each dummy particle's label (0, or +-(plate + 1): a layer of that
+  // plate's high or low face past its far face), the labels of the wall range of the last
+  // make_ghosts, and the view over them that the scheme reads.
+  struct Plates {
+    int n = 0;
+    std::vector<double> x0, x1, lo, hi;
+  };
+  // Whether the pair (dummy particle g, fluid particle f) interacts: no plate hides it.
+  bool sees(const Particles<Dim>& P, std::size_t g, std::size_t f) const {
+    return !plates_.n || view_.visible(P.r[g].data(), g, P.r[f].data(), f);
+  }
+
   std::vector<Vec<Dim>> x_;
+  Plates plates_;
+  std::vector<std::int8_t> label_;
+  mutable std::vector<std::int8_t> wall_label_;
+  mutable PlateView<Dim> view_;
   WendlandC2<Dim> kernel_;
   double l2_, rho0_, c0_, p_min_, cell_volume_;
   bool no_slip_, suction_, no_slip_continuity_;

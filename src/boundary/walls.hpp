@@ -7,6 +7,7 @@
 #include "boundary/geometry.hpp"
 #include "core/config.hpp"
 #include "core/types.hpp"
+#include "neighbours/plate_view.hpp"
 #include "particles/particles.hpp"
 #include "physics/terms.hpp"
 #include "tank/frame.hpp"
@@ -50,6 +51,9 @@ template <int Dim> class WallModel {
   // The most a ghost moves per unit of its source's displacement (1: a mirror image), which the
   // neighbour list's reuse allows for (NeighbourList::valid).
   virtual double image_stretch() const { return 1.0; }
+  // The tank's plates that hide pairs from each other (neighbours/plate_view.hpp), valid for the
+  // wall range of the last make_ghosts; null where no plate does (the default).
+  virtual const PlateView<Dim>* plate_view() const { return nullptr; }
 };
 
 // The pressure and density of a wall image (the mirror ghosts' rules, docs/scheme.md, section 5),

@@ -5,7 +5,10 @@
 // fill their blocks from it (every neighbour, branch-free: step) and the surface pass visits the
 // pairs within the support (next). Deciding the pairs by this one test, and in row order, is what
 // keeps the results independent of the list's skin and of when it was built (restarts bitwise).
+// Where the tank has plates thinner than the support, a pair the plate hides (plate_view.hpp) is
+// outside the support too: the one test decides it for every pass.
 // Plain arrays: the kernels, compiled per instruction set, inline it.
+#include "neighbours/plate_view.hpp"
 #include "neighbours/row_codec.hpp"
 
 #include <cstddef>
@@ -14,9 +17,10 @@ namespace sloshsph {
 
 template <int Dim> class SupportRow {
  public:
-  // Row i of the list, with positions pos (Dim per particle).
-  [[gnu::always_inline]] SupportRow(NeighbourRow row, const double* pos, std::size_t i, double r2_min, double l2)
-      : row_(row), pos_(pos), r2_min_(r2_min), l2_(l2) {
+  // Row i of the list, with positions pos (Dim per particle) and the tank's plates (none: null).
+  [[gnu::always_inline]] SupportRow(NeighbourRow row, const double* pos, std::size_t i, double r2_min, double l2,
+                                    const PlateView<Dim>* plates = nullptr)
+      : row_(row), pos_(pos), plates_(plates), i_(i), r2_min_(r2_min), l2_(l2) {
     for (int a = 0; a < Dim; ++a) x_i_[a] = pos[i * Dim + a];
   }
 
@@ -41,16 +45,18 @@ template <int Dim> class SupportRow {
 
  private:
   // x_ji and |x_ji|^2, summed axis by axis from the first (no 0 + first: the same bits, one add
-  // less); whether j lies within the support.
+  // less); whether j lies within the support and no plate hides it.
   [[gnu::always_inline]] bool distance(unsigned j, double (&r_ji)[Dim], double& r2) const {
     for (int a = 0; a < Dim; ++a) r_ji[a] = pos_[std::size_t{j} * Dim + a] - x_i_[a];
     r2 = r_ji[0] * r_ji[0];
     for (int a = 1; a < Dim; ++a) r2 += r_ji[a] * r_ji[a];
-    return r2 >= r2_min_ && r2 < l2_;
+    return r2 >= r2_min_ && r2 < l2_ && (!plates_ || plates_->visible(x_i_, i_, pos_ + std::size_t{j} * Dim, j));
   }
 
   NeighbourRow row_;
   const double* pos_;
+  const PlateView<Dim>* plates_;
+  std::size_t i_;
   double x_i_[Dim];
   double r2_min_, l2_;
 };

@@ -123,7 +123,7 @@ template <int Dim> Mat<Dim> DeltaLesSph<Dim>::velocity_gradient(const Particles<
   return with_pairs([&](const auto& st) {
     using Terms = terms::GradientTerms<Dim, typename std::decay_t<decltype(st)>::Real, false>;
     typename Terms::Sums q;
-    pair_rows_for<Terms>(active_isa())(st.fields(P), st.gradient, nl_.offsets(), nl_.rows(), i, i + 1, &q);
+    pair_rows_for<Terms>(active_isa())(st.fields(P, plates_), st.gradient, nl_.offsets(), nl_.rows(), i, i + 1, &q);
     const auto& s = terms::get<terms::GradientTermSums<terms::VelocityGradient<Dim, typename Terms::Real>>>(q.terms);
     Mat<Dim> S;
     for (int a = 0; a < Dim; ++a)
@@ -140,6 +140,7 @@ template <int Dim> void DeltaLesSph<Dim>::evaluate(Particles<Dim>& P, const Wall
                                                    const BodyForce<Dim>& f, Rates<Dim>& rates, StageReport& report) {
   timer_.mark(S_ghosts);
   check_state(P); // a non-finite input is named before it spreads to neighbours
+  plates_ = walls.plate_view();
   // The list serves while nobody, on any rank, moved more than half the skin; else a new halo.
   const bool reuse = sync_->all(nl_.valid(P.r, P.n_owned, walls.image_stretch()));
   if (!reuse) sync_->plan(P, k_.l + k_.skin);
@@ -230,7 +231,7 @@ void DeltaLesSph<Dim>::gradient_blocks(const Store& st, Particles<Dim>& P) {
   for (std::size_t blk = 0; blk < n_blocks; ++blk) {
     const std::size_t i0 = blk * reduction_block, i1 = std::min(n, (blk + 1) * reduction_block);
     std::array<typename Terms::Sums, reduction_block> row;
-    kernel(st.fields(P), st.gradient, nl_.offsets(), nl_.rows(), i0, i1, row.data());
+    kernel(st.fields(P, plates_), st.gradient, nl_.offsets(), nl_.rows(), i0, i1, row.data());
     for (std::size_t i = i0; i < i1; ++i) {
       const typename Terms::Sums& q = row[i - i0];
       const auto& sL = terms::get<terms::GradientTermSums<terms::RenormalisationMatrix<Dim, Real>>>(q.terms);
@@ -348,7 +349,7 @@ void DeltaLesSph<Dim>::rates_blocks(const Store& st, const Particles<Dim>& P, co
     for (std::size_t b = 0; b < n_blocks; ++b) {
       const std::size_t i0 = b * reduction_block, i1 = std::min(n, (b + 1) * reduction_block);
       std::array<typename Terms::Sums, reduction_block> row;
-      kernel(st.fields(P), st.rates, nl_.offsets(), nl_.rows(), i0, i1, row.data());
+      kernel(st.fields(P, plates_), st.rates, nl_.offsets(), nl_.rows(), i0, i1, row.data());
       for (std::size_t i = i0; i < i1; ++i) {
         const typename Terms::Sums& q = row[i - i0];
         const double rho_i = P.rho[i], V_i = P.V[i], e_i = P.p[i] / rho_i, m_i = P.m[i];

@@ -154,8 +154,10 @@ template <int Dim> class DeltaLesSph {
 
   // Row i's walk over its neighbours within l (neighbours/support_row.hpp), the pair kernels' own.
   SupportRow<Dim> support_row(const Particles<Dim>& P, std::size_t i, double r2_min) const {
-    return SupportRow<Dim>(nl_.row(i), P.r[0].data(), i, r2_min, k_.l2);
+    return SupportRow<Dim>(nl_.row(i), P.r[0].data(), i, r2_min, k_.l2, plates_);
   }
+  // The walls' opaque plates at the last evaluate or surface_pass (WallModel::plate_view; null: none).
+  const PlateView<Dim>* plates_ = nullptr;
   SchemeConstants k_; // the run's constants (W_dr set once the kernel is known)
   WendlandC2<Dim> kernel_;
   NeighbourList<Dim> nl_;
@@ -193,8 +195,10 @@ template <int Dim> class DeltaLesSph {
     PairInputs<Dim, Real> in;
     GradientKernelConstants<Real> gradient{};
     RatesKernelConstants<Real> rates{};
-    PairFields<Dim, Real> fields(const Particles<Dim>& P) const {
-      return in.view(P.r.empty() ? nullptr : P.r[0].data(), P.rho.data());
+    PairFields<Dim, Real> fields(const Particles<Dim>& P, const PlateView<Dim>* plates) const {
+      PairFields<Dim, Real> f = in.view(P.r.empty() ? nullptr : P.r[0].data(), P.rho.data());
+      f.plates = plates;
+      return f;
     }
   };
   // Calls fn with the store of the case's scheme.pair_precision.

@@ -32,12 +32,13 @@ template <int Dim, class Real> struct PairFields {
   const Real* u_inv[Dim]{};    // m/s, the velocity the inviscid terms see (a wall ghost's free-slip image)
   const Real* du[Dim]{};       // m/s, shifting velocity (9)
   const Real* grad_rho[Dim]{};
-  const Real* rho_dev = nullptr; // kg/m^3, rho - rho0 (differences of nearby densities keep their digits)
-  const Real* p = nullptr;       // Pa
-  const Real* V = nullptr;       // m^3
-  const Real* mu_T = nullptr;    // Pa s, capped mu^T of (8); 0 without LES
-  const Real* nu_d = nullptr;    // m^2/s, (C_delta l)^2 ||D|| of (6)
-  const Real* wall = nullptr;    // 1 for a wall image (mirrored on an axis), 0 for fluid and periodic images
+  const Real* rho_dev = nullptr;          // kg/m^3, rho - rho0 (differences of nearby densities keep their digits)
+  const Real* p = nullptr;                // Pa
+  const Real* V = nullptr;                // m^3
+  const Real* mu_T = nullptr;             // Pa s, capped mu^T of (8); 0 without LES
+  const Real* nu_d = nullptr;             // m^2/s, (C_delta l)^2 ||D|| of (6)
+  const Real* wall = nullptr;             // 1 for a wall image (mirrored on an axis), 0 for fluid and periodic images
+  const PlateView<Dim>* plates = nullptr; // the tank's opaque plates (none: null), SupportRow's test
 };
 
 // A kernel's constants, rounded to the pair precision once: the kernel's and those its terms read.

@@ -193,7 +193,7 @@ template <class List> void row_sums(const PairFields<List::dim, typename List::R
   Real s[Lanes::rows][W]{};
   unsigned idx[W];
   std::size_t count = 0;
-  SupportRow<Dim> walk(nbr, pos, i, k.r2_min_d, k.l2_d);
+  SupportRow<Dim> walk(nbr, pos, i, k.r2_min_d, k.l2_d, f.plates);
   for (int m; (m = next_block<Dim>(walk, i, idx)) > 0;) {
     count += static_cast<std::size_t>(m);
 #pragma omp simd

@@ -10,6 +10,7 @@ namespace sloshsph {
 // Free-surface detection (docs/scheme.md, section 3.2, after Marrone et al. 2010 and Sun et al. 2019)
 // and the shifting velocity (9) with its free-surface treatment.
 template <int Dim> void DeltaLesSph<Dim>::surface_pass(Particles<Dim>& P, const WallModel<Dim>& walls) {
+  plates_ = walls.plate_view();
   const std::size_t n = P.n_owned;
   const double h = kernel_.h();
   // (a) normals n_i = -<grad lambda>^L_i / |.|, dropped where lambda is flat.

@@ -6,6 +6,9 @@
 // has the numbers they print.
 #include "boundary/baffled_tank.hpp"
 #include "boundary/stl_mesh.hpp"
+#include "boundary/walls.hpp"
+#include "particles/initial_state.hpp"
+#include "scheme/delta_les_sph.hpp"
 #include "support/checks.hpp"
 
 #include <gtest/gtest.h>
@@ -53,7 +56,57 @@ template <int Dim> void expect_all_inside(const Config& cfg) {
   std::printf("left of the baffle: %zu particles at t = 0, %zu at the end\n", left0, left);
 }
 
+// One evaluation of the scheme on the fill of cfg, with the liquid beyond x = 0.05 m (the plate's
+// mid-plane) disturbed or not: how many particles before the plate got other rates.
+std::size_t rates_changed_before_the_plate(const Config& cfg) {
+  const auto geometry = make_tank_geometry<2>(cfg);
+  const auto walls = make_wall_model<2>(cfg, *geometry);
+  Particles<2> P = initial_state<2>(cfg, *geometry, 0.0);
+  Particles<2> Q = P;
+  for (std::size_t i = 0; i < Q.n_owned; ++i)
+    if (Q.r[i][0] > 0.05) {
+      Q.rho[i] *= 1.001;
+      Q.u[i] = Vec<2>(0.02, -0.01);
+    }
+  DeltaLesSph<2> a(cfg), b(cfg);
+  const Vec<2> g = a.g_eff(Vec<2>::Zero());
+  Rates<2> ra, rb;
+  StageReport ea, eb;
+  a.evaluate(P, *walls, BodyForce<2>(g), ra, ea);
+  b.evaluate(Q, *walls, BodyForce<2>(g), rb, eb);
+  std::size_t changed = 0, before = 0;
+  for (std::size_t i = 0; i < P.n_owned; ++i) {
+    if (P.r[i][0] >= 0.0475) continue; // the plate's low face
+    ++before;
+    changed += ra.du[i] != rb.du[i] || ra.drho[i] != rb.drho[i] || ra.dr[i] != rb.dr[i];
+  }
+  EXPECT_GT(before, 200u);
+  return changed;
+}
+
 } // namespace
+
+// The plate of baffle_2d, 2 dr thick against l = 4 dr, closed: the liquid on one side does not
+// act on the other through it (neighbours/plate_view.hpp). The rates of every particle before it
+// are the same bits whatever the liquid beyond it does; through baffle_2d's opening some feel it.
+// Without the plates' test (every pair within l seen), 91 of the particles before it did.
+TEST(TankShapes, NothingActsThroughAClosedPlate) {
+  const Config closed =
+      test_support::test_case("cases/test/baffle_2d.toml", {"tank.baffles=[{x = 0.05, thickness = 0.005}]"});
+  EXPECT_EQ(rates_changed_before_the_plate(closed), 0u);
+  const std::size_t through = rates_changed_before_the_plate(test_support::test_case("cases/test/baffle_2d.toml"));
+  EXPECT_GT(through, 0u);
+  std::printf("particles before the plate whose rates change with the liquid beyond it: closed 0, open %zu\n", through);
+}
+
+// The same plate closed, to 0.6 s: two compartments at rest. When the plate's wall particles were
+// filled from both sides at once, both compartments' first modes grew from 0.35 s on (E_K 1.1e-5
+// J/m at 0.5 s, 1.4 times the limit); each side now has its own.
+TEST(TankShapes, HydrostaticClosedBaffle2D) {
+  const Config cfg = test_support::test_case("cases/test/baffle_2d.toml",
+                                             {"tank.baffles=[{x = 0.05, thickness = 0.005}]", "end_time=0.6"});
+  test_support::expect_still_liquid<2>(cfg, 0.0);
+}
 
 // The disc of diameter 0.06 m, half full, N = 12 (204 particles).
 TEST(TankShapes, HydrostaticCylinder2D) {
