@@ -204,3 +204,50 @@ TEST(TankShapes, AMeshOutsideItsBoxIsRefused) {
         << e.what();
   }
 }
+
+namespace {
+
+// The free period of sum m u_x over the particles with x < x_cut (or x >= x_cut) after a sway:
+// twice the mean spacing of its zero crossings past t_free (none before 4 crossings: NaN).
+double free_period(const Config& cfg, double x_cut, bool below, double t_free) {
+  Simulation<2> sim(cfg);
+  std::vector<double> t, p;
+  sim.run([&](const Observation<2>& o) {
+    double sum = 0;
+    for (std::size_t i = 0; i < o.particles.n_owned; ++i)
+      if ((o.particles.r[i][0] < x_cut) == below) sum += o.particles.m[i] * o.particles.u[i][0];
+    t.push_back(o.t);
+    p.push_back(sum);
+  });
+  std::vector<double> crossings;
+  for (std::size_t n = 1; n < t.size(); ++n)
+    if (t[n - 1] > t_free && (p[n - 1] < 0) != (p[n] < 0))
+      crossings.push_back(t[n - 1] - p[n - 1] * (t[n] - t[n - 1]) / (p[n] - p[n - 1]));
+  if (crossings.size() < 4) return NAN;
+  return 2 * (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
+}
+
+} // namespace
+
+// A closed plate makes two tanks: the sway tank of LateralMotion (L = H = 1 m, g = 1, free slip,
+// dummy walls, N = 20) with a plate 2 dr thick at x = 0.5 m, swayed for three cycles at 0.41 Hz
+// (near the first mode of a compartment 0.45 m long) and then free: each compartment sloshes at the
+// period of the box 0.45 m long alone, to 1e-4 (measured: the same 2.7759 s; the left
+// compartment's sum m u_x follows the box's within 7e-6 of its largest value; with the plates
+// transparent, before 2026-12-25, the same run did not settle into any mode: 76 zero crossings).
+TEST(TankShapes, AClosedPlateMakesTwoTanks) {
+  const std::vector<std::string> common = {"walls.model=\"dummy\"", "resolution.N=20", "motion_x.frequency=0.41205",
+                                           "end_time=14.6"};
+  const double t_free = 3 / 0.41205;
+  std::vector<std::string> plate = common, box = common;
+  plate.push_back("tank.baffles=[{x = 0.5, thickness = 0.1}]");
+  box.push_back("tank.length=0.45");
+  const double T_box = free_period(test_support::test_case("cases/test/sway_2d.toml", box), 1.0, true, t_free);
+  const Config with_plate = test_support::test_case("cases/test/sway_2d.toml", plate);
+  const double T_left = free_period(with_plate, 0.5, true, t_free);
+  const double T_right = free_period(with_plate, 0.5, false, t_free);
+  std::printf("free period: box 0.45 m %.5f s, compartments %.5f s and %.5f s\n", T_box, T_left, T_right);
+  ASSERT_TRUE(std::isfinite(T_box));
+  EXPECT_NEAR(T_left / T_box, 1.0, 1e-4);
+  EXPECT_NEAR(T_right / T_box, 1.0, 1e-4);
+}

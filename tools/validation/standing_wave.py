@@ -110,7 +110,7 @@ def post_standing_wave(folders, figdir, quick=False):
                      f"{100 * parts['E_D_V']:.1f}%", f"{100 * parts['E_D_turb']:.1f}%", f"{100 * parts['E_D_delta']:.1f}%",
                      f"{100 * parts['E_D_shift']:.1f}%", f"{100 * ts['closure'][-1] / E0:.2g}%",
                      f"{fmt(c['wall'], '.0f')} s / {fmt(c['rate'], '.3g')}"])
-        if dim == 2 and not no_slip:
+        if dim == 2 and not no_slip and l_dr == 4.0:
             curves.append((rd.N, t / Tp, ts["E_K"] / E0, theory * Tp, np.array(peaks_t) / Tp, np.array(peaks_e) / E0))
         res.setdefault("energy", []).append((rid, lost, ED, E0))
     res["tables"].append(dict(
@@ -124,14 +124,19 @@ def post_standing_wave(folders, figdir, quick=False):
     # The checks are on the free-slip runs: the finest 2D one (N...), and in 3D the finest with the
     # default kernel (l = 2.7 dr) and the one with l = 4 dr, as in 2D (3D_..._l4).
     finest_2d = [f for f in folders if f[0].startswith(("N", "quick"))][-1:]
-    finest_3d = [f for f in folders if f[0].startswith("3D") and not f[0].endswith("_l4")][-1:]
+    finest_2d_l3 = [f for f in folders if f[0].startswith("l3_")][-1:]
+    finest_3d = [f for f in folders if f[0].startswith("3D") and "_l" not in f[0]][-1:]
+    finest_3d_l3 = [f for f in folders if f[0].startswith("3D") and f[0].endswith("_l3")][-1:]
     finest_3d_l4 = [f for f in folders if f[0].startswith("3D") and f[0].endswith("_l4")][-1:]
     not_run_2d = bool(finest_2d) and finest_2d[0][1] is None
     if not_run_2d:
         res["checks"].append(dict(name=f"decay rate at the finest resolution ({finest_2d[0][0]})", measured="not run yet",
                                   reference="4 nu k^2", error="—", tolerance=f"{100 * tol:.0f}%", passed=False))
-    fits2 = [f for f in fits if f["dim"] == 2 and not f["no_slip"]]
-    for dim, l_dr, last in ((2, 4.0, finest_2d), (3, 2.7, finest_3d), (3, 4.0, finest_3d_l4)):
+    # The decay check and the figure are on the default 2D kernel (l = 4 dr); the runs at l = 2.7 and
+    # 3 dr (l27_*, l3_*) measure the period's dependence on the kernel's ratio.
+    fits2 = [f for f in fits if f["dim"] == 2 and not f["no_slip"] and f["l_dr"] == 4.0]
+    for dim, l_dr, last in ((2, 4.0, finest_2d), (2, 3.0, finest_2d_l3), (3, 2.7, finest_3d), (3, 3.0, finest_3d_l3),
+                            (3, 4.0, finest_3d_l4)):
         of_dim = [f for f in fits if f["dim"] == dim and f["l_dr"] == l_dr and not f["no_slip"]]
         if last and last[0][1] is None:
             res["checks"].append(dict(name=f"period of the first mode, {dim}D ({last[0][0]})", measured="not run yet",
@@ -179,12 +184,17 @@ def post_standing_wave(folders, figdir, quick=False):
 
 
 # The suite's entry: the case at three resolutions, in 3D (a slab 0.3 m wide, the mode along x,
-# free-slip side walls) at two, and with no-slip walls at three; the ctest version at the coarsest.
+# free-slip side walls) at two, and with no-slip walls at three; the 2D case with the paper's 3D
+# kernel ratio (l = 2.7 dr) and with l = 3 dr at three, the 3D one at l = 3 dr at two; the ctest
+# version at the coarsest.
 SUITE = {"standing_wave": dict(
     title="Viscous standing wave (2D and 3D, free-slip, linear amplitude)",
     runs=[R(f"N{n}", SW, [f"resolution.N={n}"]) for n in (20, 32, 50)]
     + [R(f"3D_N{n}", SW, ["dim=3", "tank.width=0.3", f"resolution.N={n}"]) for n in (20, 32)]
     + [R("3D_N32_l4", SW, ["dim=3", "tank.width=0.3", "resolution.N=32", "scheme.kernel_radius=4"])]
+    + [R(f"l{tag}_N{n}", SW, [f"resolution.N={n}", f"scheme.kernel_radius={kr}"])
+       for tag, kr in (("27", 2.7), ("3", 3)) for n in (20, 32, 50)]
+    + [R(f"3D_N{n}_l3", SW, ["dim=3", "tank.width=0.3", f"resolution.N={n}", "scheme.kernel_radius=3"]) for n in (20, 32)]
     + [R(f"noslip_N{n}", SW, ['walls.type="no_slip"', f"resolution.N={n}"]) for n in (20, 32, 50)],
     quick=[R("quick_N20", SW, ["resolution.N=20"])],
     post=post_standing_wave)}
