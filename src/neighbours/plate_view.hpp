@@ -32,28 +32,39 @@ template <int Dim> struct PlateView {
   const double* hi = nullptr;              // -inf / inf where it reaches the box; lo = hi: closed
   std::size_t wall_begin = 0;              // particles from here on are wall particles
   const std::int8_t* wall_label = nullptr; // per wall particle: 0, or +-(p + 1): a layer of plate p's high or low side
+  double reach = 0;                        // m, twice the kernel support l
 
-  // Whether particles i and j (positions xi, xj, Dim each) interact.
+  // Whether any plate can hide a pair of a particle at x within the support: only where x lies
+  // less than 2 l from a plate (a side's labelled particles lie within l of it), so that the rows
+  // far from every plate skip the test.
+  [[gnu::always_inline]] bool near(const double* x) const {
+    for (int p = 0; p < n; ++p)
+      if (x[0] > x1[p] - reach && x[0] < x0[p] + reach) return true;
+    return false;
+  }
+
+  // Whether particles i and j (positions xi, xj, Dim each) interact. Most pairs are decided by a
+  // few comparisons: a plate matters to an unlabelled pair only when one lies before it and the
+  // other beyond it.
   [[gnu::always_inline]] bool visible(const double* xi, std::size_t i, const double* xj, std::size_t j) const {
     const int vi = i < wall_begin ? 0 : wall_label[i - wall_begin];
     const int vj = j < wall_begin ? 0 : wall_label[j - wall_begin];
+    const int labelled = (vi ? (vi < 0 ? -vi : vi) : vj < 0 ? -vj : vj) - 1; // its plate, or -1
     for (int p = 0; p < n; ++p) {
-      const int li = vi == p + 1 ? 1 : vi == -(p + 1) ? -1 : 0;
-      const int lj = vj == p + 1 ? 1 : vj == -(p + 1) ? -1 : 0;
-      if (li || lj) {
-        // One side's wall particle k, seen from the other particle o. (Wall particles are never
-        // each other's neighbours.)
+      if (p == labelled) {
+        // One side's wall particle k, seen from the other particle o (wall particles are never
+        // each other's neighbours): from that side of the mid-plane only, and a layer past the
+        // far face only where the line of sight meets the plate.
+        const int side = (vi ? vi : vj) > 0 ? 1 : -1;
+        const double* k = vi ? xi : xj;
+        const double* o = vi ? xj : xi;
         const double m = 0.5 * (x0[p] + x1[p]);
-        const int side = li ? li : lj;
-        const double* k = li ? xi : xj;
-        const double* o = li ? xj : xi;
         if ((o[0] >= m ? 1 : -1) != side) return false;
         const bool past_far_face = side < 0 ? k[0] > x1[p] : k[0] < x0[p];
         if (past_far_face && through_opening(xi, xj, p)) return false;
-      } else {
-        const bool before_i = xi[0]<x0[p], beyond_i = xi[0]> x1[p];
-        const bool before_j = xj[0]<x0[p], beyond_j = xj[0]> x1[p];
-        if (((before_i && beyond_j) || (beyond_i && before_j)) && !through_opening(xi, xj, p)) return false;
+      } else if (((xi[0] < x0[p] && xj[0] > x1[p]) || (xj[0] < x0[p] && xi[0] > x1[p])) &&
+                 !through_opening(xi, xj, p)) {
+        return false;
       }
     }
     return true;

@@ -22,6 +22,7 @@ template <int Dim> class SupportRow {
                                     const PlateView<Dim>* plates = nullptr)
       : row_(row), pos_(pos), plates_(plates), i_(i), r2_min_(r2_min), l2_(l2) {
     for (int a = 0; a < Dim; ++a) x_i_[a] = pos[i * Dim + a];
+    if (plates_ && !plates_->near(x_i_)) plates_ = nullptr; // no plate within reach: none hides a pair
   }
 
   // The row's next neighbour j, within the support or not (within says), with x_ji and |x_ji|^2.

@@ -24,7 +24,7 @@ struct OnePlate {
   std::vector<std::int8_t> labels;
   PlateView<2> view(bool open = true) {
     if (!open) lo[1] = hi[1] = 0.0;
-    return {1, x0.data(), x1.data(), lo.data(), hi.data(), 4, labels.data()};
+    return {1, x0.data(), x1.data(), lo.data(), hi.data(), 4, labels.data(), 1.0};
   }
 };
 
@@ -88,7 +88,7 @@ TEST(PlateView, EachSidesWallParticlesAreSeenFromThatSideOnly) {
 TEST(PlateView, SymmetricToTheBit) {
   std::vector<double> x0{0.4}, x1{0.43}, lo{0.0, 0.2, -inf}, hi{0.0, 0.7, 0.3};
   std::vector<std::int8_t> labels{0, -1, 1, -1, 1};
-  const PlateView<3> v{1, x0.data(), x1.data(), lo.data(), hi.data(), 10, labels.data()};
+  const PlateView<3> v{1, x0.data(), x1.data(), lo.data(), hi.data(), 10, labels.data(), 1.0};
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(0.3, 0.55);
   int seen = 0, hidden = 0;
