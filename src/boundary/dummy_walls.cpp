@@ -194,7 +194,7 @@ template <int Dim> void DummyWalls<Dim>::make_ghosts(Particles<Dim>& P, double r
     P.kind[g] = WallImage;
     ++g;
   }
-  view_ = {plates_.n,         plates_.x0.data(), plates_.x1.data(), plates_.lo.data(),
+  view_ = {plates_.n,         plates_.x0.data(), plates_.x1.data(),  plates_.lo.data(),
            plates_.hi.data(), P.wall_begin(),    wall_label_.data(), 2 * std::sqrt(l2_)};
 }
 
