@@ -129,6 +129,15 @@ TEST(Restart, BitwiseInADiscWithMovingImages) {
   check_restart<2>(cfg, 60, 160);
 }
 
+// A box with a baffle open below 1 cm, swayed: each side's own wall particles and the plate's
+// visibility test (neighbours/plate_view.hpp) go on bitwise from a checkpoint.
+TEST(Restart, BitwiseThroughABaffle) {
+  check_restart<2>(test_support::test_case("cases/test/baffle_2d.toml",
+                                           {"motion_x.law=\"harmonic\"", "motion_x.amplitude=0.004",
+                                            "motion_x.frequency=3.0", "motion_x.cycles=2", "end_time=0.1"}),
+                   150, 400);
+}
+
 // Steps 2620 -> 2920 of the paper's 2D case are past the first impacts; at step 2620 the ghost
 // ranges of the two runs differ (the previous list build was at step 2600).
 TEST(Restart, Bitwise2DThroughImpacts) {

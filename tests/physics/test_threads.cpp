@@ -24,6 +24,27 @@ TEST(Threads, BitwiseIdentical3D) {
   expect_bitwise_equal(run_with<3>(cfg, 1, 20), run_with<3>(cfg, 2, 20));
 }
 
+// A box with a baffle open below 1 cm (thinner than l: the plate hides the pairs across it but
+// through the opening, neighbours/plate_view.hpp), swayed so that the liquid flows through it.
+Config swayed_baffle() {
+  return test_support::test_case("cases/test/baffle_2d.toml",
+                                 {"motion_x.law=\"harmonic\"", "motion_x.amplitude=0.004", "motion_x.frequency=3.0",
+                                  "motion_x.cycles=2", "end_time=0.1"});
+}
+
+TEST(Threads, BitwiseIdenticalThroughABaffle) {
+  const Config cfg = swayed_baffle();
+  expect_bitwise_equal(run_with<2>(cfg, 1, 400), run_with<2>(cfg, 2, 400));
+}
+
+TEST(NeighbourSkin, BitwiseIndependentThroughABaffle) {
+  Config cfg = swayed_baffle();
+  cfg.scheme.neighbour_skin = 0.0;
+  const auto a = run_with<2>(cfg, 2, 400);
+  cfg.scheme.neighbour_skin = 0.3;
+  expect_bitwise_equal(a, run_with<2>(cfg, 2, 400));
+}
+
 // The skin only decides when the neighbour list is rebuilt; rows sorted by index visit the pairs
 // within l in the same order whatever the build, so skin 0 (a rebuild at every RK stage) and a wide
 // skin (rebuilds every few steps) give the same bits. A particle pushed behind a wall could meet a
