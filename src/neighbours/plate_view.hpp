@@ -34,6 +34,8 @@ template <int Dim> struct PlateView {
   const std::int8_t* wall_label = nullptr; // per wall particle: 0, or +-(p + 1): a layer of plate p's high or low side
   double reach = 0;                        // m, twice the kernel support l
 
+  [[gnu::always_inline]] double mid(int p) const { return 0.5 * (x0[p] + x1[p]); }
+
   // Whether any plate can hide a pair of a particle at x within the support: only where x lies
   // less than 2 l from a plate (a side's labelled particles lie within l of it), so that the rows
   // far from every plate skip the test.
@@ -58,7 +60,7 @@ template <int Dim> struct PlateView {
         const int side = (vi ? vi : vj) > 0 ? 1 : -1;
         const double* k = vi ? xi : xj;
         const double* o = vi ? xj : xi;
-        const double m = 0.5 * (x0[p] + x1[p]);
+        const double m = mid(p);
         if ((o[0] >= m ? 1 : -1) != side) return false;
         const bool past_far_face = side < 0 ? k[0] > x1[p] : k[0] < x0[p];
         if (past_far_face && through_opening(xi, xj, p)) return false;
@@ -77,7 +79,7 @@ template <int Dim> struct PlateView {
     const bool swap = xj[0] < xi[0];
     const double* a = swap ? xj : xi;
     const double* b = swap ? xi : xj;
-    const double m = 0.5 * (x0[p] + x1[p]);
+    const double m = mid(p);
     if (!(a[0] < m && b[0] >= m)) return false; // no crossing: not through the opening
     const double t = (m - a[0]) / (b[0] - a[0]);
     for (int d = 1; d < Dim; ++d) {

@@ -3,7 +3,7 @@
 // (cases/test/sway_2d.toml): the free decay's period against omega_1^2 = g k tanh(k H), the
 // budget's closure, the load from the ghost pairs against the liquid's momentum balance, and the
 // work of the loads against the work of the frame's force.
-#include "support/run_case.hpp"
+#include "support/checks.hpp"
 
 #include <gtest/gtest.h>
 
@@ -24,16 +24,6 @@ double momentum_x(const Particles<2>& P) {
   return p;
 }
 
-// The period of p(t) after t_free: the mean spacing of its zero crossings, two per period (NaN
-// with fewer than four crossings).
-double free_period(const std::vector<double>& t, const std::vector<double>& p, double t_free) {
-  std::vector<double> crossings;
-  for (std::size_t n = 1; n < t.size(); ++n)
-    if (t[n - 1] > t_free && (p[n - 1] < 0) != (p[n] < 0))
-      crossings.push_back(t[n - 1] - p[n - 1] * (t[n] - t[n - 1]) / (p[n] - p[n - 1]));
-  if (crossings.size() < 4) return std::numeric_limits<double>::quiet_NaN();
-  return 2 * (crossings.back() - crossings.front()) / double(crossings.size() - 1);
-}
 } // namespace
 
 TEST(LateralMotion, SwayExcitesTheFirstModeAtItsPeriodAndTheFrameBudgetCloses) {
@@ -54,7 +44,7 @@ TEST(LateralMotion, SwayExcitesTheFirstModeAtItsPeriodAndTheFrameBudgetCloses) {
     max_Fx = std::max(max_Fx, std::abs(o.budget.F_x));
     last = o.budget;
   });
-  const double T = free_period(t, px, t_free); // of the free decay
+  const double T = test_support::free_period(t, px, t_free); // of the free decay
   ASSERT_TRUE(std::isfinite(T));
   std::printf(
       "free period %.5f s against %.5f s (%+.3f%%); closure %.2e dE; |F_x - F_x_momentum| <= %.2e of "
@@ -125,7 +115,7 @@ TEST(LateralMotion, ImagesInAHalfFullDiscSloshAtTheCanalsPeriod) {
     px.push_back(momentum_x(o.particles));
     worst_closure = std::max(worst_closure, std::abs(o.budget.closure_rel));
   });
-  const double T = free_period(t, px, t_free);
+  const double T = test_support::free_period(t, px, t_free);
   ASSERT_TRUE(std::isfinite(T));
   std::printf("free period %.5f s against %.5f s (%+.3f%%); closure %.2e dE\n", T, T1, 100 * (T / T1 - 1),
               worst_closure);

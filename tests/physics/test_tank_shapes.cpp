@@ -207,9 +207,8 @@ TEST(TankShapes, AMeshOutsideItsBoxIsRefused) {
 
 namespace {
 
-// The free period of sum m u_x over the particles with x < x_cut (or x >= x_cut) after a sway:
-// twice the mean spacing of its zero crossings past t_free (none before 4 crossings: NaN).
-double free_period(const Config& cfg, double x_cut, bool below, double t_free) {
+// The free period of sum m u_x over the particles with x < x_cut (or x >= x_cut) after t_free.
+double compartment_period(const Config& cfg, double x_cut, bool below, double t_free) {
   Simulation<2> sim(cfg);
   std::vector<double> t, p;
   sim.run([&](const Observation<2>& o) {
@@ -219,12 +218,7 @@ double free_period(const Config& cfg, double x_cut, bool below, double t_free) {
     t.push_back(o.t);
     p.push_back(sum);
   });
-  std::vector<double> crossings;
-  for (std::size_t n = 1; n < t.size(); ++n)
-    if (t[n - 1] > t_free && (p[n - 1] < 0) != (p[n] < 0))
-      crossings.push_back(t[n - 1] - p[n - 1] * (t[n] - t[n - 1]) / (p[n] - p[n - 1]));
-  if (crossings.size() < 4) return NAN;
-  return 2 * (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
+  return test_support::free_period(t, p, t_free);
 }
 
 } // namespace
@@ -242,10 +236,10 @@ TEST(TankShapes, AClosedPlateMakesTwoTanks) {
   std::vector<std::string> plate = common, box = common;
   plate.push_back("tank.baffles=[{x = 0.5, thickness = 0.1}]");
   box.push_back("tank.length=0.45");
-  const double T_box = free_period(test_support::test_case("cases/test/sway_2d.toml", box), 1.0, true, t_free);
+  const double T_box = compartment_period(test_support::test_case("cases/test/sway_2d.toml", box), 1.0, true, t_free);
   const Config with_plate = test_support::test_case("cases/test/sway_2d.toml", plate);
-  const double T_left = free_period(with_plate, 0.5, true, t_free);
-  const double T_right = free_period(with_plate, 0.5, false, t_free);
+  const double T_left = compartment_period(with_plate, 0.5, true, t_free);
+  const double T_right = compartment_period(with_plate, 0.5, false, t_free);
   std::printf("free period: box 0.45 m %.5f s, compartments %.5f s and %.5f s\n", T_box, T_left, T_right);
   ASSERT_TRUE(std::isfinite(T_box));
   EXPECT_NEAR(T_left / T_box, 1.0, 1e-4);

@@ -114,4 +114,15 @@ template <int Dim> std::unique_ptr<Simulation<Dim>> expect_skin_independent(Conf
   return reused;
 }
 
+// The period of a signal p(t) that oscillates about zero, after t_free: the mean spacing of its
+// zero crossings (linear interpolation), two per period; NaN with fewer than four crossings.
+inline double free_period(const std::vector<double>& t, const std::vector<double>& p, double t_free) {
+  std::vector<double> crossings;
+  for (std::size_t n = 1; n < t.size(); ++n)
+    if (t[n - 1] > t_free && (p[n - 1] < 0) != (p[n] < 0))
+      crossings.push_back(t[n - 1] - p[n - 1] * (t[n] - t[n - 1]) / (p[n] - p[n - 1]));
+  if (crossings.size() < 4) return NAN;
+  return 2 * (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
+}
+
 } // namespace sloshsph::test_support
