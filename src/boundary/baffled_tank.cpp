@@ -230,9 +230,71 @@ template <int Dim> double BaffledTank<Dim>::volume_below(double z, double factor
   return factor * v;
 }
 
+template <int Dim> bool BaffledTank<Dim>::faces_near(const Vec<Dim>& x, double reach, NearFaces<Dim>& out) const {
+  if (cylinder_ || !closed()) return false;
+  out.count = 0;
+  // Along x the walls of x's compartment: the box's end walls or the plates' faces; laterally the
+  // box's. Per axis the nearer, the low one on a tie, as BoxTank.
+  auto nearer = [&](int a, double lo, int lo_id, double hi, int hi_id) {
+    const double d_lo = x[a] - lo, d_hi = hi - x[a];
+    if (d_lo < reach && d_lo <= d_hi) out.face[out.count++] = face(lo_id, x);
+    else if (d_hi < reach) out.face[out.count++] = face(hi_id, x);
+  };
+  const int n = static_cast<int>(plates_.size());
+  int lo_p = -1, hi_p = -1; // the plates left and right of x
+  for (int p = 0; p < n; ++p) {
+    if (plates_[p].x1 < x[0]) lo_p = p;
+    else if (hi_p < 0 && plates_[p].x0 > x[0]) hi_p = p;
+  }
+  nearer(0, lo_p < 0 ? 0.0 : plates_[lo_p].x1, lo_p < 0 ? 0 : 2 * Dim + 2 * lo_p + 1,
+         hi_p < 0 ? size_[0] : plates_[hi_p].x0, hi_p < 0 ? 1 : 2 * Dim + 2 * hi_p);
+  for (int a = 1; a < Dim; ++a) nearer(a, 0.0, 2 * a, size_[a], 2 * a + 1);
+  return true;
+}
+
+template <int Dim> WallFace<Dim> BaffledTank<Dim>::face(int id, const Vec<Dim>& x) const {
+  if (id < 2 * Dim) return box_.face(id, x);
+  // Plate (id - 2 Dim) / 2: its face x = x0 seen from below (outward +x), or x = x1 from above.
+  const Plate<Dim>& p = plates_[(id - 2 * Dim) / 2];
+  const bool high = (id - 2 * Dim) % 2;
+  WallFace<Dim> f{id, x, Vec<Dim>::Zero(), true};
+  f.point[0] = high ? p.x1 : p.x0;
+  f.normal[0] = high ? -1.0 : 1.0;
+  return f;
+}
+
+template <int Dim> std::int8_t BaffledTank<Dim>::plate_side(int id) const {
+  const int k = id - 2 * Dim;
+  if (k < 0) return 0;
+  return static_cast<std::int8_t>(k % 2 ? k / 2 + 1 : -(k / 2 + 1));
+}
+
+template <int Dim> bool BaffledTank<Dim>::closed() const {
+  return std::none_of(plates_.begin(), plates_.end(), [](const Plate<Dim>& p) { return p.open; });
+}
+
+template <int Dim> PlateArrays<Dim>::PlateArrays(const BaffledTank<Dim>& tank) {
+  const std::vector<Plate<Dim>>& plates = tank.plates();
+  const BoundingBox<Dim> box = tank.bounding_box();
+  n = static_cast<int>(plates.size());
+  if (n > 127) throw std::invalid_argument("opaque plates: at most 127 baffles"); // int8 labels
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const Plate<Dim>& q : plates) {
+    x0.push_back(q.x0);
+    x1.push_back(q.x1);
+    for (int a = 0; a < Dim; ++a) {
+      const bool lateral = a > 0 && q.open;
+      lo.push_back(!lateral ? 0.0 : q.lo[a] <= box.lo[a] ? -inf : q.lo[a]);
+      hi.push_back(!lateral ? 0.0 : q.hi[a] >= box.hi[a] ? inf : q.hi[a]);
+    }
+  }
+}
+
 template struct Plate<2>;
 template struct Plate<3>;
 template class BaffledTank<2>;
 template class BaffledTank<3>;
+template struct PlateArrays<2>;
+template struct PlateArrays<3>;
 
 } // namespace sloshsph

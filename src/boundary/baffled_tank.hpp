@@ -9,10 +9,12 @@
 // the cylinder it is the larger of the distance beyond the curved wall and the depth inside a
 // plate, exact but where both are positive (there a lower bound: the dummy walls' band then holds
 // a few points more, which no liquid particle reaches). No periodic axes; not a box, so it needs
-// dummy walls.
+// dummy walls or, in a box whose plates are all closed, moving images (faces_near).
 #include "boundary/cylinder_tank.hpp"
 #include "boundary/geometry.hpp"
+#include "neighbours/plate_view.hpp"
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -53,6 +55,20 @@ template <int Dim> class BaffledTank final : public TankGeometry<Dim> {
 
   const std::vector<Plate<Dim>>& plates() const { return plates_; }
 
+  // With closed plates only (none has an opening; false otherwise, and in the cylinder), the
+  // faces near x for moving images: along x the nearer wall of x's compartment (the box's end
+  // walls or the plates' faces), laterally the box's, as in a box. Ids: the box's 0 .. 2 Dim - 1
+  // (as BoxTank), then plate p's low face 2 Dim + 2 p and high face 2 Dim + 2 p + 1. An opening's
+  // rim is a convex edge, which mirrors nothing: tried and measured, not built
+  // (docs/notes/wall_models.md, "Moving images and baffles").
+  bool faces_near(const Vec<Dim>& x, double reach, NearFaces<Dim>& out) const override;
+  WallFace<Dim> face(int id, const Vec<Dim>& x) const override;
+  // The side of a plate that the images across face id stand for (PlateView's wall_label): 0 for
+  // a face of the box, -(p + 1) for plate p's low face, p + 1 for its high face.
+  std::int8_t plate_side(int id) const;
+  // No plate has an opening.
+  bool closed() const;
+
  private:
   void build(); // checks the plates, clips their openings, lays out pieces_
   // The point of plate p nearest to x (x itself inside the plate).
@@ -72,6 +88,28 @@ template <int Dim> class BaffledTank final : public TankGeometry<Dim> {
   Vec<Dim> size_;
   std::vector<Plate<Dim>> plates_;
   std::vector<BoundingBox<Dim>> pieces_; // the compartments and the openings: the liquid's closure
+};
+
+// The plates as PlateView reads them (neighbours/plate_view.hpp): the faces, and the openings'
+// lateral bounds extended to -inf / inf where they reach the box (open beyond its walls, whose
+// own wall particles are seen through them); 0 and 0 for a closed plate. Shared by the wall models
+// that make plates opaque (dummy walls, moving images).
+template <int Dim> struct PlateArrays {
+  int n = 0;
+  std::vector<double> x0, x1, lo, hi; // lo, hi: Dim entries per plate (the x entry unused)
+
+  explicit PlateArrays(const BaffledTank<Dim>& tank); // at most 127 plates (int8 labels)
+  PlateArrays() = default;
+  // x's lateral coordinates lie strictly inside plate p's (extended) opening.
+  bool in_opening(const Vec<Dim>& x, int p) const {
+    for (int a = 1; a < Dim; ++a)
+      if (!(x[a] > lo[p * Dim + a] && x[a] < hi[p * Dim + a])) return false;
+    return true;
+  }
+  // The view over them for a wall range from wall_begin with these labels; reach: 2 l.
+  PlateView<Dim> view(std::size_t wall_begin, const std::int8_t* labels, double reach) const {
+    return {n, x0.data(), x1.data(), lo.data(), hi.data(), wall_begin, labels, reach};
+  }
 };
 
 } // namespace sloshsph

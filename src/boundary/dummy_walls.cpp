@@ -62,28 +62,12 @@ template <int Dim> DummyWalls<Dim>::DummyWalls(const Config& cfg, const TankGeom
     // opening that reaches a wall of the box is open beyond it, where that wall's own particles
     // are seen through it.
     const std::vector<Plate<Dim>>& plates = baffled->plates();
-    plates_.n = static_cast<int>(plates.size());
-    if (plates_.n > 127) throw std::invalid_argument("dummy walls: at most 127 baffles"); // int8 labels
-    for (const Plate<Dim>& q : plates) {
-      plates_.x0.push_back(q.x0);
-      plates_.x1.push_back(q.x1);
-      for (int a = 0; a < Dim; ++a) {
-        const bool lateral = a > 0 && q.open;
-        const double inf = std::numeric_limits<double>::infinity();
-        plates_.lo.push_back(!lateral ? 0.0 : q.lo[a] <= box.lo[a] ? -inf : q.lo[a]);
-        plates_.hi.push_back(!lateral ? 0.0 : q.hi[a] >= box.hi[a] ? inf : q.hi[a]);
-      }
-    }
-    auto in_opening = [&](const Vec<Dim>& x, int p) {
-      for (int a = 1; a < Dim; ++a)
-        if (!(x[a] > plates_.lo[p * Dim + a] && x[a] < plates_.hi[p * Dim + a])) return false;
-      return true;
-    };
+    plates_ = PlateArrays<Dim>(*baffled);
     // The plate's own particles: the low side's, and the same places again for the high side.
     const std::size_t n_geometric = x_.size();
     for (std::size_t w = 0; w < n_geometric; ++w)
       for (int p = 0; p < plates_.n; ++p)
-        if (x_[w][0] >= plates[p].x0 && x_[w][0] <= plates[p].x1 && !in_opening(x_[w], p)) {
+        if (x_[w][0] >= plates[p].x0 && x_[w][0] <= plates[p].x1 && !plates_.in_opening(x_[w], p)) {
           label_[w] = static_cast<std::int8_t>(-(p + 1));
           x_.push_back(x_[w]);
           label_.push_back(static_cast<std::int8_t>(p + 1));
@@ -100,7 +84,7 @@ template <int Dim> DummyWalls<Dim>::DummyWalls(const Config& cfg, const TankGeom
             Vec<Dim> x;
             x[0] = X;
             for (int a = 1; a < Dim; ++a) x[a] = axis[a][c[a]];
-            if (in_opening(x, p)) continue;
+            if (plates_.in_opening(x, p)) continue;
             x_.push_back(x);
             label_.push_back(static_cast<std::int8_t>(side * (p + 1)));
           }
@@ -194,8 +178,7 @@ template <int Dim> void DummyWalls<Dim>::make_ghosts(Particles<Dim>& P, double r
     P.kind[g] = WallImage;
     ++g;
   }
-  view_ = {plates_.n,         plates_.x0.data(), plates_.x1.data(),  plates_.lo.data(),
-           plates_.hi.data(), P.wall_begin(),    wall_label_.data(), 2 * std::sqrt(l2_)};
+  view_ = plates_.view(P.wall_begin(), wall_label_.data(), 2 * std::sqrt(l2_));
 }
 
 template <int Dim> void DummyWalls<Dim>::update_state(Particles<Dim>& P, const BodyForce<Dim>& f) const {

@@ -15,6 +15,7 @@
 //
 // Determinism: each dummy particle writes only itself, and its sums run over its fluid neighbours
 // in ascending index (= Particles::order on one process), whatever the thread count.
+#include "boundary/baffled_tank.hpp"
 #include "boundary/geometry.hpp"
 #include "boundary/walls.hpp"
 #include "core/config.hpp"
@@ -54,21 +55,17 @@ template <int Dim> class DummyWalls final : public WallModel<Dim> {
   // For each dummy particle, the fluid particles [0, wall_begin()) closer than `reach`, ascending.
   std::vector<std::vector<std::uint32_t>> search(const Particles<Dim>& P, double reach) const;
 
-  // The baffles' plates (a BaffledTank), opaque to the kernel (neighbours/plate_view.hpp): their
-  // faces and extended openings, each dummy particle's label (0, or +-(plate + 1): a layer of that
-  // plate's high or low face past its far face), the labels of the wall range of the last
-  // make_ghosts, and the view over them that the scheme reads.
-  struct Plates {
-    int n = 0;
-    std::vector<double> x0, x1, lo, hi;
-  };
   // Whether the pair (dummy particle g, fluid particle f) interacts: no plate hides it.
   bool sees(const Particles<Dim>& P, std::size_t g, std::size_t f) const {
     return !plates_.n || view_.visible(P.r[g].data(), g, P.r[f].data(), f);
   }
 
   std::vector<Vec<Dim>> x_;
-  Plates plates_;
+  // The baffles' plates (a BaffledTank), opaque to the kernel (neighbours/plate_view.hpp): their
+  // faces and extended openings, each dummy particle's label (0, or +-(plate + 1): a layer of that
+  // plate's high or low face past its far face), the labels of the wall range of the last
+  // make_ghosts, and the view over them that the scheme reads.
+  PlateArrays<Dim> plates_;
   std::vector<std::int8_t> label_;
   mutable std::vector<std::int8_t> wall_label_;
   mutable PlateView<Dim> view_;

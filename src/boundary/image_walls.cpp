@@ -17,8 +17,12 @@ template <int Dim> ImageWalls<Dim>::ImageWalls(const Config& cfg)
   NearFaces<Dim> probe;
   if (!geometry_->faces_near(geometry_->bounding_box().lo, 0.0, probe))
     throw std::invalid_argument(
-        "walls.model = \"image\" needs a tank of known faces (a box, a cylinder or an STL "
-        "mesh) without baffles or periodic axes");
+        "walls.model = \"image\" needs a tank of known faces (a box, a box whose baffles have no "
+        "opening, a cylinder or an STL mesh) without periodic axes; other baffles need walls.model = \"dummy\"");
+  if (const auto* baffled = dynamic_cast<const BaffledTank<Dim>*>(geometry_.get())) {
+    plates_ = PlateArrays<Dim>(*baffled);
+    for (int id = 0; id < 2 * Dim + 2 * plates_.n; ++id) face_side_.push_back(baffled->plate_side(id));
+  }
 }
 
 template <int Dim> Vec<Dim> ImageWalls<Dim>::place(const Vec<Dim>& x, const Image& im, Mat* R) const {
@@ -100,6 +104,15 @@ template <int Dim> void ImageWalls<Dim>::make_ghosts(Particles<Dim>& P, double r
     }
   }
   place_images(P, &stretch_);
+  if (plates_.n) { // an image stands for the side of the plate face it is taken across
+    wall_label_.assign(count, 0);
+    for (std::size_t k = 0; k < count; ++k) {
+      const Image& im = images_[k];
+      for (int f = 0; f < im.count; ++f)
+        if ((im.combo & (1u << f)) && face_side_[im.face[f]]) wall_label_[k] = face_side_[im.face[f]];
+    }
+    view_ = plates_.view(n, wall_label_.data(), 2 * l_);
+  }
 }
 
 template <int Dim> void ImageWalls<Dim>::move_ghosts(Particles<Dim>& P) const { place_images(P, nullptr); }

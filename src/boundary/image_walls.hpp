@@ -13,10 +13,15 @@
 // Why a third model: dummy walls, fixed in the tank frame, let the density diffusion and the
 // shifting swell the liquid next to them under lateral or turning motion
 // (docs/notes/tank_shapes.md); images move with the liquid's layer, as the mirror ghosts do, whose
-// box they reproduce. Not for baffles (a plate thinner than the reach would put one side's images
-// among the other side's liquid) nor periodic axes: both refused.
+// box they reproduce. Closed baffles in a box: each plate face's images stand for that side of the
+// plate (PlateView's labels, neighbours/plate_view.hpp), so that those of a plate thinner than the
+// reach, which lie among the other side's liquid, are seen from their own side only; each
+// compartment is then the box it bounds, mirror ghosts and all. Not for a plate with an opening
+// (its rim is a convex edge, which mirrors nothing), a cylinder with baffles, periodic axes:
+// refused.
 //
 // Determinism: each image is written from its source alone, in source order.
+#include "boundary/baffled_tank.hpp"
 #include "boundary/geometry.hpp"
 #include "boundary/walls.hpp"
 #include "core/config.hpp"
@@ -33,7 +38,8 @@ namespace sloshsph {
 template <int Dim> class ImageWalls final : public WallModel<Dim> {
  public:
   // The images of the tank of `cfg` (make_tank_geometry, kept for the run); throws
-  // std::invalid_argument for a tank whose faces are not known (baffles, periodic axes).
+  // std::invalid_argument for a tank whose faces are not known (baffles with an opening or in a
+  // cylinder, periodic axes).
   explicit ImageWalls(const Config& cfg);
 
   void make_ghosts(Particles<Dim>& P, double reach) const override;
@@ -53,6 +59,8 @@ template <int Dim> class ImageWalls final : public WallModel<Dim> {
   // a circle): the largest singular value of the images' derivative at the last make_ghosts, with
   // a tenth more for the change while the list is reused; 1 across planes.
   double image_stretch() const override { return stretch_; }
+  // A baffled box's plates, opaque to the kernel, with each image's side (0: of no plate face).
+  const PlateView<Dim>* plate_view() const override { return plates_.n ? &view_ : nullptr; }
 
   using Mat = Eigen::Matrix<double, Dim, Dim>;
   // The image's linear part (the product of its reflections) and volume factor, by wall index
@@ -89,6 +97,12 @@ template <int Dim> class ImageWalls final : public WallModel<Dim> {
   mutable std::vector<Mat> R_;
   mutable std::vector<double> J_;
   mutable double stretch_ = 1.0;
+  // A baffled box's plates (none: n = 0), the side label of each image of the last make_ghosts
+  // (that of the plate face it is taken across, 0 for none) and the view over them.
+  PlateArrays<Dim> plates_;
+  std::vector<std::int8_t> face_side_; // by face id: BaffledTank::plate_side
+  mutable std::vector<std::int8_t> wall_label_;
+  mutable PlateView<Dim> view_;
 };
 
 } // namespace sloshsph

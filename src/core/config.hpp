@@ -246,11 +246,12 @@ struct Config {
 // The packing's iterations (particles/packing.hpp): fill.packing when given, else
 // kDefaultPackingIterations with moving images in a tank that is not a box and a layer fill (a
 // box's lattice meets its walls at half a spacing already; dummy walls stand on the lattice), else
-// none.
+// none. A box with baffles is not packed (the packing does not see the plates, case_schema refuses
+// it): its plates' faces should lie half a spacing from the lattice.
 constexpr int kDefaultPackingIterations = 200;
 inline int packing_iterations(const Config& c) {
   if (c.fill.packing >= 0) return c.fill.packing;
-  const bool box = c.tank.shape == TankShape::Box && c.tank.baffles.empty();
+  const bool box = c.tank.shape == TankShape::Box;
   return c.wall_model == WallModelKind::Image && !box && !c.fill.block ? kDefaultPackingIterations : 0;
 }
 

@@ -628,6 +628,12 @@ std::vector<CaseProblem> validate(const Config& c) {
              std::string("needs a layer with a flat surface (not fill.") + (c.fill.block ? "block" : "meniscus") +
                  " = true): the packing closes the liquid by its surface at fill.height"}};
 
+  // The packing's sums see no plate: the two sides of a baffle would pack against each other.
+  if (c.fill.packing > 0 && !c.tank.baffles.empty())
+    return {{"fill.packing", std::to_string(c.fill.packing),
+             "does not see baffles (tank.baffles): the two sides of a plate would pack against each other; "
+             "use fill.packing = 0 and put the plates' faces half a spacing from the lattice"}};
+
   // Periodic axes: the liquid must fill the period with a whole number of lattice spacings.
   for (int a = 0; a < c.dim; ++a) {
     if (!((c.periodic >> a) & 1u)) continue;
@@ -667,6 +673,10 @@ std::vector<CaseProblem> validate(const Config& c) {
     const CaseProblem shape =
         tank.shape != TankShape::Box ? CaseProblem{"tank.shape", shape_name, ""} : CaseProblem{"tank.baffles", "", ""};
     const std::string what = tank.shape != TankShape::Box ? "tank.shape = " + std::string(shape_name) : "tank.baffles";
+    const bool images_refused =
+        !tank.baffles.empty() &&
+        (tank.shape == TankShape::Cylinder ||
+         std::any_of(tank.baffles.begin(), tank.baffles.end(), [](const BaffleConfig& b) { return !b.hole_z.empty(); }));
     auto both = [&](CaseProblem first, const std::string& rule) {
       first.rule = rule;
       CaseProblem second = shape;
@@ -676,11 +686,12 @@ std::vector<CaseProblem> validate(const Config& c) {
     if (c.wall_model == WallModelKind::Mirror)
       return both({"walls.model", "\"mirror\"", ""}, "mirror ghosts need the plane walls of a box: " + what +
                                                          " needs walls.model = \"dummy\"" +
-                                                         (tank.baffles.empty() ? " or \"image\"" : ""));
-    if (c.wall_model == WallModelKind::Image && !tank.baffles.empty())
+                                                         (images_refused ? "" : " or \"image\""));
+    if (c.wall_model == WallModelKind::Image && images_refused)
       return both({"walls.model", "\"image\"", ""},
-                  "moving images cannot serve baffles (a plate thinner than the kernel would have one side's images "
-                  "among the other side's liquid): tank.baffles needs walls.model = \"dummy\"");
+                  "moving images serve baffles without an opening (hole_z) in a box only (an opening's rim is a "
+                  "convex edge, which mirrors nothing: docs/notes/wall_models.md): these tank.baffles need "
+                  "walls.model = \"dummy\"");
     if (c.fill.meniscus && !c.fill.block)
       return both({"fill.meniscus", "true", ""},
                   "the static meniscus is drawn at the box's faces only: " + what + " needs fill.meniscus = false");

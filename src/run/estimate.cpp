@@ -219,7 +219,7 @@ std::string describe(const RunEstimate& e, const Config& cfg, double wall_s) {
 }
 
 std::string wall_model_note(const Config& cfg) {
-  if (cfg.wall_model == WallModelKind::Image && !(cfg.tank.shape == TankShape::Box && cfg.tank.baffles.empty()))
+  if (cfg.wall_model == WallModelKind::Image && cfg.tank.shape != TankShape::Box) // a box's faces are planes
     return "note: moving images at a curved wall: at rest they hold the bottom pressure within 0.14% (the disc "
            "and the cylinder of cases/test), in motion the half-full disc's sloshing period within 0.04% and "
            "the rotating cylinder's paraboloid within 0.75%; not yet run at the paper's violence "

@@ -245,3 +245,55 @@ TEST(TankShapes, AClosedPlateMakesTwoTanks) {
   EXPECT_NEAR(T_left / T_box, 1.0, 1e-4);
   EXPECT_NEAR(T_right / T_box, 1.0, 1e-4);
 }
+
+namespace {
+
+// sum m u_x over the particles with x < x_cut at every observation, and the times.
+void left_momentum(const Config& cfg, double x_cut, std::vector<double>& t, std::vector<double>& p, double* W_wall) {
+  Simulation<2> sim(cfg);
+  sim.run([&](const Observation<2>& o) {
+    double sum = 0;
+    for (std::size_t i = 0; i < o.particles.n_owned; ++i)
+      if (o.particles.r[i][0] < x_cut) sum += o.particles.m[i] * o.particles.u[i][0];
+    t.push_back(o.t);
+    p.push_back(sum);
+  });
+  *W_wall = sim.budget_row().W_wall_pressure;
+}
+
+} // namespace
+
+// Moving images with closed plates (walls.model = "image"): each compartment is the box it bounds,
+// with the box's mirror ghosts. The sway tank of AClosedPlateMakesTwoTanks, its plate at
+// 0.45 <= x <= 0.55 m, through the three forced cycles and the first free one: the left
+// compartment's sum m u_x is that of the box 0.45 m long with mirror ghosts, observation by
+// observation, bit for bit (the same pairs summed in the same order), and the walls' pressure
+// work is twice the box's (the right compartment is the same box 0.55 m further: measured within
+// 1.6e-6 of it, the round-off of its other coordinates grown over the run).
+TEST(TankShapes, ClosedPlatesWithImagesAreMirrorBoxes) {
+  // A fixed step (below the bounds of eq. 10 and the diffusion's), so that both runs observe the
+  // same times: the bounds are maxima over the liquid, which the right compartment joins.
+  const std::vector<std::string> common = {"resolution.N=20", "motion_x.frequency=0.41205", "end_time=9.7",
+                                           "scheme.dt_max=0.003"};
+  std::vector<std::string> plate = common, box = common;
+  plate.push_back("tank.baffles=[{x = 0.5, thickness = 0.1}]");
+  plate.push_back("walls.model=\"image\"");
+  box.push_back("tank.length=0.45");
+  std::vector<double> t_box, p_box, t_plate, p_plate;
+  double W_box = 0, W_plate = 0;
+  left_momentum(test_support::test_case("cases/test/sway_2d.toml", box), 1.0, t_box, p_box, &W_box);
+  left_momentum(test_support::test_case("cases/test/sway_2d.toml", plate), 0.5, t_plate, p_plate, &W_plate);
+  ASSERT_EQ(t_box.size(), t_plate.size());
+  double largest = 0, worst = 0, worst_t = 0;
+  for (std::size_t k = 0; k < t_box.size(); ++k) {
+    ASSERT_EQ(t_plate[k], t_box[k]) << "observation " << k;
+    largest = std::max(largest, std::abs(p_box[k]));
+    if (std::abs(p_plate[k] - p_box[k]) > worst) worst = std::abs(p_plate[k] - p_box[k]), worst_t = t_box[k];
+  }
+  std::printf("left compartment against the box: largest |sum m u_x| %.4g, largest difference %.3g (at %.2f s); "
+              "W_wall_pressure box %.3g, plated tank %.3g J/m\n",
+              largest, worst, worst_t, W_box, W_plate);
+  EXPECT_GT(largest, 0.1);
+  EXPECT_EQ(worst, 0.0);
+  EXPECT_NEAR(W_plate, 2 * W_box, 1e-5 * std::abs(W_box)); // two compartments, each the box
+}
