@@ -872,6 +872,19 @@ TEST(CaseFileErrors, TankShapesAndBaffles) {
   EXPECT_HAS(error_of(minimal_plus(plate + "x = 0.05\nthickness = 0.001\n")),
              "cases/bad.toml:15:1: key 'tank.baffles[0].thickness' = 0.001: must be > the lattice spacing along x");
   EXPECT_HAS(error_of(minimal_plus("[tank]\nbaffles = 3\n")), "key 'tank.baffles': expected an array of tables");
+  // Moving images serve closed baffles in a box; an opening or a cylinder needs dummy walls.
+  const std::string image_plate = "[walls]\nmodel = \"image\"\n[tank]\nlength = 0.1\n[[tank.baffles]]\n";
+  const Config closed = parse_case(minimal_plus(image_plate + "x = 0.05\nthickness = 0.004\n"), "i.toml");
+  EXPECT_EQ(closed.wall_model, WallModelKind::Image);
+  EXPECT_EQ(packing_iterations(closed), 0); // a box: not packed
+  EXPECT_HAS(error_of(minimal_plus(image_plate + "x = 0.05\nthickness = 0.004\nhole_z = [0.0, 0.01]\n")),
+             "key 'walls.model' = \"image\": moving images serve baffles without an opening (hole_z) in a box only");
+  EXPECT_HAS(error_of(minimal_plus("meniscus = false\n[walls]\nmodel = \"image\"\n" + cyl +
+                                   "[[tank.baffles]]\nx = 0.03\nthickness = 0.004\n")),
+             "these tank.baffles need walls.model = \"dummy\"");
+  // The packing sees no plate.
+  EXPECT_HAS(error_of(minimal_plus("packing = 50\n" + plate + "x = 0.05\nthickness = 0.004\n")),
+             "cases/bad.toml:9:1: key 'fill.packing' = 50: does not see baffles (tank.baffles)");
   // A mesh tank: its file, relative to the case's folder, and 3D only.
   EXPECT_HAS(error_of(minimal_plus(dummy + "[tank]\nshape = \"mesh\"\n")),
              "missing required key 'tank.mesh' (required when tank.shape = \"mesh\")");

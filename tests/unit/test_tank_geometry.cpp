@@ -413,5 +413,38 @@ TYPED_TEST(BaffleTest, TheFillKeepsHalfASpacingFromEveryWall) {
   }
 }
 
+// Closed plates have faces for the moving images (BaffledTank::faces_near): along x the nearer wall
+// of the point's compartment, laterally the box's, each labelled with the side it stands for; a
+// plate with an opening has none (its rim is a convex edge).
+TYPED_TEST(BaffleTest, ClosedPlatesHaveFacesForImages) {
+  constexpr int Dim = TestFixture::Dim;
+  constexpr int z = TestFixture::z;
+  Plate<Dim> p;
+  p.x0 = 0.048;
+  p.x1 = 0.052;
+  const BaffledTank<Dim> t(TestFixture::size(), {p});
+  NearFaces<Dim> nf;
+  ASSERT_TRUE(t.faces_near(at<Dim>(0.04, 0.03, 0.05), 0.01, nf)); // before the plate, mid-depth
+  ASSERT_EQ(nf.count, 1);
+  EXPECT_EQ(nf.face[0].id, 2 * Dim);
+  EXPECT_EQ(nf.face[0].point, at<Dim>(0.048, 0.03, 0.05));
+  EXPECT_EQ(nf.face[0].normal, at<Dim>(1, 0, 0));
+  ASSERT_TRUE(t.faces_near(at<Dim>(0.055, 0.005, 0.05), 0.01, nf)); // beyond it, near the floor
+  ASSERT_EQ(nf.count, 2);
+  EXPECT_EQ(nf.face[0].id, 2 * Dim + 1);
+  EXPECT_EQ(nf.face[0].normal, at<Dim>(-1, 0, 0));
+  EXPECT_EQ(nf.face[0].point[0], 0.052);
+  EXPECT_EQ(nf.face[1].id, 2 * z); // the floor, as BoxTank's
+  ASSERT_TRUE(t.faces_near(at<Dim>(0.005, 0.03, 0.05), 0.01, nf)); // at the box's end wall
+  ASSERT_EQ(nf.count, 1);
+  EXPECT_EQ(nf.face[0].id, 0);
+  EXPECT_EQ(t.plate_side(0), 0);
+  EXPECT_EQ(t.plate_side(2 * Dim), -1); // plate 0's low face: its low side
+  EXPECT_EQ(t.plate_side(2 * Dim + 1), 1);
+  EXPECT_TRUE(t.closed());
+  EXPECT_FALSE(TestFixture::tank(0.0, 0.01).faces_near(at<Dim>(0.04, 0.03, 0.05), 0.01, nf));
+  EXPECT_FALSE(TestFixture::tank(0.0, 0.01).closed());
+}
+
 } // namespace
 } // namespace sloshsph
