@@ -675,8 +675,8 @@ std::vector<CaseProblem> validate(const Config& c) {
     const std::string what = tank.shape != TankShape::Box ? "tank.shape = " + std::string(shape_name) : "tank.baffles";
     const bool images_refused =
         !tank.baffles.empty() &&
-        (tank.shape == TankShape::Cylinder ||
-         std::any_of(tank.baffles.begin(), tank.baffles.end(), [](const BaffleConfig& b) { return !b.hole_z.empty(); }));
+        (tank.shape == TankShape::Cylinder || std::any_of(tank.baffles.begin(), tank.baffles.end(),
+                                                          [](const BaffleConfig& b) { return !b.hole_z.empty(); }));
     auto both = [&](CaseProblem first, const std::string& rule) {
       first.rule = rule;
       CaseProblem second = shape;

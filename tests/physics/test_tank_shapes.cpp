@@ -290,9 +290,10 @@ TEST(TankShapes, ClosedPlatesWithImagesAreMirrorBoxes) {
     largest = std::max(largest, std::abs(p_box[k]));
     if (std::abs(p_plate[k] - p_box[k]) > worst) worst = std::abs(p_plate[k] - p_box[k]), worst_t = t_box[k];
   }
-  std::printf("left compartment against the box: largest |sum m u_x| %.4g, largest difference %.3g (at %.2f s); "
-              "W_wall_pressure box %.3g, plated tank %.3g J/m\n",
-              largest, worst, worst_t, W_box, W_plate);
+  std::printf(
+      "left compartment against the box: largest |sum m u_x| %.4g, largest difference %.3g (at %.2f s); "
+      "W_wall_pressure box %.3g, plated tank %.3g J/m\n",
+      largest, worst, worst_t, W_box, W_plate);
   EXPECT_GT(largest, 0.1);
   EXPECT_EQ(worst, 0.0);
   EXPECT_NEAR(W_plate, 2 * W_box, 1e-5 * std::abs(W_box)); // two compartments, each the box

@@ -434,7 +434,7 @@ TYPED_TEST(BaffleTest, ClosedPlatesHaveFacesForImages) {
   EXPECT_EQ(nf.face[0].id, 2 * Dim + 1);
   EXPECT_EQ(nf.face[0].normal, at<Dim>(-1, 0, 0));
   EXPECT_EQ(nf.face[0].point[0], 0.052);
-  EXPECT_EQ(nf.face[1].id, 2 * z); // the floor, as BoxTank's
+  EXPECT_EQ(nf.face[1].id, 2 * z);                                 // the floor, as BoxTank's
   ASSERT_TRUE(t.faces_near(at<Dim>(0.005, 0.03, 0.05), 0.01, nf)); // at the box's end wall
   ASSERT_EQ(nf.count, 1);
   EXPECT_EQ(nf.face[0].id, 0);
