@@ -224,7 +224,10 @@ std::string wall_model_note(const Config& cfg) {
            "and the cylinder of cases/test), in motion the half-full disc's sloshing period within 0.04% and "
            "the rotating cylinder's paraboloid within 0.75%; not yet run at the paper's violence "
            "(docs/notes/wall_models.md)\n";
-  if (cfg.wall_model != WallModelKind::Dummy || !(cfg.motion.translates() || cfg.motion.rotates())) return "";
+  // The swelling needs the shifting (docs/notes/tank_shapes.md): none without it.
+  if (cfg.wall_model != WallModelKind::Dummy || !cfg.scheme.shifting ||
+      !(cfg.motion.translates() || cfg.motion.rotates()))
+    return "";
   return "note: dummy walls under a lateral or turning motion: the particle cloud next to them can swell "
          "(docs/notes/tank_shapes.md), which flattens the liquid and falsifies its energy split; the time "
          "series' lambda_interior shows it, and the run warns below 0.9\n";

@@ -118,11 +118,14 @@ TEST(Estimate, CountsFromTheLatticeAreThoseOfTheBuiltState) {
 }
 
 // `info` says that dummy walls swell under a lateral or turning motion (the wing bay pitches), and
-// says nothing of it for the heave of the paper's case with the same walls.
+// says nothing of it for the heave of the paper's case with the same walls, nor without the
+// shifting that the swelling needs (the wing bay's own case).
 TEST(Estimate, DummyWallsUnderLateralOrTurningMotionAreFlagged) {
   const std::string flag = "dummy walls under a lateral or turning motion";
-  const Config wing = test_support::test_case("cases/examples/wing_tank_2d.toml");
+  const Config wing = test_support::test_case("cases/examples/wing_tank_2d.toml", {"scheme.shifting=true"});
   EXPECT_NE(describe(estimate_run<2>(wing, 1), wing).find(flag), std::string::npos);
+  const Config unshifted = test_support::test_case("cases/examples/wing_tank_2d.toml");
+  EXPECT_EQ(describe(estimate_run<2>(unshifted, 1), unshifted).find(flag), std::string::npos);
   const Config heave = test_support::test_case("cases/paper/oil_2d_N22.toml", {"walls.model=\"dummy\""});
   EXPECT_EQ(describe(estimate_run<2>(heave, 1), heave).find(flag), std::string::npos);
   const Config mirror = test_support::test_case("cases/test/pitch_2d.toml");
