@@ -63,6 +63,7 @@ template <int Dim> void BaffledTank<Dim>::build() {
   BoundingBox<Dim> last{Vec<Dim>::Zero(), size_};
   last.lo[0] = face;
   pieces_.push_back(last);
+  closed_ = std::none_of(plates_.begin(), plates_.end(), [](const Plate<Dim>& p) { return p.open; });
 }
 
 template <int Dim> bool BaffledTank<Dim>::inside(const Vec<Dim>& x) const {
@@ -231,14 +232,12 @@ template <int Dim> double BaffledTank<Dim>::volume_below(double z, double factor
 }
 
 template <int Dim> bool BaffledTank<Dim>::faces_near(const Vec<Dim>& x, double reach, NearFaces<Dim>& out) const {
-  if (cylinder_ || !closed()) return false;
+  if (cylinder_ || !closed_) return false;
   out.count = 0;
   // Along x the walls of x's compartment: the box's end walls or the plates' faces; laterally the
-  // box's. Per axis the nearer, the low one on a tie, as BoxTank.
+  // box's. Per axis the nearer, as BoxTank.
   auto nearer = [&](int a, double lo, int lo_id, double hi, int hi_id) {
-    const double d_lo = x[a] - lo, d_hi = hi - x[a];
-    if (d_lo < reach && d_lo <= d_hi) out.face[out.count++] = face(lo_id, x);
-    else if (d_hi < reach) out.face[out.count++] = face(hi_id, x);
+    add_nearer_wall(x, a, lo, lo_id, hi, hi_id, reach, out, [this](int id, const Vec<Dim>& y) { return face(id, y); });
   };
   const int n = static_cast<int>(plates_.size());
   int lo_p = -1, hi_p = -1; // the plates left and right of x
@@ -267,10 +266,6 @@ template <int Dim> std::int8_t BaffledTank<Dim>::plate_side(int id) const {
   const int k = id - 2 * Dim;
   if (k < 0) return 0;
   return static_cast<std::int8_t>(k % 2 ? k / 2 + 1 : -(k / 2 + 1));
-}
-
-template <int Dim> bool BaffledTank<Dim>::closed() const {
-  return std::none_of(plates_.begin(), plates_.end(), [](const Plate<Dim>& p) { return p.open; });
 }
 
 template <int Dim> PlateArrays<Dim>::PlateArrays(const BaffledTank<Dim>& tank) {

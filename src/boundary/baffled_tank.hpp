@@ -66,8 +66,8 @@ template <int Dim> class BaffledTank final : public TankGeometry<Dim> {
   // The side of a plate that the images across face id stand for (PlateView's wall_label): 0 for
   // a face of the box, -(p + 1) for plate p's low face, p + 1 for its high face.
   std::int8_t plate_side(int id) const;
-  // No plate has an opening.
-  bool closed() const;
+  // No plate has an opening (after clipping to the box).
+  bool closed() const { return closed_; }
 
  private:
   void build(); // checks the plates, clips their openings, lays out pieces_
@@ -88,6 +88,7 @@ template <int Dim> class BaffledTank final : public TankGeometry<Dim> {
   Vec<Dim> size_;
   std::vector<Plate<Dim>> plates_;
   std::vector<BoundingBox<Dim>> pieces_; // the compartments and the openings: the liquid's closure
+  bool closed_ = true;
 };
 
 // The plates as PlateView reads them (neighbours/plate_view.hpp): the faces, and the openings'

@@ -64,9 +64,7 @@ template <int Dim> bool CylinderTank<Dim>::faces_near(const Vec<Dim>& x, double 
   const double rho = radial(x).norm();
   if (rho > 0 && R_ - rho < reach) out.face[out.count++] = face(0, x); // on the axis: no nearest point
   if constexpr (Dim == 3) {
-    const double d_lo = x[1], d_hi = W_ - x[1];
-    if (d_lo < reach && d_lo <= d_hi) out.face[out.count++] = face(1, x);
-    else if (d_hi < reach) out.face[out.count++] = face(2, x);
+    add_nearer_wall(x, 1, 0.0, 1, W_, 2, reach, out, [this](int id, const Vec<Dim>& y) { return face(id, y); });
   }
   return true;
 }

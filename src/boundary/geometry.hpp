@@ -49,6 +49,17 @@ template <int Dim> struct NearFaces {
   std::array<WallFace<Dim>, 3> face{};
 };
 
+// The nearer of the walls at lo and hi along axis a (face ids lo_id, hi_id, face(id, x) their
+// nearest points) appended to out when closer than reach; the low one on a tie. The per-axis rule
+// of the box's faces, which the box with plates and the cylinder's end walls share.
+template <int Dim, class FaceOf> void add_nearer_wall(const Vec<Dim>& x, int a, double lo, int lo_id, double hi,
+                                                      int hi_id, double reach, NearFaces<Dim>& out,
+                                                      const FaceOf& face) {
+  const double d_lo = x[a] - lo, d_hi = hi - x[a];
+  if (d_lo < reach && d_lo <= d_hi) out.face[out.count++] = face(lo_id, x);
+  else if (d_hi < reach) out.face[out.count++] = face(hi_id, x);
+}
+
 template <int Dim> class TankGeometry {
  public:
   virtual ~TankGeometry() = default;
@@ -194,11 +205,9 @@ template <int Dim> class BoxTank final : public TankGeometry<Dim> {
   bool faces_near(const Vec<Dim>& x, double reach, NearFaces<Dim>& out) const override {
     if (periodic_) return false;
     out.count = 0;
-    for (int a = 0; a < Dim; ++a) {
-      const double d_lo = x[a], d_hi = size_[a] - x[a];
-      if (d_lo < reach && d_lo <= d_hi) out.face[out.count++] = face(2 * a, x);
-      else if (d_hi < reach) out.face[out.count++] = face(2 * a + 1, x);
-    }
+    for (int a = 0; a < Dim; ++a)
+      add_nearer_wall(x, a, 0.0, 2 * a, size_[a], 2 * a + 1, reach, out,
+                      [this](int id, const Vec<Dim>& y) { return face(id, y); });
     return true;
   }
   WallFace<Dim> face(int id, const Vec<Dim>& x) const override {

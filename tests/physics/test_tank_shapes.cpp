@@ -207,10 +207,11 @@ TEST(TankShapes, AMeshOutsideItsBoxIsRefused) {
 
 namespace {
 
-// The free period of sum m u_x over the particles with x < x_cut (or x >= x_cut) after t_free.
-double compartment_period(const Config& cfg, double x_cut, bool below, double t_free) {
+// sum m u_x over the particles with x < x_cut (or x >= x_cut) at every observation, its times,
+// and (when asked) the walls' pressure work at the end.
+void compartment_momentum(const Config& cfg, double x_cut, bool below, std::vector<double>& t, std::vector<double>& p,
+                          double* W_wall = nullptr) {
   Simulation<2> sim(cfg);
-  std::vector<double> t, p;
   sim.run([&](const Observation<2>& o) {
     double sum = 0;
     for (std::size_t i = 0; i < o.particles.n_owned; ++i)
@@ -218,6 +219,13 @@ double compartment_period(const Config& cfg, double x_cut, bool below, double t_
     t.push_back(o.t);
     p.push_back(sum);
   });
+  if (W_wall) *W_wall = sim.budget_row().W_wall_pressure;
+}
+
+// The free period of that momentum after t_free.
+double compartment_period(const Config& cfg, double x_cut, bool below, double t_free) {
+  std::vector<double> t, p;
+  compartment_momentum(cfg, x_cut, below, t, p);
   return test_support::free_period(t, p, t_free);
 }
 
@@ -246,23 +254,6 @@ TEST(TankShapes, AClosedPlateMakesTwoTanks) {
   EXPECT_NEAR(T_right / T_box, 1.0, 1e-4);
 }
 
-namespace {
-
-// sum m u_x over the particles with x < x_cut at every observation, and the times.
-void left_momentum(const Config& cfg, double x_cut, std::vector<double>& t, std::vector<double>& p, double* W_wall) {
-  Simulation<2> sim(cfg);
-  sim.run([&](const Observation<2>& o) {
-    double sum = 0;
-    for (std::size_t i = 0; i < o.particles.n_owned; ++i)
-      if (o.particles.r[i][0] < x_cut) sum += o.particles.m[i] * o.particles.u[i][0];
-    t.push_back(o.t);
-    p.push_back(sum);
-  });
-  *W_wall = sim.budget_row().W_wall_pressure;
-}
-
-} // namespace
-
 // Moving images with closed plates (walls.model = "image"): each compartment is the box it bounds,
 // with the box's mirror ghosts. The sway tank of AClosedPlateMakesTwoTanks, its plate at
 // 0.45 <= x <= 0.55 m, through the three forced cycles and the first free one: the left
@@ -281,8 +272,9 @@ TEST(TankShapes, ClosedPlatesWithImagesAreMirrorBoxes) {
   box.push_back("tank.length=0.45");
   std::vector<double> t_box, p_box, t_plate, p_plate;
   double W_box = 0, W_plate = 0;
-  left_momentum(test_support::test_case("cases/test/sway_2d.toml", box), 1.0, t_box, p_box, &W_box);
-  left_momentum(test_support::test_case("cases/test/sway_2d.toml", plate), 0.5, t_plate, p_plate, &W_plate);
+  compartment_momentum(test_support::test_case("cases/test/sway_2d.toml", box), 1.0, true, t_box, p_box, &W_box);
+  compartment_momentum(test_support::test_case("cases/test/sway_2d.toml", plate), 0.5, true, t_plate, p_plate,
+                       &W_plate);
   ASSERT_EQ(t_box.size(), t_plate.size());
   double largest = 0, worst = 0, worst_t = 0;
   for (std::size_t k = 0; k < t_box.size(); ++k) {
